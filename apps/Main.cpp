@@ -1,0 +1,64 @@
+// The percept command line: one subcommand per job. Exit codes: 0 ok, 1 runtime failure,
+// 2 usage error. Errors go to stderr as one line starting "percept: ".
+#include "Commands.hpp"
+
+#include "percept/core/BuildInfo.hpp"
+#include "percept/core/Error.hpp"
+#include "percept/core/Log.hpp"
+
+#include <exception>
+#include <iostream>
+
+int main(int argc, char** argv) {
+    using namespace percept;
+    CLI::App app{
+        "percept: real-time perception of humans from RGB-D camera networks.\n"
+        "Run 'percept <command> --help' for the options of a command."};
+    app.name("percept");
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string(build::kVersion));
+    std::string level = "info";
+    app.add_option("--log-level", level, "trace, debug, info, warn, error or off")
+        ->capture_default_str();
+
+    apps::Runner run;
+    apps::AddInfoCommand(app, run);
+    apps::AddRecordingCommand(app, run);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        if (argc > 1 && argv[1][0] != '-' && app.get_subcommands({}).size() > 0) {
+            bool known = false;
+            for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
+            if (!known) {
+                std::cerr << "percept: usage error: unknown command '" << argv[1]
+                          << "' (see percept --help)\n";
+                return apps::kUsage;
+            }
+        }
+        std::cerr << "percept: usage error: " << e.what() << " (see percept --help)\n";
+        return apps::kUsage;
+    }
+    const auto parsed = log::ParseLevel(level);
+    if (!parsed) {
+        std::cerr << "percept: usage error: --log-level '" << level
+                  << "' is not one of trace, debug, info, warn, error, off\n";
+        return apps::kUsage;
+    }
+    log::SetLevel(*parsed);
+    try {
+        return run ? run() : apps::kUsage;
+    } catch (const Error& e) {
+        std::cerr << "percept: error: " << e.what() << '\n';
+    } catch (const std::exception& e) {
+        std::cerr << "percept: internal error: " << e.what() << '\n';
+    }
+    return apps::kFailure;
+}

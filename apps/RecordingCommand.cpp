@@ -1,0 +1,167 @@
+// percept recording inspect | import: look into recordings and make them from image files.
+#include "Commands.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/io/Calibration.hpp"
+#include "percept/io/ImageIo.hpp"
+#include "percept/io/Recording.hpp"
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+namespace percept::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct InspectOptions {
+    std::string dir;
+    bool check = false;
+};
+
+struct ImportOptions {
+    std::string depth, color, ir, intrinsics, color_intrinsics, out;
+    std::string camera = "cam0";
+    std::string sensor = "generic";
+    std::string section = "depth";
+    long long stamp_ns = 0;
+    double depth_unit_m = 0.001;
+    bool overwrite = false;
+};
+
+std::string Streams(const CameraInfo& c) {
+    std::string s;
+    if (c.has_depth) s += "depth ";
+    if (c.has_color) s += "color ";
+    if (c.has_ir) s += "ir ";
+    if (!s.empty()) s.pop_back();
+    return s;
+}
+
+int Inspect(const InspectOptions& o) {
+    io::RecordingReaderOptions ro;
+    ro.skip_unreadable = o.check;
+    io::RecordingReader reader(o.dir, ro);
+    const NetworkInfo& net = reader.network();
+    const double span = ToSeconds(reader.LastStamp() - reader.FirstStamp());
+    std::cout << fmt::format("recording {} '{}': {} camera(s), {} frames, {:.3f} s\n", o.dir,
+                             net.name, net.cameras.size(), reader.FrameCount(), span);
+    for (const CameraInfo& c : net.cameras) {
+        const auto& idx = reader.Index(c.id);
+        double measured = 0;
+        if (idx.size() > 1) {
+            measured = (idx.size() - 1) / ToSeconds(idx.back().stamp_ns - idx.front().stamp_ns);
+        }
+        std::cout << fmt::format("  {}: {} [{}], {}{}, nominal {:.1f} Hz, {} frames", c.id,
+                                 c.sensor, Streams(c),
+                                 c.mount == Mount::kFixed ? "fixed" : "on the robot",
+                                 c.mount == Mount::kFixed ? "" : "", c.rate_hz, idx.size());
+        if (idx.size() > 1) std::cout << fmt::format(" ({:.2f} Hz measured)", measured);
+        std::cout << '\n';
+        if (c.depth) std::cout << "      depth " << c.depth->ToString() << '\n';
+        if (c.color) std::cout << "      color " << c.color->ToString() << '\n';
+    }
+    if (reader.HasGroundTruth()) {
+        const auto truth = reader.ReadGroundTruth();
+        std::cout << fmt::format("  ground truth: {} stamps\n", truth.size());
+    }
+    if (reader.HasMap()) {
+        const OccupancyGrid map = reader.ReadMap();
+        std::cout << fmt::format("  map: {}x{} cells at {} m\n", map.width(), map.height(),
+                                 map.resolution_m());
+    }
+    if (!reader.robot_trajectory().empty()) {
+        std::cout << fmt::format("  robot: {} poses\n", reader.robot_trajectory().size());
+    }
+    if (o.check) {
+        std::size_t loaded = 0;
+        while (reader.Next()) ++loaded;
+        std::cout << fmt::format("  check: {} frames read, {} unreadable\n", loaded,
+                                 reader.skipped_frames());
+        if (reader.skipped_frames() > 0) return kFailure;
+    }
+    return kOk;
+}
+
+int Import(const ImportOptions& o) {
+    Frame frame;
+    frame.depth = io::ReadImage16(o.depth);
+    const io::ExpectedSize depth_size{frame.depth.width(), frame.depth.height()};
+    CameraInfo cam;
+    cam.id = o.camera;
+    cam.sensor = o.sensor;
+    cam.depth_unit_m = o.depth_unit_m;
+    cam.has_depth = true;
+    cam.has_color = !o.color.empty();
+    cam.has_ir = !o.ir.empty();
+    cam.depth = io::ReadIntrinsics(o.intrinsics, depth_size, o.section);
+    if (cam.has_color) {
+        frame.color = io::ReadColor(o.color);
+        if (!o.color_intrinsics.empty()) {
+            cam.color = io::ReadIntrinsics(o.color_intrinsics,
+                                           {frame.color.width(), frame.color.height()}, "rgb");
+        } else {
+            // No separate calibration: the color image is taken as registered to the depth.
+            cam.color = cam.depth->Resized(frame.color.width(), frame.color.height());
+        }
+    }
+    if (cam.has_ir) frame.ir = io::ReadImage16(o.ir, depth_size);
+    NetworkInfo net;
+    net.name = fs::path(o.out).filename().string();
+    net.cameras.push_back(cam);
+    io::RecordingWriterOptions wo;
+    wo.overwrite = o.overwrite;
+    io::RecordingWriter writer(o.out, net, wo);
+    frame.camera_id = cam.id;
+    frame.stamp_ns = o.stamp_ns;
+    writer.Write(frame);
+    writer.Close();
+    std::cout << fmt::format("wrote {}: camera {} ({}), 1 frame\n", o.out, cam.id,
+                             cam.depth->ToString());
+    return kOk;
+}
+
+}  // namespace
+
+void AddRecordingCommand(CLI::App& app, Runner& run) {
+    CLI::App* cmd = app.add_subcommand(
+        "recording", "Inspect recordings and make them from image files (docs/recording.md).");
+    cmd->require_subcommand(1);
+
+    auto in = std::make_shared<InspectOptions>();
+    CLI::App* inspect = cmd->add_subcommand(
+        "inspect", "Print a recording's cameras, frame counts, rates, ground truth and map.");
+    inspect->add_option("dir", in->dir, "recording folder")->required();
+    inspect->add_flag("--check", in->check,
+                      "also decode every image and report unreadable frames (exit 1 if any)");
+    inspect->callback([&run, in] { run = [in] { return Inspect(*in); }; });
+
+    auto im = std::make_shared<ImportOptions>();
+    CLI::App* import = cmd->add_subcommand(
+        "import", "Make a one-frame recording from a depth image (16-bit PNG or TIFF), optional "
+                  "color and IR images, and an intrinsics file (percept YAML, ROS camera_info "
+                  "YAML or PCL grabber XML). The camera pose is the identity.");
+    import->add_option("--depth", im->depth, "16-bit depth image")->required()->check(CLI::ExistingFile);
+    import->add_option("--intrinsics", im->intrinsics, "depth intrinsics file")
+        ->required()->check(CLI::ExistingFile);
+    import->add_option("--color", im->color, "8-bit color image")->check(CLI::ExistingFile);
+    import->add_option("--color-intrinsics", im->color_intrinsics,
+                       "color intrinsics (default: the depth intrinsics, scaled)")
+        ->check(CLI::ExistingFile);
+    import->add_option("--ir", im->ir, "16-bit infrared image")->check(CLI::ExistingFile);
+    import->add_option("--out", im->out, "recording folder to create")->required();
+    import->add_option("--camera", im->camera, "camera id")->capture_default_str();
+    import->add_option("--sensor", im->sensor, "sensor model name")->capture_default_str();
+    import->add_option("--xml-section", im->section,
+                       "section of a PCL grabber XML to read (depth or rgb)")
+        ->capture_default_str();
+    import->add_option("--stamp-ns", im->stamp_ns, "stamp of the frame")->capture_default_str();
+    import->add_option("--depth-unit-m", im->depth_unit_m, "metres per depth count")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    import->add_flag("--overwrite", im->overwrite, "replace a recording already in --out");
+    import->callback([&run, im] { run = [im] { return Import(*im); }; });
+}
+
+}  // namespace percept::apps

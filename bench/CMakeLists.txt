@@ -1,0 +1,1 @@
+# Benchmarks arrive with the first performance targets (see bench/README.md).

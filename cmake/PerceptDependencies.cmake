@@ -1,0 +1,10 @@
+# Third-party libraries, all from Debian 12 packages (scripts/setup.sh installs them).
+# Heavy headers (OpenCV, PCL, dlib) are only ever included from .cpp files.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)

@@ -1,0 +1,22 @@
+# Installable CMake package: find_package(percept) then link percept::core, percept::io, ...
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+get_property(percept_modules GLOBAL PROPERTY PERCEPT_MODULES)
+install(TARGETS ${percept_modules} EXPORT perceptTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/percept DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "internal" EXCLUDE)
+install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/percept DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS percept RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/percept)
+install(EXPORT perceptTargets NAMESPACE percept:: DESTINATION ${config_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/perceptConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/perceptConfig.cmake INSTALL_DESTINATION ${config_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/perceptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/perceptConfig.cmake
+              ${PROJECT_BINARY_DIR}/perceptConfigVersion.cmake DESTINATION ${config_dir})

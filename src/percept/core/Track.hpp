@@ -1,0 +1,51 @@
+#pragma once
+/// What nodes send to the master, and what the master outputs.
+
+#include "percept/core/Skeleton.hpp"
+#include "percept/core/Time.hpp"
+#include "percept/core/Transform.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace percept {
+
+/// A person found by one camera's people detector, in that camera's frame.
+struct PersonDetection {
+    Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< cluster centroid (m)
+    Eigen::Vector3d top_cam = Eigen::Vector3d::Zero();       ///< highest point (head top)
+    double height_m = 0.0;                                   ///< above the ground plane
+    float confidence = 0.0f;
+};
+
+/// Everything one camera node produced for one frame.
+struct NodeOutput {
+    std::string camera_id;
+    Stamp stamp_ns = 0;
+    std::int64_t frame_index = 0;
+    Isometry3d T_world_cam = Isometry3d::Identity();  ///< camera pose at stamp_ns
+    std::vector<PersonDetection> detections;
+    std::vector<Skeleton3D> skeletons;  ///< in the camera frame
+};
+
+/// A person tracked by the master, in the world frame.
+struct Track {
+    std::int64_t id = -1;         ///< unique for the master's lifetime
+    std::int64_t stable_id = -1;  ///< identity from re-identification, -1 when unknown
+    std::string name;             ///< the gallery name of stable_id, if any
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< on the floor under the person (m)
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s
+    std::optional<Skeleton3D> skeleton;                  ///< world frame
+    bool fallen = false;
+    Stamp first_seen_ns = 0;
+    Stamp last_seen_ns = 0;
+    float confidence = 0.0f;
+
+    double AgeSeconds(Stamp now_ns) const { return ToSeconds(now_ns - first_seen_ns); }
+};
+
+}  // namespace percept

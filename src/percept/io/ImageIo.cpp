@@ -1,0 +1,142 @@
+#include "percept/io/ImageIo.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstring>
+
+namespace percept::io {
+namespace {
+
+std::string DepthName(int depth) {
+    switch (depth) {
+        case CV_8U: return "8-bit";
+        case CV_8S: return "8-bit signed";
+        case CV_16U: return "16-bit";
+        case CV_16S: return "16-bit signed";
+        case CV_32S: return "32-bit integer";
+        case CV_32F: return "32-bit float";
+        case CV_64F: return "64-bit float";
+        default: return "unknown depth";
+    }
+}
+
+cv::Mat Load(const std::filesystem::path& file, int flags) {
+    if (!std::filesystem::exists(file)) PERCEPT_THROW("{}: no such image file", file.string());
+    cv::Mat m;
+    try {
+        m = cv::imread(file.string(), flags);
+    } catch (const cv::Exception& e) {
+        PERCEPT_THROW("{}: cannot decode the image: {}", file.string(), e.what());
+    }
+    if (m.empty()) {
+        PERCEPT_THROW("{}: cannot decode the image (truncated, or not an image format OpenCV reads)",
+                      file.string());
+    }
+    return m;
+}
+
+void CheckSize(const std::filesystem::path& file, const cv::Mat& m, ExpectedSize e) {
+    if ((e.width > 0 && m.cols != e.width) || (e.height > 0 && m.rows != e.height)) {
+        PERCEPT_THROW("{}: image is {}x{}, expected {}x{}", file.string(), m.cols, m.rows,
+                      e.width > 0 ? std::to_string(e.width) : "any",
+                      e.height > 0 ? std::to_string(e.height) : "any");
+    }
+}
+
+template <typename T>
+Image<T> FromMat(const cv::Mat& m) {
+    Image<T> out(m.cols, m.rows, m.channels());
+    const std::size_t row_bytes = static_cast<std::size_t>(m.cols) * m.channels() * sizeof(T);
+    for (int y = 0; y < m.rows; ++y) std::memcpy(out.Row(y), m.ptr(y), row_bytes);
+    return out;
+}
+
+template <typename T>
+cv::Mat WrapMat(const Image<T>& image, int type) {
+    // imwrite does not modify the data; the const_cast only satisfies cv::Mat's constructor.
+    return cv::Mat(image.height(), image.width(), CV_MAKETYPE(type, image.channels()),
+                   const_cast<T*>(image.data()));
+}
+
+void Save(const std::filesystem::path& file, const cv::Mat& m, const std::vector<int>& params) {
+    bool ok = false;
+    try {
+        ok = cv::imwrite(file.string(), m, params);
+    } catch (const cv::Exception& e) {
+        PERCEPT_THROW("{}: cannot write the image: {}", file.string(), e.what());
+    }
+    if (!ok) PERCEPT_THROW("{}: cannot write the image (check the folder and the extension)",
+                           file.string());
+}
+
+}  // namespace
+
+Image<std::uint16_t> ReadImage16(const std::filesystem::path& file, ExpectedSize expected) {
+    const cv::Mat m = Load(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
+    if (m.depth() != CV_16U || m.channels() != 1) {
+        PERCEPT_THROW("{}: expected a single-channel 16-bit image, got {} with {} channel(s)",
+                      file.string(), DepthName(m.depth()), m.channels());
+    }
+    CheckSize(file, m, expected);
+    return FromMat<std::uint16_t>(m);
+}
+
+void WriteImage16(const std::filesystem::path& file, const Image<std::uint16_t>& image) {
+    PERCEPT_ENSURE(image.channels() == 1 && !image.empty(),
+                   "{}: a 16-bit image to write must be non-empty and single-channel",
+                   file.string());
+    // Compression level 1: about 3x faster than the default at a few percent larger files.
+    Save(file, WrapMat(image, CV_16U), {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+
+ColorImage ReadColor(const std::filesystem::path& file, ExpectedSize expected) {
+    const cv::Mat m = Load(file, cv::IMREAD_UNCHANGED);
+    if (m.depth() != CV_8U) {
+        PERCEPT_THROW("{}: expected an 8-bit color image, got {}", file.string(),
+                      DepthName(m.depth()));
+    }
+    CheckSize(file, m, expected);
+    cv::Mat rgb;
+    switch (m.channels()) {
+        case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
+        case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
+        case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB); break;
+        default:
+            PERCEPT_THROW("{}: expected 1, 3 or 4 channels, got {}", file.string(), m.channels());
+    }
+    return FromMat<std::uint8_t>(rgb);
+}
+
+void WriteColor(const std::filesystem::path& file, const ColorImage& image) {
+    PERCEPT_ENSURE(image.channels() == 3 && !image.empty(),
+                   "{}: a color image to write must be non-empty RGB", file.string());
+    cv::Mat bgr;
+    cv::cvtColor(WrapMat(image, CV_8U), bgr, cv::COLOR_RGB2BGR);
+    const std::string ext = file.extension().string();
+    if (ext == ".jpg" || ext == ".jpeg") {
+        Save(file, bgr, {cv::IMWRITE_JPEG_QUALITY, 95});
+    } else {
+        Save(file, bgr, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    }
+}
+
+Image<std::uint8_t> ReadImage8(const std::filesystem::path& file, ExpectedSize expected) {
+    const cv::Mat m = Load(file, cv::IMREAD_UNCHANGED);
+    if (m.depth() != CV_8U || m.channels() != 1) {
+        PERCEPT_THROW("{}: expected a single-channel 8-bit image, got {} with {} channel(s)",
+                      file.string(), DepthName(m.depth()), m.channels());
+    }
+    CheckSize(file, m, expected);
+    return FromMat<std::uint8_t>(m);
+}
+
+void WriteImage8(const std::filesystem::path& file, const Image<std::uint8_t>& image) {
+    PERCEPT_ENSURE(image.channels() == 1 && !image.empty(),
+                   "{}: an 8-bit image to write must be non-empty and single-channel",
+                   file.string());
+    Save(file, WrapMat(image, CV_8U), {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+
+}  // namespace percept::io
