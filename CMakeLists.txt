@@ -8,7 +8,7 @@ if(PERCEPT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 project(percept VERSION 0.1.0 DESCRIPTION "Real-time perception of humans from RGB-D camera networks"
-        LANGUAGES CXX)
+        LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

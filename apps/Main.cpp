@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
         "Run 'percept <command> --help' for the options of a command."};
     app.name("percept");
     app.require_subcommand(1);
+    app.fallthrough();  // global options (--log-level) may follow the subcommand
     app.set_version_flag("--version", std::string(build::kVersion));
     std::string level = "info";
     app.add_option("--log-level", level, "trace, debug, info, warn, error or off")

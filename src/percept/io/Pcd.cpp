@@ -337,7 +337,7 @@ void WritePcd(const fs::path& file, const PointCloud& cloud, CloudEncoding encod
     if (kind == PointCloud::ColorKind::kIntensity) {
         fields += " intensity"; sizes += " 4"; types += " F"; counts += " 1";
     } else if (kind == PointCloud::ColorKind::kRgb) {
-        fields += " rgb"; sizes += " 4"; types += " F"; counts += " 1";
+        fields += " rgb"; sizes += " 4"; types += " U"; counts += " 1";  // as PCL 1.13 writes it
     }
     const int w = cloud.height() == 0 ? 0 : cloud.width();
     const int h = cloud.height() == 0 ? 1 : cloud.height();
@@ -355,7 +355,7 @@ void WritePcd(const fs::path& file, const PointCloud& cloud, CloudEncoding encod
         for (std::size_t i = 0; i < cloud.size(); ++i) {
             out << fmt::format("{} {} {}", xs[i], ys[i], zs[i]);
             if (kind == PointCloud::ColorKind::kIntensity) out << ' ' << fmt::format("{}", cloud.intensity()[i]);
-            if (kind == PointCloud::ColorKind::kRgb) out << ' ' << packed(i);  // PCL writes rgb as uint32
+            if (kind == PointCloud::ColorKind::kRgb) out << ' ' << packed(i);
             out << '\n';
         }
     } else {

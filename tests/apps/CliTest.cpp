@@ -1,0 +1,107 @@
+// The percept command as a user runs it: exit codes, one-line errors, help texts.
+#include "TestSupport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+
+namespace percept {
+namespace {
+
+struct Result {
+    int code = -1;
+    std::string out, err;
+};
+
+Result Percept(const std::string& args) {
+    test::TempDir dir;
+    const std::string cmd = std::string(PERCEPT_EXE) + " " + args + " >" + (dir / "out").string() +
+                            " 2>" + (dir / "err").string();
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = test::ReadText(dir / "out");
+    r.err = test::ReadText(dir / "err");
+    return r;
+}
+
+int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, HelpListsEveryCommandAndExitsZero) {
+    const Result r = Percept("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("info"), std::string::npos);
+    EXPECT_NE(r.out.find("recording"), std::string::npos);
+    for (const char* sub : {"info --help", "recording --help", "recording import --help",
+                            "recording inspect --help"}) {
+        const Result h = Percept(sub);
+        EXPECT_EQ(h.code, 0) << sub;
+        EXPECT_GT(h.out.size(), 100u) << sub;
+    }
+    EXPECT_EQ(Percept("--version").out, "0.1.0\n");
+}
+
+TEST(Cli, UsageErrorsExitTwoWithOneLine) {
+    for (const char* args : {"", "frobnicate", "info --bogus", "recording", "recording inspect",
+                             "--log-level loud info"}) {
+        const Result r = Percept(args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
+        EXPECT_EQ(r.err.rfind("percept: usage error: ", 0), 0u) << r.err;
+    }
+    EXPECT_NE(Percept("frobnicate").err.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
+TEST(Cli, InfoIsHonestAboutTheBuild) {
+    const Result r = Percept("info");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("percept 0.1.0"), std::string::npos);
+    EXPECT_TRUE(r.out.find("CUDA:      enabled") != std::string::npos ||
+                r.out.find("built without CUDA") != std::string::npos);
+    EXPECT_NE(r.out.find("OpenCV 4."), std::string::npos);
+    EXPECT_NE(r.out.find("data folders:"), std::string::npos);
+    const Result j = Percept("info --json");
+    EXPECT_EQ(j.code, 0);
+    EXPECT_NE(j.out.find("\"model_folders\""), std::string::npos);
+}
+
+TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {
+    test::TempDir dir;
+    const Result r = Percept("recording inspect " + (dir / "none").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("percept: error: "), std::string::npos);
+    EXPECT_NE(r.err.find("none: no such recording folder"), std::string::npos);
+    test::WriteText(dir / "network.yaml", "format: percept-network\nversion: 1\ncameras:\n  - id: a\n    strems: [depth]\n");
+    const Result bad = Percept("recording inspect " + dir.path().string());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("network.yaml:5: unknown key 'strems' in cameras[0]"), std::string::npos) << bad.err;
+}
+
+TEST(Cli, ImportsTheRealFrameAndInspectsIt) {
+    PERCEPT_REQUIRE_DATA(dir, "pcl_people/grabber_sequences");
+    test::TempDir tmp;
+    const std::string stem = (dir / "frame_20121214T142255.814212").string();
+    const std::string out = (tmp / "rec").string();
+    const Result r = Percept("recording import --depth " + stem + "_depth.tiff --color " + stem +
+                         "_rgb.tiff --intrinsics " + stem + ".xml --sensor kinect1 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("640x480 fx=525.000"), std::string::npos);
+    const Result again = Percept("recording import --depth " + stem + "_depth.tiff --intrinsics " +
+                             stem + ".xml --out " + out);
+    EXPECT_EQ(again.code, 1);
+    EXPECT_NE(again.err.find("already holds a recording"), std::string::npos);
+    const Result inspect = Percept("recording inspect --check " + out);
+    EXPECT_EQ(inspect.code, 0) << inspect.err;
+    EXPECT_NE(inspect.out.find("cam0: kinect1 [depth color]"), std::string::npos) << inspect.out;
+    EXPECT_NE(inspect.out.find("1 frames read, 0 unreadable"), std::string::npos);
+    std::filesystem::remove(std::filesystem::path(out) / "cam0/depth/000000.png");
+    const Result broken = Percept("recording inspect --check --log-level error " + out);
+    EXPECT_EQ(broken.code, 1);
+    EXPECT_NE(broken.out.find("0 frames read, 1 unreadable"), std::string::npos) << broken.out;
+}
+
+}  // namespace
+}  // namespace percept

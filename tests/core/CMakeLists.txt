@@ -1,0 +1,10 @@
+percept_add_test(test_core
+  SOURCES
+    ErrorLogTest.cpp
+    ImageTest.cpp
+    IntrinsicsTest.cpp
+    PointCloudTest.cpp
+    SkeletonTest.cpp
+    TransformTest.cpp
+    MapTrajectoryTest.cpp
+  LIBS percept::core opencv_core opencv_calib3d)

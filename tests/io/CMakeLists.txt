@@ -1,0 +1,19 @@
+percept_add_test(test_io
+  SOURCES
+    CalibrationTest.cpp
+    ImageIoTest.cpp
+    OccupancyMapIoTest.cpp
+    PointCloudIoTest.cpp
+    RealDataTest.cpp
+    RecordingTest.cpp
+  LIBS percept::io)
+
+# Compatibility with the Point Cloud Library's own PCD reader and writer.
+find_package(PCL 1.10 QUIET COMPONENTS common io)
+if(PCL_FOUND)
+  percept_add_test(test_io_pcl SOURCES PclCompatTest.cpp LIBS percept::io ${PCL_LIBRARIES})
+  target_include_directories(test_io_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(test_io_pcl PRIVATE ${PCL_DEFINITIONS})
+else()
+  message(STATUS "percept: PCL not found, the PCD compatibility test is not built")
+endif()
