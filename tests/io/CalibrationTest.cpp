@@ -146,3 +146,17 @@ TEST(Intrinsics, ReadsTheRealKinect2CameraInfo) {
 
 }  // namespace
 }  // namespace percept::io
+
+namespace percept::io {
+namespace {
+
+TEST(NetworkYaml, TheDocumentedExampleParses) {
+    const NetworkInfo net =
+        ReadNetworkYaml(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/network.example.yaml");
+    ASSERT_EQ(net.cameras.size(), 2u);
+    EXPECT_EQ(net.name, "office-4cam");
+    EXPECT_EQ(net.cameras[1].mount, Mount::kRobot);
+}
+
+}  // namespace
+}  // namespace percept::io
