@@ -49,7 +49,7 @@ int Run(const Options& o) {
     j["compiler"] = build::kCompiler;
     j["modules"] = {"core", "io"};
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
-    j["sensors"] = {{"openni2", build::kWithOpenNI2}, {"libfreenect2", false}};
+    j["sensors"] = nlohmann::json::array();  // live drivers are not implemented yet
     j["sanitizers"] = build::kWithSanitizers;
     j["libraries"] = {
         {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
@@ -80,11 +80,12 @@ int Run(const Options& o) {
                              build::kGitDescribe, build::kBuildType, build::kCompiler);
     std::cout << "modules:   core, io\n";
     std::cout << "CUDA:      "
-              << (build::kWithCuda ? std::string("enabled (") + build::kCudaCompiler + ")"
+              << (build::kWithCuda ? std::string("enabled (") + build::kCudaCompiler +
+                                         "); no module has CUDA code yet"
                                    : std::string("built without CUDA"))
               << '\n';
-    std::cout << "sensors:   OpenNI2 " << (build::kWithOpenNI2 ? "on" : "off (PERCEPT_WITH_OPENNI2)")
-              << ", libfreenect2 off (not yet supported)\n";
+    std::cout << "sensors:   none (live OpenNI2 / libfreenect2 capture is not implemented yet; "
+                 "recordings only)\n";
     std::cout << fmt::format("libraries: Eigen {}, OpenCV {}, yaml-cpp {}, fmt {}\n",
                              j["libraries"]["eigen"].get<std::string>(), io::OpenCvVersion(),
                              io::YamlCppVersion(), j["libraries"]["fmt"].get<std::string>());

@@ -3,7 +3,6 @@ include(CheckLanguage)
 
 option(PERCEPT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PERCEPT_BUILD_BENCH "Build the benchmarks" OFF)
-option(PERCEPT_WITH_OPENNI2 "Build the OpenNI2 live-sensor driver (needs libopenni2-dev)" OFF)
 option(PERCEPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # PERCEPT_WITH_CUDA: AUTO (default) turns CUDA on when a working nvcc is found.

@@ -1,5 +1,6 @@
 percept_add_test(test_core
   SOURCES
+    DepthTest.cpp
     ErrorLogTest.cpp
     ImageTest.cpp
     IntrinsicsTest.cpp

@@ -6,7 +6,7 @@ percept_add_test(test_io
     PointCloudIoTest.cpp
     RealDataTest.cpp
     RecordingTest.cpp
-  LIBS percept::io)
+  LIBS percept::io opencv_core opencv_imgcodecs)
 
 # Compatibility with the Point Cloud Library's own PCD reader and writer.
 find_package(PCL 1.10 QUIET COMPONENTS common io)

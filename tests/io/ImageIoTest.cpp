@@ -3,7 +3,9 @@
 #include "TestSupport.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
+#include <limits>
 #include <random>
 
 namespace percept::io {
@@ -49,6 +51,17 @@ TEST(ImageIo, BadInputIsAClearError) {
     EXPECT_ERROR_CONTAINS(ReadImage16(dir / "text.png"), "cannot decode");
     EXPECT_ERROR_CONTAINS(WriteImage16(dir / "nofolder" / "x.png", d), "cannot write the image");
     EXPECT_ERROR_CONTAINS(WriteImage16(dir / "e.png", DepthImage()), "must be non-empty");
+}
+
+TEST(ImageIo, SignedOrFloatDepthIsRejectedNotReinterpreted) {
+    // Negative or NaN depth cannot hide in a 16-bit unsigned image: such files are refused.
+    test::TempDir dir;
+    cv::Mat s(4, 4, CV_16SC1, cv::Scalar(-100));
+    ASSERT_TRUE(cv::imwrite((dir / "s.tiff").string(), s));
+    EXPECT_ERROR_CONTAINS(ReadImage16(dir / "s.tiff"), "got 16-bit signed");
+    cv::Mat f(4, 4, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+    ASSERT_TRUE(cv::imwrite((dir / "f.tiff").string(), f));
+    EXPECT_ERROR_CONTAINS(ReadImage16(dir / "f.tiff"), "got 32-bit float");
 }
 
 }  // namespace

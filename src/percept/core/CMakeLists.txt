@@ -8,7 +8,7 @@ if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
     set(PERCEPT_GIT_DESCRIBE "unknown")
   endif()
 endif()
-foreach(flag PERCEPT_CUDA_ENABLED PERCEPT_WITH_OPENNI2 PERCEPT_SANITIZE)
+foreach(flag PERCEPT_CUDA_ENABLED PERCEPT_SANITIZE)
   if(${flag})
     set(${flag}_BOOL true)
   else()
@@ -25,6 +25,7 @@ configure_file(BuildInfo.hpp.in ${PROJECT_BINARY_DIR}/generated/percept/core/Bui
 percept_add_module(core
   SOURCES
     Camera.cpp
+    Depth.cpp
     Error.cpp
     Intrinsics.cpp
     JointModel.cpp
