@@ -99,6 +99,11 @@ PcdHeader ParseHeader(const fs::path& file, const std::string& bytes) {
     }
     if (h.width < 0) PERCEPT_THROW("{}: the PCD header has no WIDTH", file.string());
     if (h.height < 0) h.height = 1;
+    constexpr long long kMaxSide = 1 << 26;
+    if (h.width > kMaxSide || h.height > kMaxSide || h.width * h.height > (1LL << 31)) {
+        PERCEPT_THROW("{}: the header declares an implausibly large cloud ({} x {})",
+                      file.string(), h.width, h.height);
+    }
     if (h.points < 0) h.points = h.width * h.height;
     if (h.points != h.width * h.height) {
         PERCEPT_THROW("{}: POINTS {} differs from WIDTH x HEIGHT = {}", file.string(), h.points,
@@ -218,8 +223,7 @@ PointCloud ReadPcd(const fs::path& file) {
     }
     const auto n = static_cast<std::size_t>(h.points);
     const std::size_t remaining = bytes.size() - h.data_offset;
-    constexpr long long kMaxSide = 1 << 26;
-    if (h.width > kMaxSide || h.height > kMaxSide || n > (std::size_t{1} << 31) / h.point_size) {
+    if (n > (std::size_t{1} << 31) / h.point_size) {
         PERCEPT_THROW("{}: the header declares an implausibly large cloud ({} x {})",
                       file.string(), h.width, h.height);
     }
