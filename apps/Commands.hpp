@@ -15,5 +15,6 @@ using Runner = std::function<int()>;
 
 void AddInfoCommand(CLI::App& app, Runner& run);
 void AddRecordingCommand(CLI::App& app, Runner& run);
+void AddSimCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

@@ -47,7 +47,7 @@ int Run(const Options& o) {
     j["git"] = build::kGitDescribe;
     j["build_type"] = build::kBuildType;
     j["compiler"] = build::kCompiler;
-    j["modules"] = {"core", "io"};
+    j["modules"] = {"core", "io", "sim"};
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
     j["sensors"] = nlohmann::json::array();  // live drivers are not implemented yet
     j["sanitizers"] = build::kWithSanitizers;
@@ -78,7 +78,7 @@ int Run(const Options& o) {
     }
     std::cout << fmt::format("percept {} ({}, {} build, {})\n", build::kVersion,
                              build::kGitDescribe, build::kBuildType, build::kCompiler);
-    std::cout << "modules:   core, io\n";
+    std::cout << "modules:   core, io, sim\n";
     std::cout << "CUDA:      "
               << (build::kWithCuda ? std::string("enabled (") + build::kCudaCompiler +
                                          "); no module has CUDA code yet"

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     apps::Runner run;
     apps::AddInfoCommand(app, run);
     apps::AddRecordingCommand(app, run);
+    apps::AddSimCommand(app, run);
 
     try {
         app.parse(argc, argv);

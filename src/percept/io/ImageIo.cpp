@@ -1,5 +1,7 @@
 #include "percept/io/ImageIo.hpp"
 
+#include "percept/io/internal/Png.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -87,8 +89,10 @@ void WriteImage16(const std::filesystem::path& file, const Image<std::uint16_t>&
     PERCEPT_ENSURE(image.channels() == 1 && !image.empty(),
                    "{}: a 16-bit image to write must be non-empty and single-channel",
                    file.string());
-    // Compression level 1: about 3x faster than the default at a few percent larger files.
-    Save(file, WrapMat(image, CV_16U), {cv::IMWRITE_PNG_COMPRESSION, 1});
+    // Sensor depth and IR are noisy in their low bits, where LZ77 matching finds little:
+    // the Sub filter with run-length-only deflate is about 2.5x faster than OpenCV's defaults
+    // and makes smaller files (measured on simulated Kinect v2 depth).
+    internal::WriteGrayPng(file, image.data(), image.width(), image.height(), 16);
 }
 
 ColorImage ReadColor(const std::filesystem::path& file, ExpectedSize expected) {
@@ -136,7 +140,7 @@ void WriteImage8(const std::filesystem::path& file, const Image<std::uint8_t>& i
     PERCEPT_ENSURE(image.channels() == 1 && !image.empty(),
                    "{}: an 8-bit image to write must be non-empty and single-channel",
                    file.string());
-    Save(file, WrapMat(image, CV_8U), {cv::IMWRITE_PNG_COMPRESSION, 1});
+    internal::WriteGrayPng(file, image.data(), image.width(), image.height(), 8);
 }
 
 }  // namespace percept::io

@@ -9,6 +9,7 @@
 #include "percept/core/OccupancyGrid.hpp"
 #include "percept/core/Trajectory.hpp"
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -26,6 +27,8 @@ struct RecordingWriterOptions {
 
 /// Writes a recording. Frames of each camera must come with increasing stamps. Every method
 /// throws percept::Error on I/O failure or on a frame that contradicts the network description.
+/// Write() and WriteCameraTruth() may be called concurrently for different cameras; the other
+/// methods must not run concurrently with anything.
 class RecordingWriter {
 public:
     RecordingWriter(const std::filesystem::path& dir, NetworkInfo network,
@@ -38,6 +41,11 @@ public:
     void Write(const Frame& frame);
     /// Appends one line to groundtruth/people.jsonl.
     void WriteGroundTruth(const GroundTruthFrame& truth);
+    /// Appends one line to groundtruth/<camera>/truth.jsonl and writes its non-empty label
+    /// images (groundtruth/<camera>/parts/, people/).
+    void WriteCameraTruth(const std::string& camera_id, const CameraTruthFrame& truth);
+    /// Writes a trajectory to a CSV file inside the recording (e.g. groundtruth/robot.csv).
+    void WriteTrajectory(const std::string& relative_path, const Trajectory& trajectory);
     /// Appends a robot pose (T_world_base) to robot/poses.csv.
     void WriteRobotPose(Stamp stamp_ns, const Isometry3d& T_world_base);
     /// Writes map/map.yaml and map/map.pgm.
@@ -46,7 +54,7 @@ public:
     void Close();
 
     const NetworkInfo& network() const { return network_; }
-    std::size_t frames_written() const { return frames_written_; }
+    std::size_t frames_written() const { return frames_written_.load(); }
 
 private:
     struct CameraStream;
@@ -59,7 +67,7 @@ private:
     std::ofstream truth_;
     std::ofstream robot_;
     Stamp last_truth_ns_ = 0;
-    std::size_t frames_written_ = 0;
+    std::atomic<std::size_t> frames_written_{0};
     bool closed_ = false;
 };
 
@@ -106,6 +114,11 @@ public:
     bool HasGroundTruth() const;
     /// Reads groundtruth/people.jsonl whole (small: joints only). Throws if malformed.
     std::vector<GroundTruthFrame> ReadGroundTruth() const;
+    /// Per-camera ground truth (groundtruth/<camera>/truth.jsonl), without the label images;
+    /// empty when the recording has none for this camera.
+    std::vector<CameraTruthFrame> ReadCameraTruth(const std::string& camera_id) const;
+    /// The label images of one frame (parts, person ids); throws if absent.
+    CameraTruthFrame ReadCameraLabels(const std::string& camera_id, std::int64_t index) const;
     bool HasMap() const;
     OccupancyGrid ReadMap() const;
     /// Robot poses (empty when the recording has none).
@@ -131,7 +144,11 @@ private:
 std::string GroundTruthToJson(const GroundTruthFrame& truth);
 GroundTruthFrame GroundTruthFromJson(const std::string& line, const std::string& where);
 
+std::string CameraTruthToJson(const CameraTruthFrame& truth);
+CameraTruthFrame CameraTruthFromJson(const std::string& line, const std::string& where);
+
 /// Robot trajectory files (stamp_ns,x,y,z,qx,qy,qz,qw).
 Trajectory ReadTrajectoryCsv(const std::filesystem::path& file);
+void WriteTrajectoryCsv(const std::filesystem::path& file, const Trajectory& trajectory);
 
 }  // namespace percept::io

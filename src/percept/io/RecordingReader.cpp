@@ -65,6 +65,18 @@ Trajectory ReadTrajectoryCsv(const fs::path& file) {
     return trajectory;
 }
 
+void WriteTrajectoryCsv(const fs::path& file, const Trajectory& trajectory) {
+    std::ofstream out(file, std::ios::trunc);
+    out << "stamp_ns,x,y,z,qx,qy,qz,qw\n";
+    for (const StampedPose& p : trajectory.poses()) {
+        const Eigen::Quaterniond q(p.pose.linear());
+        const Eigen::Vector3d t = p.pose.translation();
+        out << fmt::format("{},{},{},{},{},{},{},{}\n", p.stamp_ns, t.x(), t.y(), t.z(), q.x(),
+                           q.y(), q.z(), q.w());
+    }
+    if (!out) PERCEPT_THROW("{}: cannot write the trajectory", file.string());
+}
+
 RecordingReader::RecordingReader(const fs::path& dir, RecordingReaderOptions options)
     : dir_(dir), options_(std::move(options)) {
     if (!fs::is_directory(dir_)) PERCEPT_THROW("{}: no such recording folder", dir_.string());
@@ -211,6 +223,32 @@ std::vector<GroundTruthFrame> RecordingReader::ReadGroundTruth() const {
         }
     }
     return frames;
+}
+
+std::vector<CameraTruthFrame> RecordingReader::ReadCameraTruth(const std::string& camera_id) const {
+    const fs::path file = dir_ / "groundtruth" / camera_id / "truth.jsonl";
+    std::vector<CameraTruthFrame> frames;
+    if (!fs::exists(file)) return frames;
+    std::ifstream in(file);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+        ++n;
+        if (line.empty()) continue;
+        frames.push_back(CameraTruthFromJson(line, fmt::format("{}:{}", file.string(), n)));
+    }
+    return frames;
+}
+
+CameraTruthFrame RecordingReader::ReadCameraLabels(const std::string& camera_id,
+                                                   std::int64_t index) const {
+    const fs::path dir = dir_ / "groundtruth" / camera_id;
+    const std::string name = fmt::format("{:06d}.png", index);
+    CameraTruthFrame t;
+    t.index = index;
+    t.parts = ReadImage8(dir / "parts" / name);
+    t.person_ids = ReadImage8(dir / "people" / name);
+    return t;
 }
 
 bool RecordingReader::HasMap() const { return fs::exists(dir_ / "map" / "map.yaml"); }

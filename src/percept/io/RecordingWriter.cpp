@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include <mutex>
+
 namespace percept::io {
 
 namespace fs = std::filesystem;
@@ -13,7 +15,9 @@ namespace fs = std::filesystem;
 struct RecordingWriter::CameraStream {
     const CameraInfo* info = nullptr;
     fs::path dir;
+    std::mutex mutex;  // serializes this camera's writes
     std::ofstream index;
+    std::ofstream truth;
     bool any = false;
     Stamp last_stamp = 0;
     std::int64_t last_index = 0;
@@ -98,6 +102,7 @@ RecordingWriter::CameraStream& RecordingWriter::StreamFor(const std::string& cam
 void RecordingWriter::Write(const Frame& f) {
     PERCEPT_ENSURE(!closed_, "the recording {} is closed", dir_.string());
     CameraStream& s = StreamFor(f.camera_id);
+    std::lock_guard<std::mutex> lock(s.mutex);
     const CameraInfo& cam = *s.info;
     if (s.any) {
         PERCEPT_ENSURE(f.stamp_ns > s.last_stamp && f.index > s.last_index,
@@ -150,6 +155,31 @@ void RecordingWriter::WriteGroundTruth(const GroundTruthFrame& truth) {
     last_truth_ns_ = truth.stamp_ns;
 }
 
+void RecordingWriter::WriteCameraTruth(const std::string& camera_id, const CameraTruthFrame& t) {
+    PERCEPT_ENSURE(!closed_, "the recording {} is closed", dir_.string());
+    CameraStream& s = StreamFor(camera_id);
+    std::lock_guard<std::mutex> lock(s.mutex);
+    const fs::path dir = dir_ / "groundtruth" / camera_id;
+    if (!s.truth.is_open()) {
+        MakeDir(dir / "parts");
+        MakeDir(dir / "people");
+        s.truth.open(dir / "truth.jsonl", std::ios::trunc);
+        if (!s.truth) PERCEPT_THROW("{}: cannot create", (dir / "truth.jsonl").string());
+    }
+    const std::string name = fmt::format("{:06d}.png", t.index);
+    if (!t.parts.empty()) WriteImage8(dir / "parts" / name, t.parts);
+    if (!t.person_ids.empty()) WriteImage8(dir / "people" / name, t.person_ids);
+    s.truth << CameraTruthToJson(t) << '\n';
+    if (!s.truth) PERCEPT_THROW("{}: cannot write the camera ground truth", dir.string());
+}
+
+void RecordingWriter::WriteTrajectory(const std::string& relative_path, const Trajectory& traj) {
+    PERCEPT_ENSURE(!closed_, "the recording {} is closed", dir_.string());
+    const fs::path file = dir_ / relative_path;
+    MakeDir(file.parent_path());
+    WriteTrajectoryCsv(file, traj);
+}
+
 void RecordingWriter::WriteRobotPose(Stamp stamp_ns, const Isometry3d& T) {
     PERCEPT_ENSURE(!closed_, "the recording {} is closed", dir_.string());
     PERCEPT_ENSURE(T.matrix().allFinite(), "robot pose at {} ns is not finite", stamp_ns);
@@ -178,6 +208,7 @@ void RecordingWriter::Close() {
         s->index.flush();
         if (!s->index) PERCEPT_THROW("{}: the index could not be written", s->dir.string());
         s->index.close();
+        if (s->truth.is_open()) s->truth.close();
     }
     if (truth_.is_open()) truth_.close();
     if (robot_.is_open()) robot_.close();
