@@ -97,7 +97,16 @@ void ReadFurniture(const YamlMap& f, Scene& scene) {
     }
 }
 
-void AddClutter(const YamlMap& c, std::uint64_t seed, Scene& scene) {
+// Distance from p to segment a-b.
+double SegmentDistance(const Vector2d& p, const Vector2d& a, const Vector2d& b) {
+    const Vector2d ab = b - a;
+    const double s = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (p - (a + s * ab)).norm();
+}
+
+// Random small objects on free floor, away from `keep_clear` paths (pairs of points).
+void AddClutter(const YamlMap& c, std::uint64_t seed, Scene& scene,
+                const std::vector<std::pair<Vector2d, Vector2d>>& keep_clear) {
     c.AllowOnly({"count", "seed", "max_size"});
     const long long count = c.GetInt("count");
     if (count < 0 || count > 500) c.Fail("count", "must be in 0..500");
@@ -106,6 +115,9 @@ void AddClutter(const YamlMap& c, std::uint64_t seed, Scene& scene) {
     for (long long i = 0, tries = 0; i < count && tries < 100 * (count + 1); ++tries) {
         const Vector2d xy(rng.Uniform(0.3, scene.size_x() - 0.3), rng.Uniform(0.3, scene.size_y() - 0.3));
         if (!scene.IsFree(xy, max_size)) continue;
+        bool clear = true;
+        for (const auto& [a, b] : keep_clear) clear = clear && SegmentDistance(xy, a, b) > 0.9;
+        if (!clear) continue;
         const Vector3d size(rng.Uniform(0.1, max_size), rng.Uniform(0.1, max_size),
                             rng.Uniform(0.05, max_size));
         Material m;
@@ -404,7 +416,6 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     if (root.Has("furniture")) {
         for (const YamlMap& f : root.GetMaps("furniture")) ReadFurniture(f, s.scene);
     }
-    if (root.Has("clutter")) AddClutter(root.GetMap("clutter"), s.seed, s.scene);
     for (const YamlMap& c : root.GetMaps("cameras")) {
         s.cameras.push_back(ReadCamera(c, s));
         for (std::size_t i = 0; i + 1 < s.cameras.size(); ++i) {
@@ -418,6 +429,14 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
         RobotSpec robot;
         robot.patrol = Points(r, "patrol");
         for (const Vector2d& w : robot.patrol) CheckFree(s.scene, r, "patrol", w, "patrol waypoint");
+        for (std::size_t i = 0; i < robot.patrol.size(); ++i) {
+            const Vector2d& a = robot.patrol[i];
+            const Vector2d& b = robot.patrol[(i + 1) % robot.patrol.size()];
+            if (!SegmentFree(s.scene, a, b)) {
+                r.Fail("patrol", fmt::format("the way from ({}, {}) to ({}, {}) is blocked", a.x(),
+                                             a.y(), b.x(), b.y()));
+            }
+        }
         robot.speed_mps = r.GetDouble("speed_mps", 0.4);
         if (!(robot.speed_mps > 0.05 && robot.speed_mps < 3)) r.Fail("speed_mps", "must be in (0.05, 3)");
         robot.turn_rate = r.GetDouble("turn_rate", 0.8);
@@ -432,6 +451,22 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
         }
     }
     if (root.Has("people")) ReadPeople(root, s);
+    // Clutter last, so that it keeps clear of the robot's way and of where people are.
+    if (root.Has("clutter")) {
+        std::vector<std::pair<Vector2d, Vector2d>> keep_clear;
+        if (s.robot) {
+            const auto& pts = s.robot->patrol;
+            for (std::size_t i = 0; i < pts.size(); ++i) keep_clear.emplace_back(pts[i], pts[(i + 1) % pts.size()]);
+        }
+        for (const PersonSpec& p : s.people) {
+            const Motion m(p.script);
+            for (double t = 0; t <= std::min(m.EndTime(), s.duration_s) + 0.5; t += 0.5) {
+                const Vector2d at = m.At(t).position;
+                keep_clear.emplace_back(at, at);
+            }
+        }
+        AddClutter(root.GetMap("clutter"), s.seed, s.scene, keep_clear);
+    }
     return s;
 }
 
