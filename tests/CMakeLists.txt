@@ -17,5 +17,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(consumer)

@@ -360,12 +360,13 @@ Simulator::WriteStats Simulator::WriteRecording(
     const auto start = std::chrono::steady_clock::now();
     io::RecordingWriter writer(dir, network_, options);
     // World truth, robot poses and the map first (cheap).
-    for (double t = 0; t < scenario_.duration_s; t += 1.0 / scenario_.truth_rate_hz) {
-        writer.WriteGroundTruth(TruthAt(t));
-    }
+    const auto truth_frames = static_cast<long>(std::ceil(scenario_.duration_s * scenario_.truth_rate_hz - 1e-9));
+    for (long i = 0; i < truth_frames; ++i) writer.WriteGroundTruth(TruthAt(i / scenario_.truth_rate_hz));
     if (scenario_.robot) {
         Trajectory truth;
-        for (double t = 0; t < scenario_.duration_s + 0.2; t += 0.02) {
+        const auto poses = static_cast<long>(std::ceil((scenario_.duration_s + 0.2) * 50));
+        for (long i = 0; i < poses; ++i) {
+            const double t = i / 50.0;
             writer.WriteRobotPose(ToStamp(t), RobotPose(t, true));
             truth.Append(ToStamp(t), RobotPose(t, false));
         }
