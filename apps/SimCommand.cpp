@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Options {
-    std::string scenario, out, preview;
+    std::string scenario, out, preview, preview_format = "png";
     bool list = false, overwrite = false, no_labels = false, quiet = false, png_color = false;
     double duration_s = 0, at_s = 2.0;
     int threads = 0;
@@ -75,13 +75,15 @@ int Preview(sim::Simulator& simulator, const Options& o) {
     for (std::size_t c = 0; c < cams.size(); ++c) {
         const sim::SimFrame f = simulator.Render(c, 0, std::min(o.at_s, simulator.scenario().duration_s));
         const std::string stem = (fs::path(o.preview) / cams[c].id).string();
+        const std::string ext = "." + o.preview_format;
         const auto& sensor = simulator.scenario().cameras[c].sensor;
-        io::WriteColor(stem + "_depth.png", io::FalseColorDepth(f.frame.depth, 0.001, sensor.min_range_m,
-                                                                sensor.max_range_m));
-        if (!f.frame.ir.empty()) io::WriteColor(stem + "_ir.png", io::StretchIr(f.frame.ir));
-        if (!f.frame.color.empty()) io::WriteColor(stem + "_color.png", f.frame.color);
+        io::WriteColor(stem + "_depth" + ext, io::FalseColorDepth(f.frame.depth, 0.001, sensor.min_range_m,
+                                                                  sensor.max_range_m));
+        if (!f.frame.ir.empty()) io::WriteColor(stem + "_ir" + ext, io::StretchIr(f.frame.ir));
+        if (!f.frame.color.empty()) io::WriteColor(stem + "_color" + ext, f.frame.color);
+        // Labels stay lossless: JPEG would blur the part boundaries.
         if (!f.truth.parts.empty()) io::WriteColor(stem + "_labels.png", io::LabelColors(f.truth.parts));
-        std::cout << "wrote " << stem << "_*.png\n";
+        std::cout << "wrote " << stem << "_*" << ext << "\n";
     }
     return kOk;
 }
@@ -135,6 +137,8 @@ void AddSimCommand(CLI::App& app, Runner& run) {
                     "instead of a recording, write one frame per camera as pictures into this folder "
                     "(depth in false color, IR, color, body-part labels)");
     cmd->add_option("--at", o->at_s, "time of the preview frame (s)")->capture_default_str();
+    cmd->add_option("--preview-format", o->preview_format, "png or jpg")
+        ->check(CLI::IsMember({"png", "jpg"}))->capture_default_str();
     cmd->callback([&run, o] { run = [o] { return Run(*o); }; });
 }
 

@@ -34,7 +34,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("info"), std::string::npos);
     EXPECT_NE(r.out.find("recording"), std::string::npos);
-    for (const char* sub : {"info --help", "recording --help", "recording import --help",
+    for (const char* sub : {"info --help", "sim --help", "recording --help", "recording import --help",
                             "recording inspect --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
@@ -101,6 +101,47 @@ TEST(Cli, ImportsTheRealFrameAndInspectsIt) {
     const Result broken = Percept("recording inspect --check --log-level error " + out);
     EXPECT_EQ(broken.code, 1);
     EXPECT_NE(broken.out.find("0 frames read, 1 unreadable"), std::string::npos) << broken.out;
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Cli, SimListsTheScenariosAndWritesARecording) {
+    const Result list = Percept("sim --list");
+    EXPECT_EQ(list.code, 0);
+    for (const char* name : {"office-4cam", "crowd-8cam", "home-patrol", "dark-2cam", "single-person-2kinect1"}) {
+        EXPECT_NE(list.out.find(name), std::string::npos) << name;
+    }
+    EXPECT_EQ(list.out.find("invalid"), std::string::npos) << list.out;
+    test::TempDir tmp;
+    const std::string out = (tmp / "rec").string();
+    const Result sim = Percept("sim --scenario single-person-2kinect1 --duration 0.3 --quiet --out " + out);
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    EXPECT_NE(sim.out.find("frames in"), std::string::npos);
+    const Result inspect = Percept("recording inspect --check " + out);
+    EXPECT_EQ(inspect.code, 0) << inspect.err;
+    EXPECT_NE(inspect.out.find("k0: kinect1 [depth color ir]"), std::string::npos) << inspect.out;
+    EXPECT_NE(inspect.out.find("ground truth: 9 stamps"), std::string::npos) << inspect.out;
+    const Result preview = Percept("sim --scenario dark-2cam --preview " + (tmp / "pv").string());
+    EXPECT_EQ(preview.code, 0) << preview.err;
+    EXPECT_TRUE(std::filesystem::exists(tmp / "pv/cam0_depth.png"));
+    EXPECT_TRUE(std::filesystem::exists(tmp / "pv/cam0_ir.png"));
+    EXPECT_FALSE(std::filesystem::exists(tmp / "pv/cam0_color.png"));  // dark: no color stream
+}
+
+TEST(Cli, SimRejectsBadScenariosWithTheLine) {
+    test::TempDir tmp;
+    test::WriteText(tmp / "bad.yaml", "scenario: x\nduration_s: 1\nroom: {size: [4, 4]}\ncameras: []\nwalls: 3\n");
+    const Result r = Percept("sim --scenario " + (tmp / "bad.yaml").string() + " --out " + (tmp / "o").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("bad.yaml:5: unknown key 'walls'"), std::string::npos) << r.err;
+    const Result missing = Percept("sim --scenario no-such-scenario --out " + (tmp / "o").string());
+    EXPECT_EQ(missing.code, 1);
+    EXPECT_NE(missing.err.find("no scenario 'no-such-scenario'"), std::string::npos) << missing.err;
 }
 
 }  // namespace
