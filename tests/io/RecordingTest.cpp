@@ -245,6 +245,7 @@ TEST(Recording, GroundTruthAndMapRoundTrip) {
     p.id = 3;
     p.name = "ada";
     p.fallen = true;
+    p.position = {1.0, 2.05, 0.0};
     p.skeleton[Joint::kNose].position = {1, 2, 1.7};
     p.skeleton[Joint::kNose].valid = true;
     p.skeleton[Joint::kLeftAnkle].position = {1, 2.1, 0.05};
@@ -270,6 +271,7 @@ TEST(Recording, GroundTruthAndMapRoundTrip) {
     EXPECT_EQ(q.id, 3);
     EXPECT_EQ(q.name, "ada");
     EXPECT_TRUE(q.fallen);
+    EXPECT_EQ(q.position, Eigen::Vector3d(1.0, 2.05, 0.0));
     EXPECT_EQ(q.skeleton.CountValid(), 2);
     EXPECT_EQ(q.skeleton[Joint::kLeftAnkle].position, Eigen::Vector3d(1, 2.1, 0.05));
     ASSERT_TRUE(r.HasMap());

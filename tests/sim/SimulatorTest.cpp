@@ -212,6 +212,15 @@ TEST(Simulator, RobotCameraFollowsThePatrolAndOdometryDrifts) {
     Scenario s = LoadScenario(kScenarios / "home-patrol.yaml");
     s.duration_s = 20;
     Simulator sim(std::move(s));
+    // The lying people are where the scenario puts them, and fallen.
+    const GroundTruthFrame truth = sim.TruthAt(10.0);
+    ASSERT_EQ(truth.people.size(), 4u);
+    for (const PersonTruth& p : truth.people) {
+        EXPECT_TRUE(p.fallen) << p.name;
+        for (const Joint3D& j : p.skeleton.joints) EXPECT_LT(j.position.z(), 0.6) << p.name;
+        EXPECT_LT((p.skeleton[Joint::kChest].position.head<2>() - p.position.head<2>()).norm(), 0.8) << p.name;
+    }
+    EXPECT_LT((truth.people[0].position.head<2>() - Eigen::Vector2d(1.8, 1.8)).norm(), 0.61);
     const Isometry3d start = sim.RobotPose(0.0);
     EXPECT_LT((start.translation().head<2>() - Eigen::Vector2d(3.8, 1.2)).norm(), 1e-9);
     const Isometry3d later = sim.RobotPose(15.0);

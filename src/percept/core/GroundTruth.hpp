@@ -18,6 +18,8 @@ struct PersonTruth {
     std::string name;
     Skeleton3D skeleton;  ///< world frame; joints out of the body model are invalid
     bool fallen = false;  ///< lying on the floor
+    /// Where the person is on the floor (x, y; z = 0), e.g. where a fallen person lies.
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
 /// Everyone in the scene at one stamp.

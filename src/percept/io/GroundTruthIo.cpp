@@ -16,6 +16,7 @@ std::string GroundTruthToJson(const GroundTruthFrame& truth) {
         person["id"] = p.id;
         person["name"] = p.name;
         person["fallen"] = p.fallen;
+        person["position"] = {p.position.x(), p.position.y()};
         nlohmann::json joints = nlohmann::json::object();
         for (int i = 0; i < kNumJoints; ++i) {
             const Joint3D& joint = p.skeleton.joints[i];
@@ -39,6 +40,11 @@ GroundTruthFrame GroundTruthFromJson(const std::string& line, const std::string&
             p.id = person.at("id").get<std::int64_t>();
             p.name = person.value("name", "");
             p.fallen = person.value("fallen", false);
+            if (person.contains("position")) {
+                const auto& xy = person.at("position");
+                if (!xy.is_array() || xy.size() != 2) PERCEPT_THROW("{}: position must be [x, y]", where);
+                p.position = {xy[0].get<double>(), xy[1].get<double>(), 0.0};
+            }
             for (const auto& [name, xyz] : person.at("joints").items()) {
                 const auto joint = JointFromName(name);
                 if (!joint) PERCEPT_THROW("{}: unknown joint '{}'", where, name);

@@ -348,6 +348,7 @@ GroundTruthFrame Simulator::TruthAt(double t) const {
         pt.id = scenario_.people[p].id;
         pt.name = scenario_.people[p].name;
         pt.fallen = ps.fallen;
+        pt.position = Eigen::Vector3d(ps.position.x(), ps.position.y(), 0.0);
         pt.skeleton = Pose(scenario_.people[p].shape, ps.pose).joints;
         g.people.push_back(std::move(pt));
     }
