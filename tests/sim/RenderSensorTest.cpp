@@ -63,6 +63,21 @@ TEST(Renderer, PlaneDepthIsExactAlongTheOpticalAxis) {
     for (float z : b.z) EXPECT_NEAR(z, 2.0f, 1e-5);  // z, not ray length, even at the corners
 }
 
+// A Kinect v2-like view of `items`, rendered and sensed.
+DepthImage SenseItems(const SensorModel& m, const std::vector<Drawable>& items, std::uint64_t seed,
+                      double unit_m = 0.001) {
+    const RayTable rays(m.depth);
+    RenderBuffers b;
+    b.Reset(m.depth.width(), m.depth.height());
+    Render(rays, Identity(), items, b);
+    Rng rng(seed);
+    DepthImage d;
+    SensorOutput out;
+    out.depth = &d;
+    Sense(m, b, unit_m, rng, out);
+    return d;
+}
+
 struct Measured {
     double bias = 0, sigma = 0;
     std::size_t valid = 0;
@@ -115,19 +130,11 @@ TEST(Sensor, NoiseStatisticsMatchTheModelByRange) {
 
 TEST(Sensor, RangeDarkSurfacesAndGrazingAnglesGiveNoDepth) {
     SensorModel m = SensorModel::Kinect2();
-    const RayTable rays(m.depth);
     auto valid_fraction = [&](float z, float ir_albedo, const Eigen::Matrix3f& R) {
         std::vector<Drawable> wall(1);
         wall[0].shape = MakeBox({0, 0, z + 0.05f}, R, {30, 30, 0.05f});
         wall[0].ir_albedo = ir_albedo;
-        RenderBuffers b;
-        b.Reset(m.depth.width(), m.depth.height());
-        Render(rays, Identity(), wall, b);
-        Rng rng(3);
-        DepthImage d;
-        SensorOutput out;
-        out.depth = &d;
-        Sense(m, b, 0.001, rng, out);
+        const DepthImage d = SenseItems(m, wall, 3);
         return static_cast<double>(std::count_if(d.data(), d.data() + d.size(), [](std::uint16_t v) { return v > 0; })) / d.size();
     };
     EXPECT_GT(valid_fraction(2.0f, 0.6f, Eigen::Matrix3f::Identity()), 0.99);
@@ -142,18 +149,10 @@ TEST(Sensor, FlyingPixelsAppearOnlyAtDepthEdges) {
     SensorModel m = SensorModel::Kinect2();
     m.noise_scale = 0;
     m.dropout = 0;
-    const RayTable rays(m.depth);
     std::vector<Drawable> items(2);
     items[0].shape = MakeBox({0, 0, 3.05f}, Eigen::Matrix3f::Identity(), {30, 30, 0.05f});
     items[1].shape = MakeBox({-2.5f, 0, 1.55f}, Eigen::Matrix3f::Identity(), {2.5f, 5, 0.05f});  // left half at 1.5 m
-    RenderBuffers b;
-    b.Reset(m.depth.width(), m.depth.height());
-    Render(rays, Identity(), items, b);
-    Rng rng(4);
-    DepthImage d;
-    SensorOutput out;
-    out.depth = &d;
-    Sense(m, b, 0.001, rng, out);
+    const DepthImage d = SenseItems(m, items, 4);
     int mixed = 0;
     for (std::size_t i = 0; i < d.size(); ++i) {
         const int v = d.data()[i];

@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace percept::io {
@@ -106,8 +107,9 @@ public:
     std::size_t FrameCount() const;
     std::size_t FrameCount(const std::string& camera_id) const;
     /// First and last stamps over all selected cameras (0 when there are no frames).
-    Stamp FirstStamp() const;
-    Stamp LastStamp() const;
+    Stamp FirstStamp() const { return StampRange().first; }
+    Stamp LastStamp() const { return StampRange().second; }
+    std::pair<Stamp, Stamp> StampRange() const;
     const std::vector<IndexEntry>& Index(const std::string& camera_id) const;
     std::size_t skipped_frames() const { return skipped_; }
 

@@ -187,20 +187,15 @@ const std::vector<IndexEntry>& RecordingReader::Index(const std::string& camera_
     PERCEPT_THROW("{}: no camera '{}' among those read", dir_.string(), camera_id);
 }
 
-Stamp RecordingReader::FirstStamp() const {
-    Stamp s = std::numeric_limits<Stamp>::max();
+std::pair<Stamp, Stamp> RecordingReader::StampRange() const {
+    Stamp lo = std::numeric_limits<Stamp>::max(), hi = std::numeric_limits<Stamp>::min();
     for (const CameraCursor& c : cameras_) {
-        for (const IndexEntry& e : c.entries) s = std::min(s, e.stamp_ns);
+        for (const IndexEntry& e : c.entries) {
+            lo = std::min(lo, e.stamp_ns);
+            hi = std::max(hi, e.stamp_ns);
+        }
     }
-    return s == std::numeric_limits<Stamp>::max() ? 0 : s;
-}
-
-Stamp RecordingReader::LastStamp() const {
-    Stamp s = std::numeric_limits<Stamp>::min();
-    for (const CameraCursor& c : cameras_) {
-        for (const IndexEntry& e : c.entries) s = std::max(s, e.stamp_ns);
-    }
-    return s == std::numeric_limits<Stamp>::min() ? 0 : s;
+    return lo > hi ? std::pair<Stamp, Stamp>{0, 0} : std::pair<Stamp, Stamp>{lo, hi};
 }
 
 bool RecordingReader::HasGroundTruth() const {
