@@ -3,7 +3,8 @@ add_executable(percept
   InfoCommand.cpp
   RecordingCommand.cpp
   SimCommand.cpp
+  CloudCommand.cpp
   Paths.cpp)
-target_link_libraries(percept PRIVATE percept::sim percept::io percept::core CLI11::CLI11)
+target_link_libraries(percept PRIVATE percept::sim percept::cloud percept::io percept::core CLI11::CLI11)
 target_compile_options(percept PRIVATE ${PERCEPT_WARNINGS})
 set_target_properties(percept PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

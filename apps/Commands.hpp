@@ -16,5 +16,6 @@ using Runner = std::function<int()>;
 void AddInfoCommand(CLI::App& app, Runner& run);
 void AddRecordingCommand(CLI::App& app, Runner& run);
 void AddSimCommand(CLI::App& app, Runner& run);
+void AddCloudCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

@@ -2,6 +2,7 @@
 #include "Commands.hpp"
 #include "Paths.hpp"
 
+#include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/BuildInfo.hpp"
 #include "percept/io/Versions.hpp"
 
@@ -47,7 +48,8 @@ int Run(const Options& o) {
     j["git"] = build::kGitDescribe;
     j["build_type"] = build::kBuildType;
     j["compiler"] = build::kCompiler;
-    j["modules"] = {"core", "io", "sim"};
+    j["modules"] = {"core", "io", "cloud", "sim"};
+    j["cuda_device"] = cloud::CudaStatus();
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
     j["sensors"] = nlohmann::json::array();  // live drivers are not implemented yet
     j["sanitizers"] = build::kWithSanitizers;
@@ -78,10 +80,10 @@ int Run(const Options& o) {
     }
     std::cout << fmt::format("percept {} ({}, {} build, {})\n", build::kVersion,
                              build::kGitDescribe, build::kBuildType, build::kCompiler);
-    std::cout << "modules:   core, io, sim\n";
+    std::cout << "modules:   core, io, cloud, sim\n";
     std::cout << "CUDA:      "
               << (build::kWithCuda ? std::string("enabled (") + build::kCudaCompiler +
-                                         "); no module has CUDA code yet"
+                                         "); device: " + cloud::CudaStatus()
                                    : std::string("built without CUDA"))
               << '\n';
     std::cout << "sensors:   none (live OpenNI2 / libfreenect2 capture is not implemented yet; "

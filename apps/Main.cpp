@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     apps::AddInfoCommand(app, run);
     apps::AddRecordingCommand(app, run);
     apps::AddSimCommand(app, run);
+    apps::AddCloudCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -17,6 +17,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(cloud)
 add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(consumer)

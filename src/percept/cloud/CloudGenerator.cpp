@@ -1,0 +1,189 @@
+#include "percept/cloud/CloudGenerator.hpp"
+
+#include "percept/cloud/Kernels.hpp"
+#include "percept/cloud/internal/CudaCloud.hpp"
+#include "percept/core/Error.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+namespace percept::cloud {
+
+struct CloudGenerator::Impl {
+    std::vector<float> ray_x, ray_y;  // per pixel, undistorted normalized coordinates
+    std::vector<std::uint32_t> histogram;
+#if PERCEPT_WITH_CUDA
+    std::unique_ptr<internal::CudaCloud> cuda;
+#endif
+};
+
+bool CudaAvailable() {
+#if PERCEPT_WITH_CUDA
+    return internal::CudaDeviceCount() > 0;
+#else
+    return false;
+#endif
+}
+
+std::string CudaStatus() {
+#if PERCEPT_WITH_CUDA
+    return internal::CudaDeviceCount() > 0 ? internal::CudaDeviceName() : "no CUDA device";
+#else
+    return "built without CUDA";
+#endif
+}
+
+void IrPercentiles(const IrImage& ir, double low, double high, float& lo, float& hi) {
+    std::vector<std::uint32_t> hist(65536, 0);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ir.size(); ++i) {
+        const std::uint16_t v = ir.data()[i];
+        if (v == 0) continue;
+        ++hist[v];
+        ++n;
+    }
+    lo = 0.0f;
+    hi = 65535.0f;
+    if (n == 0) return;
+    const double want_lo = low / 100.0 * n, want_hi = high / 100.0 * n;
+    double acc = 0;
+    bool have_lo = false;
+    for (int v = 0; v < 65536; ++v) {
+        acc += hist[v];
+        if (!have_lo && acc >= want_lo) {
+            lo = static_cast<float>(v);
+            have_lo = true;
+        }
+        if (acc >= want_hi) {
+            hi = static_cast<float>(v);
+            break;
+        }
+    }
+    if (hi <= lo) hi = lo + 1.0f;
+}
+
+CloudGenerator::CloudGenerator(const Intrinsics& k, const CloudConfig& config)
+    : intrinsics_(k), config_(config), impl_(std::make_unique<Impl>()) {
+    PERCEPT_ENSURE(!k.empty(), "the depth intrinsics are not set");
+    PERCEPT_ENSURE(config.depth_unit_m > 0 && std::isfinite(config.depth_unit_m),
+                   "depth_unit_m must be > 0, got {}", config.depth_unit_m);
+    PERCEPT_ENSURE(config.min_range_m >= 0 && config.max_range_m > config.min_range_m,
+                   "need 0 <= min_range_m < max_range_m, got {} and {}", config.min_range_m,
+                   config.max_range_m);
+    PERCEPT_ENSURE(config.threads >= 0, "threads must be >= 0, got {}", config.threads);
+    PERCEPT_ENSURE(config.ir_low_percentile >= 0 && config.ir_low_percentile < config.ir_high_percentile &&
+                       config.ir_high_percentile <= 100,
+                   "IR percentiles must satisfy 0 <= low < high <= 100");
+    const std::size_t n = static_cast<std::size_t>(k.width()) * k.height();
+    impl_->ray_x.resize(n);
+    impl_->ray_y.resize(n);
+    for (int y = 0; y < k.height(); ++y) {
+        for (int x = 0; x < k.width(); ++x) {
+            const Eigen::Vector2d r = k.Normalize(Eigen::Vector2d(x, y));
+            impl_->ray_x[static_cast<std::size_t>(y) * k.width() + x] = static_cast<float>(r.x());
+            impl_->ray_y[static_cast<std::size_t>(y) * k.width() + x] = static_cast<float>(r.y());
+        }
+    }
+    if (config.device == Device::kCuda) {
+#if PERCEPT_WITH_CUDA
+        if (!CudaAvailable()) PERCEPT_THROW("the CUDA cloud path was asked for, but there is no CUDA device");
+        std::vector<float> rays(2 * n);
+        for (std::size_t i = 0; i < n; ++i) {
+            rays[2 * i] = impl_->ray_x[i];
+            rays[2 * i + 1] = impl_->ray_y[i];
+        }
+        try {
+            impl_->cuda = std::make_unique<internal::CudaCloud>(k.width(), k.height(), rays.data());
+        } catch (const std::runtime_error& e) {
+            PERCEPT_THROW("{}", e.what());
+        }
+#else
+        PERCEPT_THROW("the CUDA cloud path was asked for, but percept was built without CUDA "
+                      "(rebuild with nvcc installed, or use the CPU path)");
+#endif
+    }
+}
+
+CloudGenerator::~CloudGenerator() = default;
+CloudGenerator::CloudGenerator(CloudGenerator&&) noexcept = default;
+CloudGenerator& CloudGenerator::operator=(CloudGenerator&&) noexcept = default;
+
+void CloudGenerator::Process(const DepthImage& depth, const IrImage* ir, const ColorImage* color,
+                             PointCloud& out) {
+    const int w = intrinsics_.width(), h = intrinsics_.height();
+    PERCEPT_ENSURE(depth.width() == w && depth.height() == h && depth.channels() == 1,
+                   "depth image is {}x{}x{}, the intrinsics are for {}x{}", depth.width(),
+                   depth.height(), depth.channels(), w, h);
+    const bool want_ir = config_.color == CloudColor::kIr;
+    const bool want_rgb = config_.color == CloudColor::kRgb;
+    if (want_ir) {
+        PERCEPT_ENSURE(ir && ir->width() == w && ir->height() == h && ir->channels() == 1,
+                       "IR-colored clouds need an IR image of the depth image's size ({}x{})", w, h);
+    }
+    if (want_rgb) {
+        PERCEPT_ENSURE(color && color->width() == w && color->height() == h && color->channels() == 3,
+                       "RGB-colored clouds need a color image registered to the depth image ({}x{}); "
+                       "register it first (RegisterColor)", w, h);
+    }
+    out.Resize(w, h, config_.color == CloudColor::kNone ? PointCloud::ColorKind::kNone
+                                                        : PointCloud::ColorKind::kRgb);
+    float ir_lo = 0, ir_hi = 1;
+    if (want_ir) IrPercentiles(*ir, config_.ir_low_percentile, config_.ir_high_percentile, ir_lo, ir_hi);
+    const float ir_scale = 255.0f / (ir_hi - ir_lo);
+    const float unit = static_cast<float>(config_.depth_unit_m);
+    const float min_m = static_cast<float>(config_.min_range_m), max_m = static_cast<float>(config_.max_range_m);
+
+#if PERCEPT_WITH_CUDA
+    if (impl_->cuda) {
+        impl_->cuda->Process(depth.data(), want_ir ? ir->data() : nullptr, want_rgb ? color->data() : nullptr,
+                             unit, min_m, max_m, want_ir ? 1 : (want_rgb ? 2 : 0), ir_lo, ir_scale,
+                             out.x().data(), out.y().data(), out.z().data(),
+                             config_.color == CloudColor::kNone ? nullptr : out.rgb().data());
+        return;
+    }
+#endif
+    const std::uint16_t* d = depth.data();
+    const float* rx = impl_->ray_x.data();
+    const float* ry = impl_->ray_y.data();
+    float* X = out.x().data();
+    float* Y = out.y().data();
+    float* Z = out.z().data();
+    std::uint8_t* rgb = out.rgb().data();
+    const std::uint16_t* irp = want_ir ? ir->data() : nullptr;
+    const std::uint8_t* col = want_rgb ? color->data() : nullptr;
+    auto rows = [&](int y0, int y1) {
+        const std::size_t b = static_cast<std::size_t>(y0) * w, e = static_cast<std::size_t>(y1) * w;
+        for (std::size_t i = b; i < e; ++i) {  // vectorizes: independent, branch-free
+            const float z = kernels::DepthMetres(d[i], unit, min_m, max_m);
+            kernels::Unproject(rx[i], ry[i], z, X[i], Y[i], Z[i]);
+        }
+        if (irp) {
+            for (std::size_t i = b; i < e; ++i) {
+                const std::uint8_t v = kernels::RescaleIr(irp[i], ir_lo, ir_scale);
+                rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = v;
+            }
+        } else if (col) {
+            std::copy(col + 3 * b, col + 3 * e, rgb + 3 * b);
+        }
+    };
+    const int threads = config_.threads > 0 ? config_.threads
+                                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (threads == 1 || h < 2 * threads) {
+        rows(0, h);
+        return;
+    }
+    std::vector<std::thread> pool;
+    pool.reserve(threads - 1);
+    const int per = (h + threads - 1) / threads;
+    for (int t = 1; t < threads; ++t) {
+        const int y0 = t * per, y1 = std::min(h, y0 + per);
+        if (y0 < y1) pool.emplace_back(rows, y0, y1);
+    }
+    rows(0, std::min(h, per));
+    for (std::thread& t : pool) t.join();
+}
+
+}  // namespace percept::cloud
