@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <thread>
 #include <vector>
 
@@ -14,7 +15,9 @@ namespace percept::cloud {
 
 struct CloudGenerator::Impl {
     std::vector<float> ray_x, ray_y;  // per pixel, undistorted normalized coordinates
-    std::vector<std::uint32_t> histogram;
+    bool pinhole = true;              // no distortion: x' = (x - cx) / fx, y' = (y - cy) / fy
+    std::vector<float> col_x;         // pinhole: x' per column
+    std::vector<float> row_y;         // pinhole: y' per row
 #if PERCEPT_WITH_CUDA
     std::unique_ptr<internal::CudaCloud> cuda;
 #endif
@@ -36,10 +39,16 @@ std::string CudaStatus() {
 #endif
 }
 
-void IrPercentiles(const IrImage& ir, double low, double high, float& lo, float& hi) {
-    std::vector<std::uint32_t> hist(65536, 0);
+namespace {
+
+// Percentiles from a full 16-bit histogram of every `stride`-th pixel; a stride of 4 still
+// samples 54,000 pixels of a Kinect v2 frame. (Coarser bins are slower: IR values cluster, and
+// repeated increments of one bin wait on each other.)
+void Percentiles(const IrImage& ir, double low, double high, std::size_t stride, float& lo, float& hi) {
+    thread_local std::vector<std::uint32_t> hist;
+    hist.assign(65536, 0);
     std::size_t n = 0;
-    for (std::size_t i = 0; i < ir.size(); ++i) {
+    for (std::size_t i = 0; i < ir.size(); i += stride) {
         const std::uint16_t v = ir.data()[i];
         if (v == 0) continue;
         ++hist[v];
@@ -65,6 +74,39 @@ void IrPercentiles(const IrImage& ir, double low, double high, float& lo, float&
     if (hi <= lo) hi = lo + 1.0f;
 }
 
+// One row of a pinhole camera: rays from the column table and the row's constant. Plain
+// restrict pointers, so that the compiler vectorizes it.
+void PinholeRow(const std::uint16_t* __restrict d, const float* __restrict col_x, float ray_y, int w,
+                float unit, float min_m, float max_m, float* __restrict X, float* __restrict Y,
+                float* __restrict Z) {
+    for (int x = 0; x < w; ++x) {
+        const float z = kernels::DepthMetres(d[x], unit, min_m, max_m);
+        kernels::Unproject(col_x[x], ray_y, z, X[x], Y[x], Z[x]);
+    }
+}
+
+void TableRows(const std::uint16_t* __restrict d, const float* __restrict rx, const float* __restrict ry,
+               std::size_t n, float unit, float min_m, float max_m, float* __restrict X,
+               float* __restrict Y, float* __restrict Z) {
+    for (std::size_t i = 0; i < n; ++i) {
+        const float z = kernels::DepthMetres(d[i], unit, min_m, max_m);
+        kernels::Unproject(rx[i], ry[i], z, X[i], Y[i], Z[i]);
+    }
+}
+
+void IrRow(const std::uint16_t* __restrict ir, std::size_t n, kernels::IrScale scale,
+           std::uint8_t* __restrict gray) {
+    for (std::size_t i = 0; i < n; ++i) gray[i] = kernels::RescaleIr(ir[i], scale);
+}
+
+}  // namespace
+
+void IrPercentiles(const IrImage& ir, double low, double high, float& lo, float& hi) {
+    Percentiles(ir, low, high, 1, lo, hi);
+}
+
+
+
 CloudGenerator::CloudGenerator(const Intrinsics& k, const CloudConfig& config)
     : intrinsics_(k), config_(config), impl_(std::make_unique<Impl>()) {
     PERCEPT_ENSURE(!k.empty(), "the depth intrinsics are not set");
@@ -78,6 +120,9 @@ CloudGenerator::CloudGenerator(const Intrinsics& k, const CloudConfig& config)
                        config.ir_high_percentile <= 100,
                    "IR percentiles must satisfy 0 <= low < high <= 100");
     const std::size_t n = static_cast<std::size_t>(k.width()) * k.height();
+    impl_->pinhole = !k.HasDistortion();
+    for (int x = 0; x < k.width(); ++x) impl_->col_x.push_back(static_cast<float>((x - k.cx()) / k.fx()));
+    for (int y = 0; y < k.height(); ++y) impl_->row_y.push_back(static_cast<float>((y - k.cy()) / k.fy()));
     impl_->ray_x.resize(n);
     impl_->ray_y.resize(n);
     for (int y = 0; y < k.height(); ++y) {
@@ -131,15 +176,16 @@ void CloudGenerator::Process(const DepthImage& depth, const IrImage* ir, const C
     out.Resize(w, h, config_.color == CloudColor::kNone ? PointCloud::ColorKind::kNone
                                                         : PointCloud::ColorKind::kRgb);
     float ir_lo = 0, ir_hi = 1;
-    if (want_ir) IrPercentiles(*ir, config_.ir_low_percentile, config_.ir_high_percentile, ir_lo, ir_hi);
-    const float ir_scale = 255.0f / (ir_hi - ir_lo);
+    if (want_ir) Percentiles(*ir, config_.ir_low_percentile, config_.ir_high_percentile, 4, ir_lo, ir_hi);
+    const kernels::IrScale ir_scale = kernels::MakeIrScale(static_cast<int>(ir_lo), static_cast<int>(ir_hi));
     const float unit = static_cast<float>(config_.depth_unit_m);
     const float min_m = static_cast<float>(config_.min_range_m), max_m = static_cast<float>(config_.max_range_m);
 
 #if PERCEPT_WITH_CUDA
     if (impl_->cuda) {
         impl_->cuda->Process(depth.data(), want_ir ? ir->data() : nullptr, want_rgb ? color->data() : nullptr,
-                             unit, min_m, max_m, want_ir ? 1 : (want_rgb ? 2 : 0), ir_lo, ir_scale,
+                             unit, min_m, max_m, want_ir ? 1 : (want_rgb ? 2 : 0), ir_scale.lo,
+                             ir_scale.range, ir_scale.scale_q16,
                              out.x().data(), out.y().data(), out.z().data(),
                              config_.color == CloudColor::kNone ? nullptr : out.rgb().data());
         return;
@@ -154,16 +200,36 @@ void CloudGenerator::Process(const DepthImage& depth, const IrImage* ir, const C
     std::uint8_t* rgb = out.rgb().data();
     const std::uint16_t* irp = want_ir ? ir->data() : nullptr;
     const std::uint8_t* col = want_rgb ? color->data() : nullptr;
+    const bool pinhole = impl_->pinhole;
+    const float* col_x = impl_->col_x.data();
+    const float* row_y = impl_->row_y.data();
     auto rows = [&](int y0, int y1) {
         const std::size_t b = static_cast<std::size_t>(y0) * w, e = static_cast<std::size_t>(y1) * w;
-        for (std::size_t i = b; i < e; ++i) {  // vectorizes: independent, branch-free
-            const float z = kernels::DepthMetres(d[i], unit, min_m, max_m);
-            kernels::Unproject(rx[i], ry[i], z, X[i], Y[i], Z[i]);
+        if (pinhole) {
+            // Without distortion the rays are a column table and a per-row constant: no
+            // per-pixel ray loads, so the loop streams only depth in and the cloud out.
+            for (int y = y0; y < y1; ++y) {
+                const std::size_t o = static_cast<std::size_t>(y) * w;
+                PinholeRow(d + o, col_x, row_y[y], w, unit, min_m, max_m, X + o, Y + o, Z + o);
+            }
+        } else {
+            TableRows(d + b, rx + b, ry + b, e - b, unit, min_m, max_m, X + b, Y + b, Z + b);
         }
         if (irp) {
-            for (std::size_t i = b; i < e; ++i) {
-                const std::uint8_t v = kernels::RescaleIr(irp[i], ir_lo, ir_scale);
-                rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = v;
+            // Gray levels row by row (vectorized), then spread into R = G = B.
+            thread_local std::vector<std::uint8_t> gray;
+            gray.resize(static_cast<std::size_t>(w));
+            for (int y = y0; y < y1; ++y) {
+                const std::size_t o = static_cast<std::size_t>(y) * w;
+                IrRow(irp + o, static_cast<std::size_t>(w), ir_scale, gray.data());
+                // Plain byte stores: faster here than packing 12-byte groups (measured).
+                std::uint8_t* out_row = rgb + 3 * o;
+                const std::uint8_t* g = gray.data();
+                for (int x = 0; x < w; ++x) {
+                    out_row[3 * x] = g[x];
+                    out_row[3 * x + 1] = g[x];
+                    out_row[3 * x + 2] = g[x];
+                }
             }
         } else if (col) {
             std::copy(col + 3 * b, col + 3 * e, rgb + 3 * b);

@@ -61,7 +61,7 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// The 8-bit IR levels [lo, hi] for the given percentiles of the non-zero pixels.
+/// The IR levels [lo, hi] at the given percentiles of the non-zero pixels.
 void IrPercentiles(const IrImage& ir, double low_percentile, double high_percentile, float& lo, float& hi);
 
 }  // namespace percept::cloud

@@ -27,14 +27,14 @@ constexpr int kChunks = 4;
 __global__ void UnprojectKernel(const std::uint16_t* depth, const std::uint16_t* ir,
                                 const std::uint8_t* rgb, const float* rays, int begin, int end,
                                 float unit_m, float min_m, float max_m, int color_mode,
-                                float ir_lo, float ir_scale, float* x, float* y, float* z,
+                                kernels::IrScale ir_scale, float* x, float* y, float* z,
                                 std::uint8_t* rgb_out) {
     const int i = begin + blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= end) return;
     const float d = kernels::DepthMetres(depth[i], unit_m, min_m, max_m);
     kernels::Unproject(rays[2 * i], rays[2 * i + 1], d, x[i], y[i], z[i]);
     if (color_mode == 1) {
-        const std::uint8_t v = kernels::RescaleIr(ir[i], ir_lo, ir_scale);
+        const std::uint8_t v = kernels::RescaleIr(ir[i], ir_scale);
         rgb_out[3 * i] = rgb_out[3 * i + 1] = rgb_out[3 * i + 2] = v;
     } else if (color_mode == 2) {
         rgb_out[3 * i] = rgb[3 * i];
@@ -94,9 +94,14 @@ CudaCloud::~CudaCloud() {
 }
 
 void CudaCloud::Process(const std::uint16_t* depth, const std::uint16_t* ir, const std::uint8_t* rgb,
-                        float unit_m, float min_m, float max_m, int color_mode, float ir_lo,
-                        float ir_scale, float* x, float* y, float* z, std::uint8_t* rgb_out) {
+                        float unit_m, float min_m, float max_m, int color_mode, int ir_lo,
+                        int ir_range, int ir_scale_q16, float* x, float* y, float* z,
+                        std::uint8_t* rgb_out) {
     State& s = *s_;
+    kernels::IrScale ir_scale;
+    ir_scale.lo = ir_lo;
+    ir_scale.range = ir_range;
+    ir_scale.scale_q16 = ir_scale_q16;
     const int n = s.n;
     std::memcpy(s.h_depth, depth, static_cast<std::size_t>(n) * sizeof(std::uint16_t));
     if (color_mode == 1) std::memcpy(s.h_ir, ir, static_cast<std::size_t>(n) * sizeof(std::uint16_t));
@@ -116,8 +121,8 @@ void CudaCloud::Process(const std::uint16_t* depth, const std::uint16_t* ir, con
         const int threads = 256;
         const int blocks = static_cast<int>((m + threads - 1) / threads);
         UnprojectKernel<<<blocks, threads, 0, st>>>(s.d_depth, s.d_ir, s.d_rgb, s.d_rays, b, e, unit_m,
-                                                    min_m, max_m, color_mode, ir_lo, ir_scale, dx, dy,
-                                                    dz, s.d_rgb_out);
+                                                    min_m, max_m, color_mode, ir_scale, dx, dy, dz,
+                                                    s.d_rgb_out);
         Check(cudaGetLastError(), "launching the kernel");
         for (int k = 0; k < 3; ++k) {
             Check(cudaMemcpyAsync(s.h_xyz + k * n + b, s.d_xyz + k * n + b, m * sizeof(float),

@@ -103,9 +103,9 @@ void RescaleIr(const IrImage& ir, double low, double high, Image<std::uint8_t>& 
     PERCEPT_ENSURE(low >= 0 && low < high && high <= 100, "IR percentiles must satisfy 0 <= low < high <= 100");
     float lo = 0, hi = 1;
     IrPercentiles(ir, low, high, lo, hi);
-    const float scale = 255.0f / (hi - lo);
+    const kernels::IrScale scale = kernels::MakeIrScale(static_cast<int>(lo), static_cast<int>(hi));
     out.Resize(ir.width(), ir.height());
-    for (std::size_t i = 0; i < ir.size(); ++i) out.data()[i] = kernels::RescaleIr(ir.data()[i], lo, scale);
+    for (std::size_t i = 0; i < ir.size(); ++i) out.data()[i] = kernels::RescaleIr(ir.data()[i], scale);
 }
 
 }  // namespace percept::cloud

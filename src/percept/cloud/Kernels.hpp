@@ -20,7 +20,9 @@ namespace percept::cloud::kernels {
 /// Depth counts to metres with range limits; NaN where there is no valid depth.
 PERCEPT_HD inline float DepthMetres(std::uint16_t counts, float unit_m, float min_m, float max_m) {
     const float z = static_cast<float>(counts) * unit_m;
-    return (counts != 0 && z >= min_m && z <= max_m) ? z : NAN;
+    // Bitwise, not short-circuit, so that the CPU loop stays branch-free and vectorizes.
+    const bool ok = (counts != 0) & (z >= min_m) & (z <= max_m);
+    return ok ? z : NAN;
 }
 
 /// One point of the cloud from its ray (x', y') and depth z (NaN stays NaN).
@@ -30,12 +32,27 @@ PERCEPT_HD inline void Unproject(float ray_x, float ray_y, float z, float& X, fl
     Z = z;
 }
 
-/// Infrared contrast rescaling: v mapped linearly from [lo, hi] to [0, 255], clamped.
-/// `scale` is 255 / (hi - lo).
-PERCEPT_HD inline std::uint8_t RescaleIr(std::uint16_t v, float lo, float scale) {
-    float s = (static_cast<float>(v) - lo) * scale;
-    s = s < 0.0f ? 0.0f : (s > 255.0f ? 255.0f : s);
-    return static_cast<std::uint8_t>(s + 0.5f);
+/// Infrared contrast rescaling: v mapped linearly from [lo, lo + range] to [0, 255], clamped, in
+/// 16.16 fixed point (integer arithmetic vectorizes where float-to-byte conversion does not).
+struct IrScale {
+    int lo = 0;
+    int range = 1;          ///< hi - lo, >= 1
+    int scale_q16 = 0;      ///< round(255 / range * 65536)
+};
+
+PERCEPT_HD inline IrScale MakeIrScale(int lo, int hi) {
+    IrScale s;
+    s.lo = lo;
+    s.range = hi > lo ? hi - lo : 1;
+    s.scale_q16 = static_cast<int>((255.0 * 65536.0) / s.range + 0.5);
+    return s;
+}
+
+PERCEPT_HD inline std::uint8_t RescaleIr(std::uint16_t v, const IrScale& s) {
+    int d = static_cast<int>(v) - s.lo;
+    d = d < 0 ? 0 : (d > s.range ? s.range : d);
+    const int out = (d * s.scale_q16 + 32768) >> 16;
+    return static_cast<std::uint8_t>(out > 255 ? 255 : out);
 }
 
 }  // namespace percept::cloud::kernels

@@ -19,10 +19,10 @@ public:
     CudaCloud& operator=(const CudaCloud&) = delete;
 
     /// One frame: upload depth (and ir or rgb), unproject, download x, y, z (and rgb).
-    /// color_mode: 0 none, 1 IR rescaled with (ir_lo, ir_scale), 2 registered RGB.
+    /// color_mode: 0 none, 1 IR rescaled (kernels::IrScale fields), 2 registered RGB.
     void Process(const std::uint16_t* depth, const std::uint16_t* ir, const std::uint8_t* rgb,
-                 float unit_m, float min_m, float max_m, int color_mode, float ir_lo,
-                 float ir_scale, float* x, float* y, float* z, std::uint8_t* rgb_out);
+                 float unit_m, float min_m, float max_m, int color_mode, int ir_lo, int ir_range,
+                 int ir_scale_q16, float* x, float* y, float* z, std::uint8_t* rgb_out);
 
 private:
     struct State;
