@@ -167,11 +167,10 @@ void AddCloudCommand(CLI::App& app, Runner& run) {
     cmd->add_flag("--ascii", o->ascii, "ascii instead of binary files");
     cmd->add_option("--min-range", o->min_range_m, "nearer depth is invalid (m)")->capture_default_str();
     cmd->add_option("--max-range", o->max_range_m, "farther depth is invalid (m)")->capture_default_str();
-    cmd->callback([&run, o, cmd] {
+    cmd->callback([&run, o] {
         const bool rec = !o->recording.empty(), file = !o->depth.empty();
         if (rec == file) throw CLI::ValidationError("give either --recording or --depth");
         if (file && o->intrinsics.empty()) throw CLI::ValidationError("--depth needs --intrinsics");
-        (void)cmd;
         run = [o, rec] { return rec ? FromRecording(*o) : FromFiles(*o); };
     });
 }

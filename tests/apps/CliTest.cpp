@@ -34,7 +34,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("info"), std::string::npos);
     EXPECT_NE(r.out.find("recording"), std::string::npos);
-    for (const char* sub : {"info --help", "sim --help", "recording --help", "recording import --help",
+    for (const char* sub : {"info --help", "sim --help", "cloud --help", "recording --help", "recording import --help",
                             "recording inspect --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
@@ -142,6 +142,42 @@ TEST(Cli, SimRejectsBadScenariosWithTheLine) {
     const Result missing = Percept("sim --scenario no-such-scenario --out " + (tmp / "o").string());
     EXPECT_EQ(missing.code, 1);
     EXPECT_NE(missing.err.find("no scenario 'no-such-scenario'"), std::string::npos) << missing.err;
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Cli, CloudConvertsTheRealFrameAndASimulatedRecording) {
+    test::TempDir tmp;
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario office-4cam --duration 0.2 --quiet --out " + rec).code, 0);
+    const Result ply = Percept("cloud --recording " + rec + " --camera cam1 --filter --world --out " + (tmp / "c.ply").string());
+    ASSERT_EQ(ply.code, 0) << ply.err;
+    EXPECT_NE(ply.out.find("217088 points"), std::string::npos) << ply.out;
+    const Result all = Percept("cloud --recording " + rec + " --camera cam0 --all --point-color ir --out " + (tmp / "all").string());
+    ASSERT_EQ(all.code, 0) << all.err;
+    EXPECT_TRUE(std::filesystem::exists(tmp / "all/cam0_000000.pcd") || std::filesystem::exists(tmp / "all/cam0_000001.pcd"));
+    const Result cuda = Percept("cloud --recording " + rec + " --device cuda --out " + (tmp / "g.pcd").string());
+    if (cuda.code != 0) {  // without a GPU: one clear line
+        EXPECT_EQ(cuda.code, 1);
+        EXPECT_NE(cuda.err.find("CUDA"), std::string::npos) << cuda.err;
+    }
+    const Result none = Percept("cloud --out " + (tmp / "x.pcd").string());
+    EXPECT_EQ(none.code, 2);
+    EXPECT_NE(none.err.find("give either --recording or --depth"), std::string::npos) << none.err;
+    const Result frame = Percept("cloud --recording " + rec + " --frame 99999 --out " + (tmp / "y.pcd").string());
+    EXPECT_EQ(frame.code, 1);
+    EXPECT_NE(frame.err.find("has no frame 99999"), std::string::npos) << frame.err;
+
+    PERCEPT_REQUIRE_DATA(dir, "pcl_people/grabber_sequences");
+    const std::string stem = (dir / "frame_20121214T142255.814212").string();
+    const Result real = Percept("cloud --depth " + stem + "_depth.tiff --color " + stem + "_rgb.tiff --intrinsics " +
+                                stem + ".xml --out " + (tmp / "desk.pcd").string());
+    ASSERT_EQ(real.code, 0) << real.err;
+    EXPECT_NE(real.out.find("307200 points, 271575 valid"), std::string::npos) << real.out;
 }
 
 }  // namespace
