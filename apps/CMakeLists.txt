@@ -4,6 +4,7 @@ add_executable(percept
   RecordingCommand.cpp
   SimCommand.cpp
   CloudCommand.cpp
+  RecordCommand.cpp
   Paths.cpp)
 target_link_libraries(percept PRIVATE percept::sim percept::cloud percept::io percept::core CLI11::CLI11)
 target_compile_options(percept PRIVATE ${PERCEPT_WARNINGS})

@@ -17,5 +17,6 @@ void AddInfoCommand(CLI::App& app, Runner& run);
 void AddRecordingCommand(CLI::App& app, Runner& run);
 void AddSimCommand(CLI::App& app, Runner& run);
 void AddCloudCommand(CLI::App& app, Runner& run);
+void AddRecordCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

@@ -51,7 +51,7 @@ int Run(const Options& o) {
     j["modules"] = {"core", "io", "cloud", "sim"};
     j["cuda_device"] = cloud::CudaStatus();
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
-    j["sensors"] = nlohmann::json::array();  // live drivers are not implemented yet
+    j["sensors"] = {{"openni2", build::kWithOpenNI2}, {"libfreenect2", false}};
     j["sanitizers"] = build::kWithSanitizers;
     j["libraries"] = {
         {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
@@ -86,8 +86,8 @@ int Run(const Options& o) {
                                          "); device: " + cloud::CudaStatus()
                                    : std::string("built without CUDA"))
               << '\n';
-    std::cout << "sensors:   none (live OpenNI2 / libfreenect2 capture is not implemented yet; "
-                 "recordings only)\n";
+    std::cout << "sensors:   OpenNI2 " << (build::kWithOpenNI2 ? "built" : "not built (PERCEPT_WITH_OPENNI2)")
+              << "; libfreenect2 (Kinect v2) not supported yet\n";
     std::cout << fmt::format("libraries: Eigen {}, OpenCV {}, yaml-cpp {}, fmt {}\n",
                              j["libraries"]["eigen"].get<std::string>(), io::OpenCvVersion(),
                              io::YamlCppVersion(), j["libraries"]["fmt"].get<std::string>());

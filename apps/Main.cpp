@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     apps::AddRecordingCommand(app, run);
     apps::AddSimCommand(app, run);
     apps::AddCloudCommand(app, run);
+    apps::AddRecordCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -34,7 +34,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("info"), std::string::npos);
     EXPECT_NE(r.out.find("recording"), std::string::npos);
-    for (const char* sub : {"info --help", "sim --help", "cloud --help", "recording --help", "recording import --help",
+    for (const char* sub : {"info --help", "sim --help", "cloud --help", "record --help", "recording --help", "recording import --help",
                             "recording inspect --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
@@ -178,6 +178,22 @@ TEST(Cli, CloudConvertsTheRealFrameAndASimulatedRecording) {
                                 stem + ".xml --out " + (tmp / "desk.pcd").string());
     ASSERT_EQ(real.code, 0) << real.err;
     EXPECT_NE(real.out.find("307200 points, 271575 valid"), std::string::npos) << real.out;
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Cli, RecordWithoutASensorFailsInOneLine) {
+    test::TempDir tmp;
+    const Result r = Percept("record --frames 3 --timeout-ms 500 --out " + (tmp / "rec").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_TRUE(r.err.find("no device found") != std::string::npos ||
+                r.err.find("built without OpenNI2") != std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp / "rec"));  // nothing half-written
 }
 
 }  // namespace

@@ -2,6 +2,7 @@ percept_add_test(test_io
   SOURCES
     CalibrationTest.cpp
     ImageIoTest.cpp
+    LiveSourceTest.cpp
     OccupancyMapIoTest.cpp
     PointCloudIoTest.cpp
     RealDataTest.cpp

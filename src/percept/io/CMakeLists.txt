@@ -3,6 +3,7 @@ percept_add_module(io
     Calibration.cpp
     GroundTruthIo.cpp
     ImageIo.cpp
+    OpenNI2Source.cpp
     OccupancyMapIo.cpp
     Pcd.cpp
     Preview.cpp
@@ -17,3 +18,12 @@ percept_add_module(io
   PRIVATE_DEPS PNG::PNG opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
 set_source_files_properties(Versions.cpp PROPERTIES
   COMPILE_DEFINITIONS "PERCEPT_YAML_CPP_VERSION=\"${yaml-cpp_VERSION}\"")
+
+# Live capture through OpenNI2 (PERCEPT_WITH_OPENNI2: AUTO finds libopenni2-dev).
+if(PERCEPT_OPENNI2_ENABLED)
+  target_include_directories(percept_io SYSTEM PRIVATE ${PERCEPT_OPENNI2_INCLUDE_DIR})
+  target_link_libraries(percept_io PRIVATE ${PERCEPT_OPENNI2_LIBRARY})
+  set_source_files_properties(OpenNI2Source.cpp PROPERTIES COMPILE_DEFINITIONS PERCEPT_WITH_OPENNI2=1)
+else()
+  set_source_files_properties(OpenNI2Source.cpp PROPERTIES COMPILE_DEFINITIONS PERCEPT_WITH_OPENNI2=0)
+endif()
