@@ -32,6 +32,18 @@ class OpenNI2Source final : public FrameSource {
 public:
     explicit OpenNI2Source(const LiveSourceConfig& c) : config_(c) {
         Check(openni::OpenNI::initialize(), "initializing");
+        try {
+            Open(c);
+        } catch (...) {
+            Close();  // the destructor does not run when construction fails
+            throw;
+        }
+    }
+
+    ~OpenNI2Source() override { Close(); }
+
+private:
+    void Open(const LiveSourceConfig& c) {
         if (c.uri.empty()) {
             openni::Array<openni::DeviceInfo> devices;
             openni::OpenNI::enumerateDevices(&devices);
@@ -62,17 +74,18 @@ public:
         info_ = std::make_shared<const CameraInfo>(camera_);
     }
 
-    ~OpenNI2Source() override {
+    void Close() {
         for (openni::VideoStream* s : {&depth_, &color_, &ir_}) {
             if (s->isValid()) {
                 s->stop();
                 s->destroy();
             }
         }
-        device_.close();
+        if (device_.isValid()) device_.close();
         openni::OpenNI::shutdown();
     }
 
+public:
     std::optional<Frame> Next(int timeout_ms) override {
         openni::VideoStream* primary = config_.depth ? &depth_ : (config_.color ? &color_ : &ir_);
         int ready = -1;
