@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <unistd.h>
 #include <memory>
 
 namespace percept::apps {
@@ -106,10 +107,19 @@ int Run(const Options& o) {
         std::cerr << fmt::format("simulating {}: {} camera(s), {} people, {:.1f} s, {} frames\n", s.name,
                                  s.cameras.size(), s.people.size(), s.duration_s, simulator.FrameCount());
     }
+    // A live counter on a terminal; a line per tenth in logs.
+    const bool tty = isatty(2) != 0;
+    std::size_t last_tenth = 0;
     const auto stats = simulator.WriteRecording(o.out, wo, o.threads, [&](std::size_t done, std::size_t total) {
-        if (!o.quiet) std::cerr << fmt::format("\r  {}/{} frames", done, total) << std::flush;
+        if (o.quiet) return;
+        if (tty) {
+            std::cerr << fmt::format("\r  {}/{} frames", done, total) << std::flush;
+        } else if (total > 0 && done * 10 / total > last_tenth) {
+            last_tenth = done * 10 / total;
+            std::cerr << fmt::format("  {}/{} frames\n", done, total);
+        }
     });
-    if (!o.quiet) std::cerr << '\n';
+    if (!o.quiet && tty) std::cerr << '\n';
     std::cout << fmt::format("wrote {}: {} frames in {:.1f} s ({:.0f} frames/s)\n", o.out, stats.frames,
                              stats.seconds, stats.frames / std::max(1e-9, stats.seconds));
     return kOk;
