@@ -1,5 +1,6 @@
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/cloud/DepthFilter.hpp"
+#include "percept/cloud/Kernels.hpp"
 #include "percept/cloud/Registration.hpp"
 #include "percept/sim/Renderer.hpp"
 #include "percept/sim/Sensor.hpp"
@@ -181,6 +182,30 @@ TEST(IrRescale, RobustPercentileStretch) {
     EXPECT_ERROR_CONTAINS(RescaleIr(ir, 50, 10, out), "percentiles");
     RescaleIr(IrImage(4, 4), 1, 99, out);  // all dead: no crash
     EXPECT_EQ(out.width(), 4);
+}
+
+TEST(IrRescale, SimdAndScalarRowsAgreeExactly) {
+    std::mt19937 rng(8);
+    std::vector<std::uint16_t> ir(517);  // not a multiple of 16
+    for (auto& v : ir) v = static_cast<std::uint16_t>(rng());
+    for (const auto& [lo, hi] : std::vector<std::pair<int, int>>{{0, 65535}, {1000, 1100}, {1000, 1255}, {1000, 1256},
+                                                                {200, 9000}, {60000, 65535}, {5, 6}}) {
+        const kernels::IrScale sc = kernels::MakeIrScale(lo, hi);
+        std::vector<std::uint8_t> a(3 * ir.size()), b(3 * ir.size());
+        IrToRgbRow(ir.data(), static_cast<int>(ir.size()), sc, a.data(), true);
+        IrToRgbRow(ir.data(), static_cast<int>(ir.size()), sc, b.data(), false);
+        EXPECT_EQ(a, b) << lo << ".." << hi;
+        for (std::size_t i = 0; i < ir.size(); ++i) {
+            ASSERT_EQ(a[3 * i], a[3 * i + 1]);
+            ASSERT_EQ(a[3 * i], a[3 * i + 2]);
+            if (ir[i] <= lo) {
+                ASSERT_EQ(a[3 * i], 0);
+            }
+            if (ir[i] >= hi) {
+                ASSERT_EQ(a[3 * i], 255);
+            }
+        }
+    }
 }
 
 // A simulated wall (and optionally a nearer box) in front of a Kinect v2.

@@ -8,6 +8,9 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 #include <thread>
 #include <vector>
 
@@ -41,8 +44,8 @@ std::string CudaStatus() {
 
 namespace {
 
-// Percentiles from a full 16-bit histogram of every `stride`-th pixel; a stride of 4 still
-// samples 54,000 pixels of a Kinect v2 frame. (Coarser bins are slower: IR values cluster, and
+// Percentiles from a full 16-bit histogram of every `stride`-th pixel; a stride of 16 still
+// samples 13,500 pixels of a Kinect v2 frame, ample for the 1st and 99th percentiles. (Coarser bins are slower: IR values cluster, and
 // repeated increments of one bin wait on each other.)
 void Percentiles(const IrImage& ir, double low, double high, std::size_t stride, float& lo, float& hi) {
     thread_local std::vector<std::uint32_t> hist;
@@ -94,10 +97,64 @@ void TableRows(const std::uint16_t* __restrict d, const float* __restrict rx, co
     }
 }
 
-void IrRow(const std::uint16_t* __restrict ir, std::size_t n, kernels::IrScale scale,
-           std::uint8_t* __restrict gray) {
-    for (std::size_t i = 0; i < n; ++i) gray[i] = kernels::RescaleIr(ir[i], scale);
+// R = G = B from a row of IR values, scalar.
+void IrToRgbScalar(const std::uint16_t* ir, int n, const kernels::IrScale& sc, std::uint8_t* rgb) {
+    for (int x = 0; x < n; ++x) {
+        const std::uint8_t g = kernels::RescaleIr(ir[x], sc);
+        rgb[3 * x] = g;
+        rgb[3 * x + 1] = g;
+        rgb[3 * x + 2] = g;
+    }
 }
+
+#if defined(__x86_64__) || defined(__i386__)
+// The same with SSSE3: 16 pixels at a time, rescaled in 16-bit lanes (exact while
+// scale_q16 < 65536) and spread into 48 interleaved bytes with three byte shuffles.
+__attribute__((target("ssse3"))) void IrToRgbSsse3(const std::uint16_t* ir, int n, const kernels::IrScale& sc,
+                                                  std::uint8_t* rgb) {
+    const __m128i lo = _mm_set1_epi16(static_cast<short>(sc.lo));
+    const __m128i range = _mm_set1_epi16(static_cast<short>(sc.range));
+    const __m128i scale = _mm_set1_epi16(static_cast<short>(sc.scale_q16));
+    const __m128i m0 = _mm_setr_epi8(0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5);
+    const __m128i m1 = _mm_setr_epi8(5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10);
+    const __m128i m2 = _mm_setr_epi8(10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15);
+    const __m128i max8 = _mm_set1_epi16(255);
+    int x = 0;
+    for (; x + 16 <= n; x += 16) {
+        __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ir + x));
+        __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ir + x + 8));
+        a = _mm_subs_epu16(a, lo);                    // max(v - lo, 0)
+        b = _mm_subs_epu16(b, lo);
+        a = _mm_sub_epi16(a, _mm_subs_epu16(a, range));  // min(d, range), unsigned
+        b = _mm_sub_epi16(b, _mm_subs_epu16(b, range));
+        a = _mm_mulhi_epu16(a, scale);                // (d * scale) >> 16
+        b = _mm_mulhi_epu16(b, scale);
+        a = _mm_min_epi16(a, max8);
+        b = _mm_min_epi16(b, max8);
+        const __m128i g = _mm_packus_epi16(a, b);     // 16 gray bytes
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * x), _mm_shuffle_epi8(g, m0));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * x + 16), _mm_shuffle_epi8(g, m1));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * x + 32), _mm_shuffle_epi8(g, m2));
+    }
+    IrToRgbScalar(ir + x, n - x, sc, rgb + 3 * x);
+}
+#endif
+
+}  // namespace
+
+void IrToRgbRow(const std::uint16_t* ir, int n, const kernels::IrScale& sc, std::uint8_t* rgb, bool allow_simd) {
+#if defined(__x86_64__) || defined(__i386__)
+    static const bool ssse3 = __builtin_cpu_supports("ssse3");
+    if (allow_simd && ssse3 && sc.scale_q16 < 65536 && sc.lo >= 0 && sc.lo <= 65535 && sc.range <= 65535) {
+        IrToRgbSsse3(ir, n, sc, rgb);
+        return;
+    }
+#endif
+    (void)allow_simd;
+    IrToRgbScalar(ir, n, sc, rgb);
+}
+
+namespace {
 
 }  // namespace
 
@@ -176,7 +233,7 @@ void CloudGenerator::Process(const DepthImage& depth, const IrImage* ir, const C
     out.Resize(w, h, config_.color == CloudColor::kNone ? PointCloud::ColorKind::kNone
                                                         : PointCloud::ColorKind::kRgb);
     float ir_lo = 0, ir_hi = 1;
-    if (want_ir) Percentiles(*ir, config_.ir_low_percentile, config_.ir_high_percentile, 4, ir_lo, ir_hi);
+    if (want_ir) Percentiles(*ir, config_.ir_low_percentile, config_.ir_high_percentile, 16, ir_lo, ir_hi);
     const kernels::IrScale ir_scale = kernels::MakeIrScale(static_cast<int>(ir_lo), static_cast<int>(ir_hi));
     const float unit = static_cast<float>(config_.depth_unit_m);
     const float min_m = static_cast<float>(config_.min_range_m), max_m = static_cast<float>(config_.max_range_m);
@@ -216,21 +273,7 @@ void CloudGenerator::Process(const DepthImage& depth, const IrImage* ir, const C
             TableRows(d + b, rx + b, ry + b, e - b, unit, min_m, max_m, X + b, Y + b, Z + b);
         }
         if (irp) {
-            // Gray levels row by row (vectorized), then spread into R = G = B.
-            thread_local std::vector<std::uint8_t> gray;
-            gray.resize(static_cast<std::size_t>(w));
-            for (int y = y0; y < y1; ++y) {
-                const std::size_t o = static_cast<std::size_t>(y) * w;
-                IrRow(irp + o, static_cast<std::size_t>(w), ir_scale, gray.data());
-                // Plain byte stores: faster here than packing 12-byte groups (measured).
-                std::uint8_t* out_row = rgb + 3 * o;
-                const std::uint8_t* g = gray.data();
-                for (int x = 0; x < w; ++x) {
-                    out_row[3 * x] = g[x];
-                    out_row[3 * x + 1] = g[x];
-                    out_row[3 * x + 2] = g[x];
-                }
-            }
+            IrToRgbRow(irp + b, static_cast<int>(e - b), ir_scale, rgb + 3 * b, true);
         } else if (col) {
             std::copy(col + 3 * b, col + 3 * e, rgb + 3 * b);
         }

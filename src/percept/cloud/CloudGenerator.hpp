@@ -22,7 +22,9 @@ enum class CloudColor {
 
 struct CloudConfig {
     Device device = Device::kCpu;
-    int threads = 0;              ///< CPU: rows are split over this many threads (0: all cores)
+    /// CPU: rows are split over this many threads (0: one per core). The work is bound by memory
+    /// bandwidth: on the 2-core benchmark machine one thread is fastest (bench/README.md).
+    int threads = 1;
     double depth_unit_m = 0.001;  ///< metres per depth count
     double min_range_m = 0.3;     ///< nearer depth is invalid
     double max_range_m = 10.0;    ///< farther depth is invalid
@@ -60,6 +62,14 @@ private:
     CloudConfig config_;
     std::unique_ptr<Impl> impl_;
 };
+
+namespace kernels {
+struct IrScale;
+}
+
+/// One row of IR values rescaled into R = G = B bytes (3 per pixel); SIMD where the CPU has it
+/// and `allow_simd` (exposed so that tests can check that both paths agree).
+void IrToRgbRow(const std::uint16_t* ir, int n, const kernels::IrScale& scale, std::uint8_t* rgb, bool allow_simd);
 
 /// The IR levels [lo, hi] at the given percentiles of the non-zero pixels.
 void IrPercentiles(const IrImage& ir, double low_percentile, double high_percentile, float& lo, float& hi);

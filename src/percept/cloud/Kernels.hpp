@@ -33,25 +33,27 @@ PERCEPT_HD inline void Unproject(float ray_x, float ray_y, float z, float& X, fl
 }
 
 /// Infrared contrast rescaling: v mapped linearly from [lo, lo + range] to [0, 255], clamped, in
-/// 16.16 fixed point (integer arithmetic vectorizes where float-to-byte conversion does not).
+/// 16.16 fixed point: out = min(255, (clamp(v - lo, 0, range) * scale_q16) >> 16). Integer
+/// arithmetic vectorizes where float-to-byte conversion does not, and the CPU's SIMD path
+/// computes exactly this (with 16-bit lanes when scale_q16 < 65536, i.e. range > 255).
 struct IrScale {
     int lo = 0;
-    int range = 1;          ///< hi - lo, >= 1
-    int scale_q16 = 0;      ///< round(255 / range * 65536)
+    int range = 1;      ///< hi - lo, >= 1
+    int scale_q16 = 0;  ///< ceil(255 * 65536 / range): v = lo + range maps to 255
 };
 
 PERCEPT_HD inline IrScale MakeIrScale(int lo, int hi) {
     IrScale s;
     s.lo = lo;
     s.range = hi > lo ? hi - lo : 1;
-    s.scale_q16 = static_cast<int>((255.0 * 65536.0) / s.range + 0.5);
+    s.scale_q16 = (255 * 65536 + s.range - 1) / s.range;
     return s;
 }
 
 PERCEPT_HD inline std::uint8_t RescaleIr(std::uint16_t v, const IrScale& s) {
     int d = static_cast<int>(v) - s.lo;
     d = d < 0 ? 0 : (d > s.range ? s.range : d);
-    const int out = (d * s.scale_q16 + 32768) >> 16;
+    const long long out = (static_cast<long long>(d) * s.scale_q16) >> 16;
     return static_cast<std::uint8_t>(out > 255 ? 255 : out);
 }
 
