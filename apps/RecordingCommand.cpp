@@ -54,10 +54,9 @@ int Inspect(const InspectOptions& o) {
         if (idx.size() > 1) {
             measured = (idx.size() - 1) / ToSeconds(idx.back().stamp_ns - idx.front().stamp_ns);
         }
-        std::cout << fmt::format("  {}: {} [{}], {}{}, nominal {:.1f} Hz, {} frames", c.id,
-                                 c.sensor, Streams(c),
-                                 c.mount == Mount::kFixed ? "fixed" : "on the robot",
-                                 c.mount == Mount::kFixed ? "" : "", c.rate_hz, idx.size());
+        std::cout << fmt::format("  {}: {} [{}], {}, nominal {:.1f} Hz, {} frames", c.id, c.sensor,
+                                 Streams(c), c.mount == Mount::kFixed ? "fixed" : "on the robot",
+                                 c.rate_hz, idx.size());
         if (idx.size() > 1) std::cout << fmt::format(" ({:.2f} Hz measured)", measured);
         std::cout << '\n';
         if (c.depth) std::cout << "      depth " << c.depth->ToString() << '\n';

@@ -180,13 +180,16 @@ CloudGenerator::CloudGenerator(const Intrinsics& k, const CloudConfig& config)
     impl_->pinhole = !k.HasDistortion();
     for (int x = 0; x < k.width(); ++x) impl_->col_x.push_back(static_cast<float>((x - k.cx()) / k.fx()));
     for (int y = 0; y < k.height(); ++y) impl_->row_y.push_back(static_cast<float>((y - k.cy()) / k.fy()));
-    impl_->ray_x.resize(n);
-    impl_->ray_y.resize(n);
-    for (int y = 0; y < k.height(); ++y) {
-        for (int x = 0; x < k.width(); ++x) {
-            const Eigen::Vector2d r = k.Normalize(Eigen::Vector2d(x, y));
-            impl_->ray_x[static_cast<std::size_t>(y) * k.width() + x] = static_cast<float>(r.x());
-            impl_->ray_y[static_cast<std::size_t>(y) * k.width() + x] = static_cast<float>(r.y());
+    // The per-pixel ray table: for distorted lenses, and for the CUDA kernel.
+    if (!impl_->pinhole || config.device == Device::kCuda) {
+        impl_->ray_x.resize(n);
+        impl_->ray_y.resize(n);
+        for (int y = 0; y < k.height(); ++y) {
+            for (int x = 0; x < k.width(); ++x) {
+                const Eigen::Vector2d r = k.Normalize(Eigen::Vector2d(x, y));
+                impl_->ray_x[static_cast<std::size_t>(y) * k.width() + x] = static_cast<float>(r.x());
+                impl_->ray_y[static_cast<std::size_t>(y) * k.width() + x] = static_cast<float>(r.y());
+            }
         }
     }
     if (config.device == Device::kCuda) {
