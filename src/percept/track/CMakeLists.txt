@@ -1,0 +1,3 @@
+percept_add_module(track
+  SOURCES Filters.cpp Hungarian.cpp
+  PUBLIC_DEPS percept::core)

@@ -1,0 +1,167 @@
+#include "percept/track/Filters.hpp"
+
+#include "percept/core/Error.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include <cmath>
+
+namespace percept::track {
+
+namespace {
+
+Matrix6d Transition(double dt) {
+    Matrix6d F = Matrix6d::Identity();
+    F.topRightCorner<3, 3>() = dt * Eigen::Matrix3d::Identity();
+    return F;
+}
+
+Matrix6d ProcessNoise(double dt, double q) {
+    Matrix6d Q = Matrix6d::Zero();
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    Q.topLeftCorner<3, 3>() = q * std::pow(dt, 4) / 4 * I;
+    Q.topRightCorner<3, 3>() = q * std::pow(dt, 3) / 2 * I;
+    Q.bottomLeftCorner<3, 3>() = q * std::pow(dt, 3) / 2 * I;
+    Q.bottomRightCorner<3, 3>() = q * dt * dt * I;
+    return Q;
+}
+
+void InitState(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c,
+               Vector6d& x, Matrix6d& P) {
+    PERCEPT_ENSURE(p.allFinite() && cov.allFinite(), "a track must start from a finite position");
+    x.head<3>() = p;
+    x.tail<3>().setZero();
+    P.setZero();
+    P.topLeftCorner<3, 3>() = cov;
+    P.bottomRightCorner<3, 3>() = c.initial_velocity_sigma * c.initial_velocity_sigma * Eigen::Matrix3d::Identity();
+}
+
+void Symmetrize(Matrix6d& P) { P = 0.5 * (P + P.transpose()).eval(); }
+
+}  // namespace
+
+KalmanFilter::KalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c)
+    : config_(c) {
+    InitState(p, cov, c, x_, P_);
+}
+
+void KalmanFilter::Predict(double dt) {
+    if (dt <= 0) return;
+    const Matrix6d F = Transition(dt);
+    x_ = F * x_;
+    P_ = F * P_ * F.transpose() + ProcessNoise(dt, config_.accel_variance);
+    Symmetrize(P_);
+}
+
+void KalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
+    const Eigen::Matrix3d S = P_.topLeftCorner<3, 3>() + R;
+    const Eigen::Matrix<double, 6, 3> K = P_.leftCols<3>() * S.inverse();
+    x_ += K * (z - x_.head<3>());
+    // Joseph form: stays symmetric positive definite under rounding.
+    Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
+    H.leftCols<3>().setIdentity();
+    const Matrix6d IKH = Matrix6d::Identity() - K * H;
+    P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+    Symmetrize(P_);
+}
+
+double KalmanFilter::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
+    const Eigen::Vector3d r = z - x_.head<3>();
+    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
+}
+
+UnscentedKalmanFilter::UnscentedKalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
+                                             const UkfConfig& c)
+    : config_(c) {
+    InitState(p, cov, c.motion, x_, P_);
+    const double n = 6;
+    lambda_ = c.alpha * c.alpha * (n + c.kappa) - n;
+    PERCEPT_ENSURE(n + lambda_ > 0, "UKF sigma-point parameters give n + lambda <= 0");
+    wm0_ = lambda_ / (n + lambda_);
+    wc0_ = wm0_ + (1 - c.alpha * c.alpha + c.beta);
+    wi_ = 1.0 / (2 * (n + lambda_));
+}
+
+void UnscentedKalmanFilter::Predict(double dt) {
+    if (dt <= 0) return;
+    const double n = 6;
+    const Eigen::LLT<Matrix6d> llt((n + lambda_) * P_);
+    const Matrix6d L = llt.matrixL();
+    const Matrix6d F = Transition(dt);
+    Eigen::Matrix<double, 6, 13> X;
+    X.col(0) = F * x_;
+    for (int i = 0; i < 6; ++i) {
+        X.col(1 + i) = F * (x_ + L.col(i));
+        X.col(7 + i) = F * (x_ - L.col(i));
+    }
+    Vector6d mean = wm0_ * X.col(0);
+    for (int i = 1; i < 13; ++i) mean += wi_ * X.col(i);
+    Matrix6d P = wc0_ * (X.col(0) - mean) * (X.col(0) - mean).transpose();
+    for (int i = 1; i < 13; ++i) P += wi_ * (X.col(i) - mean) * (X.col(i) - mean).transpose();
+    x_ = mean;
+    P_ = P + ProcessNoise(dt, config_.motion.accel_variance);
+    Symmetrize(P_);
+}
+
+void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
+    const double n = 6;
+    const Eigen::LLT<Matrix6d> llt((n + lambda_) * P_);
+    const Matrix6d L = llt.matrixL();
+    Eigen::Matrix<double, 6, 13> X;
+    X.col(0) = x_;
+    for (int i = 0; i < 6; ++i) {
+        X.col(1 + i) = x_ + L.col(i);
+        X.col(7 + i) = x_ - L.col(i);
+    }
+    const Eigen::Matrix<double, 3, 13> Z = X.topRows<3>();  // measurement: the position
+    Eigen::Vector3d zm = wm0_ * Z.col(0);
+    for (int i = 1; i < 13; ++i) zm += wi_ * Z.col(i);
+    Eigen::Matrix3d S = wc0_ * (Z.col(0) - zm) * (Z.col(0) - zm).transpose() + R;
+    Eigen::Matrix<double, 6, 3> C = wc0_ * (X.col(0) - x_) * (Z.col(0) - zm).transpose();
+    for (int i = 1; i < 13; ++i) {
+        S += wi_ * (Z.col(i) - zm) * (Z.col(i) - zm).transpose();
+        C += wi_ * (X.col(i) - x_) * (Z.col(i) - zm).transpose();
+    }
+    const Eigen::Matrix<double, 6, 3> K = C * S.inverse();
+    x_ += K * (z - zm);
+    P_ -= K * S * K.transpose();
+    Symmetrize(P_);
+}
+
+double UnscentedKalmanFilter::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
+    const Eigen::Vector3d r = z - x_.head<3>();
+    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
+}
+
+AlphaBetaFilter::AlphaBetaFilter(const Eigen::Vector3d& p, double alpha, double beta)
+    : x_(p), alpha_(alpha), beta_(beta) {
+    PERCEPT_ENSURE(alpha > 0 && alpha <= 1 && beta >= 0 && beta < 2, "need 0 < alpha <= 1 and 0 <= beta < 2");
+}
+
+void AlphaBetaFilter::Update(const Eigen::Vector3d& z, double dt) {
+    if (dt <= 0) return;
+    const Eigen::Vector3d predicted = x_ + v_ * dt;  // Algorithm 2, line 2
+    const Eigen::Vector3d r = z - predicted;         // line 3
+    x_ = predicted + alpha_ * r;                     // line 4
+    v_ += beta_ * r / dt;                            // line 5
+}
+
+MovingAverageFilter::MovingAverageFilter(std::size_t k) : k_(k) {
+    PERCEPT_ENSURE(k >= 1, "the moving average needs a window of at least 1");
+}
+
+void MovingAverageFilter::Update(const Eigen::Vector3d& z) {
+    window_.push_back(z);
+    sum_ += z;
+    if (window_.size() > k_) {
+        sum_ -= window_.front();
+        window_.pop_front();
+    }
+}
+
+Eigen::Vector3d MovingAverageFilter::position() const {
+    return window_.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sum_ / static_cast<double>(window_.size()));
+}
+
+}  // namespace percept::track

@@ -1,0 +1,108 @@
+#pragma once
+/// Filters for tracking points in 3D: a constant-velocity Kalman filter, its unscented
+/// counterpart (one per joint in the skeleton tracker, seed thesis Sec. 4.2.3), the alpha-beta
+/// filter (seed thesis Algorithm 2) and a moving average (the MAF_k baseline).
+///
+/// State: position and velocity (6-D), metres and m/s. Motion model: constant velocity with
+/// white-noise acceleration of variance `accel_variance` (m²/s⁴): over dt the process noise is
+/// q [dt⁴/4 I, dt³/2 I; dt³/2 I, dt² I]. Measurements are positions with covariance R.
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <deque>
+
+namespace percept::track {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct MotionModelConfig {
+    double accel_variance = 4.0;       ///< m²/s⁴: a person's limbs accelerate by a few m/s²
+    double initial_velocity_sigma = 1.0;  ///< m/s, for a new track
+};
+
+/// The linear Kalman filter.
+class KalmanFilter {
+public:
+    KalmanFilter(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
+                 const MotionModelConfig& config = {});
+    /// Moves the state dt seconds ahead (dt >= 0; dt = 0 does nothing).
+    void Predict(double dt);
+    /// Updates with a position measurement of covariance R.
+    void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
+    /// Squared Mahalanobis distance of a measurement from the predicted position
+    /// (innovation covariance H P Hᵀ + R).
+    double Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
+
+    const Vector6d& state() const { return x_; }
+    const Matrix6d& covariance() const { return P_; }
+    Eigen::Vector3d position() const { return x_.head<3>(); }
+    Eigen::Vector3d velocity() const { return x_.tail<3>(); }
+
+private:
+    Vector6d x_;
+    Matrix6d P_;
+    MotionModelConfig config_;
+};
+
+struct UkfConfig {
+    MotionModelConfig motion;
+    double alpha = 1.0, beta = 2.0, kappa = 0.0;  ///< sigma-point spread (Van der Merwe)
+};
+
+/// The unscented Kalman filter with the same model (sigma points through the motion and the
+/// measurement functions); for this linear model it equals the Kalman filter, which the tests
+/// check, and it is the place where non-linear models (bearing-only, angles) plug in.
+class UnscentedKalmanFilter {
+public:
+    UnscentedKalmanFilter(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
+                          const UkfConfig& config = {});
+    void Predict(double dt);
+    void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
+    double Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
+
+    const Vector6d& state() const { return x_; }
+    const Matrix6d& covariance() const { return P_; }
+    Eigen::Vector3d position() const { return x_.head<3>(); }
+    Eigen::Vector3d velocity() const { return x_.tail<3>(); }
+
+private:
+    Vector6d x_;
+    Matrix6d P_;
+    UkfConfig config_;
+    double lambda_ = 0;
+    double wm0_ = 0, wc0_ = 0, wi_ = 0;
+};
+
+/// Seed thesis Algorithm 2: predict x + v dt, then x += alpha r, v += beta r / dt.
+class AlphaBetaFilter {
+public:
+    /// Defaults: alpha 0.5 and beta = alpha^2 / (2 - alpha), the steady-state optimal pair of
+    /// the alpha-beta tracker (Kalata 1984).
+    AlphaBetaFilter(const Eigen::Vector3d& position, double alpha = 0.5, double beta = 0.25 / 1.5);
+    /// One step with a measurement dt seconds after the previous one (dt > 0).
+    void Update(const Eigen::Vector3d& z, double dt);
+    const Eigen::Vector3d& position() const { return x_; }
+    const Eigen::Vector3d& velocity() const { return v_; }
+
+private:
+    Eigen::Vector3d x_, v_ = Eigen::Vector3d::Zero();
+    double alpha_, beta_;
+};
+
+/// The mean of the last k measurements (MAF_k).
+class MovingAverageFilter {
+public:
+    explicit MovingAverageFilter(std::size_t k);
+    void Update(const Eigen::Vector3d& z);
+    Eigen::Vector3d position() const;
+    std::size_t size() const { return window_.size(); }
+
+private:
+    std::size_t k_;
+    std::deque<Eigen::Vector3d> window_;
+    Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace percept::track

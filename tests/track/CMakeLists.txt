@@ -1,0 +1,1 @@
+percept_add_test(test_track SOURCES TrackTest.cpp LIBS percept::track)
