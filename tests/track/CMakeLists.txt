@@ -1,1 +1,1 @@
-percept_add_test(test_track SOURCES TrackTest.cpp LIBS percept::track)
+percept_add_test(test_track SOURCES TrackTest.cpp SkeletonTrackerTest.cpp LIBS percept::track percept::sim)

@@ -1,3 +1,3 @@
 percept_add_module(track
-  SOURCES Filters.cpp Hungarian.cpp
+  SOURCES Filters.cpp Hungarian.cpp SkeletonTracker.cpp
   PUBLIC_DEPS percept::core)

@@ -1,0 +1,182 @@
+// The skeleton tracker on the simulated office: four asynchronous cameras at 30/25 Hz see the
+// ground-truth joints of three people with 2 cm noise; the tracker must keep one track per
+// person, never switch identities, and be more accurate than the measurements.
+#include "percept/sim/Simulator.hpp"
+#include "percept/track/SkeletonTracker.hpp"
+
+#include "TestSupport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+namespace percept::track {
+namespace {
+
+struct Capture {
+    double t;
+    std::size_t camera;
+};
+
+class OfficeStream {
+public:
+    OfficeStream() : sim_(sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/office-4cam.yaml")) {
+        const auto& cams = sim_.scenario().cameras;
+        for (std::size_t c = 0; c < cams.size(); ++c) {
+            const double period = 1.0 / cams[c].rate_hz, phase = 0.007 * static_cast<double>(c);
+            for (double t = phase; t < 8.0; t += period) captures_.push_back({t, c});
+        }
+        std::sort(captures_.begin(), captures_.end(), [](const Capture& a, const Capture& b) { return a.t < b.t; });
+    }
+
+    // What camera c sees at t: every person's joints inside its image and range, in its frame.
+    NodeOutput Observe(const Capture& cap, std::mt19937& rng, double sigma) const {
+        const sim::CameraSpec& spec = sim_.scenario().cameras[cap.camera];
+        const Isometry3d T_world_cam = sim::LookAt(spec.position, spec.look_at);
+        NodeOutput out;
+        out.camera_id = spec.id;
+        out.stamp_ns = sim::kEpochNs + static_cast<Stamp>(cap.t * 1e9);
+        out.T_world_cam = T_world_cam;
+        std::normal_distribution<double> n(0, sigma);
+        for (const PersonTruth& p : sim_.TruthAt(cap.t).people) {
+            Skeleton3D s = p.skeleton.Transformed(T_world_cam.inverse());
+            int seen = 0;
+            for (Joint3D& j : s.joints) {
+                const bool in_view = j.position.z() > 0.5 && j.position.z() < 6.0 &&
+                                     spec.sensor.depth.Contains(spec.sensor.depth.Project(j.position));
+                j.valid = in_view;
+                j.position += Eigen::Vector3d(n(rng), n(rng), n(rng));
+                j.covariance = sigma * sigma * Eigen::Matrix3d::Identity();
+                seen += in_view;
+            }
+            s.DeriveChest();
+            if (seen >= 5) out.skeletons.push_back(s);
+        }
+        return out;
+    }
+
+    const std::vector<Capture>& captures() const { return captures_; }
+    const sim::Simulator& sim() const { return sim_; }
+
+private:
+    sim::Simulator sim_;
+    std::vector<Capture> captures_;
+};
+
+TEST(SkeletonTracker, OneStableTrackPerPersonAndBetterThanTheMeasurements) {
+    OfficeStream stream;
+    std::mt19937 rng(3);
+    SkeletonTracker tracker;
+    std::map<std::int64_t, std::int64_t> track_of_person;  // person id -> track id
+    int switches = 0, checks = 0;
+    double tracked_err = 0, raw_err = 0;
+    int tracked_n = 0;
+    for (const Capture& cap : stream.captures()) {
+        const NodeOutput out = stream.Observe(cap, rng, 0.02);
+        tracker.Process(out);
+        if (cap.t < 1.0 || cap.camera != 0) continue;  // warm-up; check at one camera's rate
+        const auto tracks = tracker.Tracks();
+        const GroundTruthFrame truth = stream.sim().TruthAt(cap.t);
+        EXPECT_EQ(tracks.size(), truth.people.size()) << "t=" << cap.t;
+        for (const PersonTruth& p : truth.people) {
+            // The nearest track by chest.
+            const Track* best = nullptr;
+            double best_d = 1e9;
+            for (const Track& t : tracks) {
+                const double d = (t.skeleton->joints[Index(Joint::kChest)].position - p.skeleton[Joint::kChest].position).norm();
+                if (d < best_d) {
+                    best_d = d;
+                    best = &t;
+                }
+            }
+            ASSERT_NE(best, nullptr);
+            EXPECT_LT(best_d, 0.15) << "person " << p.id << " t=" << cap.t;
+            auto [it, fresh] = track_of_person.emplace(p.id, best->id);
+            if (!fresh && it->second != best->id) {
+                ++switches;
+                it->second = best->id;
+            }
+            ++checks;
+            for (int j = 0; j < kNumCocoJoints; ++j) {
+                const Joint3D& tj = best->skeleton->joints[j];
+                if (!tj.valid) continue;
+                tracked_err += (tj.position - p.skeleton.joints[j].position).norm();
+                ++tracked_n;
+            }
+        }
+    }
+    raw_err = 0.02 * std::sqrt(8.0 / M_PI);  // mean norm of 3-D Gaussian noise of sigma 2 cm
+    EXPECT_GT(checks, 100);
+    EXPECT_EQ(switches, 0);
+    const double mean = tracked_err / tracked_n;
+    std::cout << "tracked joint error " << mean * 1000 << " mm vs measurement noise " << raw_err * 1000 << " mm\n";
+    EXPECT_LT(mean, raw_err);
+    EXPECT_EQ(tracker.stats().late_inputs, 0u);
+}
+
+TEST(SkeletonTracker, BadInputIsCountedNotApplied) {
+    SkeletonTracker tracker;
+    NodeOutput out;
+    out.camera_id = "a";
+    out.stamp_ns = 1'000'000'000;
+    Skeleton3D s;
+    s[Joint::kChest].position = {1, 1, 1};
+    s[Joint::kChest].valid = true;
+    s[Joint::kNose].position = {NAN, 0, 0};
+    s[Joint::kNose].valid = true;
+    out.skeletons = {s, Skeleton3D{}};  // the second has no valid joint
+    tracker.Process(out);
+    EXPECT_EQ(tracker.stats().invalid_joints, 1u);
+    EXPECT_EQ(tracker.stats().empty_skeletons, 1u);
+    EXPECT_EQ(tracker.size(), 1u);
+    out.stamp_ns = 500'000'000;  // older than what was processed
+    tracker.Process(out);
+    EXPECT_EQ(tracker.stats().late_inputs, 1u);
+    // A track unseen past its timeout is removed: memory stays bounded.
+    NodeOutput later;
+    later.stamp_ns = 5'000'000'000;
+    tracker.Process(later);
+    EXPECT_EQ(tracker.size(), 0u);
+    EXPECT_EQ(tracker.stats().tracks_removed, 1u);
+}
+
+TEST(ReorderBuffer, ReleasesInStampOrderAndDropsLateAndDuplicateInputs) {
+    ReorderBuffer buf(0.1);
+    auto out = [](const char* cam, Stamp ms) {
+        NodeOutput o;
+        o.camera_id = cam;
+        o.stamp_ns = ms * 1'000'000;
+        return o;
+    };
+    buf.Push(out("a", 100));
+    buf.Push(out("b", 80));   // arrives after a newer one: reordered
+    buf.Push(out("a", 100));  // twice: dropped
+    buf.Push(out("a", 250));
+    const auto ready = buf.PopReady();  // everything at or before 150 ms
+    ASSERT_EQ(ready.size(), 2u);
+    EXPECT_EQ(ready[0].camera_id, "b");
+    EXPECT_EQ(ready[1].camera_id, "a");
+    buf.Push(out("c", 90));  // older than what was released: late
+    buf.Push(out("a", 200)); // camera a went backwards: late
+    EXPECT_EQ(buf.late(), 2u);
+    EXPECT_EQ(buf.duplicates(), 1u);
+    const auto rest = buf.Flush();
+    ASSERT_EQ(rest.size(), 1u);
+    EXPECT_EQ(rest[0].stamp_ns, 250'000'000);
+}
+
+TEST(Centroid, ChestElseShouldersAndHipsElseAnything) {
+    Skeleton3D s;
+    EXPECT_FALSE(Centroid(s).has_value());
+    s[Joint::kNose] = {{0, 0, 2}, Eigen::Matrix3d::Identity(), 1, true};
+    EXPECT_EQ(*Centroid(s), Eigen::Vector3d(0, 0, 2));
+    s[Joint::kLeftHip] = {{1, 0, 1}, Eigen::Matrix3d::Identity(), 1, true};
+    s[Joint::kRightHip] = {{-1, 0, 1}, Eigen::Matrix3d::Identity(), 1, true};
+    EXPECT_EQ(*Centroid(s), Eigen::Vector3d(0, 0, 1));
+    s[Joint::kChest] = {{0, 0, 1.4}, Eigen::Matrix3d::Identity(), 1, true};
+    EXPECT_EQ(*Centroid(s), Eigen::Vector3d(0, 0, 1.4));
+}
+
+}  // namespace
+}  // namespace percept::track
