@@ -27,30 +27,35 @@ Matrix6d ProcessNoise(double dt, double q) {
     return Q;
 }
 
-void InitState(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c,
-               Vector6d& x, Matrix6d& P) {
-    PERCEPT_ENSURE(p.allFinite() && cov.allFinite(), "a track must start from a finite position");
-    x.head<3>() = p;
-    x.tail<3>().setZero();
-    P.setZero();
-    P.topLeftCorner<3, 3>() = cov;
-    P.bottomRightCorner<3, 3>() = c.initial_velocity_sigma * c.initial_velocity_sigma * Eigen::Matrix3d::Identity();
-}
-
 void Symmetrize(Matrix6d& P) { P = 0.5 * (P + P.transpose()).eval(); }
 
 }  // namespace
 
-KalmanFilter::KalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c)
-    : config_(c) {
-    InitState(p, cov, c, x_, P_);
+PositionVelocityState::PositionVelocityState(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
+                                             const MotionModelConfig& c)
+    : motion_(c) {
+    PERCEPT_ENSURE(p.allFinite() && cov.allFinite(), "a track must start from a finite position");
+    x_.head<3>() = p;
+    x_.tail<3>().setZero();
+    P_.setZero();
+    P_.topLeftCorner<3, 3>() = cov;
+    P_.bottomRightCorner<3, 3>() =
+        c.initial_velocity_sigma * c.initial_velocity_sigma * Eigen::Matrix3d::Identity();
 }
+
+double PositionVelocityState::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
+    const Eigen::Vector3d r = z - x_.head<3>();
+    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
+}
+
+KalmanFilter::KalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c)
+    : PositionVelocityState(p, cov, c) {}
 
 void KalmanFilter::Predict(double dt) {
     if (dt <= 0) return;
     const Matrix6d F = Transition(dt);
     x_ = F * x_;
-    P_ = F * P_ * F.transpose() + ProcessNoise(dt, config_.accel_variance);
+    P_ = F * P_ * F.transpose() + ProcessNoise(dt, motion_.accel_variance);
     Symmetrize(P_);
 }
 
@@ -66,15 +71,9 @@ void KalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
     Symmetrize(P_);
 }
 
-double KalmanFilter::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
-    const Eigen::Vector3d r = z - x_.head<3>();
-    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
-}
-
 UnscentedKalmanFilter::UnscentedKalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
                                              const UkfConfig& c)
-    : config_(c) {
-    InitState(p, cov, c.motion, x_, P_);
+    : PositionVelocityState(p, cov, c.motion) {
     const double n = 6;
     lambda_ = c.alpha * c.alpha * (n + c.kappa) - n;
     PERCEPT_ENSURE(n + lambda_ > 0, "UKF sigma-point parameters give n + lambda <= 0");
@@ -83,37 +82,31 @@ UnscentedKalmanFilter::UnscentedKalmanFilter(const Eigen::Vector3d& p, const Eig
     wi_ = 1.0 / (2 * (n + lambda_));
 }
 
-void UnscentedKalmanFilter::Predict(double dt) {
-    if (dt <= 0) return;
-    const double n = 6;
-    const Eigen::LLT<Matrix6d> llt((n + lambda_) * P_);
-    const Matrix6d L = llt.matrixL();
-    const Matrix6d F = Transition(dt);
-    Eigen::Matrix<double, 6, 13> X;
-    X.col(0) = F * x_;
-    for (int i = 0; i < 6; ++i) {
-        X.col(1 + i) = F * (x_ + L.col(i));
-        X.col(7 + i) = F * (x_ - L.col(i));
-    }
-    Vector6d mean = wm0_ * X.col(0);
-    for (int i = 1; i < 13; ++i) mean += wi_ * X.col(i);
-    Matrix6d P = wc0_ * (X.col(0) - mean) * (X.col(0) - mean).transpose();
-    for (int i = 1; i < 13; ++i) P += wi_ * (X.col(i) - mean) * (X.col(i) - mean).transpose();
-    x_ = mean;
-    P_ = P + ProcessNoise(dt, config_.motion.accel_variance);
-    Symmetrize(P_);
-}
-
-void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
-    const double n = 6;
-    const Eigen::LLT<Matrix6d> llt((n + lambda_) * P_);
-    const Matrix6d L = llt.matrixL();
+Eigen::Matrix<double, 6, 13> UnscentedKalmanFilter::SigmaPoints() const {
+    const Matrix6d L = Eigen::LLT<Matrix6d>((6 + lambda_) * P_).matrixL();
     Eigen::Matrix<double, 6, 13> X;
     X.col(0) = x_;
     for (int i = 0; i < 6; ++i) {
         X.col(1 + i) = x_ + L.col(i);
         X.col(7 + i) = x_ - L.col(i);
     }
+    return X;
+}
+
+void UnscentedKalmanFilter::Predict(double dt) {
+    if (dt <= 0) return;
+    const Eigen::Matrix<double, 6, 13> X = Transition(dt) * SigmaPoints();
+    Vector6d mean = wm0_ * X.col(0);
+    for (int i = 1; i < 13; ++i) mean += wi_ * X.col(i);
+    Matrix6d P = wc0_ * (X.col(0) - mean) * (X.col(0) - mean).transpose();
+    for (int i = 1; i < 13; ++i) P += wi_ * (X.col(i) - mean) * (X.col(i) - mean).transpose();
+    x_ = mean;
+    P_ = P + ProcessNoise(dt, motion_.accel_variance);
+    Symmetrize(P_);
+}
+
+void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
+    const Eigen::Matrix<double, 6, 13> X = SigmaPoints();
     const Eigen::Matrix<double, 3, 13> Z = X.topRows<3>();  // measurement: the position
     Eigen::Vector3d zm = wm0_ * Z.col(0);
     for (int i = 1; i < 13; ++i) zm += wi_ * Z.col(i);
@@ -127,11 +120,6 @@ void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix
     x_ += K * (z - zm);
     P_ -= K * S * K.transpose();
     Symmetrize(P_);
-}
-
-double UnscentedKalmanFilter::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
-    const Eigen::Vector3d r = z - x_.head<3>();
-    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
 }
 
 AlphaBetaFilter::AlphaBetaFilter(const Eigen::Vector3d& p, double alpha, double beta)

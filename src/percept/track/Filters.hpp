@@ -22,16 +22,11 @@ struct MotionModelConfig {
     double initial_velocity_sigma = 1.0;  ///< m/s, for a new track
 };
 
-/// The linear Kalman filter.
-class KalmanFilter {
+/// The position-velocity state both Kalman filters share: a new track starts at a position
+/// with zero velocity of spread `initial_velocity_sigma`.
+class PositionVelocityState {
 public:
-    KalmanFilter(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
-                 const MotionModelConfig& config = {});
-    /// Moves the state dt seconds ahead (dt >= 0; dt = 0 does nothing).
-    void Predict(double dt);
-    /// Updates with a position measurement of covariance R.
-    void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
-    /// Squared Mahalanobis distance of a measurement from the predicted position
+    /// Squared Mahalanobis distance of a measurement from the current position
     /// (innovation covariance H P Hᵀ + R).
     double Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
 
@@ -40,10 +35,24 @@ public:
     Eigen::Vector3d position() const { return x_.head<3>(); }
     Eigen::Vector3d velocity() const { return x_.tail<3>(); }
 
-private:
+protected:
+    /// Throws percept::Error unless the position and its covariance are finite.
+    PositionVelocityState(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
+                          const MotionModelConfig& config);
     Vector6d x_;
     Matrix6d P_;
-    MotionModelConfig config_;
+    MotionModelConfig motion_;
+};
+
+/// The linear Kalman filter.
+class KalmanFilter : public PositionVelocityState {
+public:
+    KalmanFilter(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
+                 const MotionModelConfig& config = {});
+    /// Moves the state dt seconds ahead (dt >= 0; dt = 0 does nothing).
+    void Predict(double dt);
+    /// Updates with a position measurement of covariance R.
+    void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
 };
 
 struct UkfConfig {
@@ -54,23 +63,17 @@ struct UkfConfig {
 /// The unscented Kalman filter with the same model (sigma points through the motion and the
 /// measurement functions); for this linear model it equals the Kalman filter, which the tests
 /// check, and it is the place where non-linear models (bearing-only, angles) plug in.
-class UnscentedKalmanFilter {
+class UnscentedKalmanFilter : public PositionVelocityState {
 public:
     UnscentedKalmanFilter(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
                           const UkfConfig& config = {});
     void Predict(double dt);
     void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
-    double Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
-
-    const Vector6d& state() const { return x_; }
-    const Matrix6d& covariance() const { return P_; }
-    Eigen::Vector3d position() const { return x_.head<3>(); }
-    Eigen::Vector3d velocity() const { return x_.tail<3>(); }
 
 private:
-    Vector6d x_;
-    Matrix6d P_;
-    UkfConfig config_;
+    /// The 13 sigma points of the current state.
+    Eigen::Matrix<double, 6, 13> SigmaPoints() const;
+
     double lambda_ = 0;
     double wm0_ = 0, wc0_ = 0, wi_ = 0;
 };
