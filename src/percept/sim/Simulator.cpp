@@ -188,7 +188,7 @@ Isometry3d Simulator::CameraPose(std::size_t c, double t) const {
     return spec.mount == Mount::kFixed ? T : RobotPose(t) * T;
 }
 
-std::vector<Drawable> Simulator::PeopleAt(double t, std::vector<BodyState>* states) const {
+std::vector<Drawable> Simulator::PeopleAt(double t, std::vector<PersonNow>* states) const {
     std::vector<Drawable> items;
     for (std::size_t p = 0; p < scenario_.people.size(); ++p) {
         const PersonState ps = motions_[p].At(t);
@@ -215,7 +215,7 @@ std::vector<Drawable> Simulator::PeopleAt(double t, std::vector<BodyState>* stat
             d.person = static_cast<std::uint8_t>(std::min<std::size_t>(p + 1, 255));
             items.push_back(d);
         }
-        if (states) states->push_back(std::move(body));
+        if (states) states->push_back({std::move(body), ps.fallen});
     }
     return items;
 }
@@ -231,7 +231,7 @@ void Simulator::RenderInto(std::size_t c, std::int64_t index, double t, SimFrame
     const CameraSpec& spec = rt.spec;
     const Isometry3d T_world_cam = CameraPose(c, t);
     const Eigen::Isometry3f T_cam_world = ToFloat(T_world_cam.inverse());
-    std::vector<BodyState> bodies;
+    std::vector<PersonNow> bodies;
     const std::vector<Drawable> people = PeopleAt(t, &bodies);
 
     // Scratch buffers are reused by each thread: a fresh 6 MB allocation per frame costs more
@@ -303,15 +303,15 @@ void Simulator::RenderInto(std::size_t c, std::int64_t index, double t, SimFrame
         }
     }
     for (std::size_t p = 0; p < np; ++p) {
-        if (bodies[p].parts.empty()) continue;  // not present
+        if (bodies[p].body.parts.empty()) continue;  // not present
         PersonProjection pp;
         pp.id = scenario_.people[p].id;
-        pp.fallen = motions_[p].At(t).fallen;
+        pp.fallen = bodies[p].fallen;
         const std::uint8_t mark = static_cast<std::uint8_t>(std::min<std::size_t>(p + 1, 255));
         pp.pixels = boxes[p][0];
         if (pp.pixels > 0) pp.bbox = {boxes[p][1], boxes[p][2], boxes[p][3], boxes[p][4]};
         for (int j = 0; j < kNumJoints; ++j) {
-            const Eigen::Vector3d pc = T_cam * bodies[p].joints.joints[j].position;
+            const Eigen::Vector3d pc = T_cam * bodies[p].body.joints.joints[j].position;
             JointProjection& jp = pp.joints[j];
             jp.depth_m = pc.z();
             if (pc.z() <= 0.05) continue;

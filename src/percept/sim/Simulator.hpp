@@ -82,7 +82,12 @@ private:
     };
     struct CameraRuntime;
 
-    std::vector<Drawable> PeopleAt(double t_s, std::vector<BodyState>* states) const;
+    /// A person at one instant: their surface and joints (empty parts when absent), fallen or not.
+    struct PersonNow {
+        BodyState body;
+        bool fallen = false;
+    };
+    std::vector<Drawable> PeopleAt(double t_s, std::vector<PersonNow>* states) const;
     Isometry3d CameraPose(std::size_t camera, double t_s) const;
 
     Scenario scenario_;
