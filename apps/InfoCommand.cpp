@@ -24,7 +24,8 @@ struct Options {
     bool json = false;
 };
 
-// Model files under a folder: TF.js graphs (model.json), ONNX, Caffe and dlib models.
+// Model files under a folder: TF.js graph models (a .json with a .bin of the same stem, or
+// model.json), TF.js layers manifests (*-weights_manifest.json), ONNX, Caffe and dlib models.
 std::vector<std::string> FindModels(const fs::path& dir) {
     std::vector<std::string> out;
     std::error_code ec;
@@ -34,7 +35,10 @@ std::vector<std::string> FindModels(const fs::path& dir) {
         if (!it->is_regular_file()) continue;
         const std::string name = it->path().filename().string();
         const std::string ext = it->path().extension().string();
-        if (name == "model.json" || ext == ".onnx" || ext == ".caffemodel" || ext == ".dat") {
+        const bool tfjs = ext == ".json" && (name == "model.json" ||
+                                             name.ends_with("-weights_manifest.json") ||
+                                             fs::exists(fs::path(it->path()).replace_extension(".bin")));
+        if (tfjs || ext == ".onnx" || ext == ".caffemodel" || ext == ".dat") {
             out.push_back(fs::relative(it->path(), dir).string());
         }
     }
@@ -102,7 +106,7 @@ int Run(const Options& o) {
         for (const auto& name : list) std::cout << "    " << name.get<std::string>() << '\n';
         any_model = any_model || !list.empty();
     }
-    if (!any_model) std::cout << "  none found: this build uses no CNN model yet\n";
+    if (!any_model) std::cout << "  none found: fetch them with scripts/fetch-models.sh\n";
     std::cout << "data folders:\n";
     for (const auto& d : data) {
         std::cout << fmt::format("  {} ({})\n", d["folder"].get<std::string>(),

@@ -15,14 +15,6 @@ fs::path ExecutableDir() {
     return ec ? fs::current_path() : exe.parent_path();
 }
 
-std::vector<fs::path> ModelSearchPath() {
-    std::vector<fs::path> out;
-    if (const char* env = std::getenv("PERCEPT_MODELS_DIR"); env && *env) out.emplace_back(env);
-    out.push_back(ExecutableDir().parent_path() / "share" / "percept" / "models");
-    out.push_back(fs::path(build::kSourceDir) / "models");
-    return out;
-}
-
 std::vector<fs::path> DataSearchPath() {
     std::vector<fs::path> out;
     if (const char* env = std::getenv("PERCEPT_TEST_DATA"); env && *env) out.emplace_back(env);

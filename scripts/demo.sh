@@ -6,6 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+bash scripts/fetch-models.sh
 bash scripts/build.sh
 ./build/bin/percept info
 ./build/bin/percept sim --scenario office-4cam --duration 5 --out out/office-4cam --overwrite
