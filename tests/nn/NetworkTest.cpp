@@ -75,7 +75,7 @@ TEST(TfjsImport, OutputsByNameWithOrWithoutSuffix) {
     EXPECT_EQ(a[0].shape, (std::vector<int>{1, 9, 7, 4}));
     EXPECT_EQ(a[0].data, b[0].data);
     EXPECT_ERROR_CONTAINS(net.Forward(input, {"nope"}), "no tensor named 'nope'");
-    EXPECT_ERROR_CONTAINS(net.Forward(SyntheticInput(20, 19, 3), {"head"}), "takes NHWC input");
+    EXPECT_ERROR_CONTAINS(net.Forward(SyntheticInput(21, 19, 4), {"head"}), "3 channels");
 }
 
 class BadModel : public ::testing::Test {

@@ -372,14 +372,13 @@ const std::vector<std::string>& Network::Nodes() const { return impl_->nodes; }
 std::vector<Tensor> Network::ForwardNchw(const Tensor& input, const std::vector<std::string>& names) {
     PERCEPT_ENSURE(input.shape.size() == 4 && input.shape[0] == 1,
                    "{}: the input must be one NCHW image, got shape {}", impl_->what, input.ShapeString());
+    // Height and width may differ from the model's (these models are fully convolutional);
+    // the channels may not.
     const auto& want = impl_->input_shape;
-    if (want.size() == 4) {
-        const int exp[3] = {want[3], want[1], want[2]};
-        for (int i = 0; i < 3; ++i)
-            PERCEPT_ENSURE(exp[i] < 0 || exp[i] == input.shape[1 + i],
-                           "{}: the model takes NHWC input {}x{}x{}x{}, got NCHW {}", impl_->what,
-                           want[0], want[1], want[2], want[3], input.ShapeString());
-    }
+    if (want.size() == 4)
+        PERCEPT_ENSURE(want[3] < 0 || want[3] == input.shape[1],
+                       "{}: the model takes NHWC input {}x{}x{}x{} ({} channels), got NCHW {}",
+                       impl_->what, want[0], want[1], want[2], want[3], want[3], input.ShapeString());
     std::vector<cv::String> layers;
     for (const auto& name : names) {
         const auto it = impl_->layer_of.find(SplitTensorName(name).first);

@@ -1,0 +1,3 @@
+percept_add_test(test_pose
+  SOURCES PoseNetTest.cpp
+  LIBS percept::pose percept::io)

@@ -1,0 +1,172 @@
+// PoseNet on real photos (the six sample photos of @vladmandic/face-api) and its decoder.
+#include "TestSupport.hpp"
+
+#include "percept/io/ImageIo.hpp"
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pose/PoseNet.hpp"
+
+#include <map>
+
+namespace percept::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+#define PERCEPT_REQUIRE_POSENET()                                                        \
+    if (nn::TryFindModelFile(nn::kPoseNetModel).empty() ||                               \
+        nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / "sample1.jpg").empty())    \
+    GTEST_SKIP() << "PoseNet or the sample photos not found: run scripts/fetch-models.sh"
+
+fs::path Sample(int i) {
+    return nn::FindModelFile(fs::path(nn::kSamplePhotosDir) / ("sample" + std::to_string(i) + ".jpg"));
+}
+
+TEST(PoseNet, CountsThePeopleInSixRealPhotos) {
+    PERCEPT_REQUIRE_POSENET();
+    pose::PoseNetEstimator est;
+    const int truth[6] = {3, 3, 3, 4, 5, 4};
+    for (int i = 1; i <= 6; ++i) {
+        const ColorImage img = io::ReadColor(Sample(i));
+        const auto people = est.Estimate(img);
+        std::cout << "sample" << i << ".jpg " << img.width() << "x" << img.height() << ": "
+                  << people.size() << " people (truth " << truth[i - 1] << "), scores";
+        for (const auto& p : people) std::cout << " " << p.score;
+        std::cout << "\n";
+        EXPECT_EQ(static_cast<int>(people.size()), truth[i - 1]) << "sample" << i;
+        for (const auto& p : people) {
+            EXPECT_GE(p.CountValid(), 5) << "sample" << i;
+            for (int j = 0; j < kNumCocoJoints; ++j)
+                if (p.joints[j].valid) {
+                    EXPECT_GE(p.joints[j].pixel.x(), -0.5);
+                    EXPECT_LE(p.joints[j].pixel.x(), img.width() - 0.5);
+                    EXPECT_GE(p.joints[j].pixel.y(), -0.5);
+                    EXPECT_LE(p.joints[j].pixel.y(), img.height() - 0.5);
+                }
+            // Upright people in group photos: eyes above shoulders, shoulders above hips.
+            auto above = [&](Joint a, Joint b) {
+                if (p[a].valid && p[b].valid) {
+                    EXPECT_LT(p[a].pixel.y(), p[b].pixel.y()) << "sample" << i;
+                }
+            };
+            above(Joint::kLeftEye, Joint::kLeftShoulder);
+            above(Joint::kRightEye, Joint::kRightShoulder);
+            above(Joint::kLeftShoulder, Joint::kLeftHip);
+            above(Joint::kRightShoulder, Joint::kRightHip);
+        }
+    }
+}
+
+// Synthetic heads: one person whose keypoints sit at known cells; the displacements point from
+// each parent to its child (and back), the offsets refine within the cell.
+pose::PoseNetOutputs SyntheticHeads(const std::vector<std::array<int, 2>>& people_cells, int size) {
+    constexpr int kEdges[16][2] = {{0, 1}, {1, 3}, {0, 2}, {2, 4}, {0, 5}, {5, 7}, {7, 9}, {5, 11},
+                                   {11, 13}, {13, 15}, {0, 6}, {6, 8}, {8, 10}, {6, 12}, {12, 14}, {14, 16}};
+    pose::PoseNetOutputs o;
+    o.output_stride = 16;
+    o.heatmap = nn::Tensor({1, size, size, 17});
+    std::fill(o.heatmap.data.begin(), o.heatmap.data.end(), -8.f);
+    o.offsets = nn::Tensor({1, size, size, 34});
+    o.fwd = nn::Tensor({1, size, size, 32});
+    o.bwd = nn::Tensor({1, size, size, 32});
+    auto at = [size](nn::Tensor& t, int y, int x, int c) -> float& {
+        return t.data[(static_cast<std::size_t>(y) * size + x) * t.shape[3] + c];
+    };
+    for (const auto& origin : people_cells) {
+        // Keypoint k of this person at cell (origin_y + k / 3, origin_x + k % 3), offset (+3, -2) px.
+        auto cell = [&](int k) { return std::array<int, 2>{origin[0] + k / 3, origin[1] + k % 3}; };
+        for (int k = 0; k < 17; ++k) {
+            const auto c = cell(k);
+            at(o.heatmap, c[0], c[1], k) = k == 0 ? 4.f : 1.f;
+            at(o.offsets, c[0], c[1], k) = 3.f;
+            at(o.offsets, c[0], c[1], k + 17) = -2.f;
+        }
+        for (int e = 0; e < 16; ++e) {
+            const auto p = cell(kEdges[e][0]), ch = cell(kEdges[e][1]);
+            at(o.fwd, p[0], p[1], e) = 16.f * (ch[0] - p[0]);
+            at(o.fwd, p[0], p[1], e + 16) = 16.f * (ch[1] - p[1]);
+            at(o.bwd, ch[0], ch[1], e) = 16.f * (p[0] - ch[0]);
+            at(o.bwd, ch[0], ch[1], e + 16) = 16.f * (p[1] - ch[1]);
+        }
+    }
+    return o;
+}
+
+TEST(PoseNetDecoder, FollowsDisplacementsAndOffsets) {
+    const auto heads = SyntheticHeads({{2, 2}, {2, 12}}, 25);
+    pose::PoseNetConfig cfg;
+    const auto poses = pose::DecodePoseNet(heads, cfg);
+    ASSERT_EQ(poses.size(), 2u);
+    for (const auto& p : poses) {
+        const int ox = p.joints[0].pixel.x() < 100 ? 2 : 12;
+        for (int k = 0; k < 17; ++k) {
+            EXPECT_TRUE(p.joints[k].valid) << k;
+            EXPECT_NEAR(p.joints[k].pixel.y(), 16.0 * (2 + k / 3) + 3.0, 1e-4) << k;
+            EXPECT_NEAR(p.joints[k].pixel.x(), 16.0 * (ox + k % 3) - 2.0, 1e-4) << k;
+        }
+        EXPECT_NEAR(p.score, (1 / (1 + std::exp(-4.0)) + 16 / (1 + std::exp(-1.0))) / 17, 1e-5);
+    }
+}
+
+TEST(PoseNetDecoder, DuplicateSeedsGiveOnePose) {
+    // Two adjacent strong cells for the nose of one person: the second seed lies within the NMS
+    // radius and is suppressed.
+    auto heads = SyntheticHeads({{2, 2}}, 25);
+    heads.heatmap.data[(2 * 25 + 3) * 17 + 0] = 3.9f;
+    heads.offsets.data[(2 * 25 + 3) * 34 + 17] = -15.f;  // lands 1 px from the first nose
+    heads.offsets.data[(2 * 25 + 3) * 34 + 0] = 3.f;
+    EXPECT_EQ(pose::DecodePoseNet(heads, {}).size(), 1u);
+}
+
+TEST(PoseNetDecoder, RejectsMismatchedHeads) {
+    auto heads = SyntheticHeads({{2, 2}}, 25);
+    heads.offsets = nn::Tensor({1, 25, 25, 17});
+    EXPECT_ERROR_CONTAINS(pose::DecodePoseNet(heads, {}), "offset head must be 1xHxWx34");
+    heads = SyntheticHeads({{2, 2}}, 25);
+    heads.fwd = nn::Tensor({1, 13, 13, 32});
+    EXPECT_ERROR_CONTAINS(pose::DecodePoseNet(heads, {}), "heads differ in size");
+}
+
+TEST(PoseNet, MissingOrTruncatedModelNamesTheFile) {
+    pose::PoseNetConfig cfg;
+    cfg.model = "no-such-dir/posenet.json";
+    EXPECT_ERROR_CONTAINS(pose::PoseNetEstimator{cfg}, "scripts/fetch-models.sh");
+    TempDir dir;
+    WriteText(dir / "posenet.json", "{\"format\": \"graph-model\", \"modelTopology\": {\"node\": [");
+    cfg.model = (dir / "posenet.json").string();
+    EXPECT_ERROR_CONTAINS(pose::PoseNetEstimator{cfg}, "posenet.json is not valid JSON");
+    cfg.model = pose::PoseNetConfig{}.model;
+    cfg.input_sizes = {384};
+    EXPECT_ERROR_CONTAINS(pose::PoseNetEstimator{cfg}, "16k + 1");
+}
+
+TEST(PoseNet, MultiScaleFindsTheSamePeople) {
+    PERCEPT_REQUIRE_POSENET();
+    pose::PoseNetConfig cfg;
+    cfg.input_sizes = {385, 513};
+    pose::PoseNetEstimator est(cfg);
+    const auto people = est.Estimate(io::ReadColor(Sample(1)));
+    EXPECT_EQ(people.size(), 3u);
+}
+
+// The margin around the documented threshold: the weakest true pose and the strongest pose
+// below it, over the six photos (printed; the counting test above is the check).
+TEST(PoseNet, ThresholdMargin) {
+    PERCEPT_REQUIRE_POSENET();
+    pose::PoseNetConfig cfg;
+    cfg.pose_score_threshold = 0.f;
+    pose::PoseNetEstimator est(cfg);
+    const int truth[6] = {3, 3, 3, 4, 5, 4};
+    float weakest_true = 1.f, strongest_false = 0.f;
+    for (int i = 1; i <= 6; ++i) {
+        const auto people = est.Estimate(io::ReadColor(Sample(i)));
+        ASSERT_GE(static_cast<int>(people.size()), truth[i - 1]);
+        weakest_true = std::min(weakest_true, people[truth[i - 1] - 1].score);
+        if (static_cast<int>(people.size()) > truth[i - 1])
+            strongest_false = std::max(strongest_false, people[truth[i - 1]].score);
+    }
+    std::cout << "weakest true pose " << weakest_true << ", strongest extra pose " << strongest_false << "\n";
+    EXPECT_GT(weakest_true, strongest_false);
+}
+
+}  // namespace
+}  // namespace percept::test
