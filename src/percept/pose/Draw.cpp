@@ -1,0 +1,37 @@
+#include "percept/pose/Draw.hpp"
+
+#include "percept/core/Error.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace percept::pose {
+
+void DrawSkeletons(ColorImage& rgb, const std::vector<Skeleton2D>& skeletons) {
+    PERCEPT_ENSURE(rgb.channels() == 3, "drawing needs an RGB image");
+    cv::Mat img(rgb.height(), rgb.width(), CV_8UC3, rgb.data());
+    static const cv::Scalar kColors[] = {{230, 25, 75}, {60, 180, 75}, {255, 225, 25}, {0, 130, 200},
+                                         {245, 130, 48}, {145, 30, 180}, {70, 240, 240}, {240, 50, 230}};
+    const int thick = std::max(2, static_cast<int>(std::lround(std::max(rgb.width(), rgb.height()) / 400.0)));
+    auto pt = [](const Joint2D& j) { return cv::Point(static_cast<int>(std::lround(j.pixel.x())),
+                                                      static_cast<int>(std::lround(j.pixel.y()))); };
+    for (std::size_t i = 0; i < skeletons.size(); ++i) {
+        const auto& s = skeletons[i];
+        const cv::Scalar color = kColors[i % std::size(kColors)];
+        for (const auto& [a, b] : Bones()) {
+            if (s[a].valid && s[b].valid) cv::line(img, pt(s[a]), pt(s[b]), color, thick, cv::LINE_AA);
+        }
+        for (const auto& j : s.joints)
+            if (j.valid) cv::circle(img, pt(j), thick + 2, color, cv::FILLED, cv::LINE_AA);
+        for (Joint head : {Joint::kNose, Joint::kChest, Joint::kLeftEye, Joint::kRightEye})
+            if (s[head].valid) {
+                cv::putText(img, cv::format("%zu: %.2f", i, s.score), pt(s[head]) + cv::Point(thick * 4, -thick * 4),
+                            cv::FONT_HERSHEY_SIMPLEX, thick * 0.4, color, std::max(1, thick / 2), cv::LINE_AA);
+                break;
+            }
+    }
+}
+
+}  // namespace percept::pose
