@@ -5,7 +5,8 @@ add_executable(percept
   SimCommand.cpp
   CloudCommand.cpp
   RecordCommand.cpp
+  PoseCommand.cpp
   Paths.cpp)
-target_link_libraries(percept PRIVATE percept::nn percept::sim percept::cloud percept::io percept::core CLI11::CLI11)
+target_link_libraries(percept PRIVATE percept::pose percept::nn percept::sim percept::cloud percept::io percept::core CLI11::CLI11)
 target_compile_options(percept PRIVATE ${PERCEPT_WARNINGS})
 set_target_properties(percept PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -18,5 +18,6 @@ void AddRecordingCommand(CLI::App& app, Runner& run);
 void AddSimCommand(CLI::App& app, Runner& run);
 void AddCloudCommand(CLI::App& app, Runner& run);
 void AddRecordCommand(CLI::App& app, Runner& run);
+void AddPoseCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     apps::AddSimCommand(app, run);
     apps::AddCloudCommand(app, run);
     apps::AddRecordCommand(app, run);
+    apps::AddPoseCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -1,6 +1,8 @@
 // The percept command as a user runs it: exit codes, one-line errors, help texts.
 #include "TestSupport.hpp"
 
+#include "percept/nn/ModelPath.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -35,7 +37,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_NE(r.out.find("info"), std::string::npos);
     EXPECT_NE(r.out.find("recording"), std::string::npos);
     for (const char* sub : {"info --help", "sim --help", "cloud --help", "record --help", "recording --help", "recording import --help",
-                            "recording inspect --help"}) {
+                            "recording inspect --help", "pose --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
@@ -194,6 +196,47 @@ TEST(Cli, RecordWithoutASensorFailsInOneLine) {
     EXPECT_TRUE(r.err.find("no device found") != std::string::npos ||
                 r.err.find("built without OpenNI2") != std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp / "rec"));  // nothing half-written
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Cli, PoseFindsThePeopleOfARealPhotoAndLiftsASimulatedFrame) {
+    test::TempDir tmp;
+    const Result usage = Percept("pose " + (tmp / "missing.jpg").string());
+    EXPECT_EQ(usage.code, 2);
+    test::WriteText(tmp / "broken.jpg", "not a jpeg");
+    const Result openpose = Percept("pose --estimator openpose " + (tmp / "broken.jpg").string());
+    EXPECT_EQ(openpose.code, 2);
+    EXPECT_NE(openpose.err.find("needs --model"), std::string::npos) << openpose.err;
+    const Result nodepthk = Percept("pose --depth " + (tmp / "broken.jpg").string() + " " + (tmp / "broken.jpg").string());
+    EXPECT_EQ(nodepthk.code, 2);
+    EXPECT_NE(nodepthk.err.find("--depth needs --intrinsics"), std::string::npos) << nodepthk.err;
+
+    const auto photo = nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample4.jpg");
+    if (photo.empty() || nn::TryFindModelFile(nn::kPoseNetModel).empty())
+        GTEST_SKIP() << "PoseNet or the sample photos not found: run scripts/fetch-models.sh";
+    const Result broken = Percept("pose --out " + tmp.path().string() + " " + (tmp / "broken.jpg").string());
+    EXPECT_EQ(broken.code, 1);
+    EXPECT_EQ(Lines(broken.err), 1) << broken.err;
+    EXPECT_NE(broken.err.find("broken.jpg"), std::string::npos) << broken.err;
+
+    const Result r = Percept("pose --out " + (tmp / "drawn").string() + " " + photo.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("sample4.jpg: 4 people"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(tmp / "drawn" / "sample4-pose.png"));
+
+    // A simulated Kinect v2 frame: the people PoseNet finds get 3D joints from the depth.
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario office-4cam --duration 0.7 --quiet --out " + rec).code, 0);
+    test::WriteText(tmp / "k.yaml", "width: 512\nheight: 424\nfx: 365.5\nfy: 365.5\ncx: 255.5\ncy: 211.5\n");
+    const Result lifted = Percept("pose --no-draw --json --depth " + rec + "/cam0/depth/000019.png --intrinsics " +
+                                  (tmp / "k.yaml").string() + " " + rec + "/cam0/color/000019.jpg");
+    ASSERT_EQ(lifted.code, 0) << lifted.err;
+    EXPECT_NE(lifted.out.find("\"xyz_m\""), std::string::npos) << lifted.out;
 }
 
 }  // namespace
