@@ -17,3 +17,7 @@ if(PCL_FOUND AND OpenCV_rgbd_FOUND)
 else()
   message(STATUS "percept: bench_cloud needs PCL and OpenCV's rgbd module")
 endif()
+
+add_executable(bench_pose pose/PoseBench.cpp)
+target_link_libraries(bench_pose PRIVATE percept::pose percept::io benchmark::benchmark)
+target_compile_options(bench_pose PRIVATE ${PERCEPT_WARNINGS})

@@ -1,0 +1,96 @@
+// PoseNet 385x385 on OpenCV DNN: forward pass, decoding, and end to end (resize, normalize,
+// forward, decode) on a real photo; lifting. The TF.js reference (pure-JS CPU backend) runs in
+// the same job from bench/pose/run.sh, which prints both.
+#include "percept/io/ImageIo.hpp"
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pose/Lifting.hpp"
+#include "percept/pose/PoseNet.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <iostream>
+#include <memory>
+#include <random>
+
+namespace {
+
+using namespace percept;
+
+bool Available() {
+    return !nn::TryFindModelFile(nn::kPoseNetModel).empty() &&
+           !nn::TryFindModelFile(std::string(nn::kSamplePhotosDir) + "/sample1.jpg").empty();
+}
+
+const ColorImage& Photo() {
+    static const ColorImage img = io::ReadColor(nn::FindModelFile(std::string(nn::kSamplePhotosDir) + "/sample1.jpg"));
+    return img;
+}
+
+pose::PoseNetEstimator& Estimator(int threads) {
+    static std::unique_ptr<pose::PoseNetEstimator> est;
+    static int current = -1;
+    if (!est || current != threads) {
+        pose::PoseNetConfig c;
+        c.threads = threads;
+        est = std::make_unique<pose::PoseNetEstimator>(c);
+        current = threads;
+    }
+    return *est;
+}
+
+void BM_PoseNetForward(benchmark::State& state) {
+    if (!Available()) return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
+    auto& est = Estimator(static_cast<int>(state.range(0)));
+    est.Forward(Photo(), 385);  // warm up
+    for (auto _ : state) benchmark::DoNotOptimize(est.Forward(Photo(), 385));
+}
+BENCHMARK(BM_PoseNetForward)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PoseNetDecode(benchmark::State& state) {
+    if (!Available()) return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
+    auto& est = Estimator(2);
+    const auto heads = est.Forward(Photo(), 385);
+    std::size_t people = 0;
+    for (auto _ : state) {
+        auto p = pose::DecodePoseNet(heads, est.config());
+        people = p.size();
+        benchmark::DoNotOptimize(p);
+    }
+    state.counters["poses"] = static_cast<double>(people);
+}
+BENCHMARK(BM_PoseNetDecode)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_PoseNetEndToEnd(benchmark::State& state) {
+    if (!Available()) return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
+    auto& est = Estimator(static_cast<int>(state.range(0)));
+    est.Estimate(Photo());
+    std::size_t people = 0;
+    for (auto _ : state) {
+        auto p = est.Estimate(Photo());
+        people = p.size();
+        benchmark::DoNotOptimize(p);
+    }
+    state.counters["people"] = static_cast<double>(people);
+    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PoseNetEndToEnd)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Five people of 17 joints lifted from a noisy 512x424 depth image (the per-frame cost of
+// Eqs. 4.2-4.4 with epsilon = 4 px).
+void BM_LiftFivePeople(benchmark::State& state) {
+    const Intrinsics K(512, 424, 365.5, 365.5, 255.5, 211.5);
+    DepthImage depth(512, 424);
+    std::mt19937 rng(1);
+    std::uniform_int_distribution<int> d(1800, 2200);
+    for (std::size_t i = 0; i < depth.size(); ++i) depth.data()[i] = static_cast<std::uint16_t>(d(rng));
+    std::vector<Skeleton2D> people(5);
+    std::uniform_real_distribution<double> u(10, 400);
+    for (auto& p : people)
+        for (int j = 0; j < kNumCocoJoints; ++j) p.joints[j] = {Eigen::Vector2d(u(rng), u(rng)), 0.9f, true};
+    for (auto _ : state) benchmark::DoNotOptimize(pose::LiftSkeletons(people, depth.View(), K));
+}
+BENCHMARK(BM_LiftFivePeople)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
