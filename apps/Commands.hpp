@@ -19,5 +19,8 @@ void AddSimCommand(CLI::App& app, Runner& run);
 void AddCloudCommand(CLI::App& app, Runner& run);
 void AddRecordCommand(CLI::App& app, Runner& run);
 void AddPoseCommand(CLI::App& app, Runner& run);
+void AddEvalCommand(CLI::App& app, Runner& run);
+void AddDemoCommand(CLI::App& app, Runner& run);
+void AddRunCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

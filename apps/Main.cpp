@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     apps::AddCloudCommand(app, run);
     apps::AddRecordCommand(app, run);
     apps::AddPoseCommand(app, run);
+    apps::AddEvalCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -1,6 +1,7 @@
 #include "Paths.hpp"
 
 #include "percept/core/BuildInfo.hpp"
+#include "percept/core/Error.hpp"
 
 #include <cstdlib>
 #include <system_error>
@@ -20,6 +21,23 @@ std::vector<fs::path> DataSearchPath() {
     if (const char* env = std::getenv("PERCEPT_TEST_DATA"); env && *env) out.emplace_back(env);
     out.push_back(fs::path(build::kSourceDir).parent_path() / "shared" / "data");
     return out;
+}
+
+std::vector<fs::path> ScenarioDirs() {
+    std::vector<fs::path> dirs;
+    if (const char* env = std::getenv("PERCEPT_SCENARIOS_DIR"); env && *env) dirs.emplace_back(env);
+    dirs.push_back(ExecutableDir().parent_path() / "share" / "percept" / "scenarios");
+    dirs.push_back(fs::path(build::kSourceDir) / "config" / "scenarios");
+    return dirs;
+}
+
+fs::path FindScenario(const std::string& name) {
+    if (fs::is_regular_file(name)) return name;
+    for (const fs::path& d : ScenarioDirs()) {
+        if (fs::is_regular_file(d / (name + ".yaml"))) return d / (name + ".yaml");
+    }
+    PERCEPT_THROW("no scenario '{}' (not a file, and not in the scenario folders; see percept sim --list)",
+                  name);
 }
 
 }  // namespace percept::apps

@@ -27,23 +27,6 @@ struct Options {
     int threads = 0;
 };
 
-std::vector<fs::path> ScenarioDirs() {
-    std::vector<fs::path> dirs;
-    if (const char* env = std::getenv("PERCEPT_SCENARIOS_DIR"); env && *env) dirs.emplace_back(env);
-    dirs.push_back(ExecutableDir().parent_path() / "share" / "percept" / "scenarios");
-    dirs.push_back(fs::path(build::kSourceDir) / "config" / "scenarios");
-    return dirs;
-}
-
-fs::path FindScenario(const std::string& name) {
-    if (fs::is_regular_file(name)) return name;
-    for (const fs::path& d : ScenarioDirs()) {
-        if (fs::is_regular_file(d / (name + ".yaml"))) return d / (name + ".yaml");
-    }
-    PERCEPT_THROW("no scenario '{}' (not a file, and not in the scenario folders; see percept sim --list)",
-                  name);
-}
-
 int List() {
     std::vector<fs::path> files;
     for (const fs::path& d : ScenarioDirs()) {

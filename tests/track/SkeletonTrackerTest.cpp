@@ -121,14 +121,19 @@ TEST(SkeletonTracker, BadInputIsCountedNotApplied) {
     out.camera_id = "a";
     out.stamp_ns = 1'000'000'000;
     Skeleton3D s;
-    s[Joint::kChest].position = {1, 1, 1};
-    s[Joint::kChest].valid = true;
+    for (int j = 0; j < kNumJoints; ++j) {
+        s.joints[static_cast<std::size_t>(j)].position = {1, 1, 1.0 + 0.05 * j};
+        s.joints[static_cast<std::size_t>(j)].valid = true;
+    }
     s[Joint::kNose].position = {NAN, 0, 0};
-    s[Joint::kNose].valid = true;
-    out.skeletons = {s, Skeleton3D{}};  // the second has no valid joint
+    Skeleton3D few;  // too few joints to start a track, 2 m away
+    few[Joint::kChest].position = {3, 3, 1};
+    few[Joint::kChest].valid = true;
+    out.skeletons = {s, Skeleton3D{}, few};  // the second has no valid joint
     tracker.Process(out);
     EXPECT_EQ(tracker.stats().invalid_joints, 1u);
     EXPECT_EQ(tracker.stats().empty_skeletons, 1u);
+    EXPECT_EQ(tracker.stats().not_started, 1u);
     EXPECT_EQ(tracker.size(), 1u);
     out.stamp_ns = 500'000'000;  // older than what was processed
     tracker.Process(out);

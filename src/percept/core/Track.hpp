@@ -30,6 +30,9 @@ struct NodeOutput {
     Isometry3d T_world_cam = Isometry3d::Identity();  ///< camera pose at stamp_ns
     std::vector<PersonDetection> detections;
     std::vector<Skeleton3D> skeletons;  ///< in the camera frame
+    /// From cameras without depth: 2D skeletons (pixels) that the master triangulates with
+    /// other views.
+    std::vector<Skeleton2D> skeletons_2d;
 };
 
 /// A person tracked by the master, in the world frame.

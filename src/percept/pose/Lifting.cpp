@@ -75,6 +75,7 @@ Skeleton3D Lift(const Skeleton2D& sk, ImageView<const T> depth, const Intrinsics
         const double z = d->depth_m;
         const Eigen::Vector2d n = K.Normalize(in.pixel);
         o.position = {n.x() * z, n.y() * z, z};
+        o.position += c.surface_offset_m[static_cast<std::size_t>(j)] * o.position.normalized();
         // Σ = J diag(σu², σv², σz²) Jᵀ with J = ∂(X, Y, Z)/∂(u, v, z).
         const double score = std::clamp(double(in.score), 0.05, 1.0);
         const double su = c.pixel_sigma_px / score;
@@ -90,6 +91,18 @@ Skeleton3D Lift(const Skeleton2D& sk, ImageView<const T> depth, const Intrinsics
         o.covariance = J * var.asDiagonal() * J.transpose();
         o.confidence = in.score;
         o.valid = true;
+    }
+    if (c.max_depth_from_median_m > 0) {
+        std::array<double, kNumJoints> zs{};
+        int n = 0;
+        for (const auto& jt : out.joints)
+            if (jt.valid) zs[static_cast<std::size_t>(n++)] = jt.position.z();
+        if (n >= 3) {
+            std::nth_element(zs.begin(), zs.begin() + n / 2, zs.begin() + n);
+            const double median = zs[static_cast<std::size_t>(n / 2)];
+            for (auto& jt : out.joints)
+                if (jt.valid && std::abs(jt.position.z() - median) > c.max_depth_from_median_m) jt.valid = false;
+        }
     }
     // The chest comes from the 2D chest when the shoulders were lifted; recompute it in 3D so it
     // is the midpoint of the lifted shoulders (their depths are better than the chest pixel's).

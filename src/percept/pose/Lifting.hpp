@@ -8,6 +8,7 @@
 #include "percept/core/Intrinsics.hpp"
 #include "percept/core/Skeleton.hpp"
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -35,6 +36,20 @@ struct LiftConfig {
     bool prefer_near = true;
     double edge_gap_m = 0.15;
     double near_fraction = 0.2;
+    /// The camera sees the skin; the joint centre lies behind it, about a limb radius further
+    /// along the ray (anthropometric radii: upper arm 4-5 cm, thigh 7-8 cm). Each lifted joint
+    /// is pushed this far along its viewing ray. Face keypoints (nose, eyes, ears) are on the
+    /// surface. Set all to 0 for the plain Eq. 4.4.
+    std::array<double, kNumJoints> surface_offset_m = {
+        0.0, 0.0, 0.0, 0.0, 0.0,     // nose, eyes, ears
+        0.05, 0.05, 0.04, 0.04,      // shoulders, elbows
+        0.03, 0.03, 0.08, 0.08,      // wrists, hips
+        0.05, 0.05, 0.04, 0.04,      // knees, ankles
+        0.0};                        // chest (derived from the shoulders)
+    /// A joint whose depth differs from the median depth of the skeleton's joints by more than
+    /// this is dropped: a 2D joint that landed on something in front of or behind the person
+    /// (an occluded joint guessed by the CNN, a hand over a table). 0 disables the check.
+    double max_depth_from_median_m = 0.8;
 };
 
 /// The median depth (metres) of the valid pixels within radius_px of `pixel`, and how many

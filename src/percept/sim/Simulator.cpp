@@ -338,6 +338,12 @@ std::optional<SimFrame> Simulator::Next() {
     return Render(e.camera, e.index, e.t);
 }
 
+std::optional<Simulator::Capture> Simulator::NextCapture() {
+    if (next_event_ >= events_.size()) return std::nullopt;
+    const Event& e = events_[next_event_++];
+    return Capture{e.t, e.camera, e.index};
+}
+
 GroundTruthFrame Simulator::TruthAt(double t) const {
     GroundTruthFrame g;
     g.stamp_ns = ToStamp(t);

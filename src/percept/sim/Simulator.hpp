@@ -49,6 +49,15 @@ public:
 
     /// The next frame in true capture order, or nullopt at the end.
     std::optional<SimFrame> Next();
+    /// One capture of the run: which camera, which frame, when (seconds of simulation time).
+    struct Capture {
+        double t_s;
+        std::size_t camera;
+        std::int64_t index;
+    };
+    /// The next capture without rendering it (render it with RenderInto, on any thread), or
+    /// nullopt at the end. Shares the position of Next().
+    std::optional<Capture> NextCapture();
     void Rewind() { next_event_ = 0; }
 
     /// Everyone in the scene at true time t (seconds from the start), world frame.

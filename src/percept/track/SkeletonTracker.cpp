@@ -2,6 +2,8 @@
 
 #include "percept/track/Hungarian.hpp"
 
+#include "percept/core/Error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -58,42 +60,96 @@ SkeletonTracker::SkeletonTracker(const SkeletonTrackerConfig& config) : config_(
 Eigen::Matrix3d SkeletonTracker::JointCovariance(const Joint3D& j) const {
     const Eigen::Matrix3d& c = j.covariance;
     const bool usable = c.allFinite() && c.diagonal().minCoeff() > 1e-8;
-    const double s = config_.default_joint_sigma_m;
-    return usable ? c : Eigen::Matrix3d(s * s * Eigen::Matrix3d::Identity());
+    const double s = config_.default_joint_sigma_m, f = config_.min_measurement_sigma_m;
+    return (usable ? c : Eigen::Matrix3d(s * s * Eigen::Matrix3d::Identity())) + f * f * Eigen::Matrix3d::Identity();
 }
 
-void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t) {
+int SkeletonTracker::CameraIndex(const std::string& id) {
+    const auto it = cameras_.find(id);
+    if (it != cameras_.end()) return it->second;
+    const int index = static_cast<int>(cameras_.size());
+    cameras_.emplace(id, index);
+    return index;
+}
+
+void SkeletonTracker::Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const {
+    if (js.mafs.empty() && !config_.maf_windows.empty())
+        for (std::size_t k : config_.maf_windows) js.mafs.emplace_back(k);
+    for (auto& m : js.mafs) m.Update(z);
+    if (!config_.keep_view_samples) return;
+    for (auto& v : js.views)
+        if (v.camera == camera) {
+            v.t = t;
+            v.p = z;
+            return;
+        }
+    js.views.push_back({camera, t, z});
+}
+
+void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera) {
     const double cs = config_.default_joint_sigma_m;
     TrackState track{next_id_++, KalmanFilter(centroid, cs * cs * Eigen::Matrix3d::Identity(), config_.centroid_motion),
-                     {}, t, t, t, 1, config_.confirm_hits <= 1};
+                     {}, t, t, t, 1, false, centroid};
     for (int j = 0; j < kNumJoints; ++j) {
         if (!s.joints[j].valid) continue;
         track.joints[j].filter.emplace(s.joints[j].position, JointCovariance(s.joints[j]), config_.joint_filter);
         track.joints[j].last_ns = t;
+        Measure(track.joints[j], s.joints[j].position, t, camera);
     }
+    if (config_.confirm_hits <= 1) Confirm(track, t);
     tracks_.push_back(std::move(track));
     ++stats_.tracks_created;
 }
 
-void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t) {
+void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t,
+                                  int camera) {
     const double cs = config_.default_joint_sigma_m;
     track.centroid.Update(centroid, cs * cs * Eigen::Matrix3d::Identity());
+    track.last_seen = track.centroid.position();
     for (int j = 0; j < kNumJoints; ++j) {
         JointState& js = track.joints[j];
         if (!s.joints[j].valid) continue;  // missing joints keep their prediction
         const Eigen::Matrix3d R = JointCovariance(s.joints[j]);
+        const Eigen::Vector3d& z = s.joints[j].position;
         if (!js.filter) {
-            js.filter.emplace(s.joints[j].position, R, config_.joint_filter);
+            js.filter.emplace(z, R, config_.joint_filter);
         } else {
             js.filter->Predict(ToSeconds(t - js.last_ns));
-            js.filter->Update(s.joints[j].position, R);
+            js.last_ns = t;
+            if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
+                ++stats_.rejected_joints;
+                if (++js.rejected < config_.reinit_after_rejections) continue;
+                js.filter.emplace(z, R, config_.joint_filter);  // the filter lost the joint: restart
+                js.mafs.clear();
+                js.views.clear();
+                ++stats_.reinitialized_joints;
+            } else {
+                js.filter->Update(z, R);
+            }
         }
+        js.rejected = 0;
         js.last_ns = t;
+        Measure(js, z, t, camera);
     }
     track.last_ns = t;
     track.filter_ns = t;
     ++track.hits;
-    if (track.hits >= config_.confirm_hits) track.confirmed = true;
+    if (!track.confirmed && track.hits >= config_.confirm_hits) Confirm(track, t);
+}
+
+void SkeletonTracker::Confirm(TrackState& track, Stamp t) {
+    track.confirmed = true;
+    auto best = lost_.end();
+    double best_d = config_.reacquire_distance_m;
+    for (auto it = lost_.begin(); it != lost_.end(); ++it) {
+        if (ToSeconds(t - it->lost_ns) > config_.reacquire_timeout_s) continue;
+        const double d = (it->position - track.centroid.position()).head<2>().norm();
+        if (d <= best_d) best_d = d, best = it;
+    }
+    if (best == lost_.end()) return;
+    track.id = best->id;
+    lost_.erase(best);
+    ++stats_.tracks_reacquired;
 }
 
 void SkeletonTracker::Process(const NodeOutput& out) {
@@ -105,6 +161,7 @@ void SkeletonTracker::Process(const NodeOutput& out) {
     }
     any_ = true;
     newest_ns_ = t;
+    const int camera = CameraIndex(out.camera_id);
 
     // Skeletons to the world frame, with their centroids; unusable joints dropped.
     std::vector<Skeleton3D> skeletons;
@@ -139,8 +196,8 @@ void SkeletonTracker::Process(const NodeOutput& out) {
     // filters predicted to now: a camera that sees only the legs compares legs with legs),
     // under the track's centroid covariance. The track's chest estimate is that mean moved by
     // the track's own chest-to-mean offset.
-    const double cs = config_.default_joint_sigma_m;
-    const Eigen::Matrix3d R = cs * cs * Eigen::Matrix3d::Identity();
+    const double as = config_.association_sigma_m;
+    const Eigen::Matrix3d R = as * as * Eigen::Matrix3d::Identity();
     const double inf = std::numeric_limits<double>::infinity();
     Eigen::MatrixXd cost(static_cast<Eigen::Index>(skeletons.size()), static_cast<Eigen::Index>(tracks_.size()));
     std::vector<std::vector<Eigen::Vector3d>> chest_estimate(skeletons.size(), std::vector<Eigen::Vector3d>(tracks_.size()));
@@ -151,15 +208,19 @@ void SkeletonTracker::Process(const NodeOutput& out) {
         std::array<Eigen::Vector3d, kNumJoints> predicted;
         for (int j = 0; j < kNumJoints; ++j) {
             const JointState& js = tr.joints[j];
-            if (js.filter) predicted[j] = js.filter->position() + js.filter->velocity() * ToSeconds(t - js.last_ns);
+            if (js.filter)
+                predicted[j] = js.filter->position() +
+                               js.filter->velocity() * std::min(ToSeconds(t - js.last_ns), config_.joint_report_timeout_s);
         }
         for (std::size_t i = 0; i < skeletons.size(); ++i) {
-            Eigen::Vector3d det = Eigen::Vector3d::Zero(), trk = Eigen::Vector3d::Zero();
+            // The residual between skeleton and track: the per-axis median over the joints
+            // both have of (measured − predicted), so one wrong joint cannot pull it away.
+            std::array<double, kNumJoints> rx{}, ry{}, rz{};
             int n = 0;
             for (int j = 0; j < kNumJoints; ++j) {
                 if (!skeletons[i].joints[j].valid || !tr.joints[j].filter) continue;
-                det += skeletons[i].joints[j].position;
-                trk += predicted[j];
+                const Eigen::Vector3d d = skeletons[i].joints[j].position - predicted[j];
+                rx[n] = d.x(), ry[n] = d.y(), rz[n] = d.z();
                 ++n;
             }
             const auto row = static_cast<Eigen::Index>(i), col = static_cast<Eigen::Index>(k);
@@ -167,31 +228,109 @@ void SkeletonTracker::Process(const NodeOutput& out) {
                 cost(row, col) = inf;
                 continue;
             }
-            det /= n;
-            trk /= n;
-            const Eigen::Vector3d r = det - trk;
+            auto median = [n](std::array<double, kNumJoints>& v) {
+                std::sort(v.begin(), v.begin() + n);
+                return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+            };
+            const Eigen::Vector3d r(median(rx), median(ry), median(rz));
             cost(row, col) = r.dot(S_inv * r);
-            chest_estimate[i][k] = det + (chest - trk);
+            // The centroid measurement must be absolute (the centroid filter chased its own
+            // prediction when it was measured as "prediction + residual"): the skeleton's chest
+            // when it has one, else the track's chest joint moved by the residual.
+            const Joint3D& sc = skeletons[i][Joint::kChest];
+            const bool track_chest = tr.joints[Index(Joint::kChest)].filter.has_value();
+            chest_estimate[i][k] = sc.valid ? sc.position : (track_chest ? predicted[Index(Joint::kChest)] : chest) + r;
         }
     }
     std::vector<bool> matched(skeletons.size(), false);
     for (const auto& [i, k] : AssignWithGate(cost, config_.gate_chi2)) {
-        UpdateTrack(tracks_[k], skeletons[i], chest_estimate[i][k], t);
+        UpdateTrack(tracks_[k], skeletons[i], chest_estimate[i][k], t, camera);
         matched[i] = true;
     }
     // Remove tracks unseen for too long (before starting new ones from this input).
-    const auto old = std::remove_if(tracks_.begin(), tracks_.end(), [&](const TrackState& tr) {
+    // (stable_partition, not remove_if: the timed-out tracks must stay intact to be remembered)
+    const auto old = std::stable_partition(tracks_.begin(), tracks_.end(), [&](const TrackState& tr) {
         const double unseen = ToSeconds(t - tr.last_ns);
-        return unseen > (tr.confirmed ? config_.timeout_s : config_.tentative_timeout_s);
+        return unseen <= (tr.confirmed ? config_.timeout_s : config_.tentative_timeout_s);
     });
+    for (auto it = old; it != tracks_.end(); ++it) {
+        if (it->confirmed && config_.reacquire_timeout_s > 0) lost_.push_back({it->id, it->last_seen, t});
+    }
     stats_.tracks_removed += static_cast<std::size_t>(tracks_.end() - old);
     tracks_.erase(old, tracks_.end());
+    lost_.erase(std::remove_if(lost_.begin(), lost_.end(),
+                               [&](const LostTrack& l) { return ToSeconds(t - l.lost_ns) > config_.reacquire_timeout_s; }),
+                lost_.end());
+    MergeDuplicates(t);
     for (std::size_t i = 0; i < skeletons.size(); ++i) {
-        if (!matched[i]) Start(skeletons[i], centroids[i], t);
+        if (!matched[i]) {
+            if (skeletons[i].CountValid() < config_.min_joints_to_start) {
+                ++stats_.not_started;
+                continue;
+            }
+            bool crowded = false;
+            for (const TrackState& tr : tracks_)
+                if ((tr.centroid.position() - centroids[i]).head<2>().norm() < config_.new_track_min_distance_m) crowded = true;
+            if (crowded) {
+                ++stats_.not_started;
+                continue;
+            }
+            Start(skeletons[i], centroids[i], t, camera);
+        }
     }
 }
 
-std::vector<Track> SkeletonTracker::Tracks() const {
+void SkeletonTracker::MergeDuplicates(Stamp t) {
+    if (config_.merge_distance_m <= 0) return;
+    for (std::size_t a = 0; a < tracks_.size(); ++a) {
+        for (std::size_t b = a + 1; b < tracks_.size(); ++b) {
+            std::array<double, kNumJoints> d{};
+            int n = 0;
+            const double horizon = config_.joint_report_timeout_s;
+            for (int j = 0; j < kNumJoints; ++j) {
+                const JointState& ja = tracks_[a].joints[j];
+                const JointState& jb = tracks_[b].joints[j];
+                if (!ja.filter || !jb.filter) continue;
+                const double da = ToSeconds(t - ja.last_ns), db = ToSeconds(t - jb.last_ns);
+                if (da > horizon || db > horizon) continue;  // compare joints both measured lately
+                const Eigen::Vector3d pa = ja.filter->position() + ja.filter->velocity() * da;
+                const Eigen::Vector3d pb = jb.filter->position() + jb.filter->velocity() * db;
+                d[static_cast<std::size_t>(n++)] = (pa - pb).norm();
+            }
+            if (n < 4) continue;
+            std::nth_element(d.begin(), d.begin() + n / 2, d.begin() + n);
+            if (d[static_cast<std::size_t>(n / 2)] > config_.merge_distance_m) continue;
+            // Keep the confirmed, else the older track (the identity the user has seen); it takes the
+            // younger's joints it lacks.
+            const bool a_first = tracks_[a].confirmed != tracks_[b].confirmed ? tracks_[a].confirmed
+                                                                              : tracks_[a].first_ns <= tracks_[b].first_ns;
+            const std::size_t keep = a_first ? a : b;
+            const std::size_t drop = keep == a ? b : a;
+            for (int j = 0; j < kNumJoints; ++j)
+                if (!tracks_[keep].joints[j].filter && tracks_[drop].joints[j].filter)
+                    tracks_[keep].joints[j] = tracks_[drop].joints[j];
+            tracks_[keep].hits += tracks_[drop].hits;
+            tracks_[keep].confirmed = tracks_[keep].confirmed || tracks_[drop].confirmed;
+            tracks_[keep].last_ns = std::max(tracks_[keep].last_ns, tracks_[drop].last_ns);
+            tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(drop));
+            ++stats_.tracks_merged;
+            ++stats_.tracks_removed;
+            return MergeDuplicates(t);  // indices changed: start over (few tracks)
+        }
+    }
+}
+
+std::vector<Track> SkeletonTracker::Tracks(const TrackOutputOptions& options) const {
+    std::size_t maf = 0;
+    if (options.joints == JointOutput::kMovingAverage) {
+        const auto it = std::find(config_.maf_windows.begin(), config_.maf_windows.end(), options.maf_window);
+        PERCEPT_ENSURE(it != config_.maf_windows.end(), "MAF_{} is not kept by this tracker (maf_windows)",
+                       options.maf_window);
+        maf = static_cast<std::size_t>(it - config_.maf_windows.begin());
+    }
+    PERCEPT_ENSURE(options.joints != JointOutput::kViewAverage || config_.keep_view_samples,
+                   "view averages are not kept by this tracker (keep_view_samples)");
+    const Stamp view_from = newest_ns_ - static_cast<Stamp>(options.view_window_s * 1e9);
     std::vector<Track> out;
     for (const TrackState& tr : tracks_) {
         if (!tr.confirmed) continue;
@@ -203,14 +342,30 @@ std::vector<Track> SkeletonTracker::Tracks() const {
         Skeleton3D s;
         for (int j = 0; j < kNumJoints; ++j) {
             const JointState& js = tr.joints[j];
-            if (!js.filter) continue;
-            UnscentedKalmanFilter f = *js.filter;
-            f.Predict(ToSeconds(newest_ns_ - js.last_ns));  // every joint at the same instant
-            s.joints[j].position = f.position();
-            s.joints[j].covariance = f.covariance().topLeftCorner<3, 3>();
-            s.joints[j].valid = true;
-            s.joints[j].confidence = 1.0f;
+            if (!js.filter || ToSeconds(newest_ns_ - js.last_ns) > config_.joint_report_timeout_s) continue;
+            Joint3D& o = s.joints[j];
+            if (options.joints == JointOutput::kUkf) {
+                UnscentedKalmanFilter f = *js.filter;
+                f.Predict(ToSeconds(newest_ns_ - js.last_ns));  // every joint at the same instant
+                o.position = f.position();
+                o.covariance = f.covariance().topLeftCorner<3, 3>();
+            } else if (options.joints == JointOutput::kMovingAverage) {
+                if (js.mafs.size() <= maf || js.mafs[maf].size() == 0) continue;
+                o.position = js.mafs[maf].position();
+                o.covariance = js.filter->covariance().topLeftCorner<3, 3>();
+            } else {
+                Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+                int n = 0;
+                for (const auto& v : js.views)
+                    if (v.t >= view_from) sum += v.p, ++n;
+                if (n == 0) continue;
+                o.position = sum / n;
+                o.covariance = js.filter->covariance().topLeftCorner<3, 3>();
+            }
+            o.valid = true;
+            o.confidence = 1.0f;
         }
+        if (s.CountValid() < config_.min_reported_joints) continue;  // coasting, nothing current to show
         const Eigen::Vector3d c = tr.centroid.position();
         t.position = Eigen::Vector3d(c.x(), c.y(), 0.0);
         t.skeleton = s;

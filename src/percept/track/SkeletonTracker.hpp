@@ -33,8 +33,62 @@ struct SkeletonTrackerConfig {
     double timeout_s = 1.0;          ///< a confirmed track unseen this long is removed
     double tentative_timeout_s = 0.3;  ///< likewise for a tentative one
     double default_joint_sigma_m = 0.03;  ///< when a joint comes without a usable covariance
+    /// The spread of a skeleton's centroid residual against a track (single-view lifting
+    /// errors, a different side of the body seen by each camera): the association's R.
+    double association_sigma_m = 0.08;
+    /// A skeleton with fewer joints may update a track but not start one (partial views at the
+    /// image border or behind furniture made phantom tracks).
+    int min_joints_to_start = 8;
+    /// Nor may it start one within this horizontal distance of an existing track's centroid: a
+    /// camera whose view of a person is blocked by something in front (a table, a chair back)
+    /// lifts the person onto the occluder, consistently, beside the true track.
+    double new_track_min_distance_m = 0.5;
+    /// Two tracks whose joints lie this close (median over shared joints) are one person seen
+    /// twice: the younger is merged into the older.
+    double merge_distance_m = 0.2;
+    /// A joint unmeasured for longer is not reported (its constant-velocity prediction would run
+    /// away); it stays in the filter and comes back with the next measurement.
+    double joint_report_timeout_s = 0.3;
+    /// A confirmed track with fewer current joints is kept but not reported (it coasts).
+    int min_reported_joints = 4;
+    /// Added (as sigma², isotropic) to every joint's measurement covariance: what the node's
+    /// covariance leaves out (the surface-to-joint offset, 2D estimator bias).
+    double min_measurement_sigma_m = 0.02;
+    /// A joint measurement farther than this (squared Mahalanobis, 3 dof; 16.27 is p = 0.999)
+    /// from its filter's prediction is an outlier (a left/right swap, a joint on the
+    /// background) and is not applied...
+    double joint_gate_chi2 = 16.27;
+    /// ... unless this many come in a row: then the filter restarts from the measurement.
+    int reinit_after_rejections = 5;
+    /// A confirmed track that times out is remembered this long (its id and where it was
+    /// last seen, a few bytes each; 0 turns this off) ...
+    double reacquire_timeout_s = 10.0;
+    /// ... and a new track confirmed within this horizontal distance of where it was lost takes
+    /// its id back: a person who steps out of every view (through a door, behind a wall) keeps
+    /// the identity when coming back the same way. Without appearance (face re-id) a different
+    /// person entering there within the timeout would take it too.
+    double reacquire_distance_m = 1.0;
     MotionModelConfig centroid_motion{2.0, 1.0};
     UkfConfig joint_filter{{8.0, 1.0}, 1.0, 2.0, 0.0};  ///< limbs accelerate more than the body
+    /// Baselines kept beside the UKF, with the very same association (for evaluation):
+    /// moving averages of the last k measurements of each joint (MAF_k, the seed's baselines),
+    /// and the latest measurement of each joint from each camera (the per-frame average of
+    /// single-view skeletons). Empty / false: not kept, no cost.
+    std::vector<std::size_t> maf_windows;
+    bool keep_view_samples = false;
+};
+
+/// Which estimate of the joints Tracks() reports.
+enum class JointOutput {
+    kUkf,            ///< the unscented Kalman filter of each joint, predicted to the newest stamp
+    kMovingAverage,  ///< MAF_k (k must be one of SkeletonTrackerConfig::maf_windows)
+    kViewAverage,    ///< mean over cameras of each camera's latest measurement within a window
+};
+
+struct TrackOutputOptions {
+    JointOutput joints = JointOutput::kUkf;
+    std::size_t maf_window = 30;
+    double view_window_s = 0.05;  ///< measurements older than this (before the newest stamp) are left out
 };
 
 struct SkeletonTrackerStats {
@@ -42,7 +96,12 @@ struct SkeletonTrackerStats {
     std::size_t late_inputs = 0;          ///< older than the newest processed: dropped
     std::size_t empty_skeletons = 0;      ///< no valid joint: ignored
     std::size_t invalid_joints = 0;       ///< NaN or infinite joints: ignored
+    std::size_t rejected_joints = 0;      ///< joint measurements outside the joint gate
+    std::size_t reinitialized_joints = 0; ///< joint filters restarted after repeated rejections
     std::size_t tracks_created = 0, tracks_removed = 0;
+    std::size_t tracks_merged = 0;        ///< duplicates removed
+    std::size_t not_started = 0;          ///< unmatched skeletons too partial or too close to start a track
+    std::size_t tracks_reacquired = 0;    ///< new tracks that took back a lost track's id
 };
 
 class SkeletonTracker {
@@ -52,14 +111,29 @@ public:
     /// Processes one camera's skeletons (camera frame; `out.T_world_cam` moves them).
     void Process(const NodeOutput& out);
     /// The confirmed tracks as of the last input, skeletons in the world frame.
-    std::vector<Track> Tracks() const;
+    std::vector<Track> Tracks() const { return Tracks(TrackOutputOptions{}); }
+    /// The same with another estimate of the joints (baselines). Throws percept::Error for a
+    /// MAF window that is not kept.
+    std::vector<Track> Tracks(const TrackOutputOptions& options) const;
+    /// The newest stamp processed.
+    Stamp newest_ns() const { return newest_ns_; }
     const SkeletonTrackerStats& stats() const { return stats_; }
     std::size_t size() const { return tracks_.size(); }
+    /// Timed-out tracks still remembered for re-acquisition.
+    std::size_t lost_size() const { return lost_.size(); }
 
 private:
+    struct ViewSample {
+        int camera;
+        Stamp t;
+        Eigen::Vector3d p;
+    };
     struct JointState {
         std::optional<UnscentedKalmanFilter> filter;
         Stamp last_ns = 0;
+        std::vector<MovingAverageFilter> mafs;  // one per config.maf_windows
+        std::vector<ViewSample> views;          // latest per camera
+        int rejected = 0;                        // consecutive gated-out measurements
     };
     struct TrackState {
         std::int64_t id;
@@ -68,18 +142,30 @@ private:
         Stamp first_ns, last_ns, filter_ns;
         int hits = 1;
         bool confirmed = false;
+        Eigen::Vector3d last_seen = Eigen::Vector3d::Zero();  ///< centroid after the last update
     };
 
-    void Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t);
-    void UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t);
+    void Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
+    void UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
+    void Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const;
+    int CameraIndex(const std::string& id);
+    void MergeDuplicates(Stamp t);
+    void Confirm(TrackState& track, Stamp t);
     Eigen::Matrix3d JointCovariance(const Joint3D& j) const;
 
     SkeletonTrackerConfig config_;
+    struct LostTrack {
+        std::int64_t id;
+        Eigen::Vector3d position;
+        Stamp lost_ns;
+    };
     std::vector<TrackState> tracks_;
+    std::vector<LostTrack> lost_;  // bounded by reacquire_timeout_s
     std::int64_t next_id_ = 1;
     Stamp newest_ns_ = 0;
     bool any_ = false;
     SkeletonTrackerStats stats_;
+    std::map<std::string, int> cameras_;
 };
 
 /// The centroid of a skeleton: its chest joint, else the mean of the valid shoulders and hips,

@@ -1,0 +1,190 @@
+#include "percept/eval/Experiment.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/sim/Scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <map>
+#include <mutex>
+
+namespace percept::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Method {
+    std::string name;
+    track::TrackOutputOptions options;
+};
+
+std::vector<Method> Methods(const ExperimentConfig& c) {
+    std::vector<Method> m{{"UKF", {}}};
+    for (std::size_t k : c.maf_windows) {
+        track::TrackOutputOptions o;
+        o.joints = track::JointOutput::kMovingAverage;
+        o.maf_window = k;
+        m.push_back({fmt::format("MAF_{}", k), o});
+    }
+    if (c.view_average) {
+        track::TrackOutputOptions o;
+        o.joints = track::JointOutput::kViewAverage;
+        m.push_back({"single-view average", o});
+    }
+    return m;
+}
+
+// What each camera saw, by stamp: its visible people (for MOT "care" sets).
+struct CameraTruthLog {
+    std::vector<std::pair<Stamp, std::set<std::int64_t>>> visible;  // stamp order
+    std::map<std::int64_t, CameraTruthFrame> frames;                 // reference camera only
+};
+
+}  // namespace
+
+ExperimentResult RunExperiment(const ExperimentConfig& config, const std::function<void(const std::string&)>& progress) {
+    auto say = [&](const std::string& s) {
+        if (progress) progress(s);
+    };
+    sim::Scenario scenario = sim::LoadScenario(config.scenario);
+    if (config.duration_s > 0) scenario.duration_s = config.duration_s;
+    ExperimentResult result;
+    result.scenario_name = scenario.name;
+    result.duration_s = scenario.duration_s;
+    sim::SimOptions so;
+    so.labels = false;
+    sim::Simulator simulator(std::move(scenario), so);
+    const NetworkInfo& network = simulator.network();
+    PERCEPT_ENSURE(config.reference_camera < network.cameras.size(), "reference camera {} of {} cameras",
+                   config.reference_camera, network.cameras.size());
+    for (int n : config.camera_counts)
+        PERCEPT_ENSURE(n >= 1 && n <= static_cast<int>(network.cameras.size()),
+                       "the scenario has {} cameras; cannot evaluate with {}", network.cameras.size(), n);
+
+    // 1. Render once, run the nodes, keep their outputs and the truth.
+    say(fmt::format("rendering {} frames of '{}' ({} cameras, {:.0f} s) and running the nodes", simulator.FrameCount(),
+                    result.scenario_name, network.cameras.size(), result.duration_s));
+    pipeline::PipelineConfig pc = config.pipeline;
+    pc.deterministic = true;
+    const auto t0 = Clock::now();
+    std::vector<NodeOutput> outputs;
+    std::map<std::string, CameraTruthLog> truth;
+    const std::string ref_id = network.cameras[config.reference_camera].id;
+    pipeline::SimSource source(simulator);
+    pipeline::RunHooks hooks;
+    hooks.on_frame = [&](const pipeline::SourceFrame& f) {
+        if (!f.truth) return;
+        auto& log = truth[f.frame.camera_id];
+        log.visible.emplace_back(f.frame.stamp_ns, VisiblePeople(*f.truth, config.eval.min_visible_joints));
+        if (f.frame.camera_id == ref_id) log.frames[f.frame.index] = *f.truth;
+    };
+    const auto run = pipeline::RunNodes(source, pc, [&](NodeOutput o) { outputs.push_back(std::move(o)); }, hooks);
+    result.frames = run.frames;
+    result.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    // 2. The master on each camera subset, all methods scored at every reference-camera frame.
+    const auto methods = Methods(config);
+    const auto t1 = Clock::now();
+    for (int n : config.camera_counts) {
+        say(fmt::format("master with {} camera(s)", n));
+        std::set<std::string> used;
+        for (int i = 0; i < n; ++i) used.insert(network.cameras[static_cast<std::size_t>(i)].id);
+        used.insert(ref_id);  // the reference camera is always among them
+        while (static_cast<int>(used.size()) > n) {
+            for (auto it = used.rbegin(); it != used.rend(); ++it)
+                if (*it != ref_id) {
+                    used.erase(std::next(it).base());
+                    break;
+                }
+        }
+        pipeline::PipelineConfig mc = pc;
+        mc.tracker.maf_windows = config.maf_windows;
+        mc.tracker.keep_view_samples = config.view_average;
+        std::vector<PoseEvaluator> evaluators(methods.size(), PoseEvaluator(config.eval));
+        const CameraInfo* ref_cam = network.Find(ref_id);
+        auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
+            if (out.camera_id != ref_id) return;
+            const auto& rlog = truth[ref_id];
+            const auto fr = rlog.frames.find(out.frame_index);
+            if (fr == rlog.frames.end()) return;
+            const GroundTruthFrame world = simulator.TruthAt(ToSeconds(fr->second.true_ns - sim::kEpochNs));
+            TruthInstant ti;
+            ti.world = &world;
+            ti.reference = &fr->second;
+            ti.reference_camera = ref_cam;
+            ti.T_world_reference = out.T_world_cam;
+            for (const auto& id : used) {  // latest view of each camera at or before this stamp
+                const auto& vis = truth[id].visible;
+                auto it = std::upper_bound(vis.begin(), vis.end(), out.stamp_ns,
+                                           [](Stamp s, const auto& e) { return s < e.first; });
+                if (it == vis.begin()) continue;
+                --it;
+                ti.visible.insert(it->second.begin(), it->second.end());
+            }
+            for (std::size_t m = 0; m < methods.size(); ++m) evaluators[m].Add(tracker.Tracks(methods[m].options), ti);
+        };
+        pipeline::Master master(network, mc, on_processed);
+        for (const auto& o : outputs)
+            if (used.count(o.camera_id)) master.Push(o);
+        master.Finish();
+        result.settings.push_back({n, master.tracker().stats(), master.stats()});
+        for (std::size_t m = 0; m < methods.size(); ++m) {
+            MethodResult r;
+            r.method = methods[m].name;
+            r.cameras = n;
+            r.mpjpe_m = evaluators[m].mpjpe_m();
+            r.reprojection_px = evaluators[m].reprojection_px();
+            r.mot = evaluators[m].mot();
+            result.results.push_back(std::move(r));
+        }
+    }
+    result.master_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+    return result;
+}
+
+std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c) {
+    std::string s;
+    s += fmt::format("Scenario `{}`, {:.0f} s, estimator `{}`, scored at every frame of camera {} "
+                     "(reference), {} camera frames rendered.\n\n",
+                     r.scenario_name, r.duration_s, c.pipeline.estimator, c.reference_camera, r.frames);
+    s += "| cameras | method | MPJPE (mm) | reprojection (px) | MOTA | MOTP (mm) | ID switches (after absence) | misses | false pos. |\n";
+    s += "|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& m : r.results)
+        s += fmt::format("| {} | {} | {:.1f} ± {:.1f} | {:.2f} ± {:.2f} | {:.3f} | {:.1f} | {} ({}) | {} | {} |\n", m.cameras,
+                         m.method, 1000 * m.mpjpe_m.all.mean, 1000 * m.mpjpe_m.all.Std(), m.reprojection_px.all.mean,
+                         m.reprojection_px.all.Std(), m.mot.Mota(), 1000 * m.mot.MotpM(), m.mot.id_switches,
+                         m.mot.id_switches_after_absence, m.mot.misses, m.mot.false_positives);
+    s += fmt::format("\n{} ground-truth person-instants scored per setting (people some camera of the setting sees "
+                     "with ≥ {} joints); a track is matched to a person within {:.2f} m (chest).\n",
+                     r.results.empty() ? 0 : r.results.back().mot.ground_truth, c.eval.min_visible_joints,
+                     c.eval.match_threshold_m);
+    s += "\n| cameras | tracks created | confirmed tracks re-acquired | duplicates merged | skeletons not starting a track | joints gated out |\n";
+    s += "|---|---|---|---|---|---|\n";
+    for (const auto& st : r.settings)
+        s += fmt::format("| {} | {} | {} | {} | {} | {} |\n", st.cameras, st.tracker.tracks_created,
+                         st.tracker.tracks_reacquired, st.tracker.tracks_merged, st.tracker.not_started,
+                         st.tracker.rejected_joints);
+    // Per-joint reprojection error (the seed's Table 4.1 metric), one table per camera count.
+    std::map<int, std::vector<const MethodResult*>> by_cams;
+    for (const auto& m : r.results) by_cams[m.cameras].push_back(&m);
+    for (const auto& [n, ms] : by_cams) {
+        s += fmt::format("\nPer-joint reprojection error on the reference camera, {} camera(s), px (mean ± std):\n\n", n);
+        s += "| joint |";
+        for (const auto* m : ms) s += " " + m->method + " |";
+        s += "\n|---|";
+        for (std::size_t i = 0; i < ms.size(); ++i) s += "---|";
+        s += "\n";
+        for (int j = 0; j < kNumJoints; ++j) {
+            s += fmt::format("| {} |", JointName(static_cast<Joint>(j)));
+            for (const auto* m : ms) {
+                const auto& st = m->reprojection_px.joint[static_cast<std::size_t>(j)];
+                s += st.n ? fmt::format(" {:.2f} ± {:.2f} |", st.mean, st.Std()) : " – |";
+            }
+            s += "\n";
+        }
+    }
+    return s;
+}
+
+}  // namespace percept::eval

@@ -1,0 +1,124 @@
+#include "percept/eval/Metrics.hpp"
+
+#include "percept/track/Hungarian.hpp"
+
+#include <Eigen/Core>
+
+#include <limits>
+
+namespace percept::eval {
+namespace {
+
+std::optional<Eigen::Vector3d> Chest(const Skeleton3D& s) {
+    if (s[Joint::kChest].valid) return s[Joint::kChest].position;
+    const auto& l = s[Joint::kLeftShoulder];
+    const auto& r = s[Joint::kRightShoulder];
+    if (l.valid && r.valid) return Eigen::Vector3d(0.5 * (l.position + r.position));
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const auto& j : s.joints)
+        if (j.valid) sum += j.position, ++n;
+    if (n == 0) return std::nullopt;
+    return Eigen::Vector3d(sum / n);
+}
+
+}  // namespace
+
+std::set<std::int64_t> VisiblePeople(const CameraTruthFrame& truth, int min_joints) {
+    std::set<std::int64_t> out;
+    for (const auto& p : truth.people) {
+        int n = 0;
+        for (int j = 0; j < kNumCocoJoints; ++j) n += p.joints[j].state == JointProjection::kVisible;
+        if (n >= min_joints) out.insert(p.id);
+    }
+    return out;
+}
+
+void PoseEvaluator::Add(const std::vector<Track>& tracks, const TruthInstant& truth) {
+    ++mot_.frames;
+    const auto& people = truth.world->people;
+    std::vector<std::optional<Eigen::Vector3d>> gt_c(people.size()), tr_c(tracks.size());
+    for (std::size_t i = 0; i < people.size(); ++i) gt_c[i] = Chest(people[i].skeleton);
+    for (std::size_t k = 0; k < tracks.size(); ++k)
+        if (tracks[k].skeleton) tr_c[k] = Chest(*tracks[k].skeleton);
+    auto dist = [&](std::size_t i, std::size_t k) {
+        return (gt_c[i] && tr_c[k]) ? (*gt_c[i] - *tr_c[k]).norm() : std::numeric_limits<double>::infinity();
+    };
+    const double thr = config_.match_threshold_m;
+    // CLEAR MOT: keep last instant's correspondences that are still within the threshold, then
+    // assign the rest by the Hungarian algorithm on distance.
+    std::vector<int> match_of_gt(people.size(), -1);
+    std::vector<bool> track_used(tracks.size(), false);
+    for (std::size_t i = 0; i < people.size(); ++i) {
+        const auto it = last_track_of_.find(people[i].id);
+        if (it == last_track_of_.end()) continue;
+        for (std::size_t k = 0; k < tracks.size(); ++k)
+            if (tracks[k].id == it->second && !track_used[k] && dist(i, k) <= thr) {
+                match_of_gt[i] = static_cast<int>(k);
+                track_used[k] = true;
+            }
+    }
+    std::vector<std::size_t> gi, tk;
+    for (std::size_t i = 0; i < people.size(); ++i)
+        if (match_of_gt[i] < 0) gi.push_back(i);
+    for (std::size_t k = 0; k < tracks.size(); ++k)
+        if (!track_used[k]) tk.push_back(k);
+    if (!gi.empty() && !tk.empty()) {
+        Eigen::MatrixXd cost(static_cast<Eigen::Index>(gi.size()), static_cast<Eigen::Index>(tk.size()));
+        for (std::size_t a = 0; a < gi.size(); ++a)
+            for (std::size_t b = 0; b < tk.size(); ++b)
+                cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = dist(gi[a], tk[b]);
+        for (const auto& [a, b] : track::AssignWithGate(cost, thr)) {
+            match_of_gt[gi[a]] = static_cast<int>(tk[b]);
+            track_used[tk[b]] = true;
+        }
+    }
+    for (std::size_t i = 0; i < people.size(); ++i) {
+        const bool care = truth.visible.count(people[i].id) > 0;
+        const int k = match_of_gt[i];
+        if (k < 0) {
+            if (care) ++mot_.misses, ++mot_.ground_truth;
+            continue;
+        }
+        const Track& tr = tracks[static_cast<std::size_t>(k)];
+        if (!care) continue;  // a track on a person no camera sees: neither hit nor false positive
+        ++mot_.ground_truth;
+        ++mot_.matches;
+        mot_.distance_sum += dist(i, static_cast<std::size_t>(k));
+        const auto last = last_track_of_.find(people[i].id);
+        if (last != last_track_of_.end() && last->second != tr.id) {
+            ++mot_.id_switches;
+            const auto when = last_match_ns_.find(people[i].id);
+            if (when != last_match_ns_.end() &&
+                ToSeconds(truth.world->stamp_ns - when->second) > config_.reentry_gap_s)
+                ++mot_.id_switches_after_absence;
+        }
+        last_track_of_[people[i].id] = tr.id;
+        last_match_ns_[people[i].id] = truth.world->stamp_ns;
+        // Joint errors of the matched pair.
+        const Skeleton3D& est = *tr.skeleton;
+        const Skeleton3D& gt = people[i].skeleton;
+        for (int j = 0; j < kNumJoints; ++j)
+            if (est.joints[j].valid && gt.joints[j].valid) mpjpe_.Add(j, (est.joints[j].position - gt.joints[j].position).norm());
+        if (truth.reference && truth.reference_camera) {
+            const Intrinsics& K = truth.reference_camera->depth ? *truth.reference_camera->depth : *truth.reference_camera->color;
+            const Isometry3d T_cam_world = truth.T_world_reference.inverse();
+            for (const auto& pp : truth.reference->people) {
+                if (pp.id != people[i].id) continue;
+                for (int j = 0; j < kNumJoints; ++j) {
+                    if (pp.joints[j].state != JointProjection::kVisible || !est.joints[j].valid) continue;
+                    const Eigen::Vector3d pc = T_cam_world * est.joints[j].position;
+                    if (pc.z() <= 0.05) continue;
+                    reprojection_.Add(j, (K.Project(pc) - pp.joints[j].pixel).norm());
+                }
+            }
+        }
+    }
+    for (std::size_t k = 0; k < tracks.size(); ++k) {
+        if (track_used[k]) continue;
+        ++mot_.false_positives;
+    }
+    // Tracks matched to don't-care people are not false positives (counted above as used).
+}
+
+}  // namespace percept::eval

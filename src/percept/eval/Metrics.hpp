@@ -1,0 +1,95 @@
+#pragma once
+/// Accuracy of tracked 3D poses against ground truth:
+///  - 3D MPJPE per joint (mean ± std of |P_track − P_truth|, metres);
+///  - the reprojection error per joint on a reference camera (seed thesis Table 4.1:
+///    e = |p* − K·T_cam_world·P|, pixels, p* the true 2D joint);
+///  - CLEAR MOT (Bernardin & Stiefelhagen 2008): MOTA, MOTP, ID switches, misses, false
+///    positives, with a distance threshold on the chest.
+
+#include "percept/core/Camera.hpp"
+#include "percept/core/GroundTruth.hpp"
+#include "percept/core/Track.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace percept::eval {
+
+/// Mean and standard deviation by Welford's method.
+struct RunningStat {
+    std::size_t n = 0;
+    double mean = 0, m2 = 0;
+    void Add(double x) {
+        ++n;
+        const double d = x - mean;
+        mean += d / static_cast<double>(n);
+        m2 += d * (x - mean);
+    }
+    double Std() const { return n > 1 ? std::sqrt(m2 / static_cast<double>(n - 1)) : 0.0; }
+};
+
+struct JointErrors {
+    std::array<RunningStat, kNumJoints> joint;  ///< per joint (COCO-17 + chest)
+    RunningStat all;                            ///< over every joint
+    void Add(int j, double e) {
+        joint[static_cast<std::size_t>(j)].Add(e);
+        all.Add(e);
+    }
+};
+
+struct EvalConfig {
+    double match_threshold_m = 0.5;  ///< a track and a person are the same when their chests are closer
+    /// An ID switch after the person was unmatched this long (left the room, hidden) is also
+    /// counted apart: without re-identification a tracker cannot keep that identity.
+    double reentry_gap_s = 1.5;
+    int min_visible_joints = 4;      ///< a person counts (for MOT) when a camera sees this many joints
+};
+
+struct ClearMot {
+    std::size_t frames = 0, ground_truth = 0, matches = 0, misses = 0, false_positives = 0, id_switches = 0;
+    std::size_t id_switches_after_absence = 0;  ///< of id_switches: the person was unmatched > reentry_gap_s
+    double distance_sum = 0;
+    double Mota() const {
+        return ground_truth ? 1.0 - double(misses + false_positives + id_switches) / double(ground_truth) : 0.0;
+    }
+    double MotpM() const { return matches ? distance_sum / double(matches) : 0.0; }
+};
+
+/// One evaluation instant's truth: the people, which of them the cameras see, and the
+/// reference camera's view of them.
+struct TruthInstant {
+    const GroundTruthFrame* world = nullptr;
+    std::set<std::int64_t> visible;        ///< people ids some camera sees (the rest: don't care)
+    const CameraTruthFrame* reference = nullptr;  ///< 2D truth on the reference camera (may be null)
+    const CameraInfo* reference_camera = nullptr;
+    Isometry3d T_world_reference = Isometry3d::Identity();
+};
+
+class PoseEvaluator {
+public:
+    explicit PoseEvaluator(EvalConfig config = {}) : config_(config) {}
+
+    /// Scores the tracks at one instant (skeletons in the world frame).
+    void Add(const std::vector<Track>& tracks, const TruthInstant& truth);
+
+    const JointErrors& mpjpe_m() const { return mpjpe_; }
+    const JointErrors& reprojection_px() const { return reprojection_; }
+    const ClearMot& mot() const { return mot_; }
+
+private:
+    EvalConfig config_;
+    JointErrors mpjpe_, reprojection_;
+    ClearMot mot_;
+    std::map<std::int64_t, std::int64_t> last_track_of_;  // person id -> track id last matched
+    std::map<std::int64_t, Stamp> last_match_ns_;         // person id -> when
+};
+
+/// The people a camera's truth frame shows with at least `min_joints` visible joints.
+std::set<std::int64_t> VisiblePeople(const CameraTruthFrame& truth, int min_joints);
+
+}  // namespace percept::eval

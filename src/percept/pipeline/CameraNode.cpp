@@ -1,0 +1,112 @@
+#include "percept/pipeline/CameraNode.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/core/Log.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace percept::pipeline {
+
+struct CameraNode::Impl {
+    std::unique_ptr<pose::OracleEstimator> oracle;
+    std::unique_ptr<pose::PoseNetEstimator> posenet;
+    DepthImageF metres;  // reused when the depth unit is not millimetres
+};
+
+CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, std::size_t camera_index)
+    : camera_(camera), config_(config), impl_(std::make_unique<Impl>()) {
+    camera_.Validate();
+    if (camera_.has_depth && camera_.has_color && camera_.color && camera_.depth) {
+        const bool same_pose = camera_.T_cam_color.isApprox(Isometry3d::Identity(), 1e-9);
+        const double ar_c = double(camera_.color->width()) / camera_.color->height();
+        const double ar_d = double(camera_.depth->width()) / camera_.depth->height();
+        if (!same_pose || std::abs(ar_c - ar_d) > 1e-3)
+            PERCEPT_THROW("camera '{}': the color image is not registered to the depth image (another pose "
+                          "or aspect ratio); percept's node lifts 2D joints from registered color",
+                          camera_.id);
+    }
+    if (config_.estimator == "oracle") {
+        pose::OracleConfig oc = config_.oracle;
+        oc.seed = config_.oracle.seed * 1000003u + camera_index;  // independent errors per camera
+        impl_->oracle = std::make_unique<pose::OracleEstimator>(oc);
+    } else if (config_.estimator == "posenet") {
+        if (!camera_.has_color)
+            PERCEPT_THROW("camera '{}' has no color stream: the posenet estimator needs color images", camera_.id);
+        impl_->posenet = std::make_unique<pose::PoseNetEstimator>(config_.posenet);
+    } else {
+        PERCEPT_THROW("unknown pose estimator '{}' (oracle or posenet)", config_.estimator);
+    }
+}
+
+CameraNode::~CameraNode() = default;
+CameraNode::CameraNode(CameraNode&&) noexcept = default;
+
+NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ++stats_.frames;
+    NodeOutput out;
+    out.camera_id = camera_.id;
+    out.stamp_ns = frame.stamp_ns;
+    out.frame_index = frame.index;
+    out.T_world_cam = frame.T_world_cam;
+
+    // 2D people, in the pixels of the image lifting uses (depth when there is depth).
+    std::vector<Skeleton2D> people;
+    const Intrinsics& image_k = camera_.has_depth ? *camera_.depth : *camera_.color;
+    if (impl_->oracle) {
+        if (!truth) {
+            ++stats_.no_truth;
+            log::WarnLimited("node-no-truth", 10.0, "camera '{}': the oracle estimator has no ground truth for frame {}",
+                             camera_.id, frame.index);
+        } else {
+            people = impl_->oracle->Detect(*truth, image_k.width(), image_k.height());
+        }
+    } else {
+        if (frame.color.empty()) {
+            ++stats_.no_image;
+            log::WarnLimited("node-no-color", 10.0, "camera '{}': frame {} has no color image", camera_.id, frame.index);
+        } else {
+            people = impl_->posenet->Estimate(frame.color);
+            if (camera_.has_depth && (frame.color.width() != image_k.width() || frame.color.height() != image_k.height())) {
+                const double sx = double(image_k.width()) / frame.color.width();
+                const double sy = double(image_k.height()) / frame.color.height();
+                for (auto& p : people) p = pose::ScalePixels(p, sx, sy);
+            }
+        }
+    }
+    stats_.people_2d += people.size();
+
+    if (!camera_.has_depth) {
+        out.skeletons_2d = std::move(people);
+    } else if (frame.depth.empty() || frame.depth.width() != image_k.width() || frame.depth.height() != image_k.height()) {
+        if (!people.empty()) {
+            ++stats_.no_image;
+            log::WarnLimited("node-no-depth", 10.0, "camera '{}': frame {} has no usable depth image; its people are dropped",
+                             camera_.id, frame.index);
+        }
+    } else {
+        for (const auto& p : people) {
+            Skeleton3D s;
+            if (std::abs(camera_.depth_unit_m - 0.001) < 1e-12) {
+                s = pose::LiftSkeleton(p, frame.depth.View(), image_k, config_.lift);
+            } else {
+                auto& m = impl_->metres;
+                m.Resize(frame.depth.width(), frame.depth.height());
+                for (std::size_t i = 0; i < frame.depth.size(); ++i)
+                    m.data()[i] = static_cast<float>(frame.depth.data()[i] * camera_.depth_unit_m);
+                s = pose::LiftSkeleton(p, m.View(), image_k, config_.lift);
+            }
+            if (s.CountValid() < config_.min_joints) {
+                ++stats_.dropped_few_joints;
+                continue;
+            }
+            out.skeletons.push_back(std::move(s));
+        }
+        stats_.people_3d += out.skeletons.size();
+    }
+    stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace percept::pipeline

@@ -1,0 +1,51 @@
+#pragma once
+/// One camera node of the main job: a frame in, the people it sees out — 2D pose on the color
+/// image, lifted to 3D with the depth (seed thesis Sec. 4.2.2), or 2D skeletons for the master
+/// to triangulate when the camera has no depth.
+
+#include "percept/core/Camera.hpp"
+#include "percept/core/Frame.hpp"
+#include "percept/core/GroundTruth.hpp"
+#include "percept/core/Track.hpp"
+#include "percept/pipeline/PipelineConfig.hpp"
+
+#include <cstddef>
+#include <memory>
+
+namespace percept::pipeline {
+
+struct NodeStats {
+    std::size_t frames = 0;
+    std::size_t people_2d = 0, people_3d = 0;
+    std::size_t dropped_few_joints = 0;  ///< lifted skeletons below min_joints
+    std::size_t no_truth = 0;            ///< oracle frames without ground truth (no people reported)
+    std::size_t no_image = 0;            ///< frames without the image the estimator needs
+    double seconds = 0;                  ///< time spent in Process
+};
+
+class CameraNode {
+public:
+    /// Throws percept::Error when the camera cannot be served: a color image that is not
+    /// registered to the depth (percept lifts from registered color), or no color stream for
+    /// PoseNet.
+    CameraNode(const CameraInfo& camera, const PipelineConfig& config, std::size_t camera_index);
+    ~CameraNode();
+    CameraNode(CameraNode&&) noexcept;
+
+    /// Processes one frame. `truth` is required by the oracle estimator (a frame without it
+    /// yields no people and is counted). Never throws on bad frame contents: an empty or
+    /// missing image yields an output with no people, counted.
+    NodeOutput Process(const Frame& frame, const CameraTruthFrame* truth);
+
+    const NodeStats& stats() const { return stats_; }
+    const CameraInfo& camera() const { return camera_; }
+
+private:
+    struct Impl;
+    CameraInfo camera_;
+    PipelineConfig config_;
+    std::unique_ptr<Impl> impl_;
+    NodeStats stats_;
+};
+
+}  // namespace percept::pipeline

@@ -1,0 +1,77 @@
+#pragma once
+/// The master of the main job: it takes every camera node's output, in whatever order and at
+/// whatever rate they arrive, checks it, puts it in stamp order (ReorderBuffer), triangulates
+/// the 2D skeletons of cameras without depth, and feeds the multi-view skeleton tracker.
+///
+/// Faults never stop it: an unknown camera, a stamp that goes backwards or repeats, a stamp
+/// that jumps, a camera that stops or comes back, NaN joints, empty outputs, skeletons with no
+/// joint — each is counted in MasterStats and logged once per cause (rate-limited).
+
+#include "percept/core/Camera.hpp"
+#include "percept/core/Track.hpp"
+#include "percept/pipeline/PipelineConfig.hpp"
+#include "percept/track/SkeletonTracker.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace percept::pipeline {
+
+struct MasterStats {
+    std::size_t received = 0;          ///< outputs pushed
+    std::size_t processed = 0;         ///< outputs given to the tracker
+    std::size_t unknown_camera = 0;    ///< camera id not in the network: dropped
+    std::size_t duplicates = 0;        ///< the same camera and stamp again: dropped
+    std::size_t late = 0;              ///< older than what was already processed: dropped
+    std::size_t stamp_jumps = 0;       ///< a camera's stamp jumped forward by > max_stamp_jump_s
+    std::size_t camera_stops = 0;      ///< a camera silent for > camera_timeout_s
+    std::size_t camera_restarts = 0;   ///< ... that came back
+    std::size_t empty_outputs = 0;     ///< outputs with no skeleton
+    std::size_t nan_joints = 0;        ///< joints with non-finite positions: made invalid
+    std::size_t empty_skeletons = 0;   ///< skeletons without any valid joint: ignored
+    std::size_t triangulated = 0;      ///< skeletons made from 2D views of cameras without depth
+};
+
+class Master {
+public:
+    /// Called after each output has gone through the tracker (in stamp order).
+    using Callback = std::function<void(const NodeOutput&, const track::SkeletonTracker&)>;
+
+    Master(const NetworkInfo& network, const PipelineConfig& config, Callback on_processed = {});
+
+    /// Takes one node output. Thread-compatible (one caller at a time).
+    void Push(NodeOutput out);
+    /// Processes everything still held (at the end of a run).
+    void Finish();
+
+    std::vector<Track> Tracks(const track::TrackOutputOptions& options = {}) const {
+        return tracker_.Tracks(options);
+    }
+    const track::SkeletonTracker& tracker() const { return tracker_; }
+    const MasterStats& stats() const { return stats_; }
+
+private:
+    struct CameraState {
+        Stamp last_ns = 0;
+        bool seen = false, stopped = false;
+    };
+    void Process(NodeOutput out);
+    void CheckStopped(Stamp now);
+    void Triangulate(const NodeOutput& out);
+
+    NetworkInfo network_;
+    PipelineConfig config_;
+    Callback on_processed_;
+    track::ReorderBuffer reorder_;
+    track::SkeletonTracker tracker_;
+    std::map<std::string, CameraState> cameras_;
+    std::map<std::string, NodeOutput> latest_2d_;  // newest 2D output per camera without depth
+    MasterStats stats_;
+    Stamp newest_ns_ = 0;
+};
+
+}  // namespace percept::pipeline

@@ -1,0 +1,163 @@
+#include "percept/pipeline/Pipeline.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/core/Log.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+namespace percept::pipeline {
+
+std::optional<FrameSource::Ticket> SimSource::Next() {
+    const auto c = sim_.NextCapture();
+    if (!c) return std::nullopt;
+    return Ticket{c->camera, c->index, c->t_s, std::nullopt};
+}
+
+void SimSource::Load(Ticket& ticket, SourceFrame& out) const {
+    thread_local sim::SimFrame buffer;  // image buffers reused frame after frame
+    sim_.RenderInto(ticket.camera, ticket.index, ticket.t_s, buffer);
+    out.frame = buffer.frame;
+    out.truth = buffer.truth;
+}
+
+RecordingSource::RecordingSource(io::RecordingReader& reader) : reader_(reader) {
+    for (const auto& cam : reader_.network().cameras)
+        for (auto& t : reader_.ReadCameraTruth(cam.id)) truth_[cam.id][t.index] = std::move(t);
+}
+
+std::optional<FrameSource::Ticket> RecordingSource::Next() {
+    auto f = reader_.Next();
+    if (!f) return std::nullopt;
+    Ticket t;
+    const auto& cams = reader_.network().cameras;
+    for (std::size_t i = 0; i < cams.size(); ++i)
+        if (cams[i].id == f->camera_id) t.camera = i;
+    t.index = f->index;
+    SourceFrame sf;
+    sf.frame = std::move(*f);
+    const auto cam = truth_.find(sf.frame.camera_id);
+    if (cam != truth_.end()) {
+        const auto it = cam->second.find(sf.frame.index);
+        if (it != cam->second.end()) sf.truth = it->second;
+    }
+    t.ready = std::move(sf);
+    return t;
+}
+
+void RecordingSource::Load(Ticket& ticket, SourceFrame& out) const { out = std::move(*ticket.ready); }
+
+namespace {
+
+// A bounded blocking queue.
+template <typename T>
+class Queue {
+public:
+    explicit Queue(std::size_t capacity) : capacity_(capacity) {}
+    void Push(T v) {
+        std::unique_lock lock(m_);
+        not_full_.wait(lock, [&] { return q_.size() < capacity_ || closed_; });
+        q_.push_back(std::move(v));
+        not_empty_.notify_one();
+    }
+    std::optional<T> Pop() {
+        std::unique_lock lock(m_);
+        not_empty_.wait(lock, [&] { return !q_.empty() || closed_; });
+        if (q_.empty()) return std::nullopt;
+        T v = std::move(q_.front());
+        q_.pop_front();
+        not_full_.notify_one();
+        return v;
+    }
+    void Close() {
+        std::lock_guard lock(m_);
+        closed_ = true;
+        not_empty_.notify_all();
+        not_full_.notify_all();
+    }
+
+private:
+    std::size_t capacity_;
+    std::deque<T> q_;
+    bool closed_ = false;
+    std::mutex m_;
+    std::condition_variable not_empty_, not_full_;
+};
+
+}  // namespace
+
+RunStats RunPipeline(FrameSource& source, const PipelineConfig& config, Master& master, const RunHooks& hooks) {
+    RunStats stats = RunNodes(source, config, [&](NodeOutput out) { master.Push(std::move(out)); }, hooks);
+    master.Finish();
+    stats.master = master.stats();
+    return stats;
+}
+
+RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::function<void(NodeOutput)>& sink,
+                  const RunHooks& hooks) {
+    const auto& progress = hooks.progress;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto& cams = source.network().cameras;
+    PERCEPT_ENSURE(!cams.empty(), "the network has no camera");
+    std::vector<CameraNode> nodes;
+    nodes.reserve(cams.size());
+    for (std::size_t i = 0; i < cams.size(); ++i) nodes.emplace_back(cams[i], config, i);
+    const std::size_t total = source.FrameCount();
+    RunStats stats;
+    auto process = [&](FrameSource::Ticket& ticket, CameraNode& node) {
+        SourceFrame sf;
+        source.Load(ticket, sf);
+        if (hooks.on_frame) hooks.on_frame(sf);
+        return node.Process(sf.frame, sf.truth ? &*sf.truth : nullptr);
+    };
+
+    if (config.deterministic) {
+        while (auto ticket = source.Next()) {
+            sink(process(*ticket, nodes[ticket->camera]));
+            if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
+        }
+    } else {
+        std::vector<std::unique_ptr<Queue<FrameSource::Ticket>>> inputs;
+        for (std::size_t i = 0; i < cams.size(); ++i)
+            inputs.push_back(std::make_unique<Queue<FrameSource::Ticket>>(static_cast<std::size_t>(config.queue_depth)));
+        Queue<NodeOutput> outputs(cams.size() * static_cast<std::size_t>(config.queue_depth) * 2);
+        std::vector<std::thread> workers;
+        std::mutex error_mutex;
+        std::string first_error;
+        for (std::size_t i = 0; i < cams.size(); ++i)
+            workers.emplace_back([&, i] {
+                while (auto ticket = inputs[i]->Pop()) {
+                    try {
+                        outputs.Push(process(*ticket, nodes[i]));
+                    } catch (const std::exception& e) {
+                        std::lock_guard lock(error_mutex);
+                        if (first_error.empty()) first_error = e.what();
+                        log::WarnLimited("pipeline-node-error", 10.0, "camera '{}': frame {} failed: {}", cams[i].id,
+                                         ticket->index, e.what());
+                    }
+                }
+            });
+        std::thread master_thread([&] {
+            while (auto out = outputs.Pop()) sink(std::move(*out));
+        });
+        while (auto ticket = source.Next()) {
+            const std::size_t cam = ticket->camera;
+            inputs[cam]->Push(std::move(*ticket));
+            if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
+        }
+        for (auto& q : inputs) q->Close();
+        for (auto& w : workers) w.join();
+        outputs.Close();
+        master_thread.join();
+    }
+    if (progress) progress(total, total);
+    stats.frames = total;
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const auto& n : nodes) stats.nodes.push_back(n.stats());
+    return stats;
+}
+
+}  // namespace percept::pipeline

@@ -1,0 +1,94 @@
+#pragma once
+/// The main job in one process: a frame source (the simulator, or a recording), one thread per
+/// camera node with a bounded queue, and the master on its own thread; or, in deterministic
+/// mode, everything in order on the calling thread.
+
+#include "percept/core/Frame.hpp"
+#include "percept/core/GroundTruth.hpp"
+#include "percept/io/Recording.hpp"
+#include "percept/pipeline/CameraNode.hpp"
+#include "percept/pipeline/Master.hpp"
+#include "percept/sim/Simulator.hpp"
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+
+namespace percept::pipeline {
+
+/// A frame with its ground truth when the source has it.
+struct SourceFrame {
+    Frame frame;
+    std::optional<CameraTruthFrame> truth;
+};
+
+/// Frames in capture order. Next() runs on the calling thread; Load() may run on the camera's
+/// worker thread (it must be thread-safe across cameras) and does the heavy part.
+class FrameSource {
+public:
+    struct Ticket {
+        std::size_t camera = 0;  ///< index into network().cameras
+        std::int64_t index = 0;
+        double t_s = 0;
+        std::optional<SourceFrame> ready;  ///< when Next() already produced the frame
+    };
+    virtual ~FrameSource() = default;
+    virtual const NetworkInfo& network() const = 0;
+    virtual std::optional<Ticket> Next() = 0;
+    virtual void Load(Ticket& ticket, SourceFrame& out) const = 0;
+    virtual std::size_t FrameCount() const = 0;
+};
+
+/// The simulator as a source: frames rendered on the camera workers (with ground truth).
+class SimSource final : public FrameSource {
+public:
+    explicit SimSource(sim::Simulator& sim) : sim_(sim) {}
+    const NetworkInfo& network() const override { return sim_.network(); }
+    std::optional<Ticket> Next() override;
+    void Load(Ticket& ticket, SourceFrame& out) const override;
+    std::size_t FrameCount() const override { return sim_.FrameCount(); }
+
+private:
+    sim::Simulator& sim_;
+};
+
+/// A recording as a source, with its per-camera ground truth when present.
+class RecordingSource final : public FrameSource {
+public:
+    explicit RecordingSource(io::RecordingReader& reader);
+    const NetworkInfo& network() const override { return reader_.network(); }
+    std::optional<Ticket> Next() override;
+    void Load(Ticket& ticket, SourceFrame& out) const override;
+    std::size_t FrameCount() const override { return reader_.FrameCount(); }
+
+private:
+    io::RecordingReader& reader_;
+    std::map<std::string, std::map<std::int64_t, CameraTruthFrame>> truth_;  // camera -> index -> truth
+};
+
+struct RunStats {
+    std::size_t frames = 0;
+    double seconds = 0;
+    std::vector<NodeStats> nodes;  ///< per camera, network order
+    MasterStats master;
+};
+
+struct RunHooks {
+    /// Called now and then on the calling thread.
+    std::function<void(std::size_t done, std::size_t total)> progress;
+    /// Called with each frame as loaded, on its camera's thread (e.g. to keep ground truth).
+    std::function<void(const SourceFrame&)> on_frame;
+};
+
+/// Runs every frame of `source` through the camera nodes; each NodeOutput goes to `sink`, from
+/// one thread at a time (the master thread, or the caller in deterministic mode). Throws
+/// percept::Error when a node cannot be built (see CameraNode); a frame that fails is counted
+/// and logged, not thrown.
+RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::function<void(NodeOutput)>& sink,
+                  const RunHooks& hooks = {});
+
+/// RunNodes into `master`, then Master::Finish().
+RunStats RunPipeline(FrameSource& source, const PipelineConfig& config, Master& master, const RunHooks& hooks = {});
+
+}  // namespace percept::pipeline

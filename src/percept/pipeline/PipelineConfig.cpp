@@ -1,0 +1,129 @@
+#include "percept/pipeline/PipelineConfig.hpp"
+
+#include "percept/io/internal/Yaml.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace percept::pipeline {
+namespace {
+
+using io::internal::YamlMap;
+
+double Positive(const YamlMap& m, const std::string& key, double fallback) {
+    const double v = m.GetDouble(key, fallback);
+    if (!(v > 0)) m.Fail(key, "must be > 0");
+    return v;
+}
+
+double NonNegative(const YamlMap& m, const std::string& key, double fallback) {
+    const double v = m.GetDouble(key, fallback);
+    if (!(v >= 0)) m.Fail(key, "must be >= 0");
+    return v;
+}
+
+double Probability(const YamlMap& m, const std::string& key, double fallback) {
+    const double v = m.GetDouble(key, fallback);
+    if (!(v >= 0 && v <= 1)) m.Fail(key, "must be in [0, 1]");
+    return v;
+}
+
+}  // namespace
+
+PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& source) {
+    PipelineConfig c;
+    const YamlMap root(io::internal::LoadYamlString(text, source), source, "");
+    root.AllowOnly({"estimator", "oracle", "posenet", "lift", "triangulation", "node", "tracker", "master"});
+    c.estimator = root.GetString("estimator", c.estimator);
+    if (c.estimator != "oracle" && c.estimator != "posenet")
+        root.Fail("estimator", "must be 'oracle' or 'posenet'");
+    if (root.Has("oracle")) {
+        const YamlMap o = root.GetMap("oracle");
+        o.AllowOnly({"pixel_sigma_px", "miss_probability", "occluded_report_probability", "occluded_sigma_px",
+                     "swap_probability", "false_detections_per_frame", "min_joints", "latency_s", "seed"});
+        auto& q = c.oracle;
+        q.pixel_sigma_px = NonNegative(o, "pixel_sigma_px", q.pixel_sigma_px);
+        q.miss_probability = Probability(o, "miss_probability", q.miss_probability);
+        q.occluded_report_probability = Probability(o, "occluded_report_probability", q.occluded_report_probability);
+        q.occluded_sigma_px = NonNegative(o, "occluded_sigma_px", q.occluded_sigma_px);
+        q.swap_probability = Probability(o, "swap_probability", q.swap_probability);
+        q.false_detections_per_frame = NonNegative(o, "false_detections_per_frame", q.false_detections_per_frame);
+        q.min_joints = static_cast<int>(o.GetInt("min_joints", q.min_joints));
+        q.latency_ns = static_cast<Stamp>(NonNegative(o, "latency_s", 0.0) * 1e9);
+        q.seed = static_cast<std::uint64_t>(o.GetInt("seed", static_cast<long long>(q.seed)));
+    }
+    if (root.Has("posenet")) {
+        const YamlMap p = root.GetMap("posenet");
+        p.AllowOnly({"model", "input_sizes", "pose_score_threshold", "keypoint_score_threshold", "max_poses", "threads"});
+        auto& q = c.posenet;
+        q.model = p.GetString("model", q.model);
+        if (p.Has("input_sizes")) {
+            q.input_sizes.clear();
+            for (double v : p.GetDoubles("input_sizes")) q.input_sizes.push_back(static_cast<int>(v));
+        }
+        q.pose_score_threshold = static_cast<float>(Probability(p, "pose_score_threshold", q.pose_score_threshold));
+        q.keypoint_score_threshold = static_cast<float>(Probability(p, "keypoint_score_threshold", q.keypoint_score_threshold));
+        q.max_poses = static_cast<int>(p.GetInt("max_poses", q.max_poses));
+        q.threads = static_cast<int>(p.GetInt("threads", q.threads));
+    }
+    if (root.Has("lift")) {
+        const YamlMap l = root.GetMap("lift");
+        l.AllowOnly({"radius_px", "min_depth_m", "max_depth_m", "min_valid", "pixel_sigma_px", "prefer_near", "edge_gap_m"});
+        auto& q = c.lift;
+        q.radius_px = NonNegative(l, "radius_px", q.radius_px);
+        q.min_depth_m = NonNegative(l, "min_depth_m", q.min_depth_m);
+        q.max_depth_m = Positive(l, "max_depth_m", q.max_depth_m);
+        q.min_valid = static_cast<int>(l.GetInt("min_valid", q.min_valid));
+        q.pixel_sigma_px = Positive(l, "pixel_sigma_px", q.pixel_sigma_px);
+        q.prefer_near = l.GetBool("prefer_near", q.prefer_near);
+        q.edge_gap_m = Positive(l, "edge_gap_m", q.edge_gap_m);
+    }
+    if (root.Has("triangulation")) {
+        const YamlMap t = root.GetMap("triangulation");
+        t.AllowOnly({"cauchy_scale_px", "pixel_sigma_px", "max_error_px", "sync_window_s"});
+        c.triangulation.cauchy_scale_px = Positive(t, "cauchy_scale_px", c.triangulation.cauchy_scale_px);
+        c.triangulation.pixel_sigma_px = Positive(t, "pixel_sigma_px", c.triangulation.pixel_sigma_px);
+        c.triangulation.max_error_px = Positive(t, "max_error_px", c.triangulation.max_error_px);
+        c.rgb_sync_window_s = Positive(t, "sync_window_s", c.rgb_sync_window_s);
+    }
+    if (root.Has("node")) {
+        const YamlMap n = root.GetMap("node");
+        n.AllowOnly({"min_joints", "queue_depth"});
+        c.min_joints = static_cast<int>(n.GetInt("min_joints", c.min_joints));
+        c.queue_depth = static_cast<int>(n.GetInt("queue_depth", c.queue_depth));
+        if (c.queue_depth < 1) n.Fail("queue_depth", "must be >= 1");
+    }
+    if (root.Has("tracker")) {
+        const YamlMap t = root.GetMap("tracker");
+        t.AllowOnly({"gate_chi2", "confirm_hits", "timeout_s", "tentative_timeout_s", "default_joint_sigma_m",
+                     "centroid_accel_variance", "joint_accel_variance"});
+        auto& q = c.tracker;
+        q.gate_chi2 = Positive(t, "gate_chi2", q.gate_chi2);
+        q.confirm_hits = static_cast<int>(t.GetInt("confirm_hits", q.confirm_hits));
+        if (q.confirm_hits < 1) t.Fail("confirm_hits", "must be >= 1");
+        q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
+        q.tentative_timeout_s = Positive(t, "tentative_timeout_s", q.tentative_timeout_s);
+        q.default_joint_sigma_m = Positive(t, "default_joint_sigma_m", q.default_joint_sigma_m);
+        q.centroid_motion.accel_variance = Positive(t, "centroid_accel_variance", q.centroid_motion.accel_variance);
+        q.joint_filter.motion.accel_variance = Positive(t, "joint_accel_variance", q.joint_filter.motion.accel_variance);
+    }
+    if (root.Has("master")) {
+        const YamlMap m = root.GetMap("master");
+        m.AllowOnly({"reorder_window_s", "camera_timeout_s", "max_stamp_jump_s", "deterministic"});
+        c.reorder_window_s = NonNegative(m, "reorder_window_s", c.reorder_window_s);
+        c.camera_timeout_s = Positive(m, "camera_timeout_s", c.camera_timeout_s);
+        c.max_stamp_jump_s = Positive(m, "max_stamp_jump_s", c.max_stamp_jump_s);
+        c.deterministic = m.GetBool("deterministic", c.deterministic);
+    }
+    return c;
+}
+
+PipelineConfig LoadPipelineConfig(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    if (!in) PERCEPT_THROW("cannot open pipeline config {}", file.string());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ParsePipelineConfig(ss.str(), file.string());
+}
+
+}  // namespace percept::pipeline

@@ -1,0 +1,43 @@
+#pragma once
+/// The configuration of the main job: camera nodes (2D pose, lifting) and the master (reorder,
+/// fault handling, skeleton tracker), read from one YAML file (config/pipeline.yaml documents
+/// every key).
+
+#include "percept/pose/Lifting.hpp"
+#include "percept/pose/Oracle.hpp"
+#include "percept/pose/PoseNet.hpp"
+#include "percept/pose/Triangulation.hpp"
+#include "percept/track/SkeletonTracker.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace percept::pipeline {
+
+struct PipelineConfig {
+    /// The 2D pose estimator of every node: "oracle" (ground truth with an error model; needs a
+    /// simulation or a recording with ground truth) or "posenet".
+    std::string estimator = "oracle";
+    pose::OracleConfig oracle;
+    pose::PoseNetConfig posenet;
+    pose::LiftConfig lift;
+    pose::TriangulationConfig triangulation;
+    int min_joints = 4;  ///< a node drops lifted skeletons with fewer 3D joints
+
+    track::SkeletonTrackerConfig tracker;
+    double reorder_window_s = 0.1;   ///< the master holds inputs this long to sort them by stamp
+    double camera_timeout_s = 1.0;   ///< a camera silent this long counts as stopped
+    double max_stamp_jump_s = 5.0;   ///< a forward jump larger than this is counted and logged
+    double rgb_sync_window_s = 0.05; ///< 2D views this close in time are triangulated together
+
+    bool deterministic = false;  ///< one thread, frames in order: identical runs (tests)
+    int queue_depth = 4;         ///< frames waiting per camera node before the source waits
+};
+
+/// Reads a pipeline YAML file. Unknown keys and bad values are errors naming the file, line and
+/// field. Keys absent keep the defaults above.
+PipelineConfig LoadPipelineConfig(const std::filesystem::path& file);
+/// The same from text (`source` names it in errors).
+PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& source);
+
+}  // namespace percept::pipeline
