@@ -1,6 +1,7 @@
 // percept eval: the accuracy of the main job against ground truth on a simulated scenario, for
 // 1, 2, 4 cameras and the UKF tracker against the seed's baselines.
 #include "Commands.hpp"
+#include "JsonStats.hpp"
 #include "Paths.hpp"
 
 #include "percept/core/Error.hpp"
@@ -25,25 +26,15 @@ struct Options {
     int reference = 0;
 };
 
-nlohmann::json Stats(const eval::RunningStat& s) { return {{"n", s.n}, {"mean", s.mean}, {"std", s.Std()}}; }
-
 nlohmann::json ToJson(const eval::ExperimentResult& r) {
     nlohmann::json j = {{"scenario", r.scenario_name}, {"duration_s", r.duration_s}, {"frames", r.frames},
                         {"render_seconds", r.render_seconds}, {"master_seconds", r.master_seconds}};
-    for (const auto& m : r.results) {
-        nlohmann::json e = {{"cameras", m.cameras}, {"method", m.method}};
-        e["mpjpe_m"] = Stats(m.mpjpe_m.all);
-        e["reprojection_px"] = Stats(m.reprojection_px.all);
-        for (int k = 0; k < kNumJoints; ++k) {
-            const std::string name(JointName(static_cast<Joint>(k)));
-            e["joints"][name] = {{"mpjpe_m", Stats(m.mpjpe_m.joint[static_cast<std::size_t>(k)])},
-                                 {"reprojection_px", Stats(m.reprojection_px.joint[static_cast<std::size_t>(k)])}};
-        }
-        e["mot"] = {{"mota", m.mot.Mota()}, {"motp_m", m.mot.MotpM()}, {"id_switches", m.mot.id_switches}, {"id_switches_after_absence", m.mot.id_switches_after_absence},
-                    {"misses", m.mot.misses}, {"false_positives", m.mot.false_positives},
-                    {"ground_truth", m.mot.ground_truth}, {"frames", m.mot.frames}};
-        j["results"].push_back(e);
-    }
+    for (const auto& m : r.results)
+        j["results"].push_back({{"cameras", m.cameras}, {"method", m.method}, {"mpjpe_m", apps::ToJson(m.mpjpe_m)},
+                                {"reprojection_px", apps::ToJson(m.reprojection_px)}, {"mot", apps::ToJson(m.mot)}});
+    for (const auto& st : r.settings)
+        j["settings"].push_back({{"cameras", st.cameras}, {"tracker", apps::ToJson(st.tracker)},
+                                 {"master", apps::ToJson(st.master)}});
     return j;
 }
 

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
     apps::AddRecordCommand(app, run);
     apps::AddPoseCommand(app, run);
     apps::AddEvalCommand(app, run);
+    apps::AddDemoCommand(app, run);
+    apps::AddRunCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -35,12 +35,6 @@ std::vector<Method> Methods(const ExperimentConfig& c) {
     return m;
 }
 
-// What each camera saw, by stamp: its visible people (for MOT "care" sets).
-struct CameraTruthLog {
-    std::vector<std::pair<Stamp, std::set<std::int64_t>>> visible;  // stamp order
-    std::map<std::int64_t, CameraTruthFrame> frames;                 // reference camera only
-};
-
 }  // namespace
 
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::function<void(const std::string&)>& progress) {
@@ -69,15 +63,12 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
     pc.deterministic = true;
     const auto t0 = Clock::now();
     std::vector<NodeOutput> outputs;
-    std::map<std::string, CameraTruthLog> truth;
     const std::string ref_id = network.cameras[config.reference_camera].id;
+    TruthLog truth(ref_id, config.eval.min_visible_joints);
     pipeline::SimSource source(simulator);
     pipeline::RunHooks hooks;
     hooks.on_frame = [&](const pipeline::SourceFrame& f) {
-        if (!f.truth) return;
-        auto& log = truth[f.frame.camera_id];
-        log.visible.emplace_back(f.frame.stamp_ns, VisiblePeople(*f.truth, config.eval.min_visible_joints));
-        if (f.frame.camera_id == ref_id) log.frames[f.frame.index] = *f.truth;
+        if (f.truth) truth.Add(f.frame.camera_id, *f.truth);
     };
     const auto run = pipeline::RunNodes(source, pc, [&](NodeOutput o) { outputs.push_back(std::move(o)); }, hooks);
     result.frames = run.frames;
@@ -105,23 +96,15 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
         const CameraInfo* ref_cam = network.Find(ref_id);
         auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
             if (out.camera_id != ref_id) return;
-            const auto& rlog = truth[ref_id];
-            const auto fr = rlog.frames.find(out.frame_index);
-            if (fr == rlog.frames.end()) return;
-            const GroundTruthFrame world = simulator.TruthAt(ToSeconds(fr->second.true_ns - sim::kEpochNs));
+            const auto entry = truth.Find(out.frame_index, out.stamp_ns, &used);
+            if (!entry) return;
+            const GroundTruthFrame world = simulator.TruthAt(ToSeconds(entry->reference.true_ns - sim::kEpochNs));
             TruthInstant ti;
             ti.world = &world;
-            ti.reference = &fr->second;
+            ti.reference = &entry->reference;
             ti.reference_camera = ref_cam;
             ti.T_world_reference = out.T_world_cam;
-            for (const auto& id : used) {  // latest view of each camera at or before this stamp
-                const auto& vis = truth[id].visible;
-                auto it = std::upper_bound(vis.begin(), vis.end(), out.stamp_ns,
-                                           [](Stamp s, const auto& e) { return s < e.first; });
-                if (it == vis.begin()) continue;
-                --it;
-                ti.visible.insert(it->second.begin(), it->second.end());
-            }
+            ti.visible = entry->visible;
             for (std::size_t m = 0; m < methods.size(); ++m) evaluators[m].Add(tracker.Tracks(methods[m].options), ti);
         };
         pipeline::Master master(network, mc, on_processed);

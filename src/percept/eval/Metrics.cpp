@@ -1,5 +1,7 @@
 #include "percept/eval/Metrics.hpp"
 
+#include <algorithm>
+
 #include "percept/track/Hungarian.hpp"
 
 #include <Eigen/Core>
@@ -119,6 +121,50 @@ void PoseEvaluator::Add(const std::vector<Track>& tracks, const TruthInstant& tr
         ++mot_.false_positives;
     }
     // Tracks matched to don't-care people are not false positives (counted above as used).
+}
+
+TruthLog::TruthLog(std::string reference_camera, int min_visible_joints, double keep_s)
+    : reference_(std::move(reference_camera)), min_visible_joints_(min_visible_joints),
+      keep_ns_(static_cast<Stamp>(keep_s * 1e9)) {}
+
+void TruthLog::Add(const std::string& camera_id, const CameraTruthFrame& truth) {
+    auto visible = VisiblePeople(truth, min_visible_joints_);
+    std::lock_guard lock(mutex_);
+    auto& log = visible_[camera_id];
+    // Frames of one camera come in order; keep the log sorted should one come late.
+    auto at = log.end();
+    while (at != log.begin() && std::prev(at)->first > truth.stamp_ns) --at;
+    log.emplace(at, truth.stamp_ns, std::move(visible));
+    if (camera_id == reference_) {
+        CameraTruthFrame& f = reference_frames_[truth.index];
+        f.index = truth.index;
+        f.stamp_ns = truth.stamp_ns;
+        f.true_ns = truth.true_ns;
+        f.people = truth.people;
+    }
+    if (keep_ns_ > 0) {
+        const Stamp horizon = truth.stamp_ns - keep_ns_;
+        while (log.size() > 1 && log[1].first < horizon) log.pop_front();  // keep one before the horizon
+        for (auto it = reference_frames_.begin(); it != reference_frames_.end() && it->second.stamp_ns < horizon;)
+            it = reference_frames_.erase(it);
+    }
+}
+
+std::optional<TruthLog::Entry> TruthLog::Find(std::int64_t index, Stamp stamp_ns,
+                                              const std::set<std::string>* cameras) const {
+    std::lock_guard lock(mutex_);
+    const auto fr = reference_frames_.find(index);
+    if (fr == reference_frames_.end()) return std::nullopt;
+    Entry e;
+    e.reference = fr->second;
+    for (const auto& [id, log] : visible_) {
+        if (cameras && !cameras->count(id)) continue;
+        auto it = std::upper_bound(log.begin(), log.end(), stamp_ns, [](Stamp s, const auto& v) { return s < v.first; });
+        if (it == log.begin()) continue;  // latest view of this camera at or before the stamp
+        --it;
+        e.visible.insert(it->second.begin(), it->second.end());
+    }
+    return e;
 }
 
 }  // namespace percept::eval

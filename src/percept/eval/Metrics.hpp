@@ -13,7 +13,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -91,5 +94,33 @@ private:
 
 /// The people a camera's truth frame shows with at least `min_joints` visible joints.
 std::set<std::int64_t> VisiblePeople(const CameraTruthFrame& truth, int min_joints);
+
+/// What the cameras saw, kept as their frames are loaded (from any thread), to score the
+/// master's output at each reference-camera frame later: per camera the people it saw by
+/// stamp, and the reference camera's 2D truth (label images left out). Thread-safe.
+class TruthLog {
+public:
+    /// `keep_s` > 0: entries older than this before the newest are forgotten (long runs).
+    TruthLog(std::string reference_camera, int min_visible_joints, double keep_s = 0);
+
+    void Add(const std::string& camera_id, const CameraTruthFrame& truth);
+
+    struct Entry {
+        CameraTruthFrame reference;        ///< the reference camera's truth at that frame
+        std::set<std::int64_t> visible;    ///< seen by the cameras asked for, at or before the stamp
+    };
+    /// The truth of reference frame `index` (stamp `stamp_ns`), with the people visible to
+    /// `cameras` (null: every camera); nullopt when that frame has no truth.
+    std::optional<Entry> Find(std::int64_t index, Stamp stamp_ns, const std::set<std::string>* cameras) const;
+    const std::string& reference_camera() const { return reference_; }
+
+private:
+    std::string reference_;
+    int min_visible_joints_;
+    Stamp keep_ns_;
+    mutable std::mutex mutex_;
+    std::map<std::string, std::deque<std::pair<Stamp, std::set<std::int64_t>>>> visible_;
+    std::map<std::int64_t, CameraTruthFrame> reference_frames_;
+};
 
 }  // namespace percept::eval

@@ -3,9 +3,11 @@
 #include "percept/core/Error.hpp"
 #include "percept/core/Log.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -14,7 +16,7 @@ namespace percept::pipeline {
 std::optional<FrameSource::Ticket> SimSource::Next() {
     const auto c = sim_.NextCapture();
     if (!c) return std::nullopt;
-    return Ticket{c->camera, c->index, c->t_s, std::nullopt};
+    return Ticket{c->camera, c->index, c->t_s, 0, std::nullopt};
 }
 
 void SimSource::Load(Ticket& ticket, SourceFrame& out) const {
@@ -107,44 +109,56 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
     for (std::size_t i = 0; i < cams.size(); ++i) nodes.emplace_back(cams[i], config, i);
     const std::size_t total = source.FrameCount();
     RunStats stats;
-    auto process = [&](FrameSource::Ticket& ticket, CameraNode& node) {
-        SourceFrame sf;
-        source.Load(ticket, sf);
-        if (hooks.on_frame) hooks.on_frame(sf);
-        return node.Process(sf.frame, sf.truth ? &*sf.truth : nullptr);
+    std::atomic<std::size_t> failed{0};
+    // One frame through its node; a frame that throws is counted and logged, never fatal.
+    auto process = [&](FrameSource::Ticket& ticket, CameraNode& node) -> std::optional<NodeOutput> {
+        try {
+            SourceFrame sf;
+            source.Load(ticket, sf);
+            if (hooks.on_frame) hooks.on_frame(sf);
+            return node.Process(sf.frame, sf.truth ? &*sf.truth : nullptr);
+        } catch (const std::exception& e) {
+            ++failed;
+            log::WarnLimited("pipeline-node-error", 10.0, "camera '{}': frame {} failed: {}", node.camera().id,
+                             ticket.index, e.what());
+            return std::nullopt;
+        }
     };
 
     if (config.deterministic) {
         while (auto ticket = source.Next()) {
-            sink(process(*ticket, nodes[ticket->camera]));
+            if (auto out = process(*ticket, nodes[ticket->camera])) sink(std::move(*out));
             if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
         }
     } else {
         std::vector<std::unique_ptr<Queue<FrameSource::Ticket>>> inputs;
         for (std::size_t i = 0; i < cams.size(); ++i)
             inputs.push_back(std::make_unique<Queue<FrameSource::Ticket>>(static_cast<std::size_t>(config.queue_depth)));
-        Queue<NodeOutput> outputs(cams.size() * static_cast<std::size_t>(config.queue_depth) * 2);
+        // Outputs go to the sink in source order (a sequence number per frame), whatever the
+        // speed of each node: a replay faster than real time gives the master exactly what the
+        // deterministic mode gives it. The backlog is bounded: the source waits on full queues.
+        Queue<std::pair<std::size_t, std::optional<NodeOutput>>> outputs(cams.size() * static_cast<std::size_t>(config.queue_depth) * 2);
         std::vector<std::thread> workers;
-        std::mutex error_mutex;
-        std::string first_error;
         for (std::size_t i = 0; i < cams.size(); ++i)
             workers.emplace_back([&, i] {
                 while (auto ticket = inputs[i]->Pop()) {
-                    try {
-                        outputs.Push(process(*ticket, nodes[i]));
-                    } catch (const std::exception& e) {
-                        std::lock_guard lock(error_mutex);
-                        if (first_error.empty()) first_error = e.what();
-                        log::WarnLimited("pipeline-node-error", 10.0, "camera '{}': frame {} failed: {}", cams[i].id,
-                                         ticket->index, e.what());
-                    }
+                    const std::size_t seq = ticket->seq;
+                    outputs.Push({seq, process(*ticket, nodes[i])});
                 }
             });
         std::thread master_thread([&] {
-            while (auto out = outputs.Pop()) sink(std::move(*out));
+            std::map<std::size_t, std::optional<NodeOutput>> pending;
+            std::size_t next = 0;
+            while (auto out = outputs.Pop()) {
+                pending.emplace(out->first, std::move(out->second));
+                for (auto it = pending.begin(); it != pending.end() && it->first == next; it = pending.erase(it), ++next)
+                    if (it->second) sink(std::move(*it->second));
+            }
         });
+        std::size_t seq = 0;
         while (auto ticket = source.Next()) {
             const std::size_t cam = ticket->camera;
+            ticket->seq = seq++;
             inputs[cam]->Push(std::move(*ticket));
             if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
         }
@@ -153,6 +167,7 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
         outputs.Close();
         master_thread.join();
     }
+    stats.failed_frames = failed;
     if (progress) progress(total, total);
     stats.frames = total;
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

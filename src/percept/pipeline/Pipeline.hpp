@@ -31,6 +31,7 @@ public:
         std::size_t camera = 0;  ///< index into network().cameras
         std::int64_t index = 0;
         double t_s = 0;
+        std::size_t seq = 0;  ///< position in the source (set by RunNodes)
         std::optional<SourceFrame> ready;  ///< when Next() already produced the frame
     };
     virtual ~FrameSource() = default;
@@ -69,6 +70,7 @@ private:
 
 struct RunStats {
     std::size_t frames = 0;
+    std::size_t failed_frames = 0;  ///< frames whose node threw (logged, rate-limited)
     double seconds = 0;
     std::vector<NodeStats> nodes;  ///< per camera, network order
     MasterStats master;
@@ -82,7 +84,8 @@ struct RunHooks {
 };
 
 /// Runs every frame of `source` through the camera nodes; each NodeOutput goes to `sink`, from
-/// one thread at a time (the master thread, or the caller in deterministic mode). Throws
+/// one thread at a time (the master thread, or the caller in deterministic mode), in source
+/// order in both modes (so both give the master the same sequence). Throws
 /// percept::Error when a node cannot be built (see CameraNode); a frame that fails is counted
 /// and logged, not thrown.
 RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::function<void(NodeOutput)>& sink,

@@ -19,7 +19,8 @@ void DrawSkeletons(ColorImage& rgb, const std::vector<Skeleton2D>& skeletons) {
                                                       static_cast<int>(std::lround(j.pixel.y()))); };
     for (std::size_t i = 0; i < skeletons.size(); ++i) {
         const auto& s = skeletons[i];
-        const cv::Scalar color = kColors[i % std::size(kColors)];
+        const std::size_t key = s.id >= 0 ? static_cast<std::size_t>(s.id) : i;  // a track keeps its color
+        const cv::Scalar color = kColors[key % std::size(kColors)];
         for (const auto& [a, b] : Bones()) {
             if (s[a].valid && s[b].valid) cv::line(img, pt(s[a]), pt(s[b]), color, thick, cv::LINE_AA);
         }
@@ -27,7 +28,9 @@ void DrawSkeletons(ColorImage& rgb, const std::vector<Skeleton2D>& skeletons) {
             if (j.valid) cv::circle(img, pt(j), thick + 2, color, cv::FILLED, cv::LINE_AA);
         for (Joint head : {Joint::kNose, Joint::kChest, Joint::kLeftEye, Joint::kRightEye})
             if (s[head].valid) {
-                cv::putText(img, cv::format("%zu: %.2f", i, s.score), pt(s[head]) + cv::Point(thick * 4, -thick * 4),
+                const std::string label = s.id >= 0 ? cv::format("#%lld %.2f", static_cast<long long>(s.id), s.score)
+                                                    : cv::format("%zu: %.2f", i, s.score);
+                cv::putText(img, label, pt(s[head]) + cv::Point(thick * 4, -thick * 4),
                             cv::FONT_HERSHEY_SIMPLEX, thick * 0.4, color, std::max(1, thick / 2), cv::LINE_AA);
                 break;
             }
