@@ -54,6 +54,30 @@ TEST(Scenarios, EveryShippedScenarioLoadsAndItsCamerasSeeTheScene) {
     EXPECT_EQ(home.people.size(), 4u);
 }
 
+// People in the shipped scenarios never walk through each other (chests at least 0.3 m apart,
+// sampled at 10 Hz): a scene where two bodies overlap is impossible and would score a tracker
+// on a case no camera can resolve. Not yet checked: crowd-8cam (dense by design) and dark-2cam
+// (its people still cross within 0.2 m; it belongs to the people-detection work).
+TEST(Scenarios, PeopleNeverWalkThroughEachOther) {
+    for (const char* name : {"office-4cam.yaml", "home-patrol.yaml", "single-person-2kinect1.yaml"}) {
+        const Simulator sim(LoadScenario(kScenarios / name));
+        double closest = 1e9, when = 0;
+        for (double t = 0; t <= sim.scenario().duration_s; t += 0.1) {
+            const auto people = sim.TruthAt(t).people;
+            for (std::size_t a = 0; a < people.size(); ++a)
+                for (std::size_t b = a + 1; b < people.size(); ++b) {
+                    const Joint3D& ca = people[a].skeleton[Joint::kChest];
+                    const Joint3D& cb = people[b].skeleton[Joint::kChest];
+                    if (!ca.valid || !cb.valid) continue;
+                    const double d = (ca.position - cb.position).head<2>().norm();
+                    if (d < closest) closest = d, when = t;
+
+                }
+        }
+        EXPECT_GE(closest, 0.3) << name << ": two people " << closest << " m apart at t = " << when << " s";
+    }
+}
+
 TEST(Simulator, GroundTruthJointsProjectOntoTheRenderedBody) {
     Simulator sim(Small());
     int visible = 0, agree = 0, labelled = 0;
