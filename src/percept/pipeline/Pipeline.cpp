@@ -7,6 +7,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <limits>
+#include <tuple>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -89,6 +91,36 @@ private:
     std::condition_variable not_empty_, not_full_;
 };
 
+// Delivers outputs in the order they would reach the master with a per-camera result latency:
+// outputs come in capture order; one that arrives at a = capture + latency can go once the
+// captures have passed a (everything later arrives at or after its own capture).
+class LatencyStage {
+public:
+    LatencyStage(const std::vector<Stamp>& latency_ns, const std::function<void(NodeOutput)>& sink)
+        : latency_(latency_ns), sink_(sink) {
+        for (Stamp l : latency_) delayed_ = delayed_ || l != 0;
+    }
+    void Push(NodeOutput out, std::size_t camera) {
+        if (!delayed_) return sink_(std::move(out));
+        const Stamp capture = out.stamp_ns;
+        held_.emplace(capture + latency_[camera], std::move(out));
+        Release(capture);
+    }
+    void Flush() { Release(std::numeric_limits<Stamp>::max()); }
+
+private:
+    void Release(Stamp now) {
+        while (!held_.empty() && held_.begin()->first <= now) {
+            sink_(std::move(held_.begin()->second));
+            held_.erase(held_.begin());
+        }
+    }
+    std::vector<Stamp> latency_;
+    const std::function<void(NodeOutput)>& sink_;
+    std::multimap<Stamp, NodeOutput> held_;
+    bool delayed_ = false;
+};
+
 }  // namespace
 
 RunStats RunPipeline(FrameSource& source, const PipelineConfig& config, Master& master, const RunHooks& hooks) {
@@ -110,6 +142,11 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
     const std::size_t total = source.FrameCount();
     RunStats stats;
     std::atomic<std::size_t> failed{0};
+    std::vector<Stamp> latency(cams.size(), 0);
+    if (config.estimator == "oracle")
+        for (std::size_t i = 0; i < cams.size(); ++i)
+            latency[i] = config.oracle.latency_ns + static_cast<Stamp>(i) * config.oracle.latency_step_ns;
+    LatencyStage delay(latency, sink);  // used by one thread at a time (the caller or the master thread)
     // One frame through its node; a frame that throws is counted and logged, never fatal.
     auto process = [&](FrameSource::Ticket& ticket, CameraNode& node) -> std::optional<NodeOutput> {
         try {
@@ -127,7 +164,7 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
 
     if (config.deterministic) {
         while (auto ticket = source.Next()) {
-            if (auto out = process(*ticket, nodes[ticket->camera])) sink(std::move(*out));
+            if (auto out = process(*ticket, nodes[ticket->camera])) delay.Push(std::move(*out), ticket->camera);
             if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
         }
     } else {
@@ -137,22 +174,23 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
         // Outputs go to the sink in source order (a sequence number per frame), whatever the
         // speed of each node: a replay faster than real time gives the master exactly what the
         // deterministic mode gives it. The backlog is bounded: the source waits on full queues.
-        Queue<std::pair<std::size_t, std::optional<NodeOutput>>> outputs(cams.size() * static_cast<std::size_t>(config.queue_depth) * 2);
+        Queue<std::tuple<std::size_t, std::size_t, std::optional<NodeOutput>>> outputs(cams.size() * static_cast<std::size_t>(config.queue_depth) * 2);
         std::vector<std::thread> workers;
         for (std::size_t i = 0; i < cams.size(); ++i)
             workers.emplace_back([&, i] {
                 while (auto ticket = inputs[i]->Pop()) {
                     const std::size_t seq = ticket->seq;
-                    outputs.Push({seq, process(*ticket, nodes[i])});
+                    outputs.Push({seq, i, process(*ticket, nodes[i])});
                 }
             });
         std::thread master_thread([&] {
-            std::map<std::size_t, std::optional<NodeOutput>> pending;
+            std::map<std::size_t, std::pair<std::size_t, std::optional<NodeOutput>>> pending;
             std::size_t next = 0;
             while (auto out = outputs.Pop()) {
-                pending.emplace(out->first, std::move(out->second));
+                auto& [seq, cam, output] = *out;
+                pending.emplace(seq, std::make_pair(cam, std::move(output)));
                 for (auto it = pending.begin(); it != pending.end() && it->first == next; it = pending.erase(it), ++next)
-                    if (it->second) sink(std::move(*it->second));
+                    if (it->second.second) delay.Push(std::move(*it->second.second), it->second.first);
             }
         });
         std::size_t seq = 0;
@@ -167,6 +205,7 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
         outputs.Close();
         master_thread.join();
     }
+    delay.Flush();
     stats.failed_frames = failed;
     if (progress) progress(total, total);
     stats.frames = total;

@@ -2,6 +2,8 @@
 
 #include "percept/io/internal/Yaml.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -40,7 +42,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("oracle")) {
         const YamlMap o = root.GetMap("oracle");
         o.AllowOnly({"pixel_sigma_px", "miss_probability", "occluded_report_probability", "occluded_sigma_px",
-                     "swap_probability", "false_detections_per_frame", "min_joints", "latency_s", "seed"});
+                     "swap_probability", "false_detections_per_frame", "min_joints", "latency_s", "latency_step_s", "seed"});
         auto& q = c.oracle;
         q.pixel_sigma_px = NonNegative(o, "pixel_sigma_px", q.pixel_sigma_px);
         q.miss_probability = Probability(o, "miss_probability", q.miss_probability);
@@ -50,6 +52,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.false_detections_per_frame = NonNegative(o, "false_detections_per_frame", q.false_detections_per_frame);
         q.min_joints = static_cast<int>(o.GetInt("min_joints", q.min_joints));
         q.latency_ns = static_cast<Stamp>(NonNegative(o, "latency_s", 0.0) * 1e9);
+        q.latency_step_ns = static_cast<Stamp>(NonNegative(o, "latency_step_s", 0.0) * 1e9);
         q.seed = static_cast<std::uint64_t>(o.GetInt("seed", static_cast<long long>(q.seed)));
     }
     if (root.Has("posenet")) {
@@ -68,7 +71,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     }
     if (root.Has("lift")) {
         const YamlMap l = root.GetMap("lift");
-        l.AllowOnly({"radius_px", "min_depth_m", "max_depth_m", "min_valid", "pixel_sigma_px", "prefer_near", "edge_gap_m"});
+        l.AllowOnly({"radius_px", "min_depth_m", "max_depth_m", "min_valid", "pixel_sigma_px", "prefer_near", "edge_gap_m",
+                     "max_depth_from_median_m", "surface_offset_m"});
         auto& q = c.lift;
         q.radius_px = NonNegative(l, "radius_px", q.radius_px);
         q.min_depth_m = NonNegative(l, "min_depth_m", q.min_depth_m);
@@ -77,6 +81,16 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.pixel_sigma_px = Positive(l, "pixel_sigma_px", q.pixel_sigma_px);
         q.prefer_near = l.GetBool("prefer_near", q.prefer_near);
         q.edge_gap_m = Positive(l, "edge_gap_m", q.edge_gap_m);
+        q.max_depth_from_median_m = NonNegative(l, "max_depth_from_median_m", q.max_depth_from_median_m);
+        if (l.Has("surface_offset_m")) {
+            const auto v = l.GetDoubles("surface_offset_m");
+            if (v.size() != static_cast<std::size_t>(kNumJoints))
+                l.Fail("surface_offset_m", fmt::format("needs {} values (COCO-17 order, then chest)", kNumJoints));
+            for (std::size_t j = 0; j < v.size(); ++j) {
+                if (!(v[j] >= 0 && v[j] < 0.3)) l.Fail("surface_offset_m", "values must be in [0, 0.3) m");
+                q.surface_offset_m[j] = v[j];
+            }
+        }
     }
     if (root.Has("triangulation")) {
         const YamlMap t = root.GetMap("triangulation");
@@ -96,14 +110,32 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("tracker")) {
         const YamlMap t = root.GetMap("tracker");
         t.AllowOnly({"gate_chi2", "confirm_hits", "timeout_s", "tentative_timeout_s", "default_joint_sigma_m",
+                     "association_sigma_m", "min_joints_to_start", "new_track_min_distance_m", "merge_distance_m",
+                     "joint_report_timeout_s", "min_reported_joints", "min_measurement_sigma_m", "joint_gate_chi2",
+                     "reinit_after_rejections", "reacquire_timeout_s", "reacquire_distance_m",
                      "centroid_accel_variance", "joint_accel_variance"});
         auto& q = c.tracker;
+        auto count = [&](const char* key, int fallback, int min) {
+            const auto v = t.GetInt(key, fallback);
+            if (v < min) t.Fail(key, fmt::format("must be >= {}", min));
+            return static_cast<int>(v);
+        };
         q.gate_chi2 = Positive(t, "gate_chi2", q.gate_chi2);
-        q.confirm_hits = static_cast<int>(t.GetInt("confirm_hits", q.confirm_hits));
-        if (q.confirm_hits < 1) t.Fail("confirm_hits", "must be >= 1");
+        q.confirm_hits = count("confirm_hits", q.confirm_hits, 1);
         q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
         q.tentative_timeout_s = Positive(t, "tentative_timeout_s", q.tentative_timeout_s);
         q.default_joint_sigma_m = Positive(t, "default_joint_sigma_m", q.default_joint_sigma_m);
+        q.association_sigma_m = Positive(t, "association_sigma_m", q.association_sigma_m);
+        q.min_joints_to_start = count("min_joints_to_start", q.min_joints_to_start, 1);
+        q.new_track_min_distance_m = NonNegative(t, "new_track_min_distance_m", q.new_track_min_distance_m);
+        q.merge_distance_m = NonNegative(t, "merge_distance_m", q.merge_distance_m);
+        q.joint_report_timeout_s = Positive(t, "joint_report_timeout_s", q.joint_report_timeout_s);
+        q.min_reported_joints = count("min_reported_joints", q.min_reported_joints, 1);
+        q.min_measurement_sigma_m = NonNegative(t, "min_measurement_sigma_m", q.min_measurement_sigma_m);
+        q.joint_gate_chi2 = Positive(t, "joint_gate_chi2", q.joint_gate_chi2);
+        q.reinit_after_rejections = count("reinit_after_rejections", q.reinit_after_rejections, 1);
+        q.reacquire_timeout_s = NonNegative(t, "reacquire_timeout_s", q.reacquire_timeout_s);
+        q.reacquire_distance_m = NonNegative(t, "reacquire_distance_m", q.reacquire_distance_m);
         q.centroid_motion.accel_variance = Positive(t, "centroid_accel_variance", q.centroid_motion.accel_variance);
         q.joint_filter.motion.accel_variance = Positive(t, "joint_accel_variance", q.joint_filter.motion.accel_variance);
     }

@@ -20,7 +20,10 @@ struct OracleConfig {
     double swap_probability = 0.02;      ///< a person's left and right sides swapped in a frame
     double false_detections_per_frame = 0.02;  ///< mean of a Poisson number of phantom people
     int min_joints = 4;                  ///< people with fewer reported joints are not detected
-    Stamp latency_ns = 0;                ///< when the result is ready after capture (per camera)
+    /// When the result reaches the master after capture: camera i (network order) takes
+    /// latency_ns + i * latency_step_ns. The pipeline delivers outputs in that arrival order.
+    Stamp latency_ns = 0;
+    Stamp latency_step_ns = 0;
     float visible_score = 0.9f;          ///< scores given to reported joints
     float occluded_score = 0.4f;
     std::uint64_t seed = 1;              ///< the error stream; fixed seed → same errors

@@ -1,0 +1,75 @@
+# The main job's configuration (percept demo / run / eval --config FILE).
+# Every key is optional; the values below are the defaults. An unknown key or a bad value is an
+# error that names the file, the line and the key. See docs/pipeline.md.
+
+# The 2D pose estimator of every camera node: oracle (the ground truth of a simulation or of a
+# recording that has it, with the error model below) or posenet (the real CNN, on color images).
+estimator: oracle
+
+oracle:
+  pixel_sigma_px: 2.0              # Gaussian noise on every reported joint
+  miss_probability: 0.05           # a visible joint is not reported
+  occluded_report_probability: 0.3 # an occluded joint is still reported (a CNN's guess) ...
+  occluded_sigma_px: 8.0           # ... with this much noise
+  swap_probability: 0.02           # a person's left and right sides swapped in a frame
+  false_detections_per_frame: 0.02 # mean of a Poisson number of phantom people per frame
+  min_joints: 4                    # people with fewer reported joints are not detected
+  latency_s: 0.0                   # a result reaches the master this long after capture ...
+  latency_step_s: 0.0              # ... plus i times this for camera i (network order)
+  seed: 1                          # the error stream: one seed, one sequence of errors
+
+posenet:
+  model: human-models/posenet.json # found in models/ (scripts/fetch-models.sh)
+  input_sizes: [385]               # several sizes: multi-scale, merged by keypoint NMS
+  pose_score_threshold: 0.25       # poses below are dropped
+  keypoint_score_threshold: 0.3    # joints below are kept but marked invalid
+  max_poses: 10
+  threads: 0                       # OpenCV threads per node; 0: OpenCV's default
+
+lift:                              # 2D joint -> 3D (seed thesis Eq. 4.2-4.4)
+  radius_px: 4.0                   # epsilon: median of the valid depths in this disc
+  min_depth_m: 0.3                 # depths outside [min, max] are invalid
+  max_depth_m: 12.0
+  min_valid: 3                     # fewer valid depths: the joint is missing (never guessed)
+  pixel_sigma_px: 2.0              # 2D uncertainty of a joint with score 1 (grows as 1/score)
+  prefer_near: true                # on a depth edge, the median of the nearer surface
+  edge_gap_m: 0.15                 # a gap this wide in the sorted depths is an edge
+  max_depth_from_median_m: 0.8     # joints this far in depth from the skeleton's median are dropped
+  # Skin-to-joint-centre offset along the ray, per joint (COCO-17 order, then chest):
+  surface_offset_m: [0, 0, 0, 0, 0, 0.05, 0.05, 0.04, 0.04, 0.03, 0.03, 0.08, 0.08, 0.05, 0.05, 0.04, 0.04, 0]
+
+triangulation:                     # cameras without depth: joints triangulated across views
+  cauchy_scale_px: 8.0             # robust weight w = 1 / (1 + (e / c)^2)
+  pixel_sigma_px: 3.0              # 2D noise of a joint with score 1 (for the covariance)
+  max_error_px: 25.0               # views reprojecting farther after refinement are dropped
+  sync_window_s: 0.05              # 2D views this close in time are triangulated together
+
+node:
+  min_joints: 4                    # lifted skeletons with fewer 3D joints are not sent
+  queue_depth: 4                   # frames waiting per node before the source waits
+
+tracker:                           # the master's multi-view skeleton tracker
+  gate_chi2: 25.9                  # association gate, chi-square 3 dof (p = 0.99999)
+  confirm_hits: 3                  # detections before a track is reported
+  timeout_s: 1.0                   # a confirmed track unseen this long is removed ...
+  tentative_timeout_s: 0.3         # ... a tentative one this long
+  reacquire_timeout_s: 10.0        # a removed track's id is remembered this long ...
+  reacquire_distance_m: 1.0        # ... and given back to a new track confirmed this close
+  default_joint_sigma_m: 0.03      # for joints that come without a usable covariance
+  association_sigma_m: 0.08        # spread of a skeleton's centroid residual (association R)
+  min_joints_to_start: 8           # partial skeletons update tracks but do not start them
+  new_track_min_distance_m: 0.5    # nor start one this close to an existing track
+  merge_distance_m: 0.2            # two tracks this close (median joint distance) are merged
+  joint_report_timeout_s: 0.3      # joints unmeasured longer are not reported
+  min_reported_joints: 4           # tracks with fewer current joints coast unreported
+  min_measurement_sigma_m: 0.02    # added to every joint measurement's sigma (model error)
+  joint_gate_chi2: 16.27           # a joint measurement this far from its prediction is an outlier ...
+  reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts
+  centroid_accel_variance: 2.0     # m^2/s^4, constant-velocity process noise of the centroid
+  joint_accel_variance: 8.0        # m^2/s^4, of each joint's UKF (limbs accelerate more)
+
+master:
+  reorder_window_s: 0.1            # inputs are held this long and released in stamp order
+  camera_timeout_s: 1.0            # a camera silent this long counts as stopped
+  max_stamp_jump_s: 5.0            # a forward jump larger than this is counted and dropped
+  deterministic: false             # one thread, frames in order (tests); threaded runs give the same result
