@@ -1,0 +1,88 @@
+// The main job's YAML: the shipped file documents every key with its default; mistakes are
+// errors that name the file, the line and the key.
+#include "percept/core/Error.hpp"
+#include "percept/pipeline/PipelineConfig.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace percept::pipeline {
+namespace {
+
+std::string ErrorOf(const std::string& yaml) {
+    try {
+        ParsePipelineConfig(yaml, "net.yaml");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
+    const PipelineConfig shipped = LoadPipelineConfig(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/pipeline.yaml");
+    const PipelineConfig d;
+    EXPECT_EQ(shipped.estimator, d.estimator);
+    EXPECT_EQ(shipped.oracle.pixel_sigma_px, d.oracle.pixel_sigma_px);
+    EXPECT_EQ(shipped.oracle.false_detections_per_frame, d.oracle.false_detections_per_frame);
+    EXPECT_EQ(shipped.oracle.seed, d.oracle.seed);
+    EXPECT_EQ(shipped.posenet.input_sizes, d.posenet.input_sizes);
+    EXPECT_EQ(shipped.lift.radius_px, d.lift.radius_px);
+    EXPECT_EQ(shipped.lift.surface_offset_m, d.lift.surface_offset_m);
+    EXPECT_EQ(shipped.lift.max_depth_from_median_m, d.lift.max_depth_from_median_m);
+    EXPECT_EQ(shipped.triangulation.max_error_px, d.triangulation.max_error_px);
+    EXPECT_EQ(shipped.rgb_sync_window_s, d.rgb_sync_window_s);
+    EXPECT_EQ(shipped.min_joints, d.min_joints);
+    EXPECT_EQ(shipped.queue_depth, d.queue_depth);
+    const auto& t = shipped.tracker;
+    const track::SkeletonTrackerConfig dt;
+    EXPECT_EQ(t.gate_chi2, dt.gate_chi2);
+    EXPECT_EQ(t.confirm_hits, dt.confirm_hits);
+    EXPECT_EQ(t.timeout_s, dt.timeout_s);
+    EXPECT_EQ(t.reacquire_timeout_s, dt.reacquire_timeout_s);
+    EXPECT_EQ(t.reacquire_distance_m, dt.reacquire_distance_m);
+    EXPECT_EQ(t.association_sigma_m, dt.association_sigma_m);
+    EXPECT_EQ(t.min_joints_to_start, dt.min_joints_to_start);
+    EXPECT_EQ(t.new_track_min_distance_m, dt.new_track_min_distance_m);
+    EXPECT_EQ(t.merge_distance_m, dt.merge_distance_m);
+    EXPECT_EQ(t.joint_gate_chi2, dt.joint_gate_chi2);
+    EXPECT_EQ(t.reinit_after_rejections, dt.reinit_after_rejections);
+    EXPECT_EQ(t.centroid_motion.accel_variance, dt.centroid_motion.accel_variance);
+    EXPECT_EQ(t.joint_filter.motion.accel_variance, dt.joint_filter.motion.accel_variance);
+    EXPECT_EQ(shipped.reorder_window_s, d.reorder_window_s);
+    EXPECT_EQ(shipped.max_stamp_jump_s, d.max_stamp_jump_s);
+    EXPECT_EQ(shipped.deterministic, d.deterministic);
+}
+
+TEST(PipelineConfig, ValuesAreRead) {
+    const PipelineConfig c = ParsePipelineConfig(
+        "estimator: posenet\ntracker: {confirm_hits: 5, timeout_s: 2.5}\n"
+        "oracle: {latency_s: 0.05, latency_step_s: 0.01}\nmaster: {deterministic: true}\n",
+        "net.yaml");
+    EXPECT_EQ(c.estimator, "posenet");
+    EXPECT_EQ(c.tracker.confirm_hits, 5);
+    EXPECT_EQ(c.tracker.timeout_s, 2.5);
+    EXPECT_EQ(c.oracle.latency_ns, 50'000'000);
+    EXPECT_EQ(c.oracle.latency_step_ns, 10'000'000);
+    EXPECT_TRUE(c.deterministic);
+}
+
+TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
+    const std::string unknown = ErrorOf("tracker:\n  gate_chi: 3\n");
+    EXPECT_NE(unknown.find("net.yaml"), std::string::npos) << unknown;
+    EXPECT_NE(unknown.find("gate_chi"), std::string::npos) << unknown;
+    EXPECT_NE(unknown.find("2"), std::string::npos) << unknown;  // the line
+    EXPECT_NE(ErrorOf("bogus: 1\n").find("bogus"), std::string::npos);
+    EXPECT_NE(ErrorOf("estimator: openpose\n").find("estimator"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {timeout_s: -1}\n").find("timeout_s"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {confirm_hits: 0}\n").find("confirm_hits"), std::string::npos);
+    EXPECT_NE(ErrorOf("oracle: {miss_probability: 1.5}\n").find("miss_probability"), std::string::npos);
+    EXPECT_NE(ErrorOf("lift: {surface_offset_m: [0.1, 0.2]}\n").find("surface_offset_m"), std::string::npos);
+    EXPECT_NE(ErrorOf("node: {queue_depth: 0}\n").find("queue_depth"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {timeout_s: abc}\n").find("timeout_s"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: [1, 2\n"), "");  // malformed YAML
+    EXPECT_THROW(LoadPipelineConfig("/nonexistent/net.yaml"), Error);
+}
+
+}  // namespace
+}  // namespace percept::pipeline

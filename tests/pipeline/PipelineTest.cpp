@@ -1,0 +1,153 @@
+// The main job end to end on the simulated office: camera nodes, master, tracker.
+#include "percept/core/Error.hpp"
+#include "percept/pipeline/Pipeline.hpp"
+#include "percept/sim/Simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace percept::pipeline {
+namespace {
+
+sim::Simulator Office(double seconds) {
+    sim::Scenario s = sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/office-4cam.yaml");
+    s.duration_s = seconds;
+    sim::SimOptions o;
+    o.labels = false;
+    return sim::Simulator(std::move(s), o);
+}
+
+// Every track's id and joints, to compare runs.
+std::string Fingerprint(const Master& m) {
+    std::string s;
+    for (const Track& t : m.Tracks()) {
+        s += std::to_string(t.id) + ":";
+        for (const Joint3D& j : t.skeleton->joints)
+            if (j.valid) s += std::to_string(j.position.x()) + "," + std::to_string(j.position.y()) + ";";
+    }
+    return s;
+}
+
+TEST(Pipeline, TracksTheThreePeopleAndThreadedRunsEqualDeterministicOnes) {
+    std::string prints[2];
+    for (int threaded = 0; threaded < 2; ++threaded) {
+        sim::Simulator sim = Office(3.0);
+        SimSource source(sim);
+        PipelineConfig config;
+        config.deterministic = threaded == 0;
+        Master master(sim.network(), config);
+        const RunStats run = RunPipeline(source, config, master);
+        EXPECT_EQ(run.frames, sim.FrameCount());
+        EXPECT_EQ(run.failed_frames, 0u);
+        EXPECT_EQ(run.master.processed, run.frames);
+        EXPECT_EQ(run.master.late, 0u);
+        ASSERT_EQ(run.nodes.size(), 4u);
+        for (const NodeStats& n : run.nodes) EXPECT_GT(n.people_3d, 0u);
+        // Three people in the room, each tracked, each within 10 cm (chest) of the truth.
+        const auto tracks = master.Tracks();
+        const auto truth = sim.TruthAt(ToSeconds(master.tracker().newest_ns() - sim::kEpochNs));
+        EXPECT_EQ(tracks.size(), 3u);
+        for (const PersonTruth& p : truth.people) {
+            double best = 1e9;
+            for (const Track& t : tracks)
+                best = std::min(best, ((*t.skeleton)[Joint::kChest].position - p.skeleton[Joint::kChest].position).norm());
+            EXPECT_LT(best, 0.10) << p.name;
+        }
+        prints[threaded] = Fingerprint(master);
+    }
+    EXPECT_EQ(prints[0], prints[1]);
+}
+
+// Cameras 2 and 3 without depth: their 2D skeletons are triangulated by the master.
+class WithoutDepth final : public FrameSource {
+public:
+    WithoutDepth(sim::Simulator& sim, std::set<std::size_t> rgb_only) : inner_(sim), network_(sim.network()) {
+        for (std::size_t i : rgb_only) network_.cameras[i].has_depth = false;
+    }
+    const NetworkInfo& network() const override { return network_; }
+    std::optional<Ticket> Next() override { return inner_.Next(); }
+    void Load(Ticket& t, SourceFrame& out) const override {
+        inner_.Load(t, out);
+        if (!network_.cameras[t.camera].has_depth) out.frame.depth = {};
+    }
+    std::size_t FrameCount() const override { return inner_.FrameCount(); }
+
+private:
+    SimSource inner_;
+    NetworkInfo network_;
+};
+
+TEST(Pipeline, CamerasWithoutDepthJoinThroughTriangulation) {
+    for (const auto& rgb_only : {std::set<std::size_t>{2, 3}, std::set<std::size_t>{0, 1, 2, 3}}) {
+        sim::Simulator sim = Office(3.0);
+        WithoutDepth source(sim, rgb_only);
+        PipelineConfig config;
+        config.deterministic = true;
+        Master master(source.network(), config);
+        const RunStats run = RunPipeline(source, config, master);
+        EXPECT_GT(run.master.triangulated, 100u);
+        for (std::size_t i : rgb_only) EXPECT_EQ(run.nodes[i].people_3d, 0u);  // 2D only
+        const auto tracks = master.Tracks();
+        const auto truth = sim.TruthAt(ToSeconds(master.tracker().newest_ns() - sim::kEpochNs));
+        EXPECT_EQ(tracks.size(), 3u) << rgb_only.size() << " cameras without depth";
+        for (const PersonTruth& p : truth.people) {
+            double best = 1e9;
+            for (const Track& t : tracks)
+                best = std::min(best, ((*t.skeleton)[Joint::kChest].position - p.skeleton[Joint::kChest].position).norm());
+            EXPECT_LT(best, 0.15) << p.name << " with " << rgb_only.size() << " cameras without depth";
+        }
+    }
+}
+
+// A source whose frames sometimes fail to load (a corrupt file): counted, the run goes on.
+class Flaky final : public FrameSource {
+public:
+    explicit Flaky(sim::Simulator& sim) : inner_(sim) {}
+    const NetworkInfo& network() const override { return inner_.network(); }
+    std::optional<Ticket> Next() override { return inner_.Next(); }
+    void Load(Ticket& t, SourceFrame& out) const override {
+        if (t.index % 10 == 3) PERCEPT_THROW("frame {} is corrupt", t.index);
+        inner_.Load(t, out);
+    }
+    std::size_t FrameCount() const override { return inner_.FrameCount(); }
+
+private:
+    SimSource inner_;
+};
+
+TEST(Pipeline, FramesThatFailAreCountedAndTheRunGoesOn) {
+    for (bool deterministic : {true, false}) {
+        sim::Simulator sim = Office(1.5);
+        Flaky source(sim);
+        PipelineConfig config;
+        config.deterministic = deterministic;
+        Master master(sim.network(), config);
+        const RunStats run = RunPipeline(source, config, master);
+        EXPECT_GT(run.failed_frames, 10u);
+        EXPECT_EQ(run.master.processed + run.failed_frames, run.frames);
+        EXPECT_EQ(master.Tracks().size(), 3u);
+    }
+}
+
+TEST(Pipeline, OracleLatencyInsideTheReorderWindowLosesNothing) {
+    for (double step : {0.02, 0.06}) {  // camera 3 is 0.03 + 3 * step late: 90 ms, then 210 ms
+        sim::Simulator sim = Office(2.0);
+        SimSource source(sim);
+        PipelineConfig config;
+        config.deterministic = true;
+        config.oracle.latency_ns = 30'000'000;
+        config.oracle.latency_step_ns = static_cast<Stamp>(step * 1e9);
+        Master master(sim.network(), config);
+        const RunStats run = RunPipeline(source, config, master);
+        if (step < 0.05) {
+            EXPECT_EQ(run.master.late, 0u);
+        } else {
+            EXPECT_GT(run.master.late, 0u);  // beyond the 100 ms window: dropped and counted
+        }
+        EXPECT_EQ(run.master.processed + run.master.late, run.frames);
+    }
+}
+
+}  // namespace
+}  // namespace percept::pipeline
