@@ -37,7 +37,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_NE(r.out.find("info"), std::string::npos);
     EXPECT_NE(r.out.find("recording"), std::string::npos);
     for (const char* sub : {"info --help", "sim --help", "cloud --help", "record --help", "recording --help", "recording import --help",
-                            "recording inspect --help", "pose --help"}) {
+                            "recording inspect --help", "pose --help", "demo --help", "run --help", "eval --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
@@ -237,6 +237,62 @@ TEST(Cli, PoseFindsThePeopleOfARealPhotoAndLiftsASimulatedFrame) {
                                   (tmp / "k.yaml").string() + " " + rec + "/cam0/color/000019.jpg");
     ASSERT_EQ(lifted.code, 0) << lifted.err;
     EXPECT_NE(lifted.out.find("\"xyz_m\""), std::string::npos) << lifted.out;
+}
+
+// The main job as the README runs it: the simulated office through the whole pipeline.
+TEST(Cli, DemoRunsTheMainJobAndLeavesItsOutputs) {
+    test::TempDir tmp;
+    const std::string out = (tmp / "demo").string();
+    const Result r = Percept("demo --duration 2 --snapshots 2 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("3 track(s) seen"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("0 ID switch(es)"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("100%"), std::string::npos) << r.err;  // progress
+    for (const char* f : {"tracks.jsonl", "metrics.json", "top_view.png", "snapshots.png"})
+        EXPECT_GT(std::filesystem::file_size(tmp / "demo" / f), 1000u) << f;
+    const std::string metrics = test::ReadText(tmp / "demo/metrics.json");
+    for (const char* key : {"\"mpjpe_m\"", "\"reprojection_px\"", "\"mota\"", "\"frames_per_second\"", "\"camera\": \"cam3\""})
+        EXPECT_NE(metrics.find(key), std::string::npos) << key;
+    const std::string tracks = test::ReadText(tmp / "demo/tracks.jsonl");
+    EXPECT_NE(tracks.find("\"left_wrist\""), std::string::npos);
+    EXPECT_GT(Lines(tracks), 50);
+
+    const Result bad = Percept("demo --duration 1 --config " + (tmp / "demo/metrics.json").string() + " --out " + out);
+    EXPECT_EQ(bad.code, 1);  // not a pipeline config: one line naming the file
+    EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("metrics.json"), std::string::npos) << bad.err;
+    EXPECT_EQ(Percept("demo --estimator magic").code, 2);
+    const Result dark = Percept("demo --scenario dark-2cam --estimator posenet --out " + out);
+    EXPECT_EQ(dark.code, 1);
+    EXPECT_NE(dark.err.find("dark"), std::string::npos) << dark.err;
+}
+
+TEST(Cli, RunTracksARecordingAndScoresItAgainstItsTruth) {
+    test::TempDir tmp;
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario office-4cam --duration 1.5 --quiet --out " + rec).code, 0);
+    const Result r = Percept("run --quiet --snapshots 1 --recording " + rec + " --out " + (tmp / "run").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("accuracy on cam0"), std::string::npos) << r.out;
+    EXPECT_NE(test::ReadText(tmp / "run/metrics.json").find("\"mota\""), std::string::npos);
+    // Without ground truth the oracle cannot run: a clear error, not an empty result.
+    std::filesystem::remove_all(tmp / "rec/groundtruth");
+    const Result no_truth = Percept("run --recording " + rec + " --out " + (tmp / "run2").string());
+    EXPECT_EQ(no_truth.code, 1);
+    EXPECT_NE(no_truth.err.find("--estimator posenet"), std::string::npos) << no_truth.err;
+    EXPECT_EQ(Percept("run --recording " + (tmp / "nowhere").string()).code, 2);
+}
+
+TEST(Cli, EvalComparesCameraCountsAndBaselines) {
+    test::TempDir tmp;
+    const Result r = Percept("eval --duration 2 --cameras 1,4 --out " + (tmp / "r.md").string() + " --json " +
+                             (tmp / "r.json").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* row : {"| 1 | UKF |", "| 4 | UKF |", "| 4 | MAF_30 |", "| 4 | MAF_40 |", "| 4 | single-view average |"})
+        EXPECT_NE(r.out.find(row), std::string::npos) << row;
+    EXPECT_EQ(test::ReadText(tmp / "r.md").substr(0, 20), r.out.substr(0, 20));
+    EXPECT_NE(test::ReadText(tmp / "r.json").find("\"id_switches\""), std::string::npos);
+    EXPECT_EQ(Percept("eval --duration 1 --cameras 9").code, 1);  // more cameras than the scenario has
 }
 
 }  // namespace
