@@ -151,5 +151,41 @@ TEST(Lifting, EdgeJointsAreTrustedLess) {
     EXPECT_GT(edge[Joint::kNose].covariance(2, 2), 10 * inside[Joint::kNose].covariance(2, 2));
 }
 
+TEST(Lifting, JointCentresLieBehindTheSkinAlongTheRay) {
+    DepthImageF d(kW, kH, 1, 2.5f);
+    Skeleton2D s;
+    const Eigen::Vector2d px(300.0, 150.0);
+    s[Joint::kLeftShoulder] = {px, 0.9f, true};
+    s[Joint::kNose] = {px, 0.9f, true};
+    const auto lifted = pose::LiftSkeleton(s, d.View(), kK);
+    const Eigen::Vector3d skin = kK.Unproject(px, 2.5);
+    // The shoulder centre is 5 cm behind the surface, on the viewing ray; the nose is on it.
+    const Eigen::Vector3d shoulder = lifted[Joint::kLeftShoulder].position;
+    EXPECT_NEAR((shoulder - skin).norm(), 0.05, 1e-9);
+    EXPECT_LT(shoulder.normalized().cross(skin.normalized()).norm(), 1e-12);
+    EXPECT_GT(shoulder.norm(), skin.norm());
+    EXPECT_LT((lifted[Joint::kNose].position - skin).norm(), 1e-9);
+    pose::LiftConfig plain;  // zero offsets: Eq. 4.4 as the thesis writes it
+    plain.surface_offset_m.fill(0.0);
+    EXPECT_LT((pose::LiftSkeleton(s, d.View(), kK, plain)[Joint::kLeftShoulder].position - skin).norm(), 1e-9);
+}
+
+TEST(Lifting, AJointFarInDepthFromTheRestOfTheBodyIsDropped) {
+    // The person at 2.5 m; a wrist whose 2D position fell on the wall 4 m away.
+    DepthImageF d(kW, kH, 1, 2.5f);
+    for (int y = 0; y < kH; ++y)
+        for (int x = 400; x < kW; ++x) d(x, y) = 4.0f;
+    Skeleton2D s;
+    const Joint body[] = {Joint::kNose, Joint::kLeftShoulder, Joint::kRightShoulder, Joint::kLeftHip, Joint::kRightHip};
+    for (int i = 0; i < 5; ++i) s[body[i]] = {Eigen::Vector2d(200.0 + 10 * i, 150.0 + 20 * i), 0.9f, true};
+    s[Joint::kLeftWrist] = {Eigen::Vector2d(450.0, 200.0), 0.9f, true};
+    const auto lifted = pose::LiftSkeleton(s, d.View(), kK);
+    EXPECT_FALSE(lifted[Joint::kLeftWrist].valid);
+    for (Joint j : body) EXPECT_TRUE(lifted[j].valid);
+    pose::LiftConfig off;
+    off.max_depth_from_median_m = 0;  // the check disabled: the wrist is kept on the wall
+    EXPECT_TRUE(pose::LiftSkeleton(s, d.View(), kK, off)[Joint::kLeftWrist].valid);
+}
+
 }  // namespace
 }  // namespace percept::test

@@ -146,6 +146,51 @@ TEST(SkeletonTracker, BadInputIsCountedNotApplied) {
     EXPECT_EQ(tracker.stats().tracks_removed, 1u);
 }
 
+// A person who leaves every view and comes back where they left keeps their id.
+TEST(SkeletonTracker, ATrackLostAndFoundAgainNearbyKeepsItsId) {
+    auto person = [](double x) {
+        Skeleton3D s;
+        for (int j = 0; j < kNumJoints; ++j) {
+            s.joints[static_cast<std::size_t>(j)].position = {x, 1, 0.2 + 0.08 * j};
+            s.joints[static_cast<std::size_t>(j)].covariance = 1e-4 * Eigen::Matrix3d::Identity();
+            s.joints[static_cast<std::size_t>(j)].valid = true;
+        }
+        return s;
+    };
+    for (double reacquire_s : {10.0, 0.0}) {
+        SkeletonTrackerConfig cfg;
+        cfg.reacquire_timeout_s = reacquire_s;
+        SkeletonTracker tracker(cfg);
+        auto feed = [&](Stamp t0, double x, int n) {
+            for (int i = 0; i < n; ++i) {
+                NodeOutput out;
+                out.camera_id = "a";
+                out.stamp_ns = t0 + i * 33'000'000;
+                out.skeletons = {person(x)};
+                tracker.Process(out);
+            }
+        };
+        feed(1'000'000'000, 1.0, 10);
+        ASSERT_EQ(tracker.Tracks().size(), 1u);
+        const auto first = tracker.Tracks()[0].id;
+        NodeOutput nobody;  // 4 s with nobody: the track times out
+        nobody.camera_id = "a";
+        nobody.stamp_ns = 5'000'000'000;
+        tracker.Process(nobody);
+        EXPECT_EQ(tracker.size(), 0u);
+        feed(5'100'000'000, 1.4, 10);  // back 0.4 m from where the track was lost
+        ASSERT_EQ(tracker.Tracks().size(), 1u);
+        if (reacquire_s > 0) {
+            EXPECT_EQ(tracker.Tracks()[0].id, first);
+            EXPECT_EQ(tracker.stats().tracks_reacquired, 1u);
+            EXPECT_EQ(tracker.lost_size(), 0u);
+        } else {
+            EXPECT_NE(tracker.Tracks()[0].id, first);
+            EXPECT_EQ(tracker.stats().tracks_reacquired, 0u);
+        }
+    }
+}
+
 TEST(ReorderBuffer, ReleasesInStampOrderAndDropsLateAndDuplicateInputs) {
     ReorderBuffer buf(0.1);
     auto out = [](const char* cam, Stamp ms) {
