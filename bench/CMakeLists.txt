@@ -21,3 +21,8 @@ endif()
 add_executable(bench_pose pose/PoseBench.cpp)
 target_link_libraries(bench_pose PRIVATE percept::pose percept::io benchmark::benchmark)
 target_compile_options(bench_pose PRIVATE ${PERCEPT_WARNINGS})
+
+add_executable(bench_track track/TrackBench.cpp)
+target_link_libraries(bench_track PRIVATE percept::pipeline percept::sim percept::track percept::nn benchmark::benchmark)
+target_compile_definitions(bench_track PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_track PRIVATE ${PERCEPT_WARNINGS})

@@ -128,6 +128,9 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
 
 std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c) {
     std::string s;
+    s += fmt::format("# Results: multi-view, multi-person 3D pose tracking on `{}`\n\n", r.scenario_name);
+    s += "Made by `percept eval --duration 0 --out docs/results.md` (deterministic: the same numbers on every "
+         "machine). Metrics: docs/pipeline.md.\n\n";
     s += fmt::format("Scenario `{}`, {:.0f} s, estimator `{}`, scored at every frame of camera {} "
                      "(reference), {} camera frames rendered.\n\n",
                      r.scenario_name, r.duration_s, c.pipeline.estimator, c.reference_camera, r.frames);

@@ -77,9 +77,11 @@ UnscentedKalmanFilter::UnscentedKalmanFilter(const Eigen::Vector3d& p, const Eig
     const double n = 6;
     lambda_ = c.alpha * c.alpha * (n + c.kappa) - n;
     PERCEPT_ENSURE(n + lambda_ > 0, "UKF sigma-point parameters give n + lambda <= 0");
-    wm0_ = lambda_ / (n + lambda_);
-    wc0_ = wm0_ + (1 - c.alpha * c.alpha + c.beta);
-    wi_ = 1.0 / (2 * (n + lambda_));
+    const double wm0 = lambda_ / (n + lambda_), wi = 1.0 / (2 * (n + lambda_));
+    wm_.setConstant(wi);
+    wc_.setConstant(wi);
+    wm_(0) = wm0;
+    wc_(0) = wm0 + (1 - c.alpha * c.alpha + c.beta);
 }
 
 Eigen::Matrix<double, 6, 13> UnscentedKalmanFilter::SigmaPoints() const {
@@ -93,29 +95,30 @@ Eigen::Matrix<double, 6, 13> UnscentedKalmanFilter::SigmaPoints() const {
     return X;
 }
 
+// The weighted sums of the unscented transform as matrix products (mean = X wm,
+// P = D diag(wc) Dᵀ with D the deviations): the same arithmetic as the textbook loops over
+// sigma points, in a form Eigen vectorizes.
 void UnscentedKalmanFilter::Predict(double dt) {
     if (dt <= 0) return;
     const Eigen::Matrix<double, 6, 13> X = Transition(dt) * SigmaPoints();
-    Vector6d mean = wm0_ * X.col(0);
-    for (int i = 1; i < 13; ++i) mean += wi_ * X.col(i);
-    Matrix6d P = wc0_ * (X.col(0) - mean) * (X.col(0) - mean).transpose();
-    for (int i = 1; i < 13; ++i) P += wi_ * (X.col(i) - mean) * (X.col(i) - mean).transpose();
+    const Vector6d mean = X * wm_;
+    const Eigen::Matrix<double, 6, 13> D = X.colwise() - mean;
+    const Eigen::Matrix<double, 6, 13> DW = D.array().rowwise() * wc_.transpose().array();
     x_ = mean;
-    P_ = P + ProcessNoise(dt, motion_.accel_variance);
+    P_.noalias() = DW.lazyProduct(D.transpose());
+    P_ += ProcessNoise(dt, motion_.accel_variance);
     Symmetrize(P_);
 }
 
 void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
     const Eigen::Matrix<double, 6, 13> X = SigmaPoints();
     const Eigen::Matrix<double, 3, 13> Z = X.topRows<3>();  // measurement: the position
-    Eigen::Vector3d zm = wm0_ * Z.col(0);
-    for (int i = 1; i < 13; ++i) zm += wi_ * Z.col(i);
-    Eigen::Matrix3d S = wc0_ * (Z.col(0) - zm) * (Z.col(0) - zm).transpose() + R;
-    Eigen::Matrix<double, 6, 3> C = wc0_ * (X.col(0) - x_) * (Z.col(0) - zm).transpose();
-    for (int i = 1; i < 13; ++i) {
-        S += wi_ * (Z.col(i) - zm) * (Z.col(i) - zm).transpose();
-        C += wi_ * (X.col(i) - x_) * (Z.col(i) - zm).transpose();
-    }
+    const Eigen::Vector3d zm = Z * wm_;
+    const Eigen::Matrix<double, 3, 13> DZ = Z.colwise() - zm;
+    const Eigen::Matrix<double, 6, 13> DX = X.colwise() - x_;
+    const Eigen::Matrix<double, 3, 13> DZW = DZ.array().rowwise() * wc_.transpose().array();
+    const Eigen::Matrix3d S = DZW.lazyProduct(DZ.transpose()) + R;
+    const Eigen::Matrix<double, 6, 3> C = DX.lazyProduct(DZW.transpose());
     const Eigen::Matrix<double, 6, 3> K = C * S.inverse();
     x_ += K * (z - zm);
     P_ -= K * S * K.transpose();

@@ -75,7 +75,7 @@ private:
     Eigen::Matrix<double, 6, 13> SigmaPoints() const;
 
     double lambda_ = 0;
-    double wm0_ = 0, wc0_ = 0, wi_ = 0;
+    Eigen::Matrix<double, 13, 1> wm_, wc_;  ///< mean and covariance weights of the sigma points
 };
 
 /// Seed thesis Algorithm 2: predict x + v dt, then x += alpha r, v += beta r / dt.

@@ -212,7 +212,16 @@ void SkeletonTracker::Process(const NodeOutput& out) {
                 predicted[j] = js.filter->position() +
                                js.filter->velocity() * std::min(ToSeconds(t - js.last_ns), config_.joint_report_timeout_s);
         }
+        // A cheap bound first: a skeleton whose centroid is horizontally farther from the track
+        // than pre_gate can not pass the gate (the costly robust residual is skipped, so the
+        // cost of a set grows with the people near each skeleton, not with all tracks).
+        const double horizontal_var = std::max(tr.centroid.covariance()(0, 0), tr.centroid.covariance()(1, 1));
+        const double pre_gate = config_.pre_gate_m + std::sqrt(config_.gate_chi2 * (horizontal_var + as * as));
         for (std::size_t i = 0; i < skeletons.size(); ++i) {
+            if ((centroids[i] - chest).head<2>().squaredNorm() > pre_gate * pre_gate) {
+                cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = inf;
+                continue;
+            }
             // The residual between skeleton and track: the per-axis median over the joints
             // both have of (measured − predicted), so one wrong joint cannot pull it away.
             std::array<double, kNumJoints> rx{}, ry{}, rz{};
@@ -284,6 +293,10 @@ void SkeletonTracker::MergeDuplicates(Stamp t) {
     if (config_.merge_distance_m <= 0) return;
     for (std::size_t a = 0; a < tracks_.size(); ++a) {
         for (std::size_t b = a + 1; b < tracks_.size(); ++b) {
+            // Tracks whose centroids are well apart cannot be one person: skip the joint check.
+            if ((tracks_[a].centroid.position() - tracks_[b].centroid.position()).head<2>().norm() >
+                config_.pre_gate_m + config_.merge_distance_m)
+                continue;
             std::array<double, kNumJoints> d{};
             int n = 0;
             const double horizon = config_.joint_report_timeout_s;

@@ -29,6 +29,10 @@ namespace percept::track {
 
 struct SkeletonTrackerConfig {
     double gate_chi2 = 25.9;         ///< chi-square, 3 degrees of freedom, p = 0.99999
+    /// Before the gate, a skeleton is compared with a track only when its centroid lies within
+    /// this (plus the gate's radius) of the track horizontally: a partial skeleton's centroid
+    /// (legs only, one arm) can lie this far from the chest of its own track.
+    double pre_gate_m = 1.0;
     int confirm_hits = 3;            ///< detections before a track is reported
     double timeout_s = 1.0;          ///< a confirmed track unseen this long is removed
     double tentative_timeout_s = 0.3;  ///< likewise for a tentative one
