@@ -145,7 +145,7 @@ void RunNode(benchmark::State& state, const std::string& estimator) {
     cfg.estimator = estimator;
     cfg.posenet.threads = 1;
     pipeline::CameraNode node(sim.network().cameras[0], cfg, 0);
-    std::size_t people = 0;
+    std::size_t people = node.Process(f.frame, &f.truth).skeletons.size();  // warm up (first forward allocates)
     for (auto _ : state) people = node.Process(f.frame, &f.truth).skeletons.size();
     state.counters["people"] = static_cast<double>(people);
     state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
