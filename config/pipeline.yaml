@@ -35,6 +35,7 @@ lift:                              # 2D joint -> 3D (seed thesis Eq. 4.2-4.4)
   prefer_near: true                # on a depth edge, the median of the nearer surface
   edge_gap_m: 0.15                 # a gap this wide in the sorted depths is an edge
   max_depth_from_median_m: 0.8     # joints this far in depth from the skeleton's median are dropped
+  axial_model_sigma_m: 0.06        # joint-centre-behind-surface error added to the axial sigma
   # Skin-to-joint-centre offset along the ray, per joint (COCO-17 order, then chest):
   surface_offset_m: [0, 0, 0, 0, 0, 0.05, 0.05, 0.04, 0.04, 0.03, 0.03, 0.08, 0.08, 0.05, 0.05, 0.04, 0.04, 0]
 
@@ -62,7 +63,7 @@ tracker:                           # the master's multi-view skeleton tracker
   merge_distance_m: 0.2            # two tracks this close (median joint distance) are merged
   joint_report_timeout_s: 0.3      # joints unmeasured longer are not reported
   min_reported_joints: 4           # tracks with fewer current joints coast unreported
-  min_measurement_sigma_m: 0.02    # added to every joint measurement's sigma (model error)
+  min_measurement_sigma_m: 0.01    # added to every joint measurement's sigma (model error)
   joint_gate_chi2: 16.27           # a joint measurement this far from its prediction is an outlier ...
   reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts
   centroid_accel_variance: 2.0     # m^2/s^4, constant-velocity process noise of the centroid

@@ -30,6 +30,8 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.lift.radius_px, d.lift.radius_px);
     EXPECT_EQ(shipped.lift.surface_offset_m, d.lift.surface_offset_m);
     EXPECT_EQ(shipped.lift.max_depth_from_median_m, d.lift.max_depth_from_median_m);
+    EXPECT_EQ(shipped.lift.axial_model_sigma_m, d.lift.axial_model_sigma_m);
+    EXPECT_EQ(shipped.tracker.min_measurement_sigma_m, d.tracker.min_measurement_sigma_m);
     EXPECT_EQ(shipped.triangulation.max_error_px, d.triangulation.max_error_px);
     EXPECT_EQ(shipped.rgb_sync_window_s, d.rgb_sync_window_s);
     EXPECT_EQ(shipped.min_joints, d.min_joints);

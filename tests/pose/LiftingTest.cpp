@@ -125,7 +125,9 @@ TEST(Lifting, UnprojectsThroughTheIntrinsicsAndGivesACovariance) {
     DepthImageF d(kW, kH, 1, 2.5f);
     d(100, 100) = std::nanf("");
     const Eigen::Vector2d px(100.0, 100.0);
-    const auto s = pose::LiftSkeleton(OneJoint(px), d.View(), kK);
+    pose::LiftConfig sensor_only;  // the sensor's noise model alone
+    sensor_only.axial_model_sigma_m = 0;
+    const auto s = pose::LiftSkeleton(OneJoint(px), d.View(), kK, sensor_only);
     ASSERT_TRUE(s[Joint::kNose].valid);
     const Eigen::Vector3d expect = kK.Unproject(px, 2.5);
     EXPECT_LT((s[Joint::kNose].position - expect).norm(), 1e-9);
@@ -135,6 +137,9 @@ TEST(Lifting, UnprojectsThroughTheIntrinsicsAndGivesACovariance) {
     EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
     // Axial sigma from the Kinect v2 model at 2.5 m: 1.5 - 1.25 + 1.875 = 2.125 mm.
     EXPECT_NEAR(std::sqrt(C(2, 2)), 2.125e-3, 1e-6);
+    // By default the joint-centre model error is added along the ray (6 cm).
+    const auto with_model = pose::LiftSkeleton(OneJoint(px), d.View(), kK);
+    EXPECT_NEAR(std::sqrt(with_model[Joint::kNose].covariance(2, 2)), std::hypot(2.125e-3, 0.06), 1e-3);
     EXPECT_ERROR_CONTAINS(pose::LiftSkeleton(OneJoint(px), d.View(), kK.Resized(256, 212)), "intrinsics are for");
 }
 
@@ -145,6 +150,7 @@ TEST(Lifting, EdgeJointsAreTrustedLess) {
     // the axial variance.
     pose::LiftConfig plain;
     plain.prefer_near = false;
+    plain.axial_model_sigma_m = 0;
     const auto inside = pose::LiftSkeleton(OneJoint({230, 120}), depth.View(), kK, plain);
     const auto edge = pose::LiftSkeleton(OneJoint({200.5, 120}), depth.View(), kK, plain);
     ASSERT_TRUE(inside[Joint::kNose].valid && edge[Joint::kNose].valid);

@@ -72,7 +72,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("lift")) {
         const YamlMap l = root.GetMap("lift");
         l.AllowOnly({"radius_px", "min_depth_m", "max_depth_m", "min_valid", "pixel_sigma_px", "prefer_near", "edge_gap_m",
-                     "max_depth_from_median_m", "surface_offset_m"});
+                     "max_depth_from_median_m", "surface_offset_m", "axial_model_sigma_m"});
         auto& q = c.lift;
         q.radius_px = NonNegative(l, "radius_px", q.radius_px);
         q.min_depth_m = NonNegative(l, "min_depth_m", q.min_depth_m);
@@ -82,6 +82,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.prefer_near = l.GetBool("prefer_near", q.prefer_near);
         q.edge_gap_m = Positive(l, "edge_gap_m", q.edge_gap_m);
         q.max_depth_from_median_m = NonNegative(l, "max_depth_from_median_m", q.max_depth_from_median_m);
+        q.axial_model_sigma_m = NonNegative(l, "axial_model_sigma_m", q.axial_model_sigma_m);
         if (l.Has("surface_offset_m")) {
             const auto v = l.GetDoubles("surface_offset_m");
             if (v.size() != static_cast<std::size_t>(kNumJoints))

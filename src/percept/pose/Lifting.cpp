@@ -83,6 +83,7 @@ Skeleton3D Lift(const Skeleton2D& sk, ImageView<const T> depth, const Intrinsics
         sz = std::max(sz, 1e-4);
         double vz = sz * sz;
         if (c.use_spread) vz += d->spread_m * d->spread_m;
+        vz += c.axial_model_sigma_m * c.axial_model_sigma_m;
         Eigen::Matrix3d J;
         J << z / K.fx(), 0, n.x(),  //
             0, z / K.fy(), n.y(),   //

@@ -29,6 +29,11 @@ struct LiftConfig {
     /// variance, so joints on depth edges, where the disc mixes person and background, are
     /// trusted less.
     bool use_spread = true;
+    /// What the sensor noise leaves out along the ray: where the joint centre lies behind the
+    /// surface the camera sees (body shape, clothes, pose), added to the axial sigma. Without it
+    /// a lifted joint claims millimetre depth and the master trusts every camera's depth over the
+    /// other cameras' much better lateral measurements.
+    double axial_model_sigma_m = 0.06;
     /// On a depth edge the disc mixes the person with what is behind; the person is the nearer
     /// surface. When the sorted depths split at a gap wider than edge_gap_m and the nearer part
     /// holds at least near_fraction of them, the median is taken over the nearer part only.
