@@ -63,7 +63,7 @@ tracker:                           # the master's multi-view skeleton tracker
   merge_distance_m: 0.2            # two tracks this close (median joint distance) are merged
   joint_report_timeout_s: 0.3      # joints unmeasured longer are not reported
   min_reported_joints: 4           # tracks with fewer current joints coast unreported
-  min_measurement_sigma_m: 0.01    # added to every joint measurement's sigma (model error)
+  min_measurement_sigma_m: 0.02    # added to every joint measurement's sigma (model error)
   joint_gate_chi2: 16.27           # a joint measurement this far from its prediction is an outlier ...
   reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts
   centroid_accel_variance: 2.0     # m^2/s^4, constant-velocity process noise of the centroid

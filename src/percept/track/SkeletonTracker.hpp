@@ -57,7 +57,7 @@ struct SkeletonTrackerConfig {
     int min_reported_joints = 4;
     /// Added (as sigma², isotropic) to every joint's measurement covariance: what the node's
     /// covariance leaves out (the surface-to-joint offset, 2D estimator bias).
-    double min_measurement_sigma_m = 0.01;
+    double min_measurement_sigma_m = 0.02;
     /// A joint measurement farther than this (squared Mahalanobis, 3 dof; 16.27 is p = 0.999)
     /// from its filter's prediction is an outlier (a left/right swap, a joint on the
     /// background) and is not applied...
