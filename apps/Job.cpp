@@ -3,10 +3,9 @@
 #include "Commands.hpp"
 #include "JsonStats.hpp"
 
-#include "percept/cloud/DepthFilter.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/eval/Metrics.hpp"
-#include "percept/io/ImageIo.hpp"
+#include "percept/io/Preview.hpp"
 #include "percept/pose/Draw.hpp"
 
 #include <fmt/format.h>
@@ -53,26 +52,12 @@ struct Shot {
     std::vector<Track> tracks;
 };
 
+// What a person can look at: color, else IR contrast-stretched, else depth in false color.
 ColorImage Viewable(const Frame& f) {
     if (!f.color.empty()) return f.color;
-    Image<std::uint8_t> gray;
-    if (!f.ir.empty()) {
-        cloud::RescaleIr(f.ir, 1.0, 99.0, gray);
-    } else if (!f.depth.empty()) {
-        gray = Image<std::uint8_t>(f.depth.width(), f.depth.height());
-        for (int y = 0; y < gray.height(); ++y)
-            for (int x = 0; x < gray.width(); ++x) {
-                const int d = f.depth(x, y);
-                gray(x, y) = static_cast<std::uint8_t>(d == 0 ? 0 : 255 - std::min(255, d / 24));  // near: bright
-            }
-    } else {
-        return {};
-    }
-    ColorImage rgb(gray.width(), gray.height(), 3);
-    for (int y = 0; y < gray.height(); ++y)
-        for (int x = 0; x < gray.width(); ++x)
-            for (int c = 0; c < 3; ++c) rgb(x, y, c) = gray(x, y);
-    return rgb;
+    if (!f.ir.empty()) return io::StretchIr(f.ir);
+    if (!f.depth.empty()) return io::FalseColorDepth(f.depth, f.camera ? f.camera->depth_unit_m : 0.001, 0.5, 8.0);
+    return {};
 }
 
 // The fused skeletons drawn into the shot's image (world -> camera -> the image's imager).
@@ -143,10 +128,9 @@ void WriteTopView(const fs::path& file, const NetworkInfo& network, const std::m
     for (double y = std::ceil(lo.y()); y <= hi.y(); y += 1) cv::line(img, px({lo.x(), y}), px({hi.x(), y}), {230, 230, 230});
     for (const auto& [id, pts] : truth)
         for (std::size_t i = 1; i < pts.size(); ++i) cv::line(img, px(pts[i - 1]), px(pts[i]), {170, 170, 170}, 5, cv::LINE_AA);
-    static const cv::Scalar kColors[] = {{230, 25, 75}, {60, 180, 75}, {255, 225, 25}, {0, 130, 200},
-                                         {245, 130, 48}, {145, 30, 180}, {70, 240, 240}, {240, 50, 230}};
     for (const auto& [id, pts] : tracks) {
-        const cv::Scalar color = kColors[static_cast<std::size_t>(id) % std::size(kColors)];
+        const auto rgb = pose::PersonColor(static_cast<std::size_t>(id));  // as in the snapshots
+        const cv::Scalar color(rgb[0], rgb[1], rgb[2]);
         for (std::size_t i = 1; i < pts.size(); ++i) cv::line(img, px(pts[i - 1]), px(pts[i]), color, 2, cv::LINE_AA);
         if (!pts.empty())
             cv::putText(img, fmt::format("#{}", id), px(pts.front()) + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.5,

@@ -141,7 +141,8 @@ void Master::Process(NodeOutput out) {
                 j.valid = false;
                 ++stats_.nan_joints;
             }
-    if (!out.skeletons_2d.empty() || (network_.Find(out.camera_id) && !network_.Find(out.camera_id)->has_depth)) {
+    const CameraInfo* camera = network_.Find(out.camera_id);  // known: Push dropped the others
+    if (!out.skeletons_2d.empty() || (camera && !camera->has_depth)) {
         Triangulate(out);
         ++stats_.processed;
         if (on_processed_) on_processed_(out, tracker_);

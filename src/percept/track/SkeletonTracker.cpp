@@ -72,6 +72,11 @@ int SkeletonTracker::CameraIndex(const std::string& id) {
     return index;
 }
 
+Eigen::Vector3d SkeletonTracker::Predicted(const JointState& js, Stamp t) const {
+    // Constant velocity, but no further than the report horizon (a long extrapolation runs away).
+    return js.filter->position() + js.filter->velocity() * std::min(ToSeconds(t - js.last_ns), config_.joint_report_timeout_s);
+}
+
 void SkeletonTracker::Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const {
     if (js.mafs.empty() && !config_.maf_windows.empty())
         for (std::size_t k : config_.maf_windows) js.mafs.emplace_back(k);
@@ -200,7 +205,9 @@ void SkeletonTracker::Process(const NodeOutput& out) {
     const Eigen::Matrix3d R = as * as * Eigen::Matrix3d::Identity();
     const double inf = std::numeric_limits<double>::infinity();
     Eigen::MatrixXd cost(static_cast<Eigen::Index>(skeletons.size()), static_cast<Eigen::Index>(tracks_.size()));
-    std::vector<std::vector<Eigen::Vector3d>> chest_estimate(skeletons.size(), std::vector<Eigen::Vector3d>(tracks_.size()));
+    const std::size_t n_tracks = tracks_.size();
+    std::vector<Eigen::Vector3d> chest_estimate(skeletons.size() * n_tracks);  // [i * n_tracks + k]
+    auto chest_of = [&](std::size_t i, std::size_t k) -> Eigen::Vector3d& { return chest_estimate[i * n_tracks + k]; };
     for (std::size_t k = 0; k < tracks_.size(); ++k) {
         const TrackState& tr = tracks_[k];
         const Eigen::Vector3d chest = tr.centroid.position();
@@ -208,9 +215,7 @@ void SkeletonTracker::Process(const NodeOutput& out) {
         std::array<Eigen::Vector3d, kNumJoints> predicted;
         for (int j = 0; j < kNumJoints; ++j) {
             const JointState& js = tr.joints[j];
-            if (js.filter)
-                predicted[j] = js.filter->position() +
-                               js.filter->velocity() * std::min(ToSeconds(t - js.last_ns), config_.joint_report_timeout_s);
+            if (js.filter) predicted[j] = Predicted(js, t);
         }
         // A cheap bound first: a skeleton whose centroid is horizontally farther from the track
         // than pre_gate can not pass the gate (the costly robust residual is skipped, so the
@@ -248,12 +253,12 @@ void SkeletonTracker::Process(const NodeOutput& out) {
             // when it has one, else the track's chest joint moved by the residual.
             const Joint3D& sc = skeletons[i][Joint::kChest];
             const bool track_chest = tr.joints[Index(Joint::kChest)].filter.has_value();
-            chest_estimate[i][k] = sc.valid ? sc.position : (track_chest ? predicted[Index(Joint::kChest)] : chest) + r;
+            chest_of(i, k) = sc.valid ? sc.position : (track_chest ? predicted[Index(Joint::kChest)] : chest) + r;
         }
     }
     std::vector<bool> matched(skeletons.size(), false);
     for (const auto& [i, k] : AssignWithGate(cost, config_.gate_chi2)) {
-        UpdateTrack(tracks_[k], skeletons[i], chest_estimate[i][k], t, camera);
+        UpdateTrack(tracks_[k], skeletons[i], chest_of(i, k), t, camera);
         matched[i] = true;
     }
     // Remove tracks unseen for too long (before starting new ones from this input).
@@ -277,9 +282,9 @@ void SkeletonTracker::Process(const NodeOutput& out) {
                 ++stats_.not_started;
                 continue;
             }
-            bool crowded = false;
-            for (const TrackState& tr : tracks_)
-                if ((tr.centroid.position() - centroids[i]).head<2>().norm() < config_.new_track_min_distance_m) crowded = true;
+            const bool crowded = std::any_of(tracks_.begin(), tracks_.end(), [&](const TrackState& tr) {
+                return (tr.centroid.position() - centroids[i]).head<2>().norm() < config_.new_track_min_distance_m;
+            });
             if (crowded) {
                 ++stats_.not_started;
                 continue;
@@ -304,11 +309,9 @@ void SkeletonTracker::MergeDuplicates(Stamp t) {
                 const JointState& ja = tracks_[a].joints[j];
                 const JointState& jb = tracks_[b].joints[j];
                 if (!ja.filter || !jb.filter) continue;
-                const double da = ToSeconds(t - ja.last_ns), db = ToSeconds(t - jb.last_ns);
-                if (da > horizon || db > horizon) continue;  // compare joints both measured lately
-                const Eigen::Vector3d pa = ja.filter->position() + ja.filter->velocity() * da;
-                const Eigen::Vector3d pb = jb.filter->position() + jb.filter->velocity() * db;
-                d[static_cast<std::size_t>(n++)] = (pa - pb).norm();
+                if (ToSeconds(t - ja.last_ns) > horizon || ToSeconds(t - jb.last_ns) > horizon)
+                    continue;  // compare joints both measured lately
+                d[static_cast<std::size_t>(n++)] = (Predicted(ja, t) - Predicted(jb, t)).norm();
             }
             if (n < 4) continue;
             std::nth_element(d.begin(), d.begin() + n / 2, d.begin() + n);

@@ -152,6 +152,7 @@ private:
     void Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
     void UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
     void Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const;
+    Eigen::Vector3d Predicted(const JointState& js, Stamp t) const;  ///< js.filter must be set
     int CameraIndex(const std::string& id);
     void MergeDuplicates(Stamp t);
     void Confirm(TrackState& track, Stamp t);
