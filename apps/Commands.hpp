@@ -22,5 +22,7 @@ void AddPoseCommand(CLI::App& app, Runner& run);
 void AddEvalCommand(CLI::App& app, Runner& run);
 void AddDemoCommand(CLI::App& app, Runner& run);
 void AddRunCommand(CLI::App& app, Runner& run);
+void AddDetectCommand(CLI::App& app, Runner& run);
+void AddTrainCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

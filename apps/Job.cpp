@@ -27,8 +27,18 @@ namespace fs = std::filesystem;
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-nlohmann::json TracksLine(const NodeOutput& out, const std::vector<Track>& tracks) {
-    nlohmann::json line = {{"stamp_ns", out.stamp_ns}, {"camera", out.camera_id}, {"tracks", nlohmann::json::array()}};
+nlohmann::json TracksLine(const NodeOutput& out, const std::vector<Track>& tracks, const std::vector<Track>& people) {
+    nlohmann::json line = {{"stamp_ns", out.stamp_ns}, {"camera", out.camera_id}, {"tracks", nlohmann::json::array()},
+                           {"people", nlohmann::json::array()}};
+    // The people tracker's stream, like OpenPTrack's: id, floor position, height, age, confidence.
+    for (const Track& t : people)
+        line["people"].push_back({{"id", t.id},
+                                  {"x", t.position.x()},
+                                  {"y", t.position.y()},
+                                  {"height", t.height_m},
+                                  {"velocity", {t.velocity.x(), t.velocity.y()}},
+                                  {"age_s", t.AgeSeconds(out.stamp_ns)},
+                                  {"confidence", t.confidence}});
     for (const Track& t : tracks) {
         nlohmann::json jt = {{"id", t.id}, {"confidence", t.confidence}, {"position", Vec(t.position)},
                              {"velocity", Vec(t.velocity)}, {"joints", nlohmann::json::object()}};
@@ -210,6 +220,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     bool any = false;
     const Stamp write_period = options.track_rate_hz > 0 ? static_cast<Stamp>(1e9 / options.track_rate_hz) : 0;
     std::size_t lines = 0;
+    const pipeline::Master* master_ptr = nullptr;
     auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
         if (!any) first_stamp = out.stamp_ns, any = true;
         std::vector<Track> tracks;
@@ -220,7 +231,9 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
         };
         if (lines == 0 || out.stamp_ns - last_written >= write_period) {
             last_written = out.stamp_ns;
-            tracks_file << TracksLine(out, get()).dump() << '\n';
+            tracks_file << TracksLine(out, get(), master_ptr ? master_ptr->PeopleTracks(out.stamp_ns) : std::vector<Track>{})
+                               .dump()
+                        << '\n';
             ++lines;
             for (const Track& t : get()) paths[t.id].push_back(t.position.head<2>());
             if (world_truth)
@@ -255,6 +268,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     };
 
     pipeline::Master master(network, config, on_processed);
+    master_ptr = &master;
     const pipeline::RunStats run = pipeline::RunPipeline(source, config, master, hooks);
     tracks_file.close();
     if (!tracks_file) PERCEPT_THROW("writing {} failed", (options.out_dir / "tracks.jsonl").string());
@@ -269,7 +283,8 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
                         {"tracks_lines", lines},
                         {"tracks_seen", paths.size()},
                         {"master", ToJson(run.master)},
-                        {"tracker", ToJson(master.tracker().stats())}};
+                        {"tracker", ToJson(master.tracker().stats())},
+                        {"people_tracker", ToJson(master.people_tracker().stats())}};
     for (std::size_t i = 0; i < run.nodes.size(); ++i) {
         nlohmann::json n = ToJson(run.nodes[i]);
         n["camera"] = network.cameras[i].id;
@@ -314,6 +329,9 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
                                  ref_id, 1000 * evaluator.mpjpe_m().all.mean, evaluator.reprojection_px().all.mean,
                                  mot.Mota(), 1000 * mot.MotpM(), mot.id_switches);
     }
+    if (config.people_detection)
+        std::cout << fmt::format("people tracker: {} detections, {} track(s) confirmed\n",
+                                 master.people_tracker().stats().detections, master.people_tracker().stats().confirmed);
     std::cout << "wrote " << (options.out_dir / "tracks.jsonl").string() << ", metrics.json, top_view.png"
               << (n_shots > 0 ? ", snapshots.png" : "") << "\n";
     return kOk;

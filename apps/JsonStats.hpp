@@ -40,7 +40,14 @@ inline nlohmann::json ToJson(const pipeline::MasterStats& s) {
             {"late", s.late},                 {"stamp_jumps", s.stamp_jumps},
             {"camera_stops", s.camera_stops}, {"camera_restarts", s.camera_restarts},
             {"empty_outputs", s.empty_outputs}, {"nan_joints", s.nan_joints},
-            {"empty_skeletons", s.empty_skeletons}, {"triangulated", s.triangulated}};
+            {"empty_skeletons", s.empty_skeletons}, {"triangulated", s.triangulated},
+            {"people_detections", s.people_detections}};
+}
+
+inline nlohmann::json ToJson(const track::PeopleTrackerStats& s) {
+    return {{"detections", s.detections}, {"associated", s.associated}, {"started", s.started},
+            {"confirmed", s.confirmed},   {"removed", s.removed},       {"suppressed", s.suppressed},
+            {"nonfinite", s.nonfinite}};
 }
 
 inline nlohmann::json ToJson(const track::SkeletonTrackerStats& s) {
@@ -63,6 +70,11 @@ inline nlohmann::json ToJson(const pipeline::NodeStats& n) {
             {"dropped_few_joints", n.dropped_few_joints},
             {"no_truth", n.no_truth},
             {"no_image", n.no_image},
+            {"people_detected", n.people_detected},
+            {"detect_no_depth", n.detect_no_depth},
+            {"detect_no_floor", n.detect_no_floor},
+            {"detect_clutter", n.detect_clutter},
+            {"detect_ms_per_frame", n.frames ? 1000.0 * n.detect_seconds / static_cast<double>(n.frames) : 0.0},
             {"seconds", n.seconds},
             {"ms_per_frame", n.frames ? 1000.0 * n.seconds / static_cast<double>(n.frames) : 0.0}};
 }

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
     apps::AddEvalCommand(app, run);
     apps::AddDemoCommand(app, run);
     apps::AddRunCommand(app, run);
+    apps::AddDetectCommand(app, run);
+    apps::AddTrainCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -12,6 +12,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/percept DESTINATION ${CMAKE_INSTALL_
 install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/percept DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS percept RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/percept)
+# percept's own trained models (the person classifiers), found like the fetched ones.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/percept DESTINATION ${CMAKE_INSTALL_DATADIR}/percept/models)
 
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/percept)
 install(EXPORT perceptTargets NAMESPACE percept:: DESTINATION ${config_dir})

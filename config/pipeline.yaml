@@ -49,6 +49,35 @@ node:
   min_joints: 4                    # lifted skeletons with fewer 3D joints are not sent
   queue_depth: 4                   # frames waiting per node before the source waits
 
+detect:                            # people detection in each depth camera's cloud (docs/detect.md)
+  enabled: true                    # nodes detect people; the master tracks them (people_tracks)
+  voxel_size_m: 0.06               # voxel grid
+  ground_margin_m: 0.12            # points this close to the floor are ground
+  max_range_m: 10.0                # farther points are ignored
+  cluster_tolerance_m: 0.12        # Euclidean clustering distance
+  min_points: 30                   # voxels in a person
+  max_points: 5000                 # voxels in a cluster (larger ones are dropped)
+  min_height_m: 1.3                # person height limits
+  max_height_m: 2.3
+  min_width_m: 0.1                 # horizontal extent limits of a person
+  max_width_m: 2.0
+  heads_min_distance_m: 0.3        # two heads in one cluster are at least this far apart
+  min_confidence: 0.0              # HOG + SVM score threshold
+  max_candidates: 100              # more person-sized candidates in a frame: clutter, no detections
+  classifier_color: percept/person_hog_color.yaml  # model folders; "" for no classifier
+  classifier_ir: percept/person_hog_ir.yaml        # for cameras with depth + IR and no color
+
+people_tracker:                    # the master's people tracker (GNN + constant-velocity Kalman)
+  gate_probability: 0.999          # chi-square gate (2 dof) on the Mahalanobis distance
+  acceleration_sigma: 1.5          # m/s^2, white-noise acceleration
+  position_sigma_m: 0.08           # detection noise at the camera ...
+  position_sigma_per_m: 0.02       # ... plus this per metre of range
+  height_sigma_m: 0.05
+  confirm_hits: 3                  # detections before a track is reported
+  confirm_window_s: 1.0            # ... within this time
+  timeout_s: 2.0                   # a track unseen this long is removed
+  new_track_min_distance_m: 0.5    # unmatched detections this close to a track start none
+
 tracker:                           # the master's multi-view skeleton tracker
   gate_chi2: 25.9                  # association gate, chi-square 3 dof (p = 0.99999)
   confirm_hits: 3                  # detections before a track is reported

@@ -37,7 +37,8 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_NE(r.out.find("info"), std::string::npos);
     EXPECT_NE(r.out.find("recording"), std::string::npos);
     for (const char* sub : {"info --help", "sim --help", "cloud --help", "record --help", "recording --help", "recording import --help",
-                            "recording inspect --help", "pose --help", "demo --help", "run --help", "eval --help"}) {
+                            "recording inspect --help", "pose --help", "demo --help", "run --help", "eval --help",
+                            "detect --help", "train --help", "train person-classifier --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
@@ -293,6 +294,59 @@ TEST(Cli, EvalComparesCameraCountsAndBaselines) {
     EXPECT_EQ(test::ReadText(tmp / "r.md").substr(0, 20), r.out.substr(0, 20));
     EXPECT_NE(test::ReadText(tmp / "r.json").find("\"id_switches\""), std::string::npos);
     EXPECT_EQ(Percept("eval --duration 1 --cameras 9").code, 1);  // more cameras than the scenario has
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Cli, DetectFindsPeopleInARecordingAndNoneOnTheRealDesk) {
+    test::TempDir tmp;
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario office-4cam --duration 0.5 --quiet --no-labels --out " + rec).code, 0);
+    const Result r = Percept("detect --recording " + rec + " --camera cam1 --draw " + (tmp / "d.png").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("ground calibrated"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("person "), std::string::npos) << r.out;
+    EXPECT_GT(std::filesystem::file_size(tmp / "d.png"), 1000u);
+    const Result all = Percept("detect --recording " + rec + " --camera cam0 --all --estimate-ground --camera-height 2.6");
+    ASSERT_EQ(all.code, 0) << all.err;
+    EXPECT_NE(all.out.find("ground estimated"), std::string::npos) << all.out;
+    EXPECT_NE(all.out.find("ground tracked"), std::string::npos) << all.out;
+    EXPECT_EQ(Percept("detect --intrinsics x.xml").code, 2);
+    const Result bad = Percept("detect --recording " + rec + " --classifier " + (tmp / "rec/network.yaml").string());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("not a percept person classifier"), std::string::npos) << bad.err;
+
+    PERCEPT_REQUIRE_DATA(dir, "pcl_people");
+    const std::string stem = (dir / "grabber_sequences/frame_20121214T142255.814212").string();
+    const std::string files = "--depth " + stem + "_depth.tiff --color " + stem + "_rgb.tiff --intrinsics " + stem + ".xml";
+    const Result desk = Percept("detect " + files);
+    ASSERT_EQ(desk.code, 0) << desk.err;
+    EXPECT_NE(desk.out.find("ground estimated"), std::string::npos) << desk.out;
+    EXPECT_NE(desk.out.find(" 0 people"), std::string::npos) << desk.out;
+    const Result pcl = Percept("detect " + files + " --pcl-classifier " +
+                               (dir / "trainedLinearSVMForPeopleDetectionWithHOG.yaml").string());
+    ASSERT_EQ(pcl.code, 0) << pcl.err;
+    EXPECT_NE(pcl.out.find("PCL HOG"), std::string::npos) << pcl.out;
+    EXPECT_NE(pcl.out.find(" 0 people"), std::string::npos) << pcl.out;
+}
+
+TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
+    test::TempDir tmp;
+    const std::string out = (tmp / "c.yaml").string();
+    const Result r = Percept("train person-classifier --scenario office-4cam --duration 4 --step 1 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("held-out samples: accuracy"), std::string::npos) << r.out;
+    const Result rec = Percept("sim --scenario office-4cam --duration 0.3 --quiet --no-labels --out " + (tmp / "rec").string());
+    ASSERT_EQ(rec.code, 0);
+    const Result d = Percept("detect --recording " + (tmp / "rec").string() + " --classifier " + out);
+    ASSERT_EQ(d.code, 0) << d.err;
+    EXPECT_NE(d.out.find("office-4cam"), std::string::npos) << d.out;  // its provenance
+    EXPECT_EQ(Percept("train person-classifier --scenario dark-2cam --duration 2 --out " + out).code, 1);  // no color
+    EXPECT_EQ(Percept("train").code, 2);
 }
 
 }  // namespace

@@ -134,7 +134,9 @@ TEST_F(MasterFaults, NanJointsEmptyOutputsAndEmptySkeletonsAreIgnored) {
     ExpectTracked();
     for (const Track& t : master_.Tracks())
         for (const Joint3D& j : t.skeleton->joints)
-            if (j.valid) EXPECT_TRUE(j.position.allFinite());
+            if (j.valid) {
+                EXPECT_TRUE(j.position.allFinite());
+            }
 }
 
 TEST_F(MasterFaults, OutputsWithinTheWindowAreReordered) {

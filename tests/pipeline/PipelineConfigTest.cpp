@@ -54,6 +54,36 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.reorder_window_s, d.reorder_window_s);
     EXPECT_EQ(shipped.max_stamp_jump_s, d.max_stamp_jump_s);
     EXPECT_EQ(shipped.deterministic, d.deterministic);
+    // people detection and tracking
+    EXPECT_EQ(shipped.people_detection, d.people_detection);
+    EXPECT_EQ(shipped.person_classifier_color, d.person_classifier_color);
+    EXPECT_EQ(shipped.person_classifier_ir, d.person_classifier_ir);
+    const auto& q = shipped.detector;
+    const detect::PeopleDetectorConfig dq;
+    EXPECT_EQ(q.voxel_size_m, dq.voxel_size_m);
+    EXPECT_EQ(q.ground_margin_m, dq.ground_margin_m);
+    EXPECT_EQ(q.max_range_m, dq.max_range_m);
+    EXPECT_EQ(q.cluster_tolerance_m, dq.cluster_tolerance_m);
+    EXPECT_EQ(q.min_points, dq.min_points);
+    EXPECT_EQ(q.max_points, dq.max_points);
+    EXPECT_EQ(q.min_height_m, dq.min_height_m);
+    EXPECT_EQ(q.max_height_m, dq.max_height_m);
+    EXPECT_EQ(q.min_width_m, dq.min_width_m);
+    EXPECT_EQ(q.max_width_m, dq.max_width_m);
+    EXPECT_EQ(q.heads_min_distance_m, dq.heads_min_distance_m);
+    EXPECT_EQ(q.min_confidence, dq.min_confidence);
+    EXPECT_EQ(q.max_candidates, dq.max_candidates);
+    const auto& p = shipped.people_tracker;
+    const track::PeopleTrackerConfig dp;
+    EXPECT_EQ(p.gate_probability, dp.gate_probability);
+    EXPECT_EQ(p.acceleration_sigma, dp.acceleration_sigma);
+    EXPECT_EQ(p.position_sigma_m, dp.position_sigma_m);
+    EXPECT_EQ(p.position_sigma_per_m, dp.position_sigma_per_m);
+    EXPECT_EQ(p.height_sigma_m, dp.height_sigma_m);
+    EXPECT_EQ(p.confirm_hits, dp.confirm_hits);
+    EXPECT_EQ(p.confirm_window_s, dp.confirm_window_s);
+    EXPECT_EQ(p.timeout_s, dp.timeout_s);
+    EXPECT_EQ(p.new_track_min_distance_m, dp.new_track_min_distance_m);
 }
 
 TEST(PipelineConfig, ValuesAreRead) {

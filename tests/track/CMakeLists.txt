@@ -1,1 +1,1 @@
-percept_add_test(test_track SOURCES TrackTest.cpp SkeletonTrackerTest.cpp LIBS percept::track percept::sim)
+percept_add_test(test_track SOURCES TrackTest.cpp SkeletonTrackerTest.cpp PeopleTrackerTest.cpp LIBS percept::track percept::sim)

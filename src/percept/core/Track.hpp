@@ -43,6 +43,7 @@ struct Track {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< on the floor under the person (m)
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s
     std::optional<Skeleton3D> skeleton;                  ///< world frame
+    double height_m = 0;  ///< the person's height (people tracker; 0 when unknown)
     bool fallen = false;
     Stamp first_seen_ns = 0;
     Stamp last_seen_ns = 0;

@@ -61,6 +61,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
                     result.scenario_name, network.cameras.size(), result.duration_s));
     pipeline::PipelineConfig pc = config.pipeline;
     pc.deterministic = true;
+    pc.people_detection = false;  // the skeleton experiment does not use people detections
     const auto t0 = Clock::now();
     std::vector<NodeOutput> outputs;
     const std::string ref_id = network.cameras[config.reference_camera].id;

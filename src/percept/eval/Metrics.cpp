@@ -36,34 +36,29 @@ std::set<std::int64_t> VisiblePeople(const CameraTruthFrame& truth, int min_join
     return out;
 }
 
-void PoseEvaluator::Add(const std::vector<Track>& tracks, const TruthInstant& truth) {
+std::vector<int> MotAccumulator::Add(Stamp stamp_ns, const std::vector<std::int64_t>& person_ids,
+                                     const std::vector<bool>& care, const std::vector<std::int64_t>& track_ids,
+                                     const std::function<double(std::size_t, std::size_t)>& dist) {
     ++mot_.frames;
-    const auto& people = truth.world->people;
-    std::vector<std::optional<Eigen::Vector3d>> gt_c(people.size()), tr_c(tracks.size());
-    for (std::size_t i = 0; i < people.size(); ++i) gt_c[i] = Chest(people[i].skeleton);
-    for (std::size_t k = 0; k < tracks.size(); ++k)
-        if (tracks[k].skeleton) tr_c[k] = Chest(*tracks[k].skeleton);
-    auto dist = [&](std::size_t i, std::size_t k) {
-        return (gt_c[i] && tr_c[k]) ? (*gt_c[i] - *tr_c[k]).norm() : std::numeric_limits<double>::infinity();
-    };
+    const std::size_t np = person_ids.size(), nt = track_ids.size();
     const double thr = config_.match_threshold_m;
     // CLEAR MOT: keep last instant's correspondences that are still within the threshold, then
     // assign the rest by the Hungarian algorithm on distance.
-    std::vector<int> match_of_gt(people.size(), -1);
-    std::vector<bool> track_used(tracks.size(), false);
-    for (std::size_t i = 0; i < people.size(); ++i) {
-        const auto it = last_track_of_.find(people[i].id);
+    std::vector<int> match_of_gt(np, -1);
+    std::vector<bool> track_used(nt, false);
+    for (std::size_t i = 0; i < np; ++i) {
+        const auto it = last_track_of_.find(person_ids[i]);
         if (it == last_track_of_.end()) continue;
-        for (std::size_t k = 0; k < tracks.size(); ++k)
-            if (tracks[k].id == it->second && !track_used[k] && dist(i, k) <= thr) {
+        for (std::size_t k = 0; k < nt; ++k)
+            if (track_ids[k] == it->second && !track_used[k] && dist(i, k) <= thr) {
                 match_of_gt[i] = static_cast<int>(k);
                 track_used[k] = true;
             }
     }
     std::vector<std::size_t> gi, tk;
-    for (std::size_t i = 0; i < people.size(); ++i)
+    for (std::size_t i = 0; i < np; ++i)
         if (match_of_gt[i] < 0) gi.push_back(i);
-    for (std::size_t k = 0; k < tracks.size(); ++k)
+    for (std::size_t k = 0; k < nt; ++k)
         if (!track_used[k]) tk.push_back(k);
     if (!gi.empty() && !tk.empty()) {
         Eigen::MatrixXd cost(static_cast<Eigen::Index>(gi.size()), static_cast<Eigen::Index>(tk.size()));
@@ -75,28 +70,57 @@ void PoseEvaluator::Add(const std::vector<Track>& tracks, const TruthInstant& tr
             track_used[tk[b]] = true;
         }
     }
-    for (std::size_t i = 0; i < people.size(); ++i) {
-        const bool care = truth.visible.count(people[i].id) > 0;
+    for (std::size_t i = 0; i < np; ++i) {
         const int k = match_of_gt[i];
         if (k < 0) {
-            if (care) ++mot_.misses, ++mot_.ground_truth;
+            if (care[i]) ++mot_.misses, ++mot_.ground_truth;
             continue;
         }
-        const Track& tr = tracks[static_cast<std::size_t>(k)];
-        if (!care) continue;  // a track on a person no camera sees: neither hit nor false positive
+        if (!care[i]) {  // a track on a person no camera sees: neither hit nor false positive
+            match_of_gt[i] = -1;
+            continue;
+        }
         ++mot_.ground_truth;
         ++mot_.matches;
         mot_.distance_sum += dist(i, static_cast<std::size_t>(k));
-        const auto last = last_track_of_.find(people[i].id);
-        if (last != last_track_of_.end() && last->second != tr.id) {
+        const std::int64_t tid = track_ids[static_cast<std::size_t>(k)];
+        const auto last = last_track_of_.find(person_ids[i]);
+        if (last != last_track_of_.end() && last->second != tid) {
             ++mot_.id_switches;
-            const auto when = last_match_ns_.find(people[i].id);
-            if (when != last_match_ns_.end() &&
-                ToSeconds(truth.world->stamp_ns - when->second) > config_.reentry_gap_s)
+            const auto when = last_match_ns_.find(person_ids[i]);
+            if (when != last_match_ns_.end() && ToSeconds(stamp_ns - when->second) > config_.reentry_gap_s)
                 ++mot_.id_switches_after_absence;
         }
-        last_track_of_[people[i].id] = tr.id;
-        last_match_ns_[people[i].id] = truth.world->stamp_ns;
+        last_track_of_[person_ids[i]] = tid;
+        last_match_ns_[person_ids[i]] = stamp_ns;
+    }
+    // Tracks matched to don't-care people are not false positives (they count as used).
+    for (std::size_t k = 0; k < nt; ++k)
+        if (!track_used[k]) ++mot_.false_positives;
+    return match_of_gt;
+}
+
+void PoseEvaluator::Add(const std::vector<Track>& tracks, const TruthInstant& truth) {
+    const auto& people = truth.world->people;
+    std::vector<std::optional<Eigen::Vector3d>> gt_c(people.size()), tr_c(tracks.size());
+    std::vector<std::int64_t> pid(people.size()), tid(tracks.size());
+    std::vector<bool> care(people.size());
+    for (std::size_t i = 0; i < people.size(); ++i) {
+        gt_c[i] = Chest(people[i].skeleton);
+        pid[i] = people[i].id;
+        care[i] = truth.visible.count(people[i].id) > 0;
+    }
+    for (std::size_t k = 0; k < tracks.size(); ++k) {
+        if (tracks[k].skeleton) tr_c[k] = Chest(*tracks[k].skeleton);
+        tid[k] = tracks[k].id;
+    }
+    auto dist = [&](std::size_t i, std::size_t k) {
+        return (gt_c[i] && tr_c[k]) ? (*gt_c[i] - *tr_c[k]).norm() : std::numeric_limits<double>::infinity();
+    };
+    const std::vector<int> match = mot_.Add(truth.world->stamp_ns, pid, care, tid, dist);
+    for (std::size_t i = 0; i < people.size(); ++i) {
+        if (match[i] < 0) continue;
+        const Track& tr = tracks[static_cast<std::size_t>(match[i])];
         // Joint errors of the matched pair.
         const Skeleton3D& est = *tr.skeleton;
         const Skeleton3D& gt = people[i].skeleton;
@@ -116,11 +140,6 @@ void PoseEvaluator::Add(const std::vector<Track>& tracks, const TruthInstant& tr
             }
         }
     }
-    for (std::size_t k = 0; k < tracks.size(); ++k) {
-        if (track_used[k]) continue;
-        ++mot_.false_positives;
-    }
-    // Tracks matched to don't-care people are not false positives (counted above as used).
 }
 
 TruthLog::TruthLog(std::string reference_camera, int min_visible_joints, double keep_s)

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -73,23 +74,41 @@ struct TruthInstant {
     Isometry3d T_world_reference = Isometry3d::Identity();
 };
 
+/// CLEAR MOT bookkeeping over a run: at each instant, last instant's correspondences still
+/// within the threshold are kept, the rest assigned by the Hungarian algorithm on distance;
+/// people marked "don't care" (no camera sees them) are neither misses nor, when a track is on
+/// them, false positives.
+class MotAccumulator {
+public:
+    explicit MotAccumulator(EvalConfig config = {}) : config_(config) {}
+    /// `dist(i, k)`: distance between person i and track k (infinity: never the same). Returns,
+    /// per person, the index of the track matched to them (-1: none, or a don't-care person).
+    std::vector<int> Add(Stamp stamp_ns, const std::vector<std::int64_t>& person_ids, const std::vector<bool>& care,
+                         const std::vector<std::int64_t>& track_ids,
+                         const std::function<double(std::size_t, std::size_t)>& dist);
+    const ClearMot& mot() const { return mot_; }
+
+private:
+    EvalConfig config_;
+    ClearMot mot_;
+    std::map<std::int64_t, std::int64_t> last_track_of_;  // person id -> track id last matched
+    std::map<std::int64_t, Stamp> last_match_ns_;         // person id -> when
+};
+
 class PoseEvaluator {
 public:
-    explicit PoseEvaluator(EvalConfig config = {}) : config_(config) {}
+    explicit PoseEvaluator(EvalConfig config = {}) : mot_(config) {}
 
     /// Scores the tracks at one instant (skeletons in the world frame).
     void Add(const std::vector<Track>& tracks, const TruthInstant& truth);
 
     const JointErrors& mpjpe_m() const { return mpjpe_; }
     const JointErrors& reprojection_px() const { return reprojection_; }
-    const ClearMot& mot() const { return mot_; }
+    const ClearMot& mot() const { return mot_.mot(); }
 
 private:
-    EvalConfig config_;
     JointErrors mpjpe_, reprojection_;
-    ClearMot mot_;
-    std::map<std::int64_t, std::int64_t> last_track_of_;  // person id -> track id last matched
-    std::map<std::int64_t, Stamp> last_match_ns_;         // person id -> when
+    MotAccumulator mot_;
 };
 
 /// The people a camera's truth frame shows with at least `min_joints` visible joints.

@@ -1,4 +1,4 @@
 percept_add_module(pipeline
-  SOURCES PipelineConfig.cpp CameraNode.cpp Master.cpp Pipeline.cpp
-  PUBLIC_DEPS percept::core percept::pose percept::track percept::io percept::sim
+  SOURCES PipelineConfig.cpp CameraNode.cpp Master.cpp Pipeline.cpp PersonTraining.cpp
+  PUBLIC_DEPS percept::core percept::pose percept::track percept::io percept::sim percept::detect
   PRIVATE_DEPS yaml-cpp Threads::Threads)

@@ -1,6 +1,9 @@
 #include "percept/pipeline/CameraNode.hpp"
 
+#include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/detect/ClassifierImage.hpp"
+#include "percept/nn/ModelPath.hpp"
 #include "percept/core/Log.hpp"
 
 #include <chrono>
@@ -12,6 +15,12 @@ struct CameraNode::Impl {
     std::unique_ptr<pose::OracleEstimator> oracle;
     std::unique_ptr<pose::PoseNetEstimator> posenet;
     DepthImageF metres;  // reused when the depth unit is not millimetres
+    // people detection (cameras with depth)
+    std::unique_ptr<cloud::CloudGenerator> cloud;
+    std::unique_ptr<detect::PeopleDetector> detector;
+    detect::ImageKind image_kind = detect::ImageKind::kNone;
+    PointCloud points;
+    Image<std::uint8_t> image_buffer;
 };
 
 CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, std::size_t camera_index)
@@ -36,6 +45,21 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
         impl_->posenet = std::make_unique<pose::PoseNetEstimator>(config_.posenet);
     } else {
         PERCEPT_THROW("unknown pose estimator '{}' (oracle or posenet)", config_.estimator);
+    }
+    if (config_.people_detection && camera_.has_depth && camera_.depth) {
+        cloud::CloudConfig cc;
+        cc.depth_unit_m = camera_.depth_unit_m;
+        cc.max_range_m = config_.detector.max_range_m;
+        impl_->cloud = std::make_unique<cloud::CloudGenerator>(*camera_.depth, cc);
+        impl_->image_kind = camera_.has_color ? detect::ImageKind::kColor
+                            : camera_.has_ir  ? detect::ImageKind::kIr
+                                              : detect::ImageKind::kNone;
+        std::shared_ptr<const detect::PersonClassifier> classifier;
+        const std::string& file = impl_->image_kind == detect::ImageKind::kColor ? config_.person_classifier_color
+                                  : impl_->image_kind == detect::ImageKind::kIr  ? config_.person_classifier_ir
+                                                                                 : std::string();
+        if (!file.empty()) classifier = detect::HogSvmClassifier::Load(nn::FindModelFile(file));
+        impl_->detector = std::make_unique<detect::PeopleDetector>(*camera_.depth, config_.detector, classifier);
     }
 }
 
@@ -104,6 +128,31 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             out.skeletons.push_back(std::move(s));
         }
         stats_.people_3d += out.skeletons.size();
+    }
+    if (impl_->detector) {
+        const auto t1 = std::chrono::steady_clock::now();
+        if (!frame.depth.empty() && frame.depth.width() == image_k.width() && frame.depth.height() == image_k.height()) {
+            impl_->cloud->Process(frame.depth, nullptr, nullptr, impl_->points);
+            detect::ByteImage image;
+            detect::ClassifierImage(frame, impl_->image_kind, impl_->image_buffer, image);
+            const auto r = impl_->detector->Detect(impl_->points, image.empty() ? nullptr : &image,
+                                                   detect::Plane::FromCalibration(frame.T_world_cam));
+            switch (r.status) {
+                case detect::DetectStatus::kOk: break;
+                case detect::DetectStatus::kNoDepth: ++stats_.detect_no_depth; break;
+                case detect::DetectStatus::kNoFloor: ++stats_.detect_no_floor; break;
+                case detect::DetectStatus::kClutter:
+                    ++stats_.detect_clutter;
+                    log::WarnLimited("node-clutter", 10.0, "camera '{}': {} person-sized clusters in frame {}: too "
+                                     "cluttered, no people reported", camera_.id, r.candidates.size(), frame.index);
+                    break;
+            }
+            out.detections = r.people;
+            stats_.people_detected += r.people.size();
+        } else {
+            ++stats_.detect_no_depth;
+        }
+        stats_.detect_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;

@@ -20,14 +20,18 @@ struct NodeStats {
     std::size_t dropped_few_joints = 0;  ///< lifted skeletons below min_joints
     std::size_t no_truth = 0;            ///< oracle frames without ground truth (no people reported)
     std::size_t no_image = 0;            ///< frames without the image the estimator needs
+    // people detection
+    std::size_t people_detected = 0;     ///< accepted detections
+    std::size_t detect_no_depth = 0, detect_no_floor = 0, detect_clutter = 0;  ///< frames by status
+    double detect_seconds = 0;           ///< of `seconds`: cloud + people detection
     double seconds = 0;                  ///< time spent in Process
 };
 
 class CameraNode {
 public:
     /// Throws percept::Error when the camera cannot be served: a color image that is not
-    /// registered to the depth (percept lifts from registered color), or no color stream for
-    /// PoseNet.
+    /// registered to the depth (percept lifts from registered color), no color stream for
+    /// PoseNet, or a person classifier file that cannot be loaded.
     CameraNode(const CameraInfo& camera, const PipelineConfig& config, std::size_t camera_index);
     ~CameraNode();
     CameraNode(CameraNode&&) noexcept;

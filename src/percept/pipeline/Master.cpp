@@ -47,7 +47,7 @@ double EpipolarCost(const pose::CalibratedView& v1, const Skeleton2D& a, const p
 
 Master::Master(const NetworkInfo& network, const PipelineConfig& config, Callback on_processed)
     : network_(network), config_(config), on_processed_(std::move(on_processed)),
-      reorder_(config.reorder_window_s), tracker_(config.tracker) {}
+      reorder_(config.reorder_window_s), tracker_(config.tracker), people_(config.people_tracker) {}
 
 void Master::Push(NodeOutput out) {
     ++stats_.received;
@@ -142,6 +142,21 @@ void Master::Process(NodeOutput out) {
                 ++stats_.nan_joints;
             }
     const CameraInfo* camera = network_.Find(out.camera_id);  // known: Push dropped the others
+    if (camera && camera->has_depth && config_.people_detection) {
+        std::vector<track::WorldDetection> people;
+        people.reserve(out.detections.size());
+        for (const auto& d : out.detections) {
+            track::WorldDetection w;
+            const Eigen::Vector3d top = out.T_world_cam * d.top_cam;
+            w.position = top.head<2>();
+            w.height_m = d.height_m;
+            w.range_m = d.top_cam.norm();
+            w.confidence = d.confidence;
+            people.push_back(w);
+        }
+        stats_.people_detections += people.size();
+        people_.Process(out.stamp_ns, people);  // also when empty: time moves on
+    }
     if (!out.skeletons_2d.empty() || (camera && !camera->has_depth)) {
         Triangulate(out);
         ++stats_.processed;

@@ -10,6 +10,7 @@
 #include "percept/core/Camera.hpp"
 #include "percept/core/Track.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
+#include "percept/track/PeopleTracker.hpp"
 #include "percept/track/SkeletonTracker.hpp"
 
 #include <cstddef>
@@ -34,6 +35,7 @@ struct MasterStats {
     std::size_t nan_joints = 0;        ///< joints with non-finite positions: made invalid
     std::size_t empty_skeletons = 0;   ///< skeletons without any valid joint: ignored
     std::size_t triangulated = 0;      ///< skeletons made from 2D views of cameras without depth
+    std::size_t people_detections = 0; ///< person detections given to the people tracker
 };
 
 class Master {
@@ -52,6 +54,10 @@ public:
         return tracker_.Tracks(options);
     }
     const track::SkeletonTracker& tracker() const { return tracker_; }
+    /// The people tracker's confirmed tracks (id, floor position, height, velocity, age,
+    /// confidence) predicted to `now_ns`.
+    std::vector<Track> PeopleTracks(Stamp now_ns) const { return people_.Tracks(now_ns); }
+    const track::PeopleTracker& people_tracker() const { return people_; }
     const MasterStats& stats() const { return stats_; }
 
 private:
@@ -68,6 +74,7 @@ private:
     Callback on_processed_;
     track::ReorderBuffer reorder_;
     track::SkeletonTracker tracker_;
+    track::PeopleTracker people_;
     std::map<std::string, CameraState> cameras_;
     std::map<std::string, NodeOutput> latest_2d_;  // newest 2D output per camera without depth
     MasterStats stats_;

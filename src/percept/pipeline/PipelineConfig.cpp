@@ -35,7 +35,8 @@ double Probability(const YamlMap& m, const std::string& key, double fallback) {
 PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& source) {
     PipelineConfig c;
     const YamlMap root(io::internal::LoadYamlString(text, source), source, "");
-    root.AllowOnly({"estimator", "oracle", "posenet", "lift", "triangulation", "node", "tracker", "master"});
+    root.AllowOnly({"estimator", "oracle", "posenet", "lift", "triangulation", "node", "detect", "people_tracker",
+                    "tracker", "master"});
     c.estimator = root.GetString("estimator", c.estimator);
     if (c.estimator != "oracle" && c.estimator != "posenet")
         root.Fail("estimator", "must be 'oracle' or 'posenet'");
@@ -107,6 +108,50 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         c.min_joints = static_cast<int>(n.GetInt("min_joints", c.min_joints));
         c.queue_depth = static_cast<int>(n.GetInt("queue_depth", c.queue_depth));
         if (c.queue_depth < 1) n.Fail("queue_depth", "must be >= 1");
+    }
+    if (root.Has("detect")) {
+        const YamlMap d = root.GetMap("detect");
+        d.AllowOnly({"enabled", "voxel_size_m", "ground_margin_m", "max_range_m", "cluster_tolerance_m", "min_points",
+                     "max_points", "min_height_m", "max_height_m", "min_width_m", "max_width_m", "heads_min_distance_m",
+                     "min_confidence", "max_candidates", "classifier_color", "classifier_ir"});
+        auto& q = c.detector;
+        c.people_detection = d.GetBool("enabled", c.people_detection);
+        q.voxel_size_m = Positive(d, "voxel_size_m", q.voxel_size_m);
+        q.ground_margin_m = NonNegative(d, "ground_margin_m", q.ground_margin_m);
+        q.max_range_m = Positive(d, "max_range_m", q.max_range_m);
+        q.cluster_tolerance_m = Positive(d, "cluster_tolerance_m", q.cluster_tolerance_m);
+        q.min_points = static_cast<int>(d.GetInt("min_points", q.min_points));
+        q.max_points = static_cast<int>(d.GetInt("max_points", q.max_points));
+        if (q.min_points < 1 || q.max_points < q.min_points) d.Fail("max_points", "needs 1 <= min_points <= max_points");
+        q.min_height_m = Positive(d, "min_height_m", q.min_height_m);
+        q.max_height_m = Positive(d, "max_height_m", q.max_height_m);
+        if (q.max_height_m <= q.min_height_m) d.Fail("max_height_m", "must be > min_height_m");
+        q.min_width_m = NonNegative(d, "min_width_m", q.min_width_m);
+        q.max_width_m = Positive(d, "max_width_m", q.max_width_m);
+        q.heads_min_distance_m = Positive(d, "heads_min_distance_m", q.heads_min_distance_m);
+        q.min_confidence = d.GetDouble("min_confidence", q.min_confidence);
+        const auto mc = d.GetInt("max_candidates", static_cast<long long>(q.max_candidates));
+        if (mc < 1) d.Fail("max_candidates", "must be >= 1");
+        q.max_candidates = static_cast<std::size_t>(mc);
+        c.person_classifier_color = d.GetString("classifier_color", c.person_classifier_color);
+        c.person_classifier_ir = d.GetString("classifier_ir", c.person_classifier_ir);
+    }
+    if (root.Has("people_tracker")) {
+        const YamlMap t = root.GetMap("people_tracker");
+        t.AllowOnly({"gate_probability", "acceleration_sigma", "position_sigma_m", "position_sigma_per_m",
+                     "height_sigma_m", "confirm_hits", "confirm_window_s", "timeout_s", "new_track_min_distance_m"});
+        auto& q = c.people_tracker;
+        q.gate_probability = Probability(t, "gate_probability", q.gate_probability);
+        if (q.gate_probability <= 0 || q.gate_probability >= 1) t.Fail("gate_probability", "must be in (0, 1)");
+        q.acceleration_sigma = Positive(t, "acceleration_sigma", q.acceleration_sigma);
+        q.position_sigma_m = Positive(t, "position_sigma_m", q.position_sigma_m);
+        q.position_sigma_per_m = NonNegative(t, "position_sigma_per_m", q.position_sigma_per_m);
+        q.height_sigma_m = Positive(t, "height_sigma_m", q.height_sigma_m);
+        q.confirm_hits = static_cast<int>(t.GetInt("confirm_hits", q.confirm_hits));
+        if (q.confirm_hits < 1) t.Fail("confirm_hits", "must be >= 1");
+        q.confirm_window_s = Positive(t, "confirm_window_s", q.confirm_window_s);
+        q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
+        q.new_track_min_distance_m = NonNegative(t, "new_track_min_distance_m", q.new_track_min_distance_m);
     }
     if (root.Has("tracker")) {
         const YamlMap t = root.GetMap("tracker");

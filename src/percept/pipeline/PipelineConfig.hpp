@@ -3,6 +3,8 @@
 /// fault handling, skeleton tracker), read from one YAML file (config/pipeline.yaml documents
 /// every key).
 
+#include "percept/detect/PeopleDetector.hpp"
+#include "percept/track/PeopleTracker.hpp"
 #include "percept/pose/Lifting.hpp"
 #include "percept/pose/Oracle.hpp"
 #include "percept/pose/PoseNet.hpp"
@@ -23,6 +25,16 @@ struct PipelineConfig {
     pose::LiftConfig lift;
     pose::TriangulationConfig triangulation;
     int min_joints = 4;  ///< a node drops lifted skeletons with fewer 3D joints
+
+    /// People detection in every depth camera's cloud (detect module), tracked by the master's
+    /// people tracker; works without light (depth, and IR for the classifier).
+    bool people_detection = true;
+    detect::PeopleDetectorConfig detector;
+    /// Person classifier files (found in the model folders); color cameras use the first, depth
+    /// + IR cameras the second. Empty: no classifier (every person-sized cluster is a person).
+    std::string person_classifier_color = "percept/person_hog_color.yaml";
+    std::string person_classifier_ir = "percept/person_hog_ir.yaml";
+    track::PeopleTrackerConfig people_tracker;
 
     track::SkeletonTrackerConfig tracker;
     double reorder_window_s = 0.1;   ///< the master holds inputs this long to sort them by stamp

@@ -1,0 +1,217 @@
+// percept detect: people detection (ground plane, clusters, HOG + SVM) on a recording's frames,
+// or on a depth image or organized PCD file; prints the detections and draws them.
+#include "Commands.hpp"
+#include "Paths.hpp"
+
+#include "percept/cloud/CloudGenerator.hpp"
+#include "percept/core/Error.hpp"
+#include "percept/detect/ClassifierImage.hpp"
+#include "percept/detect/PclPeople.hpp"
+#include "percept/detect/PeopleDetector.hpp"
+#include "percept/io/Calibration.hpp"
+#include "percept/io/ImageIo.hpp"
+#include "percept/io/PointCloudIo.hpp"
+#include "percept/io/Preview.hpp"
+#include "percept/io/Recording.hpp"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <iostream>
+#include <memory>
+
+namespace percept::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+    std::string recording, camera, depth, pcd, intrinsics, ir, color, draw;
+    std::string classifier, pcl_classifier, image = "auto";
+    long long frame = -1;
+    bool all = false, no_classifier = false, estimate_ground = false;
+    double depth_unit_m = 0.001, camera_height_m = 0, min_confidence = std::numeric_limits<double>::quiet_NaN();
+};
+
+std::shared_ptr<const detect::PersonClassifier> LoadClassifier(const Options& o, detect::ImageKind kind) {
+    if (o.no_classifier || kind == detect::ImageKind::kNone) return nullptr;
+    if (!o.pcl_classifier.empty()) return detect::LoadPclPersonClassifier(o.pcl_classifier);
+    const fs::path file = !o.classifier.empty()
+                              ? fs::path(o.classifier)
+                              : nn::FindModelFile(fmt::format("percept/person_hog_{}.yaml", detect::ToString(kind)));
+    return detect::HogSvmClassifier::Load(file);
+}
+
+ColorImage Picture(const Frame& f, const detect::ByteImage& image, double unit_m) {
+    if (!f.color.empty()) return f.color;
+    if (!image.empty()) {
+        ColorImage out(image.width(), image.height(), 3);
+        for (int y = 0; y < image.height(); ++y)
+            for (int x = 0; x < image.width(); ++x)
+                for (int c = 0; c < 3; ++c) out.data()[(std::size_t(y) * image.width() + x) * 3 + c] = image(x, y);
+        return out;
+    }
+    return io::FalseColorDepth(f.depth, unit_m, 0.5, 8.0);
+}
+
+void Draw(ColorImage& pic, const detect::DetectResult& r, double sx, double sy) {
+    cv::Mat m(pic.height(), pic.width(), CV_8UC3, pic.data());
+    for (const auto& c : r.candidates) {
+        const double h = (c.window.bottom.y() - c.window.top.y()) * sy;
+        const cv::Scalar color = c.accepted ? cv::Scalar(0, 220, 0) : cv::Scalar(230, 40, 40);
+        const cv::Point p0(int(c.window.centre.x() * sx - h / 4), int(c.window.top.y() * sy));
+        const cv::Point p1(int(c.window.centre.x() * sx + h / 4), int(c.window.bottom.y() * sy));
+        cv::rectangle(m, p0, p1, color, 2);
+        const std::string label = std::isfinite(c.confidence) ? fmt::format("{:.2f}", c.confidence) : "-";
+        cv::putText(m, label, p0 + cv::Point(2, -4), cv::FONT_HERSHEY_SIMPLEX, 0.5, color, 1);
+    }
+}
+
+class Runner2 {
+public:
+    Runner2(const CameraInfo& cam, const Options& o) : cam_(cam), o_(o) {
+        detect::PeopleDetectorConfig dc;
+        if (std::isfinite(o.min_confidence)) dc.min_confidence = o.min_confidence;
+        else if (!o.pcl_classifier.empty()) dc.min_confidence = -1.5;  // OpenPTrack's threshold for PCL's SVM
+        dc.ground.camera_height_prior_m = o.camera_height_m;
+        config_ = dc;
+        cloud::CloudConfig cc;
+        cc.depth_unit_m = cam.depth_unit_m;
+        generator_ = std::make_unique<cloud::CloudGenerator>(*cam.depth, cc);
+    }
+    void Run(const Frame& f, const PointCloud* given, bool calibrated, const fs::path& draw) {
+        const detect::ImageKind want = o_.image == "color" ? detect::ImageKind::kColor
+                                       : o_.image == "ir"  ? detect::ImageKind::kIr
+                                                           : detect::ImageKind::kNone;
+        detect::ByteImage image;
+        const detect::ImageKind kind = detect::ClassifierImage(f, want, buffer_, image);
+        if (!detector_) {
+            classifier_ = LoadClassifier(o_, kind);
+            detector_ = std::make_unique<detect::PeopleDetector>(*cam_.depth, config_, classifier_);
+            std::cout << "classifier: " << (classifier_ ? classifier_->Describe() : std::string("none")) << "\n";
+        }
+        const PointCloud* cloud = given;
+        if (!cloud) {
+            generator_->Process(f.depth, nullptr, nullptr, cloud_);
+            cloud = &cloud_;
+        }
+        std::optional<detect::Plane> ground;
+        if (calibrated && !o_.estimate_ground) ground = detect::Plane::FromCalibration(f.T_world_cam);
+        const auto r = detector_->Detect(*cloud, image.empty() ? nullptr : &image, ground);
+        std::cout << fmt::format("{} frame {}: {}, ground {} (camera {:.2f} m above it), {} voxels, {} clusters, "
+                                 "{} candidates ({} rejected by size), {} people\n",
+                                 f.camera_id, f.index, detect::ToString(r.status), detect::ToString(r.ground),
+                                 r.plane ? r.plane->CameraHeight() : 0.0, r.voxels, r.clusters, r.candidates.size(), r.rejected_size,
+                                 r.people.size());
+        for (const auto& c : r.candidates) {
+            const Eigen::Vector3d w = calibrated ? Eigen::Vector3d(f.T_world_cam * c.detection.top_cam) : c.detection.top_cam;
+            std::cout << fmt::format("  {} {} ({:.2f}, {:.2f}, {:.2f}) height {:.2f} m, confidence {:.3f}\n",
+                                     c.accepted ? "person   " : "rejected ", calibrated ? "world" : "camera", w.x(),
+                                     w.y(), w.z(), c.detection.height_m, c.confidence);
+        }
+        if (!draw.empty()) {
+            ColorImage pic = Picture(f, image, cam_.depth_unit_m);
+            Draw(pic, r, double(pic.width()) / (image.empty() ? cam_.depth->width() : image.width()),
+                 double(pic.height()) / (image.empty() ? cam_.depth->height() : image.height()));
+            io::WriteColor(draw, pic);
+            std::cout << "wrote " << draw.string() << "\n";
+        }
+    }
+
+private:
+    const CameraInfo& cam_;
+    const Options& o_;
+    detect::PeopleDetectorConfig config_;
+    std::unique_ptr<cloud::CloudGenerator> generator_;
+    std::unique_ptr<detect::PeopleDetector> detector_;
+    std::shared_ptr<const detect::PersonClassifier> classifier_;
+    Image<std::uint8_t> buffer_;
+    PointCloud cloud_;
+};
+
+int FromFiles(const Options& o) {
+    Frame f;
+    f.camera_id = "file";
+    CameraInfo cam;
+    cam.id = "file";
+    cam.depth_unit_m = o.depth_unit_m;
+    PointCloud pc;
+    if (!o.pcd.empty()) {
+        pc = io::ReadCloud(o.pcd);
+        if (!pc.organized())
+            PERCEPT_THROW("{}: the people detector needs an organized cloud (width x height), this one is {}x{}", o.pcd,
+                          pc.width(), pc.height());
+        cam.depth = io::ReadIntrinsics(o.intrinsics, {pc.width(), pc.height()});
+    } else {
+        f.depth = io::ReadImage16(o.depth);
+        cam.depth = io::ReadIntrinsics(o.intrinsics, {f.depth.width(), f.depth.height()});
+    }
+    const int w = cam.depth->width(), h = cam.depth->height();
+    if (!o.ir.empty()) f.ir = io::ReadImage16(o.ir, {w, h});
+    if (!o.color.empty()) f.color = io::ReadColor(o.color, {w, h});
+    Runner2 runner(cam, o);
+    runner.Run(f, o.pcd.empty() ? nullptr : &pc, false, o.draw);
+    return kOk;
+}
+
+int FromRecording(const Options& o) {
+    io::RecordingReaderOptions ro;
+    if (!o.camera.empty()) ro.cameras = {o.camera};
+    io::RecordingReader reader(o.recording, ro);
+    const std::string camera = o.camera.empty() ? reader.network().cameras.front().id : o.camera;
+    const CameraInfo* cam = reader.network().Find(camera);
+    if (!cam) PERCEPT_THROW("{}: no camera '{}'", o.recording, camera);
+    if (!cam->has_depth || !cam->depth) PERCEPT_THROW("camera '{}' has no depth stream: people detection needs depth", camera);
+    Runner2 runner(*cam, o);
+    if (o.all && !o.draw.empty()) fs::create_directories(o.draw);
+    int done = 0;
+    while (auto f = reader.Next()) {
+        if (f->camera_id != camera) continue;
+        if (!o.all && o.frame >= 0 && f->index != o.frame) continue;
+        const fs::path draw = o.draw.empty() ? fs::path() : o.all ? fs::path(o.draw) / fmt::format("{}_{:06d}.png", camera, f->index) : fs::path(o.draw);
+        runner.Run(*f, nullptr, true, draw);
+        ++done;
+        if (!o.all) break;
+    }
+    if (done == 0) PERCEPT_THROW("{}: camera '{}' has no frame {}", o.recording, camera, o.frame);
+    return kOk;
+}
+
+}  // namespace
+
+void AddDetectCommand(CLI::App& app, Runner& run) {
+    auto o = std::make_shared<Options>();
+    CLI::App* cmd = app.add_subcommand(
+        "detect", "Detect people in depth (ground plane, voxel clusters, head-based sub-clusters, HOG + SVM): "
+                  "frames of a recording (calibrated ground), or a depth image / organized PCD (ground by RANSAC). "
+                  "Prints every candidate and draws them (green: person, red: rejected).");
+    cmd->add_option("--recording", o->recording, "recording folder")->check(CLI::ExistingDirectory);
+    cmd->add_option("--camera", o->camera, "camera id (default: the first)");
+    cmd->add_option("--frame", o->frame, "frame number (default: the first)");
+    cmd->add_flag("--all", o->all, "every frame of the camera; --draw is then a folder");
+    cmd->add_option("--depth", o->depth, "16-bit depth image (instead of --recording)")->check(CLI::ExistingFile);
+    cmd->add_option("--pcd", o->pcd, "organized PCD cloud in the camera frame (instead of --depth)")->check(CLI::ExistingFile);
+    cmd->add_option("--intrinsics", o->intrinsics, "depth intrinsics (with --depth or --pcd)")->check(CLI::ExistingFile);
+    cmd->add_option("--ir", o->ir, "16-bit IR image registered to the depth")->check(CLI::ExistingFile);
+    cmd->add_option("--color", o->color, "color image registered to the depth")->check(CLI::ExistingFile);
+    cmd->add_option("--depth-unit-m", o->depth_unit_m, "metres per depth count (with --depth)")->capture_default_str();
+    cmd->add_option("--camera-height", o->camera_height_m, "expected camera height above the floor for RANSAC (m; 0: unknown)")
+        ->capture_default_str();
+    cmd->add_flag("--estimate-ground", o->estimate_ground, "estimate the floor by RANSAC even when calibrated");
+    cmd->add_option("--image", o->image, "image for the classifier: auto (color, else IR), color or ir")
+        ->check(CLI::IsMember({"auto", "color", "ir"}))->capture_default_str();
+    cmd->add_option("--classifier", o->classifier, "percept classifier file (default: models/percept/person_hog_<image>.yaml)");
+    cmd->add_option("--pcl-classifier", o->pcl_classifier, "use PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml instead")
+        ->check(CLI::ExistingFile);
+    cmd->add_flag("--no-classifier", o->no_classifier, "accept every person-sized cluster");
+    cmd->add_option("--min-confidence", o->min_confidence, "classifier threshold (default 0; -1.5 with --pcl-classifier)");
+    cmd->add_option("--draw", o->draw, "write a picture of the detections (.png; a folder with --all)");
+    cmd->callback([&run, o] {
+        const int inputs = !o->recording.empty() + !o->depth.empty() + !o->pcd.empty();
+        if (inputs != 1) throw CLI::ValidationError("give one of --recording, --depth or --pcd");
+        if (o->recording.empty() && o->intrinsics.empty()) throw CLI::ValidationError("--depth and --pcd need --intrinsics");
+        run = [o] { return o->recording.empty() ? FromFiles(*o) : FromRecording(*o); };
+    });
+}
+
+}  // namespace percept::apps

@@ -1,0 +1,64 @@
+// percept train person-classifier: trains the people detector's HOG + linear SVM on simulated
+// scenarios and writes the classifier file percept ships (models/percept/).
+#include "Commands.hpp"
+#include "Paths.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/pipeline/PersonTraining.hpp"
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+namespace percept::apps {
+namespace {
+
+struct Options {
+    std::vector<std::string> scenarios = {"office-4cam", "crowd-8cam", "home-patrol"};
+    std::string image = "color", out;
+    double duration_s = 0, step_s = 0.5, c = 0.01;
+    unsigned long long seed_offset = 1000;
+};
+
+int Train(const Options& o) {
+    pipeline::PersonTrainingConfig cfg;
+    for (const auto& s : o.scenarios) cfg.scenarios.push_back(FindScenario(s));
+    cfg.image = o.image == "ir" ? detect::ImageKind::kIr : detect::ImageKind::kColor;
+    cfg.duration_s = o.duration_s;
+    cfg.step_s = o.step_s;
+    cfg.c = o.c;
+    cfg.seed_offset = o.seed_offset;
+    const auto r = pipeline::TrainPersonClassifier(cfg, [](const std::string& s) { std::cout << s << '\n'; });
+    r.classifier->Save(o.out);
+    std::cout << fmt::format(
+        "{} frames, {} positives, {} negatives; held-out samples: accuracy {:.4f}, precision {:.4f}, recall "
+        "{:.4f} (tp {}, fp {}, tn {}, fn {})\nwrote {}\n",
+        r.frames, r.positives, r.negatives, r.TestAccuracy(), r.TestPrecision(), r.TestRecall(), r.test_tp, r.test_fp,
+        r.test_tn, r.test_fn, o.out);
+    return kOk;
+}
+
+}  // namespace
+
+void AddTrainCommand(CLI::App& app, Runner& run) {
+    CLI::App* train = app.add_subcommand("train", "Train percept's models on simulated scenarios.");
+    train->require_subcommand(1);
+    auto o = std::make_shared<Options>();
+    CLI::App* cmd = train->add_subcommand(
+        "person-classifier",
+        "Train the people detector's HOG + linear SVM person classifier: candidates of the detector on "
+        "rendered frames, labelled by the ground truth, plus background windows. The scenarios' seeds "
+        "are offset so that the evaluation's people are never seen in training.");
+    cmd->add_option("--scenario", o->scenarios, "scenario names or files (repeatable)")->capture_default_str();
+    cmd->add_option("--image", o->image, "learn from the color or the IR images")
+        ->check(CLI::IsMember({"color", "ir"}))->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "seconds per scenario (0: the scenario's own)")->capture_default_str();
+    cmd->add_option("--step", o->step_s, "one frame per camera every this many seconds")->capture_default_str();
+    cmd->add_option("--c", o->c, "SVM C")->capture_default_str();
+    cmd->add_option("--seed-offset", o->seed_offset, "added to every scenario's seed")->capture_default_str();
+    cmd->add_option("--out", o->out, "classifier file to write (.yaml)")->required();
+    cmd->callback([&run, o] { run = [o] { return Train(*o); }; });
+}
+
+}  // namespace percept::apps

@@ -1,0 +1,81 @@
+#pragma once
+/// The master's people tracker (Munaro & Menegatti 2014, as in OpenPTrack): detections from every
+/// camera in the world frame, global-nearest-neighbour association (Hungarian on Mahalanobis
+/// distances, gated at a chi-square probability), a constant-velocity Kalman filter on the
+/// ground-plane position and a filter on the height per track, confirmation after n
+/// detections, removal after a timeout, a stable id per track. Cameras need not be
+/// synchronized: each camera's detections are processed at their own stamp (the filters predict
+/// to it), in the order the master gives them.
+#include "percept/core/Time.hpp"
+#include "percept/core/Track.hpp"
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace percept::track {
+
+struct PeopleTrackerConfig {
+    /// Gate: a detection may join a track when its Mahalanobis distance is within the chi-square
+    /// quantile of this probability (2 degrees of freedom: -2 ln(1 - p)).
+    double gate_probability = 0.999;
+    double acceleration_sigma = 1.5;   ///< white-noise acceleration of people (m/s^2)
+    double position_sigma_m = 0.08;    ///< detection position noise at 0 m ...
+    double position_sigma_per_m = 0.02;  ///< ... growing with the range to the camera
+    double height_sigma_m = 0.05;      ///< detection height noise
+    int confirm_hits = 3;              ///< detections before a track is reported
+    double confirm_window_s = 1.0;     ///< a tentative track not confirmed within this is dropped
+    double timeout_s = 2.0;            ///< a confirmed track unseen this long is removed
+    /// A detection that joins no track but lies this close to one starts no new track (another
+    /// camera's view of the same person, outside the gate).
+    double new_track_min_distance_m = 0.5;
+};
+
+/// A detection in the world frame.
+struct WorldDetection {
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< on the floor (x, y)
+    double height_m = 0;
+    double range_m = 0;       ///< distance from the camera (for the noise)
+    float confidence = 0;     ///< classifier score (NaN: unclassified)
+};
+
+struct PeopleTrackerStats {
+    std::size_t detections = 0, associated = 0, started = 0, confirmed = 0, removed = 0, suppressed = 0;
+    std::size_t nonfinite = 0;  ///< detections with NaN/inf values: ignored
+};
+
+class PeopleTracker {
+public:
+    explicit PeopleTracker(PeopleTrackerConfig config = {});
+    /// One camera's detections at `stamp_ns`. Stamps should not decrease (the master orders
+    /// them); an older stamp is treated as the newest one seen.
+    void Process(Stamp stamp_ns, const std::vector<WorldDetection>& detections);
+    /// The confirmed tracks (position on the floor, z = 0), predicted to `now_ns` if later than
+    /// their last update; sorted by id.
+    std::vector<Track> Tracks(Stamp now_ns) const;
+    /// Confirmed and tentative tracks held.
+    std::size_t size() const { return tracks_.size(); }
+    const PeopleTrackerStats& stats() const { return stats_; }
+    const PeopleTrackerConfig& config() const { return config_; }
+    double gate_chi2() const { return gate_chi2_; }
+
+private:
+    struct State {
+        Eigen::Vector4d x;       // x, y, vx, vy
+        Eigen::Matrix4d P;
+        double height = 0, height_var = 0;
+        Stamp t_ns = 0, first_ns = 0, last_ns = 0;
+        int hits = 0;
+        std::int64_t id = -1;    // -1 while tentative
+        float confidence = 0;
+    };
+    void Predict(State& s, Stamp t) const;
+    PeopleTrackerConfig config_;
+    double gate_chi2_;
+    std::vector<State> tracks_;
+    std::int64_t next_id_ = 1;
+    Stamp newest_ns_ = 0;
+    PeopleTrackerStats stats_;
+};
+
+}  // namespace percept::track
