@@ -29,6 +29,16 @@ struct Options {
     std::vector<std::string> people_scenarios = {"office-4cam", "crowd-8cam", "dark-2cam"};
 };
 
+// The Markdown report into --out and the numbers into --json, when asked for.
+void WriteReports(const Options& o, const std::string& md, const nlohmann::json& j) {
+    for (const auto& [file, text] : {std::pair{o.out, md}, std::pair{o.json, j.dump(2) + "\n"}}) {
+        if (file.empty()) continue;
+        std::ofstream f(file);
+        if (!f) PERCEPT_THROW("cannot write {}", file);
+        f << text;
+    }
+}
+
 int RunPeople(const Options& o) {
     std::vector<eval::PeopleExperimentResult> results;
     nlohmann::json j;
@@ -59,16 +69,7 @@ int RunPeople(const Options& o) {
         "dark-2cam was never used in training. See docs/detect.md.\n\n" +
         eval::PeopleMarkdownReport(results);
     std::cout << md;
-    if (!o.out.empty()) {
-        std::ofstream f(o.out);
-        if (!f) PERCEPT_THROW("cannot write {}", o.out);
-        f << md;
-    }
-    if (!o.json.empty()) {
-        std::ofstream f(o.json);
-        if (!f) PERCEPT_THROW("cannot write {}", o.json);
-        f << j.dump(2) << "\n";
-    }
+    WriteReports(o, md, j);
     return kOk;
 }
 
@@ -96,16 +97,7 @@ int Run(const Options& o) {
     std::cout << md;
     std::cout << fmt::format("\n{} frames rendered and run through the nodes in {:.1f} s; all master runs {:.1f} s\n",
                              r.frames, r.render_seconds, r.master_seconds);
-    if (!o.out.empty()) {
-        std::ofstream f(o.out);
-        if (!f) PERCEPT_THROW("cannot write {}", o.out);
-        f << md;
-    }
-    if (!o.json.empty()) {
-        std::ofstream f(o.json);
-        if (!f) PERCEPT_THROW("cannot write {}", o.json);
-        f << ToJson(r).dump(2) << "\n";
-    }
+    WriteReports(o, md, ToJson(r));
     return kOk;
 }
 
