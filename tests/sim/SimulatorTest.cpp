@@ -59,7 +59,8 @@ TEST(Scenarios, EveryShippedScenarioLoadsAndItsCamerasSeeTheScene) {
 // on a case no camera can resolve. Not yet checked: crowd-8cam (dense by design) and dark-2cam
 // (its people still cross within 0.2 m; it belongs to the people-detection work).
 TEST(Scenarios, PeopleNeverWalkThroughEachOther) {
-    for (const char* name : {"office-4cam.yaml", "home-patrol.yaml", "single-person-2kinect1.yaml"}) {
+    for (const char* name : {"office-4cam.yaml", "home-patrol.yaml", "single-person-2kinect1.yaml", "crowd-8cam.yaml",
+                             "dark-2cam.yaml"}) {
         const Simulator sim(LoadScenario(kScenarios / name));
         double closest = 1e9, when = 0;
         for (double t = 0; t <= sim.scenario().duration_s; t += 0.1) {

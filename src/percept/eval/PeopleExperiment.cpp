@@ -154,9 +154,11 @@ PeopleExperimentResult RunPeopleExperiment(const PeopleExperimentConfig& config,
     pipeline::Master master(network, pc, on_processed);
     master_ptr = &master;
     pipeline::SimSource source(simulator);
+    std::size_t reported = 0;
     hooks.progress = [&](std::size_t done, std::size_t total) {
-        if (progress && total && done % std::max<std::size_t>(1, total / 5) == 0)
-            progress(fmt::format("'{}': {} of {} frames", result.scenario_name, done, total));
+        if (!progress || !total || done * 5 / total == reported) return;
+        reported = done * 5 / total;
+        progress(fmt::format("'{}': {} of {} frames", result.scenario_name, done, total));
     };
     result.run = pipeline::RunPipeline(source, pc, master, hooks);
     result.frames = result.run.frames;

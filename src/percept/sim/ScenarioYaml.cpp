@@ -5,6 +5,7 @@
 #include "percept/sim/Scenario.hpp"
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -261,8 +262,25 @@ bool SegmentFree(const Scene& scene, const Vector2d& a, const Vector2d& b) {
     return true;
 }
 
-// A random walk with pauses, long enough for the whole scenario.
-Script RandomScript(const Scene& scene, std::uint64_t seed, double duration) {
+// Closest approach (m) of `mine` to any of `others` over [t0, t1] (present people only).
+double Clearance(const Motion& mine, const std::vector<Motion>& others, double t0, double t1) {
+    double best = std::numeric_limits<double>::infinity();
+    for (double t = t0; t <= t1 + 1e-9; t += 0.1) {
+        const PersonState a = mine.At(t);
+        if (!a.present) continue;
+        for (const Motion& o : others) {
+            const PersonState b = o.At(t);
+            if (b.present) best = std::min(best, (a.position - b.position).norm());
+        }
+    }
+    return best;
+}
+
+// A random walk with pauses, long enough for the whole scenario, that keeps kClearanceM from
+// the people already in the scenario (`others`): a walker never walks through another; it
+// picks another goal, or waits.
+Script RandomScript(const Scene& scene, std::uint64_t seed, double duration, const std::vector<Motion>& others) {
+    constexpr double kClearanceM = 0.7;
     Rng rng(seed);
     auto free_point = [&] {
         for (int k = 0; k < 1000; ++k) {
@@ -272,43 +290,73 @@ Script RandomScript(const Scene& scene, std::uint64_t seed, double duration) {
         PERCEPT_THROW("the room has no free floor for a random walker");
     };
     Script s;
-    s.start = free_point();
+    for (int k = 0; k < 200; ++k) {  // a start away from everyone at t = 0
+        s.start = free_point();
+        bool clear = true;
+        for (const Motion& o : others) {
+            const PersonState b = o.At(0);
+            if (b.present && (b.position - s.start).norm() < 1.0) clear = false;
+        }
+        if (clear) break;
+    }
     s.heading_rad = rng.Uniform(-3.14, 3.14);
     double t = 0;
     Vector2d at = s.start;
+    // Appends `a` when it keeps clear of the others; returns whether it did.
+    auto try_add = [&](const Action& a, bool force) {
+        Script trial = s;
+        trial.actions.push_back(a);
+        const Motion m(trial);
+        if (!force && Clearance(m, others, t, m.EndTime()) < kClearanceM) return false;
+        s = std::move(trial);
+        t = m.EndTime();
+        return true;
+    };
     while (t < duration + 1) {
         const double u = rng.Uniform();
         if (u < 0.2) {
             Action a;
             a.kind = u < 0.06 ? Action::Kind::kGesture : Action::Kind::kStand;
             a.duration_s = rng.Uniform(1.0, 4.0);
-            t += a.duration_s;
-            s.actions.push_back(a);
-            continue;
+            if (try_add(a, false)) continue;
         }
-        Vector2d next = at;
-        for (int k = 0; k < 50; ++k) {
+        bool moved = false;
+        for (int k = 0; k < 30 && !moved; ++k) {
             const Vector2d c = free_point();
-            if ((c - at).norm() > 1.0 && SegmentFree(scene, at, c)) {
-                next = c;
-                break;
+            if ((c - at).norm() <= 1.0 || !SegmentFree(scene, at, c)) continue;
+            Action a;
+            a.kind = Action::Kind::kWalk;
+            a.waypoints = {c};
+            a.speeds_mps = {rng.Uniform(0.8, 1.5)};
+            if (try_add(a, false)) {
+                at = c;
+                moved = true;
             }
         }
-        if (next == at) {  // boxed in: stand instead
+        if (moved) continue;
+        Action wait;
+        wait.kind = Action::Kind::kStand;
+        wait.duration_s = 1.0;
+        if (try_add(wait, false)) continue;
+        // Someone is coming this way: step aside, anywhere close that stays clear.
+        for (int k = 0; k < 40 && !moved; ++k) {
+            const Vector2d c = at + Vector2d(rng.Uniform(-2.0, 2.0), rng.Uniform(-2.0, 2.0));
+            if ((c - at).norm() < 0.3 || !scene.IsFree(c, 0.35) || !SegmentFree(scene, at, c)) continue;
             Action a;
-            a.kind = Action::Kind::kStand;
-            a.duration_s = 2.0;
-            t += 2.0;
-            s.actions.push_back(a);
-            continue;
+            a.kind = Action::Kind::kWalk;
+            a.waypoints = {c};
+            a.speeds_mps = {1.3};
+            if (try_add(a, false)) {
+                at = c;
+                moved = true;
+            }
         }
+        if (moved) continue;
+        // Boxed in, or every way crosses someone: wait (even if someone then comes close).
         Action a;
-        a.kind = Action::Kind::kWalk;
-        a.waypoints = {next};
-        a.speeds_mps = {rng.Uniform(0.8, 1.5)};
-        t += (next - at).norm() / a.speeds_mps[0];
-        at = next;
-        s.actions.push_back(a);
+        a.kind = Action::Kind::kStand;
+        a.duration_s = 1.0;
+        try_add(a, true);
     }
     return s;
 }
@@ -323,7 +371,9 @@ void ReadPeople(const YamlMap& root, Scenario& s) {
             for (long long i = 0; i < n; ++i) {
                 const std::uint64_t seed = SubSeed(s.seed, 1000, static_cast<std::uint64_t>(next_id));
                 PersonSpec person = RandomLook(seed, next_id++);
-                person.script = RandomScript(s.scene, Mix(seed + 1), s.duration_s);
+                std::vector<Motion> others;
+                for (const PersonSpec& o : s.people) others.emplace_back(o.script);
+                person.script = RandomScript(s.scene, Mix(seed + 1), s.duration_s, others);
                 s.people.push_back(std::move(person));
             }
             continue;
