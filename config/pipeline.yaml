@@ -61,6 +61,7 @@ detect:                            # people detection in each depth camera's clo
   max_height_m: 2.3
   min_width_m: 0.1                 # horizontal extent limits of a person
   max_width_m: 2.0
+  min_thickness_m: 0.02            # flatter footprints are walls, doors, panels
   heads_min_distance_m: 0.3        # two heads in one cluster are at least this far apart
   min_confidence: 0.0              # HOG + SVM score threshold
   max_candidates: 100              # more person-sized candidates in a frame: clutter, no detections
@@ -75,7 +76,8 @@ people_tracker:                    # the master's people tracker (GNN + constant
   height_sigma_m: 0.05
   confirm_hits: 3                  # detections before a track is reported
   confirm_window_s: 1.0            # ... within this time
-  timeout_s: 2.0                   # a track unseen this long is removed
+  timeout_s: 2.0                   # a track unseen this long is removed ...
+  report_timeout_s: 0.5            # ... and reported only while seen within this
   new_track_min_distance_m: 0.5    # unmatched detections this close to a track start none
 
 tracker:                           # the master's multi-view skeleton tracker

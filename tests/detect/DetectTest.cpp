@@ -180,12 +180,14 @@ TEST(PeopleDetector, AWarehouseOfPersonSizedClutterIsAStatusAndDoesNotStall) {
     const Isometry3d T = Pose(30);
     const Isometry3d T_cam_world = T.inverse();
     std::vector<Eigen::Vector3f> pts = Floor(T, 5);
-    // 1500 thin posts 1.7 m tall on a 0.35 m grid, and thousands of small boxes.
+    // 1520 posts 1.7 m tall, 0.2 m wide, on a 0.35 m grid (a warehouse of person-sized clutter).
     for (int i = 0; i < 40; ++i)
         for (int j = 0; j < 38; ++j)
-            for (double z = 0; z < 1.7; z += 0.02)
-                for (double a = 0; a < 0.08; a += 0.02)
-                    pts.push_back((T_cam_world * Eigen::Vector3d(-7 + 0.35 * i + a, 1 + 0.35 * j, z)).cast<float>());
+            for (double z = 0; z < 1.7; z += 0.03)
+                for (double a = 0; a <= 0.2; a += 0.04)
+                    for (double b = 0; b <= 0.2; b += 0.04)
+                        pts.push_back(
+                            (T_cam_world * Eigen::Vector3d(-7 + 0.35 * i + a, 1 + 0.35 * j + b, z)).cast<float>());
     const PointCloud pc = Organize(pts, Kinect2());
     PeopleDetectorConfig cfg;
     cfg.min_points = 5;

@@ -70,6 +70,7 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(q.max_height_m, dq.max_height_m);
     EXPECT_EQ(q.min_width_m, dq.min_width_m);
     EXPECT_EQ(q.max_width_m, dq.max_width_m);
+    EXPECT_EQ(q.min_thickness_m, dq.min_thickness_m);
     EXPECT_EQ(q.heads_min_distance_m, dq.heads_min_distance_m);
     EXPECT_EQ(q.min_confidence, dq.min_confidence);
     EXPECT_EQ(q.max_candidates, dq.max_candidates);
@@ -83,6 +84,7 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(p.confirm_hits, dp.confirm_hits);
     EXPECT_EQ(p.confirm_window_s, dp.confirm_window_s);
     EXPECT_EQ(p.timeout_s, dp.timeout_s);
+    EXPECT_EQ(p.report_timeout_s, dp.report_timeout_s);
     EXPECT_EQ(p.new_track_min_distance_m, dp.new_track_min_distance_m);
 }
 

@@ -39,6 +39,10 @@ TEST(PeopleTracker, ConfirmsAfterNHitsAndRemovesAfterTheTimeout) {
     EXPECT_EQ(tracks[0].id, 1);
     EXPECT_NEAR(tracks[0].height_m, 1.75, 0.01);
     EXPECT_NEAR(tracks[0].position.x(), 1.02, 0.02);
+    // Unseen for longer than report_timeout_s: kept (to re-associate) but not reported.
+    t.Process(kS + kS, {});
+    EXPECT_TRUE(t.Tracks(kS + kS).empty());
+    EXPECT_EQ(t.size(), 1u);
     // Unseen for longer than timeout_s: gone.
     t.Process(kS + 3 * kS, {});
     EXPECT_TRUE(t.Tracks(kS + 3 * kS).empty());

@@ -324,6 +324,8 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         std::vector<int> count(nh, 0), voxel_count(nh, 0);
         std::vector<Eigen::Vector2d> lo(nh, Eigen::Vector2d::Constant(1e9)), hi(nh, Eigen::Vector2d::Constant(-1e9));
         std::vector<Eigen::Vector3d> head_sum(nh, Eigen::Vector3d::Zero());
+        std::vector<Eigen::Vector2d> xy_sum(nh, Eigen::Vector2d::Zero());
+        std::vector<Eigen::Matrix2d> xy_sum2(nh, Eigen::Matrix2d::Zero());
         std::vector<int> head_n(nh, 0);
         owner.assign(static_cast<std::size_t>(size), -1);
         for (int k = first; k < e; ++k) {
@@ -343,6 +345,9 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
             ++voxel_count[best];
             lo[best] = lo[best].cwiseMin(cv.head<2>().cast<double>());
             hi[best] = hi[best].cwiseMax(cv.head<2>().cast<double>());
+            const Eigen::Vector2d q = cv.head<2>().cast<double>();
+            xy_sum[best] += q;
+            xy_sum2[best] += q * q.transpose();
             const float head_top = m.voxels[static_cast<std::size_t>(heads[best])].top;
             if (v.top > head_top - c.head_depth_m) {
                 head_sum[best] += Eigen::Vector3d(v.sx, v.sy, v.sz);
@@ -352,8 +357,15 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         for (std::size_t h = 0; h < nh; ++h) {
             const double top = m.voxels[static_cast<std::size_t>(heads[h])].top;
             const double width_m = (hi[h] - lo[h]).maxCoeff() + c.voxel_size_m;
+            // Thickness: the spread of the footprint across its main direction. A person's
+            // visible surface is curved (the torso alone is ~0.2 m deep); a wall, a door or a
+            // panel is flat.
+            const double vn = std::max(1, voxel_count[h]);
+            const Eigen::Vector2d mean_xy = xy_sum[h] / vn;
+            const Eigen::Matrix2d cov = xy_sum2[h] / vn - mean_xy * mean_xy.transpose();
+            const double thickness_m = std::sqrt(std::max(0.0, 0.5 * (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) + 4 * cov(0, 1) * cov(0, 1)))));
             if (voxel_count[h] < c.min_points || top < c.min_height_m || top > c.max_height_m ||
-                width_m < c.min_width_m || width_m > c.max_width_m) {
+                width_m < c.min_width_m || width_m > c.max_width_m || thickness_m < c.min_thickness_m) {
                 ++r.rejected_size;
                 continue;
             }

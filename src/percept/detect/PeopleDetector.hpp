@@ -36,6 +36,9 @@ struct PeopleDetectorConfig {
     int max_points = 5000;            ///< voxels in an initial cluster (PCL: 5000); larger ones are dropped
     double min_height_m = 1.3, max_height_m = 2.3;  ///< person height limits
     double min_width_m = 0.1, max_width_m = 2.0;    ///< horizontal extent of a person sub-cluster
+    /// Least spread (standard deviation) of a sub-cluster's footprint across its main
+    /// direction: flatter ones are walls, doors or panels, not people.
+    double min_thickness_m = 0.02;  ///< walls measure ~0.005 m, people 0.03-0.11 m (office-4cam)
     double heads_min_distance_m = 0.3;  ///< PCL: 0.3
     /// A local maximum within 2 heads_min_distance_m of a higher head and more than this lower
     /// is a shoulder or a raised hand, not a head (a child this close to an adult is lost).

@@ -112,7 +112,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("detect")) {
         const YamlMap d = root.GetMap("detect");
         d.AllowOnly({"enabled", "voxel_size_m", "ground_margin_m", "max_range_m", "cluster_tolerance_m", "min_points",
-                     "max_points", "min_height_m", "max_height_m", "min_width_m", "max_width_m", "heads_min_distance_m",
+                     "max_points", "min_height_m", "max_height_m", "min_width_m", "max_width_m", "min_thickness_m",
+                     "heads_min_distance_m",
                      "min_confidence", "max_candidates", "classifier_color", "classifier_ir"});
         auto& q = c.detector;
         c.people_detection = d.GetBool("enabled", c.people_detection);
@@ -128,6 +129,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         if (q.max_height_m <= q.min_height_m) d.Fail("max_height_m", "must be > min_height_m");
         q.min_width_m = NonNegative(d, "min_width_m", q.min_width_m);
         q.max_width_m = Positive(d, "max_width_m", q.max_width_m);
+        q.min_thickness_m = NonNegative(d, "min_thickness_m", q.min_thickness_m);
         q.heads_min_distance_m = Positive(d, "heads_min_distance_m", q.heads_min_distance_m);
         q.min_confidence = d.GetDouble("min_confidence", q.min_confidence);
         const auto mc = d.GetInt("max_candidates", static_cast<long long>(q.max_candidates));
@@ -139,7 +141,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("people_tracker")) {
         const YamlMap t = root.GetMap("people_tracker");
         t.AllowOnly({"gate_probability", "acceleration_sigma", "position_sigma_m", "position_sigma_per_m",
-                     "height_sigma_m", "confirm_hits", "confirm_window_s", "timeout_s", "new_track_min_distance_m"});
+                     "height_sigma_m", "confirm_hits", "confirm_window_s", "timeout_s", "report_timeout_s",
+                     "new_track_min_distance_m"});
         auto& q = c.people_tracker;
         q.gate_probability = Probability(t, "gate_probability", q.gate_probability);
         if (q.gate_probability <= 0 || q.gate_probability >= 1) t.Fail("gate_probability", "must be in (0, 1)");
@@ -151,6 +154,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         if (q.confirm_hits < 1) t.Fail("confirm_hits", "must be >= 1");
         q.confirm_window_s = Positive(t, "confirm_window_s", q.confirm_window_s);
         q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
+        q.report_timeout_s = Positive(t, "report_timeout_s", q.report_timeout_s);
         q.new_track_min_distance_m = NonNegative(t, "new_track_min_distance_m", q.new_track_min_distance_m);
     }
     if (root.Has("tracker")) {

@@ -13,7 +13,8 @@ namespace percept::track {
 PeopleTracker::PeopleTracker(PeopleTrackerConfig config) : config_(config) {
     PERCEPT_ENSURE(config_.gate_probability > 0 && config_.gate_probability < 1, "gate_probability must be in (0, 1)");
     PERCEPT_ENSURE(config_.confirm_hits >= 1, "confirm_hits must be at least 1");
-    PERCEPT_ENSURE(config_.timeout_s > 0 && config_.confirm_window_s > 0, "timeouts must be positive");
+    PERCEPT_ENSURE(config_.timeout_s > 0 && config_.confirm_window_s > 0 && config_.report_timeout_s > 0,
+                   "timeouts must be positive");
     PERCEPT_ENSURE(config_.position_sigma_m > 0 && config_.height_sigma_m > 0, "noise sigmas must be positive");
     gate_chi2_ = -2.0 * std::log(1.0 - config_.gate_probability);  // chi-square quantile, 2 dof
 }
@@ -140,7 +141,7 @@ void PeopleTracker::Process(Stamp stamp_ns, const std::vector<WorldDetection>& d
 std::vector<Track> PeopleTracker::Tracks(Stamp now_ns) const {
     std::vector<Track> out;
     for (const auto& s : tracks_) {
-        if (s.id < 0) continue;
+        if (s.id < 0 || ToSeconds(now_ns - s.last_ns) > config_.report_timeout_s) continue;
         State p = s;
         Predict(p, now_ns);
         Track tr;

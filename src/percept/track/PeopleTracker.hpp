@@ -25,7 +25,10 @@ struct PeopleTrackerConfig {
     double height_sigma_m = 0.05;      ///< detection height noise
     int confirm_hits = 3;              ///< detections before a track is reported
     double confirm_window_s = 1.0;     ///< a tentative track not confirmed within this is dropped
-    double timeout_s = 2.0;            ///< a confirmed track unseen this long is removed
+    double timeout_s = 2.0;            ///< a confirmed track unseen this long is removed ...
+    /// ... but reported only while seen within this (a coasting track is kept to re-associate
+    /// the person, not shown where the person may no longer be)
+    double report_timeout_s = 0.5;
     /// A detection that joins no track but lies this close to one starts no new track (another
     /// camera's view of the same person, outside the gate).
     double new_track_min_distance_m = 0.5;
@@ -50,8 +53,8 @@ public:
     /// One camera's detections at `stamp_ns`. Stamps should not decrease (the master orders
     /// them); an older stamp is treated as the newest one seen.
     void Process(Stamp stamp_ns, const std::vector<WorldDetection>& detections);
-    /// The confirmed tracks (position on the floor, z = 0), predicted to `now_ns` if later than
-    /// their last update; sorted by id.
+    /// The confirmed tracks seen within report_timeout_s of `now_ns` (position on the floor,
+    /// z = 0), predicted to `now_ns` if later than their last update; sorted by id.
     std::vector<Track> Tracks(Stamp now_ns) const;
     /// Confirmed and tentative tracks held.
     std::size_t size() const { return tracks_.size(); }
