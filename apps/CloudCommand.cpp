@@ -1,4 +1,5 @@
 // percept cloud: depth images (of a recording, or files) to PCD/PLY point clouds.
+#include "CameraFrames.hpp"
 #include "Commands.hpp"
 
 #include "percept/cloud/CloudGenerator.hpp"
@@ -129,16 +130,9 @@ int FromRecording(const Options& o) {
     PERCEPT_ENSURE(cam.has_depth, "camera '{}' has no depth stream", camera);
     Converter conv(cam, o, cam.has_ir, cam.has_color);
     if (o.all) fs::create_directories(o.out);
-    int written = 0;
-    while (auto f = reader.Next()) {
-        if (f->camera_id != camera) continue;
-        if (!o.all && o.frame >= 0 && f->index != o.frame) continue;
-        const fs::path out = o.all ? fs::path(o.out) / fmt::format("{}_{:06d}.pcd", camera, f->index) : fs::path(o.out);
-        conv.Convert(*f, out);
-        ++written;
-        if (!o.all) break;
-    }
-    if (written == 0) PERCEPT_THROW("{}: camera '{}' has no frame {}", o.recording, camera, o.frame);
+    ForCameraFrames(reader, camera, o.frame, o.all, [&](const Frame& f) {
+        conv.Convert(f, o.all ? fs::path(o.out) / fmt::format("{}_{:06d}.pcd", camera, f.index) : fs::path(o.out));
+    });
     return kOk;
 }
 

@@ -1,5 +1,6 @@
 // percept detect: people detection (ground plane, clusters, HOG + SVM) on a recording's frames,
 // or on a depth image or organized PCD file; prints the detections and draws them.
+#include "CameraFrames.hpp"
 #include "Commands.hpp"
 #include "Paths.hpp"
 
@@ -67,9 +68,9 @@ void Draw(ColorImage& pic, const detect::DetectResult& r, double sx, double sy) 
     }
 }
 
-class Runner2 {
+class DetectRunner {
 public:
-    Runner2(const CameraInfo& cam, const Options& o) : cam_(cam), o_(o) {
+    DetectRunner(const CameraInfo& cam, const Options& o) : cam_(cam), o_(o) {
         detect::PeopleDetectorConfig dc;
         if (std::isfinite(o.min_confidence)) dc.min_confidence = o.min_confidence;
         else if (!o.pcl_classifier.empty()) dc.min_confidence = -1.5;  // OpenPTrack's threshold for PCL's SVM
@@ -149,7 +150,7 @@ int FromFiles(const Options& o) {
     const int w = cam.depth->width(), h = cam.depth->height();
     if (!o.ir.empty()) f.ir = io::ReadImage16(o.ir, {w, h});
     if (!o.color.empty()) f.color = io::ReadColor(o.color, {w, h});
-    Runner2 runner(cam, o);
+    DetectRunner runner(cam, o);
     runner.Run(f, o.pcd.empty() ? nullptr : &pc, false, o.draw);
     return kOk;
 }
@@ -162,18 +163,14 @@ int FromRecording(const Options& o) {
     const CameraInfo* cam = reader.network().Find(camera);
     if (!cam) PERCEPT_THROW("{}: no camera '{}'", o.recording, camera);
     if (!cam->has_depth || !cam->depth) PERCEPT_THROW("camera '{}' has no depth stream: people detection needs depth", camera);
-    Runner2 runner(*cam, o);
+    DetectRunner runner(*cam, o);
     if (o.all && !o.draw.empty()) fs::create_directories(o.draw);
-    int done = 0;
-    while (auto f = reader.Next()) {
-        if (f->camera_id != camera) continue;
-        if (!o.all && o.frame >= 0 && f->index != o.frame) continue;
-        const fs::path draw = o.draw.empty() ? fs::path() : o.all ? fs::path(o.draw) / fmt::format("{}_{:06d}.png", camera, f->index) : fs::path(o.draw);
-        runner.Run(*f, nullptr, true, draw);
-        ++done;
-        if (!o.all) break;
-    }
-    if (done == 0) PERCEPT_THROW("{}: camera '{}' has no frame {}", o.recording, camera, o.frame);
+    ForCameraFrames(reader, camera, o.frame, o.all, [&](const Frame& f) {
+        const fs::path draw = o.draw.empty() ? fs::path()
+                              : o.all        ? fs::path(o.draw) / fmt::format("{}_{:06d}.png", camera, f.index)
+                                             : fs::path(o.draw);
+        runner.Run(f, nullptr, true, draw);
+    });
     return kOk;
 }
 

@@ -312,6 +312,15 @@ Script RandomScript(const Scene& scene, std::uint64_t seed, double duration, con
         t = m.EndTime();
         return true;
     };
+    auto try_walk = [&](const Vector2d& goal, double speed) {
+        Action a;
+        a.kind = Action::Kind::kWalk;
+        a.waypoints = {goal};
+        a.speeds_mps = {speed};
+        if (!try_add(a, false)) return false;
+        at = goal;
+        return true;
+    };
     while (t < duration + 1) {
         const double u = rng.Uniform();
         if (u < 0.2) {
@@ -324,14 +333,7 @@ Script RandomScript(const Scene& scene, std::uint64_t seed, double duration, con
         for (int k = 0; k < 30 && !moved; ++k) {
             const Vector2d c = free_point();
             if ((c - at).norm() <= 1.0 || !SegmentFree(scene, at, c)) continue;
-            Action a;
-            a.kind = Action::Kind::kWalk;
-            a.waypoints = {c};
-            a.speeds_mps = {rng.Uniform(0.8, 1.5)};
-            if (try_add(a, false)) {
-                at = c;
-                moved = true;
-            }
+            moved = try_walk(c, rng.Uniform(0.8, 1.5));
         }
         if (moved) continue;
         Action wait;
@@ -342,14 +344,7 @@ Script RandomScript(const Scene& scene, std::uint64_t seed, double duration, con
         for (int k = 0; k < 40 && !moved; ++k) {
             const Vector2d c = at + Vector2d(rng.Uniform(-2.0, 2.0), rng.Uniform(-2.0, 2.0));
             if ((c - at).norm() < 0.3 || !scene.IsFree(c, 0.35) || !SegmentFree(scene, at, c)) continue;
-            Action a;
-            a.kind = Action::Kind::kWalk;
-            a.waypoints = {c};
-            a.speeds_mps = {1.3};
-            if (try_add(a, false)) {
-                at = c;
-                moved = true;
-            }
+            moved = try_walk(c, 1.3);
         }
         if (moved) continue;
         // Boxed in, or every way crosses someone: wait (even if someone then comes close).
