@@ -141,7 +141,7 @@ TEST(PeopleDetector, FindsTheSimulatedPeopleWithTheShippedClassifier) {
               << " false detections\n";
     EXPECT_GT(tp, 45u);
     EXPECT_GE(double(tp) / double(tp + fn), 0.8);  // measured 54 of 63 (2026-12-16)
-    EXPECT_LE(double(fp) / double(tp + fp), 0.08);  // measured 3 of 57
+    EXPECT_LE(double(fp) / double(tp + fp), 0.08);  // measured 2 of 56 (3 of 57 before the thickness check)
 }
 
 TEST(PeopleDetector, NoValidDepthIsAStatusNotACrash) {
