@@ -34,6 +34,15 @@ struct Voxel {
     Eigen::Vector3f Centroid() const { return {sx / n, sy / n, sz / n}; }
 };
 
+// What a head's sub-cluster accumulates (ground frame).
+struct SubCluster {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), head_sum = Eigen::Vector3d::Zero();  // point sums
+    int points = 0, voxels = 0, head_points = 0;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);  // footprint
+    Eigen::Vector2d xy_sum = Eigen::Vector2d::Zero();  // of voxel centroids, for the footprint's spread
+    Eigen::Matrix2d xy_sum2 = Eigen::Matrix2d::Zero();
+};
+
 int Find(std::vector<int>& parent, int i) {
     while (parent[static_cast<std::size_t>(i)] != i) {
         parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
@@ -63,6 +72,8 @@ struct PeopleDetector::Impl {
     std::vector<int> parent, order, cluster_start;
     std::vector<Eigen::Vector3f> sample;
     std::vector<std::uint64_t> tall;  // (ix, iy) columns reaching above people
+    std::vector<Voxel> scratch;       // the voxels kept by the density filter, before re-hashing
+    std::vector<SubCluster> subs;     // per head of the cluster at hand
     std::vector<int> sample_rows;
 
     explicit Impl(const GroundPlaneConfig& g) : ground(g) {}
@@ -236,9 +247,9 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         }
         m.voxels.resize(w);
         std::fill(m.keys.begin(), m.keys.end(), kEmpty);
-        const std::vector<Voxel> dense = std::move(m.voxels);
+        m.scratch.swap(m.voxels);  // both keep their capacity from frame to frame
         m.voxels.clear();
-        for (const auto& v : dense) m.voxels[static_cast<std::size_t>(m.Insert(Key(v.ix, v.iy, v.iz), v.ix, v.iy, v.iz))] = v;
+        for (const auto& v : m.scratch) m.voxels[static_cast<std::size_t>(m.Insert(Key(v.ix, v.iy, v.iz), v.ix, v.iy, v.iz))] = v;
     }
     r.voxels = m.voxels.size();
     const int nv = static_cast<int>(m.voxels.size());
@@ -280,7 +291,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
     }();
     const auto to_cam = [&](double gx, double gy, double h) { return T_cam_ground * Eigen::Vector3d(gx, gy, h); };
     std::vector<std::pair<float, int>> columns;  // (top height, voxel) of each column's highest voxel
-    std::vector<int> heads, owner;
+    std::vector<int> heads;
     for (int s = 0; s < nv;) {
         int e = s;
         const int root = m.parent[static_cast<std::size_t>(m.order[static_cast<std::size_t>(s)])];
@@ -320,14 +331,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         }
         // Each voxel to its horizontally nearest head.
         const std::size_t nh = heads.size();
-        std::vector<Eigen::Vector3d> sum(nh, Eigen::Vector3d::Zero());
-        std::vector<int> count(nh, 0), voxel_count(nh, 0);
-        std::vector<Eigen::Vector2d> lo(nh, Eigen::Vector2d::Constant(1e9)), hi(nh, Eigen::Vector2d::Constant(-1e9));
-        std::vector<Eigen::Vector3d> head_sum(nh, Eigen::Vector3d::Zero());
-        std::vector<Eigen::Vector2d> xy_sum(nh, Eigen::Vector2d::Zero());
-        std::vector<Eigen::Matrix2d> xy_sum2(nh, Eigen::Matrix2d::Zero());
-        std::vector<int> head_n(nh, 0);
-        owner.assign(static_cast<std::size_t>(size), -1);
+        m.subs.assign(nh, SubCluster{});
         for (int k = first; k < e; ++k) {
             const Voxel& v = m.voxels[static_cast<std::size_t>(m.order[static_cast<std::size_t>(k)])];
             const Eigen::Vector3f cv = v.Centroid();
@@ -340,37 +344,40 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
                     best = h;
                 }
             }
-            sum[best] += Eigen::Vector3d(v.sx, v.sy, v.sz);
-            count[best] += v.n;
-            ++voxel_count[best];
-            lo[best] = lo[best].cwiseMin(cv.head<2>().cast<double>());
-            hi[best] = hi[best].cwiseMax(cv.head<2>().cast<double>());
+            SubCluster& sc = m.subs[best];
+            const Eigen::Vector3d sums(v.sx, v.sy, v.sz);
             const Eigen::Vector2d q = cv.head<2>().cast<double>();
-            xy_sum[best] += q;
-            xy_sum2[best] += q * q.transpose();
-            const float head_top = m.voxels[static_cast<std::size_t>(heads[best])].top;
-            if (v.top > head_top - c.head_depth_m) {
-                head_sum[best] += Eigen::Vector3d(v.sx, v.sy, v.sz);
-                head_n[best] += v.n;
+            sc.sum += sums;
+            sc.points += v.n;
+            ++sc.voxels;
+            sc.lo = sc.lo.cwiseMin(q);
+            sc.hi = sc.hi.cwiseMax(q);
+            sc.xy_sum += q;
+            sc.xy_sum2 += q * q.transpose();
+            if (v.top > m.voxels[static_cast<std::size_t>(heads[best])].top - c.head_depth_m) {
+                sc.head_sum += sums;
+                sc.head_points += v.n;
             }
         }
         for (std::size_t h = 0; h < nh; ++h) {
+            const SubCluster& sc = m.subs[h];
             const double top = m.voxels[static_cast<std::size_t>(heads[h])].top;
-            const double width_m = (hi[h] - lo[h]).maxCoeff() + c.voxel_size_m;
+            const double width_m = (sc.hi - sc.lo).maxCoeff() + c.voxel_size_m;
             // Thickness: the spread of the footprint across its main direction. A person's
             // visible surface is curved (the torso alone is ~0.2 m deep); a wall, a door or a
             // panel is flat.
-            const double vn = std::max(1, voxel_count[h]);
-            const Eigen::Vector2d mean_xy = xy_sum[h] / vn;
-            const Eigen::Matrix2d cov = xy_sum2[h] / vn - mean_xy * mean_xy.transpose();
-            const double thickness_m = std::sqrt(std::max(0.0, 0.5 * (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) + 4 * cov(0, 1) * cov(0, 1)))));
-            if (voxel_count[h] < c.min_points || top < c.min_height_m || top > c.max_height_m ||
+            const double vn = std::max(1, sc.voxels);
+            const Eigen::Vector2d mean_xy = sc.xy_sum / vn;
+            const Eigen::Matrix2d cov = sc.xy_sum2 / vn - mean_xy * mean_xy.transpose();
+            const double thickness_m = std::sqrt(std::max(
+                0.0, 0.5 * (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) + 4 * cov(0, 1) * cov(0, 1)))));
+            if (sc.voxels < c.min_points || top < c.min_height_m || top > c.max_height_m ||
                 width_m < c.min_width_m || width_m > c.max_width_m || thickness_m < c.min_thickness_m) {
                 ++r.rejected_size;
                 continue;
             }
-            const Eigen::Vector3d centroid = sum[h] / count[h];
-            const Eigen::Vector3d head = head_sum[h] / std::max(1, head_n[h]);
+            const Eigen::Vector3d centroid = sc.sum / sc.points;
+            const Eigen::Vector3d head = sc.head_sum / std::max(1, sc.head_points);
             Candidate cand;
             cand.detection.centroid_cam = to_cam(centroid.x(), centroid.y(), centroid.z());
             cand.detection.top_cam = to_cam(head.x(), head.y(), top);

@@ -6,9 +6,9 @@
 /// sub-cluster per local maximum, heads at least heads_min_distance_m apart), size limits, and a
 /// HOG + linear SVM person classifier on the cluster's window in the color or IR image.
 ///
-/// Works on depth alone (dark rooms): the image is only needed by the classifier. The hot path
-/// does not allocate once its buffers have grown and never throws on frame contents: bad frames
-/// give a status and no detections.
+/// Works on depth alone (dark rooms): the image is only needed by the classifier. The detector
+/// reuses its internal buffers from frame to frame (only the result's vectors are new) and
+/// never throws on frame contents: bad frames give a status and no detections.
 #include "percept/core/Intrinsics.hpp"
 #include "percept/core/PointCloud.hpp"
 #include "percept/core/Track.hpp"

@@ -58,11 +58,13 @@ PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
                 gen.Process(sf.frame.depth, nullptr, nullptr, pc);
                 detect::ByteImage image;
                 if (detect::ClassifierImage(sf.frame, config.image, buffer, image) != config.image) continue;
-                const auto det = detector.Detect(pc, nullptr, detect::Plane::FromCalibration(sf.frame.T_world_cam));
+                // Without a classifier the detector accepts every candidate; with the image it
+                // gives their windows in its pixels.
+                const auto det = detector.Detect(pc, &image, detect::Plane::FromCalibration(sf.frame.T_world_cam));
                 const GroundTruthFrame truth = sim.TruthAt(t);
                 const double sx = double(image.width()) / cam.depth->width();
                 const double sy = double(image.height()) / cam.depth->height();
-                for (auto cand : det.candidates) {
+                for (const auto& cand : det.candidates) {
                     const Eigen::Vector3d top_w = sf.frame.T_world_cam * cand.detection.top_cam;
                     double best = 1e9;
                     bool seen = false;
@@ -82,9 +84,6 @@ PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
                         person = false;
                     else
                         continue;
-                    cand.window.top = {cand.window.top.x() * sx, cand.window.top.y() * sy};
-                    cand.window.bottom = {cand.window.bottom.x() * sx, cand.window.bottom.y() * sy};
-                    cand.window.centre = {cand.window.centre.x() * sx, cand.window.centre.y() * sy};
                     if (detect::HogSvmClassifier::Features(image, cand.window, hog)) samples.push_back({hog, person});
                 }
                 // Background windows of person-like size away from everyone.
