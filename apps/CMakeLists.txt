@@ -11,6 +11,7 @@ add_executable(percept
   JobCommands.cpp
   DetectCommand.cpp
   TrainCommand.cpp
+  FallCommand.cpp
   Paths.cpp)
 target_link_libraries(percept PRIVATE percept::eval percept::pipeline percept::detect_pcl percept::detect percept::pose percept::nn percept::sim percept::cloud percept::io percept::core CLI11::CLI11
   opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)

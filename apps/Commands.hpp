@@ -24,5 +24,6 @@ void AddDemoCommand(CLI::App& app, Runner& run);
 void AddRunCommand(CLI::App& app, Runner& run);
 void AddDetectCommand(CLI::App& app, Runner& run);
 void AddTrainCommand(CLI::App& app, Runner& run);
+void AddFallCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

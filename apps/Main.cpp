@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     apps::AddRunCommand(app, run);
     apps::AddDetectCommand(app, run);
     apps::AddTrainCommand(app, run);
+    apps::AddFallCommand(app, run);
 
     try {
         app.parse(argc, argv);

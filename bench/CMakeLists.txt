@@ -31,3 +31,8 @@ add_executable(bench_detect detect/DetectBench.cpp)
 target_link_libraries(bench_detect PRIVATE percept::detect percept::detect_pcl percept::track percept::sim percept::nn percept::cloud benchmark::benchmark)
 target_compile_definitions(bench_detect PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_detect PRIVATE ${PERCEPT_WARNINGS})
+
+add_executable(bench_fall fall/FallBench.cpp)
+target_link_libraries(bench_fall PRIVATE percept::fall percept::sim percept::nn percept::cloud benchmark::benchmark)
+target_compile_definitions(bench_fall PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_fall PRIVATE ${PERCEPT_WARNINGS})

@@ -351,3 +351,42 @@ TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
 
 }  // namespace
 }  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson) {
+    test::TempDir tmp;
+    for (const char* sub : {"fall --help", "fall train --help", "fall eval --help"}) {
+        const Result h = Percept(sub);
+        EXPECT_EQ(h.code, 0) << sub;
+        EXPECT_GT(h.out.size(), 100u) << sub;
+    }
+    const std::string models = (tmp / "m").string();
+    const Result t = Percept("fall train --scenes 2 --views 3 --no-grid-search --out-dir " + models);
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_NE(t.out.find("classifier 2:"), std::string::npos) << t.out;
+    for (const char* f : {"fall_patch_svm.yaml", "fall_cluster_svm.yaml", "fall_baseline_forest.yaml"})
+        EXPECT_TRUE(std::filesystem::exists(tmp / "m" / f)) << f;
+    // A model of the wrong kind in the patch model's place.
+    std::filesystem::create_directories(tmp / "bad");
+    std::filesystem::copy_file(tmp / "m/fall_cluster_svm.yaml", tmp / "bad/fall_patch_svm.yaml");
+    std::filesystem::copy_file(tmp / "m/fall_cluster_svm.yaml", tmp / "bad/fall_cluster_svm.yaml");
+    const Result bad = Percept("fall --duration 1 --models " + (tmp / "bad").string());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("a 'cluster' model, but a 'patch' model is needed"), std::string::npos) << bad.err;
+    EXPECT_EQ(Percept("fall --frame-step 0").code, 2);
+    // The shipped models on the first 12 s of home-patrol: ben (lying 5 m ahead) is reported,
+    // nothing is reported twice or falsely.
+    if (nn::TryFindModelFile("percept/fall_patch_svm.yaml").empty()) GTEST_SKIP() << "shipped fall models not found";
+    const std::string json = (tmp / "patrol.json").string();
+    const Result p = Percept("fall --duration 12 --out " + json);
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_NE(p.out.find("of 4 lying people reported once, 0 more than once, 0 false positives"), std::string::npos)
+        << p.out;
+    EXPECT_EQ(p.out.find(" 0 of 4 lying people"), std::string::npos) << p.out;
+    EXPECT_NE(test::ReadText(json).find("\"found_once\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace percept

@@ -24,6 +24,24 @@
 
 namespace percept::eval {
 
+/// Binary classification counts and the scores of the seed thesis (Eqs. 6.3-6.6).
+struct BinaryCounts {
+    std::size_t tp = 0, fp = 0, tn = 0, fn = 0;
+    void Add(bool predicted, bool actual) {
+        if (predicted) (actual ? tp : fp)++;
+        else (actual ? fn : tn)++;
+    }
+    std::size_t Total() const { return tp + fp + tn + fn; }
+    double Accuracy() const { return Total() ? double(tp + tn) / double(Total()) : 0.0; }
+    double Precision() const { return tp + fp ? double(tp) / double(tp + fp) : 0.0; }
+    double Recall() const { return tp + fn ? double(tp) / double(tp + fn) : 0.0; }
+    /// F-beta; beta = 0.5 weighs precision more (Eq. 6.6).
+    double F(double beta = 0.5) const {
+        const double p = Precision(), r = Recall(), b2 = beta * beta;
+        return p + r > 0 ? (1 + b2) * p * r / (b2 * p + r) : 0.0;
+    }
+};
+
 /// Mean and standard deviation by Welford's method.
 struct RunningStat {
     std::size_t n = 0;

@@ -1,0 +1,372 @@
+// percept fall: fallen-person detection from a patrolling robot (single-view detector, map
+// verification, multi-view validation) on a simulated patrol or a recording; `percept fall
+// train` trains the three models percept ships; `percept fall eval` writes the results tables.
+#include "Commands.hpp"
+#include "Paths.hpp"
+
+#include "percept/cloud/CloudGenerator.hpp"
+#include "percept/core/Error.hpp"
+#include "percept/eval/FallExperiment.hpp"
+#include "percept/io/Recording.hpp"
+#include "percept/sim/Scenario.hpp"
+#include "percept/sim/Simulator.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace percept::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPatchFile = "fall_patch_svm.yaml";
+constexpr const char* kClusterFile = "fall_cluster_svm.yaml";
+constexpr const char* kBaselineFile = "fall_baseline_forest.yaml";
+
+struct Options {
+    std::string scenario = "home-patrol", recording, models, out, out_dir;
+    int patrols = 1, frame_step = 2, scenes = 60, test_scenes = 30, views = 5;
+    unsigned long long first_seed = 1, test_seed = 1001;
+    double duration_s = 0;
+    bool no_map = false, no_grid_search = false, skip_patrols = false;
+    std::vector<std::string> families = {"open", "cluttered"};
+};
+
+pipeline::FallModels LoadModels(const std::string& dir) {
+    auto find = [&](const char* name) {
+        return dir.empty() ? nn::FindModelFile(fs::path("percept") / name) : fs::path(dir) / name;
+    };
+    pipeline::FallModels m;
+    m.patch = std::make_shared<fall::FallModel>(fall::FallModel::Load(find(kPatchFile), fall::ModelKind::kPatch));
+    m.cluster = std::make_shared<fall::FallModel>(fall::FallModel::Load(find(kClusterFile), fall::ModelKind::kCluster));
+    const fs::path b = find(kBaselineFile);
+    if (fs::exists(b)) m.baseline = std::make_shared<fall::FallModel>(fall::FallModel::Load(b, fall::ModelKind::kBaseline));
+    return m;
+}
+
+/// Patrol k of a robot scenario: another seed (sensor noise, timing) and the patrol started at
+/// another waypoint, so the robot sees each place at other times and from other sides.
+sim::Scenario PatrolVariant(sim::Scenario s, int k) {
+    s.seed += static_cast<std::uint64_t>(k);
+    if (s.robot && !s.robot->patrol.empty() && k > 0) {
+        auto& w = s.robot->patrol;
+        std::rotate(w.begin(), w.begin() + static_cast<std::ptrdiff_t>((3 * k) % w.size()), w.end());
+    }
+    s.name += fmt::format(" (patrol {})", k + 1);
+    return s;
+}
+
+nlohmann::json ToJson(const fall::ConfirmedFall& f) {
+    return {{"x", f.location.x()}, {"y", f.location.y()}, {"confirmed_s", ToSeconds(f.confirmed_ns - sim::kEpochNs)},
+            {"first_s", ToSeconds(f.first_ns - sim::kEpochNs)}, {"last_s", ToSeconds(f.last_ns - sim::kEpochNs)},
+            {"detections", f.detections}, {"rate_hz", f.rate_hz}};
+}
+
+std::vector<pipeline::SceneFamily> Families(const std::vector<std::string>& names) {
+    std::vector<pipeline::SceneFamily> out;
+    for (const auto& n : names) {
+        pipeline::SceneFamily f;
+        if (!pipeline::ParseSceneFamily(n, f)) PERCEPT_THROW("unknown scene family '{}' (open, cluttered)", n);
+        out.push_back(f);
+    }
+    return out;
+}
+
+std::vector<pipeline::FallFrame> Frames(const std::vector<pipeline::SceneFamily>& fams, std::uint64_t seed, int n,
+                                        int views, bool verbose) {
+    pipeline::FallDataConfig dc;
+    dc.views = views;
+    std::vector<pipeline::FallFrame> all;
+    for (auto f : fams) {
+        auto part = pipeline::MakeFallFrames(f, seed, n, dc, [&](const std::string& s) {
+            if (verbose) std::cout << s << '\r' << std::flush;
+        });
+        if (verbose) std::cout << '\n';
+        std::move(part.begin(), part.end(), std::back_inserter(all));
+    }
+    return all;
+}
+
+pipeline::FallTrainingConfig TrainingConfig(const Options& o) {
+    pipeline::FallTrainingConfig cfg;
+    cfg.patch_svm.grid_search = cfg.cluster_svm.grid_search = !o.no_grid_search;
+    return cfg;
+}
+
+int Patrol(const Options& o) {
+    const pipeline::FallModels models = LoadModels(o.models);
+    nlohmann::json out = nlohmann::json::array();
+    if (!o.recording.empty()) {
+        // A recording: frames in the world frame (floor z = 0), its map when it has one.
+        io::RecordingReader reader(o.recording);
+        std::optional<fall::MapVerifier> map;
+        if (reader.HasMap() && !o.no_map) map.emplace(reader.ReadMap());
+        fall::MultiViewValidator validator;
+        fall::FallDetector detector({}, models.patch, models.cluster);
+        std::map<std::string, std::unique_ptr<cloud::CloudGenerator>> gens;
+        PointCloud cloud;
+        std::size_t frames = 0, dets = 0, rejected = 0;
+        Stamp next = 0, last = 0;
+        const Stamp period = FromSeconds(validator.config().period_s);
+        while (auto f = reader.Next()) {
+            if (f->depth.empty() || !f->camera || !f->camera->depth) continue;
+            if (frames++ % static_cast<std::size_t>(o.frame_step) != 0) continue;
+            auto& gen = gens[f->camera_id];
+            if (!gen) {
+                cloud::CloudConfig cc;
+                cc.depth_unit_m = f->camera->depth_unit_m;
+                gen = std::make_unique<cloud::CloudGenerator>(*f->camera->depth, cc);
+            }
+            gen->Process(f->depth, nullptr, nullptr, cloud);
+            if (next == 0) next = f->stamp_ns + period;
+            while (f->stamp_ns >= next) {
+                for (const auto& c : validator.Validate(next)) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
+                next += period;
+            }
+            last = std::max(last, f->stamp_ns);
+            const fall::FallResult r = detector.Detect(cloud, f->T_world_cam);
+            for (const auto& c : r.candidates) {
+                if (!c.accepted) continue;
+                ++dets;
+                if (map && map->Check(c.position) != fall::MapVerdict::kFree) {
+                    ++rejected;
+                    continue;
+                }
+                validator.Add({c.position, f->stamp_ns, c.score});
+            }
+        }
+        for (const auto& c : validator.Validate(std::max(last, next))) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
+        std::cout << fmt::format("{}: {} frames, {} detections, {} rejected by the map, {} fallen people\n", o.recording,
+                                 frames, dets, rejected, validator.confirmed().size());
+        nlohmann::json j = {{"recording", o.recording}, {"frames", frames}, {"detections", dets}, {"map_rejected", rejected}};
+        j["reports"] = nlohmann::json::array();
+        for (const auto& c : validator.confirmed()) j["reports"].push_back(ToJson(c));
+        out.push_back(j);
+    } else {
+        const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
+        eval::PatrolConfig pc;
+        pc.frame_step = o.frame_step;
+        pc.duration_s = o.duration_s;
+        pc.use_map = !o.no_map;
+        for (int k = 0; k < o.patrols; ++k) {
+            const auto r = eval::RunFallPatrol(PatrolVariant(base, k), models, pc,
+                                               [](const std::string& s) { std::cout << s << '\r' << std::flush; });
+            std::cout << fmt::format(
+                "\n{}: {} frames ({:.1f} ms each), {} detections, {} rejected by the map; {} of {} lying people "
+                "reported once, {} more than once, {} false positives\n",
+                r.scenario, r.frames, r.mean_detect_ms, r.detections, r.map_rejected, r.found_once, r.lying,
+                r.found_twice, r.false_positives);
+            const auto& t = r.mean_times;
+            std::cout << fmt::format("  stages (ms): pre-processing {:.2f} (floor {:.2f}, outliers {:.2f}), supervoxels {:.2f}, patch features {:.2f}, "
+                                     "classifier 1 {:.2f}, cluster features {:.2f}, classifier 2 {:.3f}\n",
+                                     t.preprocess_ms, t.floor_ms, t.outliers_ms, t.supervoxels_ms, t.patch_features_ms, t.classify_patches_ms,
+                                     t.cluster_features_ms, t.classify_clusters_ms);
+            for (const auto& c : r.reports) std::cout << "  fallen person at " << ToJson(c).dump() << '\n';
+            nlohmann::json j = {{"scenario", r.scenario}, {"frames", r.frames}, {"detections", r.detections},
+                                {"map_rejected", r.map_rejected}, {"lying", r.lying}, {"found_once", r.found_once},
+                                {"found_twice", r.found_twice}, {"false_positives", r.false_positives}};
+            j["reports"] = nlohmann::json::array();
+            for (const auto& c : r.reports) j["reports"].push_back(ToJson(c));
+            out.push_back(j);
+        }
+    }
+    if (!o.out.empty()) {
+        std::ofstream f(o.out);
+        PERCEPT_ENSURE(f.good(), "{}: cannot write", o.out);
+        f << out.dump(2) << '\n';
+    }
+    return kOk;
+}
+
+void SaveModels(const pipeline::FallModels& m, const fs::path& dir, const std::string& provenance) {
+    fs::create_directories(dir);
+    for (auto* p : {m.patch.get(), m.cluster.get(), m.baseline.get()}) p->set_provenance(provenance);
+    m.patch->Save(dir / kPatchFile);
+    m.cluster->Save(dir / kClusterFile);
+    m.baseline->Save(dir / kBaselineFile);
+}
+
+int Train(const Options& o) {
+    const auto fams = Families(o.families);
+    const auto frames = Frames(fams, o.first_seed, o.scenes, o.views, true);
+    pipeline::FallTrainingStats st;
+    const auto models = pipeline::TrainFallModels(frames, TrainingConfig(o), &st, [](const std::string& s) { std::cout << s << '\n'; });
+    std::string fam;
+    for (const auto& f : o.families) fam += (fam.empty() ? "" : ",") + f;
+    SaveModels(models, o.out_dir,
+               fmt::format("percept fall train --families {} --scenes {} --first-seed {} --views {}{}", fam, o.scenes,
+                           o.first_seed, o.views, o.no_grid_search ? " --no-grid-search" : ""));
+    std::cout << fmt::format("{} frames; wrote {}, {}, {} in {}\n", st.frames, kPatchFile, kClusterFile, kBaselineFile,
+                             o.out_dir);
+    return kOk;
+}
+
+std::string Row(const std::string& name, const eval::BinaryCounts& c) {
+    return fmt::format("| {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {} | {} |\n", name, c.Accuracy(), c.Precision(),
+                       c.Recall(), c.F(0.5), c.tp, c.fp, c.tn, c.fn);
+}
+
+std::string StageTable(const eval::FallStageScores& s) {
+    std::string t = "| stage | accuracy | precision | recall | F0.5 | TP | FP | TN | FN |\n|---|---|---|---|---|---|---|---|---|\n";
+    t += Row("classifier 1 (patches)", s.classifier1);
+    t += Row("classifier 2 (clusters)", s.classifier2);
+    t += Row("baseline B", s.baseline);
+    t += Row("single view (SV)", s.single_view);
+    t += Row("SV + map verification", s.single_view_map);
+    return t;
+}
+
+int Eval(const Options& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string md = "# Fallen-person detection: results\n\nGenerated by `percept fall eval";
+    if (o.scenes != 60) md += fmt::format(" --scenes {}", o.scenes);
+    if (o.test_scenes != 30) md += fmt::format(" --test-scenes {}", o.test_scenes);
+    if (o.patrols != 4) md += fmt::format(" --patrols {}", o.patrols);
+    if (o.duration_s > 0) md += fmt::format(" --duration {}", o.duration_s);
+    md += fmt::format(" --out {}`", o.out);
+    md += " (deterministic). Scenes are generated lying-pose rooms (docs/fall.md): `open` (large rooms, little "
+          "clutter; the seed's Lab A) and `cluttered` (small furnished rooms, bags, pets, clothes, glass; Lab B), "
+          "five robot-like Kinect v2 views each. A detection within 1 m of a lying person's centre is a hit "
+          "(Sec. 6.3).\n\n";
+    const pipeline::SceneFamily open = pipeline::SceneFamily::kOpen, clut = pipeline::SceneFamily::kCluttered;
+    const auto cfg = TrainingConfig(o);
+    std::vector<eval::FallStageScores> split_scores;
+    for (int split = 0; split < 2; ++split) {
+        const auto train_f = split == 0 ? open : clut, test_f = split == 0 ? clut : open;
+        std::cout << fmt::format("split {}: train on {}, test on {}\n", split + 1, pipeline::ToString(train_f),
+                                 pipeline::ToString(test_f));
+        const auto train = Frames({train_f}, o.first_seed, o.scenes, o.views, true);
+        pipeline::FallTrainingStats st;
+        const auto models = pipeline::TrainFallModels(train, cfg, &st, [](const std::string& s) { std::cout << s << '\n'; });
+        const auto test = Frames({test_f}, o.test_seed, o.test_scenes, o.views, true);
+        // The test rooms' own maps.
+        eval::FallStageScores s = eval::EvaluateFall(test, models, {}, nullptr, cfg);
+        // Map verification needs each frame's room map: evaluate per scene.
+        eval::FallStageScores with_map;
+        for (int k = 0; k < o.test_scenes; ++k) {
+            std::vector<pipeline::FallFrame> scene;
+            const std::string prefix = fmt::format("{}-{}/", pipeline::ToString(test_f), o.test_seed + k);
+            for (const auto& f : test)
+                if (f.scene.rfind(prefix, 0) == 0) scene.push_back(f);
+            const fall::MapVerifier map(pipeline::LyingScene(test_f, o.test_seed + k, o.views).scene.Map());
+            const auto sm = eval::EvaluateFall(scene, models, {}, &map, cfg);
+            with_map.single_view_map.tp += sm.single_view_map.tp, with_map.single_view_map.fp += sm.single_view_map.fp;
+            with_map.single_view_map.tn += sm.single_view_map.tn, with_map.single_view_map.fn += sm.single_view_map.fn;
+        }
+        s.single_view_map = with_map.single_view_map;
+        md += fmt::format("## Split {}: trained on `{}` (seeds {}..{}), tested on `{}` (seeds {}..{})\n\n", split + 1,
+                          pipeline::ToString(train_f), o.first_seed, o.first_seed + o.scenes - 1,
+                          pipeline::ToString(test_f), o.test_seed, o.test_seed + o.test_scenes - 1);
+        md += fmt::format("Training: {} frames, {} / {} patches (positive / negative), {} / {} clusters, baseline {} / {}; "
+                          "grid search chose C = {}, gamma = {} (classifier 1) and C = {}, gamma = {} (classifier 2). "
+                          "Test: {} frames, {} lying people seen.\n\n",
+                          st.frames, st.patches_pos, st.patches_neg, st.clusters_pos, st.clusters_neg, st.baseline_pos,
+                          st.baseline_neg, models.patch->c(), models.patch->gamma(), models.cluster->c(),
+                          models.cluster->gamma(), s.frames, s.lying_seen);
+        md += StageTable(s) + "\n";
+        split_scores.push_back(s);
+        std::cout << StageTable(s);
+    }
+    md += "## Mean over the two splits (F0.5)\n\n| stage | split 1 | split 2 | mean |\n|---|---|---|---|\n";
+    auto mean_row = [&](const std::string& n, auto get) {
+        const double a = get(split_scores[0]).F(0.5), b = get(split_scores[1]).F(0.5);
+        md += fmt::format("| {} | {:.3f} | {:.3f} | {:.3f} |\n", n, a, b, (a + b) / 2);
+    };
+    mean_row("classifier 1", [](const eval::FallStageScores& s) { return s.classifier1; });
+    mean_row("classifier 2", [](const eval::FallStageScores& s) { return s.classifier2; });
+    mean_row("baseline B", [](const eval::FallStageScores& s) { return s.baseline; });
+    mean_row("single view", [](const eval::FallStageScores& s) { return s.single_view; });
+    mean_row("SV + map", [](const eval::FallStageScores& s) { return s.single_view_map; });
+    md += "\n";
+    if (!o.skip_patrols) {
+        const pipeline::FallModels shipped = LoadModels(o.models);
+        md += fmt::format("## Patrols of `{}` with the shipped models (single view + map + multi-view)\n\n", o.scenario);
+        md += "Every second frame of the robot's camera (7.5 Hz); map verification on the scene's map through the "
+              "robot's odometry pose (1 % drift); validation every 10 s of simulated time. Patrol k uses seed + k and "
+              "starts at waypoint 3k.\n\n| patrol | frames | detections | rejected by map | lying | reported once | "
+              "more than once | false positives | detector ms/frame |\n|---|---|---|---|---|---|---|---|---|\n";
+        const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
+        eval::PatrolConfig pc;
+        pc.frame_step = o.frame_step;
+        pc.duration_s = o.duration_s;
+        std::size_t fps = 0;
+        for (int k = 0; k < o.patrols; ++k) {
+            const auto r = eval::RunFallPatrol(PatrolVariant(base, k), shipped, pc,
+                                               [](const std::string& s) { std::cout << s << '\r' << std::flush; });
+            std::cout << '\n';
+            fps += r.false_positives;
+            md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} |\n", k + 1, r.frames, r.detections,
+                              r.map_rejected, r.lying, r.found_once, r.found_twice, r.false_positives, r.mean_detect_ms);
+        }
+        md += fmt::format("\nFalse positives over {} patrols: {}.\n", o.patrols, fps);
+    }
+    md += fmt::format("\nRun time: {:.0f} s.\n",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::ofstream f(o.out);
+    PERCEPT_ENSURE(f.good(), "{}: cannot write", o.out);
+    f << md;
+    std::cout << "wrote " << o.out << '\n';
+    return kOk;
+}
+
+}  // namespace
+
+void AddFallCommand(CLI::App& app, Runner& run) {
+    auto o = std::make_shared<Options>();
+    CLI::App* cmd = app.add_subcommand(
+        "fall",
+        "Detect people lying on the floor from a patrolling robot: the single-view detector (floor removal, "
+        "supervoxels, two SVMs), map verification and multi-view validation, on a simulated patrol (default: "
+        "home-patrol) or a recording. Prints every confirmed fallen person once.");
+    cmd->require_subcommand(0, 1);
+    cmd->add_option("--scenario", o->scenario, "robot scenario to simulate")->capture_default_str();
+    cmd->add_option("--recording", o->recording, "run on a recording instead (world-frame cameras, its map)");
+    cmd->add_option("--patrols", o->patrols, "simulated patrols (variants of the scenario)")->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str();
+    cmd->add_option("--frame-step", o->frame_step, "process every n-th frame")->capture_default_str()->check(CLI::Range(1, 100));
+    cmd->add_option("--models", o->models, "folder with the three model files (default: the shipped ones)");
+    cmd->add_flag("--no-map", o->no_map, "skip map verification");
+    cmd->add_option("--out", o->out, "JSON report to write");
+    cmd->callback([&run, o, cmd] {
+        if (cmd->get_subcommands().empty()) run = [o] { return Patrol(*o); };
+    });
+
+    CLI::App* train = cmd->add_subcommand(
+        "train",
+        "Train classifier 1 (patches), classifier 2 (clusters) and baseline B's forest on generated lying-pose "
+        "scenes, with grid search and 10-fold cross-validation; writes the three model files percept ships.");
+    train->add_option("--families", o->families, "scene families (open, cluttered)")->capture_default_str();
+    train->add_option("--scenes", o->scenes, "scenes per family")->capture_default_str();
+    train->add_option("--first-seed", o->first_seed, "seed of the first scene")->capture_default_str();
+    train->add_option("--views", o->views, "robot viewpoints per scene")->capture_default_str();
+    train->add_flag("--no-grid-search", o->no_grid_search, "use the seed's C and gamma");
+    train->add_option("--out-dir", o->out_dir, "folder for the model files")->required();
+    train->callback([&run, o] { run = [o] { return Train(*o); }; });
+
+    CLI::App* ev = cmd->add_subcommand(
+        "eval",
+        "Per-stage accuracy / precision / recall / F0.5 on held-out generated scenes (two splits: train on one "
+        "family, test on the other) against baseline B, then whole patrols with the shipped models; writes a "
+        "Markdown report.");
+    ev->add_option("--scenes", o->scenes, "training scenes per split")->capture_default_str();
+    ev->add_option("--test-scenes", o->test_scenes, "test scenes per split")->capture_default_str();
+    ev->add_option("--patrols", o->patrols, "patrols of --scenario")->capture_default_str();
+    ev->add_option("--scenario", o->scenario, "robot scenario")->capture_default_str();
+    ev->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str();
+    ev->add_option("--models", o->models, "folder with the shipped models");
+    ev->add_flag("--no-grid-search", o->no_grid_search, "use the seed's C and gamma");
+    ev->add_flag("--skip-patrols", o->skip_patrols, "only the per-stage tables");
+    ev->add_option("--out", o->out, "Markdown file to write")->required();
+    ev->callback([&run, o] {
+        o->patrols = o->patrols == 1 ? 4 : o->patrols;
+        run = [o] { return Eval(*o); };
+    });
+}
+
+}  // namespace percept::apps

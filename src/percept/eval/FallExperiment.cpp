@@ -1,0 +1,204 @@
+#include "percept/eval/FallExperiment.hpp"
+
+#include "percept/cloud/CloudGenerator.hpp"
+#include "percept/core/Error.hpp"
+#include "percept/sim/Simulator.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <numeric>
+#include <optional>
+
+namespace percept::eval {
+namespace {
+
+// Scores one frame's candidates by location (Sec. 6.3: a detection within match_m of a lying
+// person's centre is a hit). `accepted[i]`, `position[i]` per candidate.
+void ScoreByLocation(const pipeline::FallFrame& f, const std::vector<bool>& accepted,
+                     const std::vector<Eigen::Vector3d>& position, const std::vector<float>& score, double match_m,
+                     BinaryCounts& counts) {
+    std::vector<std::size_t> order(accepted.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+    std::vector<bool> used(f.lying.size(), false);
+    auto nearest = [&](const Eigen::Vector3d& p) {
+        int best = -1;
+        double d = match_m;
+        for (std::size_t k = 0; k < f.lying.size(); ++k) {
+            const double dk = (f.lying[k].position - p).head<2>().norm();
+            if (dk <= d) d = dk, best = static_cast<int>(k);
+        }
+        return best;
+    };
+    auto near_unseen = [&](const Eigen::Vector3d& p) {
+        return std::any_of(f.lying_unseen.begin(), f.lying_unseen.end(),
+                           [&](const Eigen::Vector3d& q) { return (q - p).head<2>().norm() <= match_m; });
+    };
+    for (std::size_t i : order) {
+        const int k = nearest(position[i]);
+        if (accepted[i]) {
+            if (k >= 0 && !used[static_cast<std::size_t>(k)]) {
+                used[static_cast<std::size_t>(k)] = true;
+                ++counts.tp;
+            } else if (k < 0 && near_unseen(position[i])) {
+                // a barely visible lying person: neither a hit nor a false alarm
+            } else {
+                ++counts.fp;
+            }
+        } else if (k < 0) {
+            ++counts.tn;
+        }
+    }
+    for (bool u : used) counts.fn += !u;
+}
+
+}  // namespace
+
+FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, const pipeline::FallModels& models,
+                             const fall::FallDetectorConfig& detector_config, const fall::MapVerifier* map,
+                             const pipeline::FallTrainingConfig& config) {
+    FallStageScores s;
+    fall::FallDetector detector(detector_config, models.patch, models.cluster);
+    for (const pipeline::FallFrame& f : frames) {
+        ++s.frames;
+        s.lying_seen += f.lying.size();
+        fall::FallResult r = f.segmented;
+        detector.Classify(r);
+        for (std::size_t i = 0; i < r.patches.size(); ++i)
+            if (f.patch_label[i] >= 0) s.classifier1.Add(r.patches[i].positive, f.patch_label[i] == 1);
+        std::vector<bool> acc, acc_map;
+        std::vector<Eigen::Vector3d> pos;
+        std::vector<float> score;
+        for (const auto& c : r.candidates) {
+            const auto [person, frac] = pipeline::MajorityPerson(f, pipeline::CandidatePoints(r, c));
+            if (person >= 0 && frac >= 0.5) s.classifier2.Add(c.accepted, true);
+            else if (frac <= 0.2) s.classifier2.Add(c.accepted, false);
+            acc.push_back(c.accepted);
+            pos.push_back(c.position);
+            score.push_back(c.score);
+            acc_map.push_back(c.accepted &&
+                              (!map || map->Check(f.T_map_floor * c.position) == fall::MapVerdict::kFree));
+        }
+        ScoreByLocation(f, acc, pos, score, config.match_m, s.single_view);
+        ScoreByLocation(f, acc_map, pos, score, config.match_m, s.single_view_map);
+        if (models.baseline) {
+            acc.clear(), pos.clear(), score.clear();
+            for (const auto& b : fall::BaselineDetect(f.segmented, config.baseline, models.baseline.get())) {
+                acc.push_back(b.accepted);
+                pos.push_back(b.position);
+                score.push_back(b.score);
+            }
+            ScoreByLocation(f, acc, pos, score, config.match_m, s.baseline);
+        }
+    }
+    return s;
+}
+
+PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& models, const PatrolConfig& config,
+                           const std::function<void(const std::string&)>& progress) {
+    PERCEPT_ENSURE(scenario.robot.has_value(), "scenario '{}' has no robot: a patrol needs one", scenario.name);
+    PERCEPT_ENSURE(config.frame_step >= 1, "frame_step must be >= 1");
+    if (config.duration_s > 0) scenario.duration_s = config.duration_s;
+    PatrolResult res;
+    res.scenario = scenario.name;
+    std::size_t cam_index = scenario.cameras.size();
+    for (std::size_t c = 0; c < scenario.cameras.size(); ++c)
+        if (scenario.cameras[c].mount == Mount::kRobot) {
+            cam_index = c;
+            break;
+        }
+    PERCEPT_ENSURE(cam_index < scenario.cameras.size(), "scenario '{}' has no robot-mounted camera", scenario.name);
+    sim::Simulator sim(std::move(scenario), sim::SimOptions{.labels = false});
+    const CameraInfo& cam = sim.network().cameras[cam_index];
+    cloud::CloudConfig cc;
+    cc.depth_unit_m = cam.depth_unit_m;
+    cloud::CloudGenerator gen(*cam.depth, cc);
+    fall::FallDetector detector(config.detector, models.patch, models.cluster);
+    std::optional<fall::MapVerifier> map;
+    if (config.use_map) map.emplace(sim.Map(), config.map);
+    fall::MultiViewValidator validator(config.validator);
+    PointCloud cloud;
+    sim::SimFrame sf;
+    std::size_t seen = 0;
+    const Stamp period = FromSeconds(config.validator.period_s);
+    Stamp next_validation = sim::kEpochNs + period, last = sim::kEpochNs;
+    double detect_ms = 0;
+    while (auto cap = sim.NextCapture()) {
+        if (cap->camera != cam_index) continue;
+        if (seen++ % static_cast<std::size_t>(config.frame_step) != 0) continue;
+        sim.RenderInto(cap->camera, cap->index, cap->t_s, sf);
+        const Stamp now = sf.frame.stamp_ns;
+        while (now >= next_validation) {
+            validator.Validate(next_validation);
+            next_validation += period;
+        }
+        last = std::max(last, now);
+        ++res.frames;
+        gen.Process(sf.frame.depth, nullptr, nullptr, cloud);
+        // The detector works in the robot's base frame; the map through the odometry pose.
+        const Isometry3d T_world_base = sim.RobotPose(cap->t_s);
+        const Isometry3d T_base_cam = T_world_base.inverse() * sf.frame.T_world_cam;
+        const auto t0 = std::chrono::steady_clock::now();
+        const fall::FallResult r = detector.Detect(cloud, T_base_cam);
+        auto& m = res.mean_times;
+        m.preprocess_ms += r.times.preprocess_ms, m.floor_ms += r.times.floor_ms, m.outliers_ms += r.times.outliers_ms;
+        m.supervoxels_ms += r.times.supervoxels_ms;
+        m.patch_features_ms += r.times.patch_features_ms, m.classify_patches_ms += r.times.classify_patches_ms;
+        m.cluster_features_ms += r.times.cluster_features_ms, m.classify_clusters_ms += r.times.classify_clusters_ms;
+        detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const Isometry3d T_map_base = sim.RobotPose(cap->t_s, true);
+        for (const auto& c : r.candidates) {
+            if (!c.accepted) continue;
+            ++res.detections;
+            const Eigen::Vector3d p_map = T_map_base * c.position;
+            if (map && map->Check(p_map) != fall::MapVerdict::kFree) {
+                ++res.map_rejected;
+                continue;
+            }
+            validator.Add({p_map, now, c.score});
+        }
+        if (progress && res.frames % 200 == 0)
+            progress(fmt::format("{}: {} frames, {} detections, {} confirmed", res.scenario, res.frames, res.detections,
+                                 validator.confirmed().size()));
+    }
+    validator.Validate(std::max(last, next_validation));
+    res.reports = validator.confirmed();
+    res.mean_detect_ms = res.frames ? detect_ms / double(res.frames) : 0;
+    if (res.frames) {
+        const double n = double(res.frames);
+        auto& m = res.mean_times;
+        for (double* v : {&m.preprocess_ms, &m.floor_ms, &m.outliers_ms, &m.supervoxels_ms, &m.patch_features_ms, &m.classify_patches_ms,
+                          &m.cluster_features_ms, &m.classify_clusters_ms})
+            *v /= n;
+    }
+    // Score against the people lying at the end.
+    const GroundTruthFrame truth = sim.TruthAt(sim.scenario().duration_s);
+    std::vector<Eigen::Vector3d> lying;
+    for (const PersonTruth& p : truth.people) {
+        if (!p.fallen) continue;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        int n = 0;
+        for (const auto& j : p.skeleton.joints)
+            if (j.confidence > 0) sum += j.position, ++n;
+        lying.push_back(n ? Eigen::Vector3d(sum.x() / n, sum.y() / n, 0) : p.position);
+    }
+    res.lying = lying.size();
+    std::vector<int> hits(lying.size(), 0);
+    for (const auto& rep : res.reports) {
+        int best = -1;
+        double d = config.match_m;
+        for (std::size_t k = 0; k < lying.size(); ++k) {
+            const double dk = (lying[k] - rep.location).head<2>().norm();
+            if (dk <= d) d = dk, best = static_cast<int>(k);
+        }
+        if (best >= 0) ++hits[static_cast<std::size_t>(best)];
+        else ++res.false_positives;
+    }
+    for (int h : hits) res.found_once += h == 1, res.found_twice += h > 1;
+    return res;
+}
+
+}  // namespace percept::eval

@@ -1,0 +1,54 @@
+#pragma once
+/// Scores of the fallen-person detector (seed thesis Sec. 6.3): per stage on held-out frames
+/// (Tables 6.4-6.6) and whole robot patrols (Table 6.7).
+#include "percept/eval/Metrics.hpp"
+#include "percept/fall/MapVerifier.hpp"
+#include "percept/fall/MultiViewValidator.hpp"
+#include "percept/pipeline/FallTraining.hpp"
+
+namespace percept::eval {
+
+/// Per-stage scores on a set of frames.
+struct FallStageScores {
+    BinaryCounts classifier1, classifier2, single_view, single_view_map, baseline;
+    std::size_t frames = 0, lying_seen = 0;
+};
+
+/// Classifier 1 on labelled patches; classifier 2 on labelled clusters; single view: per frame
+/// every candidate cluster is a sample (accepted and within match_m of a seen lying person: TP;
+/// accepted elsewhere or a second time: FP; rejected near nobody: TN) and every seen lying
+/// person without an accepted cluster is a FN; +map: accepted clusters the map rejects become
+/// negatives; the baseline is scored like the single view on its own candidates.
+FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, const pipeline::FallModels& models,
+                             const fall::FallDetectorConfig& detector, const fall::MapVerifier* map,
+                             const pipeline::FallTrainingConfig& config);
+
+/// A whole patrol of a robot scenario (Table 6.7).
+struct PatrolResult {
+    std::string scenario;
+    std::size_t frames = 0, detections = 0, map_rejected = 0;
+    std::size_t lying = 0;          ///< lying people in the scenario
+    std::size_t found_once = 0;     ///< lying people reported exactly once
+    std::size_t found_twice = 0;    ///< reported more than once
+    std::size_t false_positives = 0;
+    std::vector<fall::ConfirmedFall> reports;
+    double mean_detect_ms = 0;
+    fall::FallStageTimes mean_times;  ///< per stage, mean over the frames
+};
+
+struct PatrolConfig {
+    int frame_step = 2;        ///< process every n-th frame of the robot camera
+    double duration_s = 0;     ///< 0: the scenario's
+    double match_m = 1.0;
+    fall::FallDetectorConfig detector;
+    fall::ValidatorConfig validator;
+    fall::MapVerifierConfig map;
+    bool use_map = true;
+};
+
+/// Runs the robot camera of `scenario` through detector, map verification (the scene's map, the
+/// robot's odometry pose) and the multi-view validator (every period_s of simulated time).
+PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& models, const PatrolConfig& config,
+                           const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace percept::eval

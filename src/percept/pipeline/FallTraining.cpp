@@ -1,0 +1,111 @@
+#include "percept/pipeline/FallTraining.hpp"
+
+#include "percept/core/Error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace percept::pipeline {
+namespace {
+
+// 1 person, 0 not, -1 ambiguous: by the share of the points that belong to one lying person.
+int ClusterLabel(const FallFrame& f, const std::vector<std::size_t>& points) {
+    const auto [person, frac] = MajorityPerson(f, points);
+    if (person >= 0 && frac >= 0.5) return 1;
+    return frac <= 0.2 ? 0 : -1;
+}
+
+template <std::size_t N>
+bool Finite(const std::array<float, N>& f) {
+    return std::all_of(f.begin(), f.end(), [](float v) { return std::isfinite(v); });
+}
+
+fall::TrainingSet Subsample(const fall::TrainingSet& all, std::size_t per_class, std::uint32_t seed) {
+    std::vector<std::size_t> pos, neg;
+    for (std::size_t i = 0; i < all.size(); ++i) (all.y[i] ? pos : neg).push_back(i);
+    std::mt19937 rng(seed);
+    std::shuffle(pos.begin(), pos.end(), rng);
+    std::shuffle(neg.begin(), neg.end(), rng);
+    pos.resize(std::min(pos.size(), per_class));
+    neg.resize(std::min(neg.size(), per_class));
+    fall::TrainingSet out;
+    out.features = all.features;
+    for (const auto* v : {&pos, &neg})
+        for (std::size_t i : *v)
+            out.Add(std::span<const float>(all.x.data() + i * all.features, static_cast<std::size_t>(all.features)),
+                    all.y[i] == 1);
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::size_t> CandidatePoints(const fall::FallResult& r, const fall::FallCandidate& c) {
+    std::vector<std::size_t> pts;
+    for (int pi : c.patches)
+        for (std::size_t k = r.patches[pi].begin; k < r.patches[pi].end; ++k) pts.push_back(k);
+    return pts;
+}
+
+FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrainingConfig& config,
+                           FallTrainingStats* stats, const std::function<void(const std::string&)>& progress) {
+    PERCEPT_ENSURE(!frames.empty(), "fall training needs frames");
+    FallTrainingStats st;
+    st.frames = frames.size();
+    fall::TrainingSet patches;
+    patches.features = fall::kPatchFeatureCount;
+    for (const FallFrame& f : frames)
+        for (std::size_t i = 0; i < f.segmented.patches.size(); ++i)
+            if (f.patch_label[i] >= 0 && Finite(f.segmented.patches[i].features))
+                patches.Add(f.segmented.patches[i].features, f.patch_label[i] == 1);
+    st.patches_pos = patches.Positives();
+    st.patches_neg = patches.size() - st.patches_pos;
+    const fall::TrainingSet patch_set = Subsample(patches, config.max_patches_per_class, config.seed);
+    if (progress)
+        progress(fmt::format("classifier 1: {} positive, {} negative patches ({} used){}", st.patches_pos,
+                             st.patches_neg, patch_set.size(),
+                             config.patch_svm.grid_search ? ", grid search with 10-fold cross-validation" : ""));
+    FallModels models;
+    models.patch = std::make_shared<fall::FallModel>(fall::FallModel::TrainSvm(fall::ModelKind::kPatch, patch_set, config.patch_svm));
+    if (progress) progress(fmt::format("classifier 1: C = {}, gamma = {}", models.patch->c(), models.patch->gamma()));
+
+    // Classifier 2 learns from the clusters classifier 1 makes.
+    fall::FallDetector detector(fall::FallDetectorConfig{}, models.patch, nullptr);
+    fall::TrainingSet clusters, boxes;
+    std::size_t predicted_pos = 0, dropped = 0;
+    clusters.features = fall::kClusterFeatureCount;
+    boxes.features = fall::kBaselineFeatureCount;
+    for (const FallFrame& f : frames) {
+        fall::FallResult r = f.segmented;
+        detector.Classify(r);
+        for (const auto& p : r.patches) predicted_pos += p.positive;
+        dropped += r.dropped_dense_negative;
+        for (const auto& c : r.candidates) {
+            const int label = ClusterLabel(f, CandidatePoints(r, c));
+            if (label >= 0 && Finite(c.features)) clusters.Add(c.features, label == 1);
+        }
+        for (const auto& b : fall::BaselineDetect(f.segmented, config.baseline, nullptr)) {
+            const int label = ClusterLabel(f, b.points);
+            if (label >= 0 && Finite(b.features)) boxes.Add(b.features, label == 1);
+        }
+    }
+    st.clusters_pos = clusters.Positives();
+    st.clusters_neg = clusters.size() - st.clusters_pos;
+    st.baseline_pos = boxes.Positives();
+    st.baseline_neg = boxes.size() - st.baseline_pos;
+    if (progress)
+        progress(fmt::format("classifier 2: {} positive, {} negative clusters ({} patches classified positive, {} "
+                             "clusters dense in negatives dropped)",
+                             st.clusters_pos, st.clusters_neg, predicted_pos, dropped));
+    models.cluster =
+        std::make_shared<fall::FallModel>(fall::FallModel::TrainSvm(fall::ModelKind::kCluster, clusters, config.cluster_svm));
+    if (progress) progress(fmt::format("classifier 2: C = {}, gamma = {}", models.cluster->c(), models.cluster->gamma()));
+    if (progress) progress(fmt::format("baseline forest: {} positive, {} negative clusters", st.baseline_pos, st.baseline_neg));
+    models.baseline = std::make_shared<fall::FallModel>(fall::FallModel::TrainForest(boxes, config.forest));
+    if (stats) *stats = st;
+    return models;
+}
+
+}  // namespace percept::pipeline

@@ -1,0 +1,42 @@
+#pragma once
+/// Training of the fallen-person detector (`percept fall train`): classifier 1 on labelled patches,
+/// classifier 2 on the clusters classifier 1 makes
+/// on the same frames, the random forest of baseline B on Euclidean clusters (seed thesis
+/// Sec. 6.3). Scores: eval/FallExperiment.hpp.
+#include "percept/pipeline/FallData.hpp"
+
+#include <filesystem>
+#include <memory>
+
+namespace percept::pipeline {
+
+struct FallModels {
+    std::shared_ptr<fall::FallModel> patch, cluster, baseline;
+};
+
+struct FallTrainingConfig {
+    fall::SvmParams patch_svm{};  ///< C = 62.5, gamma = 0.51 without grid search
+    fall::SvmParams cluster_svm{.c = 312.5, .gamma = 2.25e-3};
+    fall::ForestParams forest{};
+    /// At most this many patches of each class train classifier 1 (a random subset: the grid
+    /// search trains 300 SVMs).
+    std::size_t max_patches_per_class = 2500;
+    double match_m = 1.0;  ///< a cluster within this of a lying person is a person (Sec. 6.3)
+    fall::BaselineConfig baseline{};
+    std::uint32_t seed = 1;
+};
+
+struct FallTrainingStats {
+    std::size_t frames = 0, patches_pos = 0, patches_neg = 0, clusters_pos = 0, clusters_neg = 0;
+    std::size_t baseline_pos = 0, baseline_neg = 0;
+};
+
+/// The points (indices into r.points) of a candidate's patches.
+std::vector<std::size_t> CandidatePoints(const fall::FallResult& r, const fall::FallCandidate& c);
+
+/// Throws percept::Error when a class has no samples.
+FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrainingConfig& config,
+                           FallTrainingStats* stats = nullptr,
+                           const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace percept::pipeline

@@ -1,0 +1,173 @@
+#include "percept/fall/FallDetector.hpp"
+
+#include "percept/cloud/CloudGenerator.hpp"
+#include "percept/io/PointCloudIo.hpp"
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pipeline/FallData.hpp"
+#include "percept/sim/Simulator.hpp"
+
+#include "TestSupport.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace percept::fall {
+namespace {
+
+struct Rendered {
+    PointCloud cloud;
+    Isometry3d T_world_cam;
+    Intrinsics K;
+};
+
+Rendered Render(pipeline::SceneFamily family, std::uint64_t seed, std::size_t view) {
+    sim::Simulator sim(pipeline::LyingScene(family, seed, 3));
+    const CameraInfo& cam = sim.network().cameras.at(view);
+    const sim::SimFrame sf = sim.Render(view, 0, 4.0);
+    Rendered r;
+    cloud::CloudConfig cc;
+    cc.depth_unit_m = cam.depth_unit_m;
+    cloud::CloudGenerator(*cam.depth, cc).Process(sf.frame.depth, nullptr, nullptr, r.cloud);
+    r.T_world_cam = sf.frame.T_world_cam;
+    r.K = *cam.depth;
+    return r;
+}
+
+TEST(FallDetector, SegmentsALyingSceneIntoPatchesWithFiniteFeatures) {
+    const Rendered in = Render(pipeline::SceneFamily::kOpen, 3, 0);
+    FallDetector det;
+    const FallResult r = det.Segment(in.cloud, in.T_world_cam);
+    ASSERT_EQ(r.status, FallStatus::kOk);
+    EXPECT_TRUE(r.near_floor || r.far_floor);
+    EXPECT_GT(r.floor_points, 1000u);
+    ASSERT_GT(r.patches.size(), 10u);
+    std::size_t finite = 0;
+    for (const Patch& p : r.patches) {
+        bool ok = true;
+        for (float f : p.features) ok = ok && std::isfinite(f);
+        finite += ok;
+        EXPECT_GE(p.centroid.z(), 0.0f);
+        EXPECT_LE(p.centroid.z(), 0.75f);
+        EXPECT_GE(p.size(), static_cast<std::size_t>(det.config().min_patch_points));
+    }
+    EXPECT_EQ(finite, r.patches.size());
+}
+
+TEST(FallDetector, BadFramesGiveAStatusAndNoDetections) {
+    FallDetector det;
+    const Isometry3d T = sim::LookAt({0, 0, 1.1}, {2, 0, 0.1});
+    // Empty cloud, all-NaN cloud.
+    EXPECT_EQ(det.Detect(PointCloud(), T).status, FallStatus::kNoDepth);
+    EXPECT_EQ(det.Detect(PointCloud(512, 424), T).status, FallStatus::kNoDepth);
+    // A wall 1 m in front of a level camera: depth everywhere, no floor.
+    PointCloud wall(64, 48);
+    for (int v = 0; v < 48; ++v)
+        for (int u = 0; u < 64; ++u) wall.SetPoint(static_cast<std::size_t>(v) * 64 + u, Eigen::Vector3f((u - 32) * 0.02f, (v - 24) * 0.02f, 1.0f));
+    const FallResult r = det.Detect(wall, sim::LookAt({0, 0, 1.1}, {2, 0, 1.1}));
+    EXPECT_EQ(r.status, FallStatus::kNoFloor);
+    EXPECT_EQ(r.Detections(), 0u);
+    EXPECT_TRUE(r.patches.empty());
+    // NaN and infinite points mixed into a real frame change nothing about the status.
+    Rendered in = Render(pipeline::SceneFamily::kCluttered, 2, 0);
+    for (std::size_t i = 0; i < in.cloud.size(); i += 7) in.cloud.SetPoint(i, Eigen::Vector3f(NAN, 1, INFINITY));
+    EXPECT_EQ(det.Detect(in.cloud, in.T_world_cam).status, FallStatus::kOk);
+}
+
+TEST(FallDetector, InvalidSettingsAndModelsOfTheWrongKindThrow) {
+    FallDetectorConfig bad;
+    bad.stride = 0;
+    EXPECT_THROW(FallDetector{bad}, Error);
+    bad = {};
+    bad.seed_m = 0.01;
+    EXPECT_THROW(FallDetector{bad}, Error);
+    TrainingSet set;
+    set.features = 9;
+    for (int i = 0; i < 20; ++i) {
+        std::vector<float> row(9, static_cast<float>(i % 2));
+        set.Add(row, i % 2 == 0);
+    }
+    SvmParams p;
+    p.grid_search = false;
+    auto cluster = std::make_shared<FallModel>(FallModel::TrainSvm(ModelKind::kCluster, set, p));
+    EXPECT_THROW(FallDetector({}, cluster, nullptr), Error);  // a cluster model as classifier 1
+    EXPECT_NO_THROW(FallDetector({}, nullptr, cluster));
+}
+
+TEST(FallDetector, PclDefaultStagesFindTheSameFloorAndSimilarPatches) {
+    const Rendered in = Render(pipeline::SceneFamily::kOpen, 5, 1);
+    FallDetector fast;
+    FallDetectorConfig pc;
+    pc.pcl_stages = true;
+    FallDetector ref(pc);
+    const FallResult a = fast.Segment(in.cloud, in.T_world_cam), b = ref.Segment(in.cloud, in.T_world_cam);
+    ASSERT_EQ(a.status, FallStatus::kOk);
+    ASSERT_EQ(b.status, FallStatus::kOk);
+    // Every second pixel: about a quarter of the points, as many patches within 30 %.
+    EXPECT_NEAR(double(a.patches.size()), double(b.patches.size()), 0.3 * double(b.patches.size()));
+}
+
+// The shipped models, or a skip.
+struct Shipped {
+    std::shared_ptr<const FallModel> patch, cluster;
+};
+std::optional<Shipped> LoadShipped() {
+    const auto p = nn::TryFindModelFile("percept/fall_patch_svm.yaml");
+    const auto c = nn::TryFindModelFile("percept/fall_cluster_svm.yaml");
+    if (p.empty() || c.empty()) return std::nullopt;
+    return Shipped{std::make_shared<FallModel>(FallModel::Load(p, ModelKind::kPatch)),
+                   std::make_shared<FallModel>(FallModel::Load(c, ModelKind::kCluster))};
+}
+
+// A real cluster (IR optical frame, floor at y ~ 1.2 m) in a floor frame: x forward, y left,
+// z up, the floor at its lowest points.
+std::vector<Eigen::Vector3f> ToFloorFrame(const PointCloud& c) {
+    std::vector<float> ys;
+    for (std::size_t i = 0; i < c.size(); ++i) ys.push_back(c.y()[i]);
+    std::sort(ys.begin(), ys.end());
+    const float floor_y = ys[ys.size() * 995 / 1000] + 0.01f;
+    std::vector<Eigen::Vector3f> out;
+    for (std::size_t i = 0; i < c.size(); ++i) out.emplace_back(c.z()[i], -c.x()[i], floor_y - c.y()[i]);
+    return out;
+}
+
+TEST(FallDetector, RealLyingPeopleAreFallenAndTheSameBodyStandingIsNot) {
+    const auto dir = test::SharedData("fallen_person_pcd");
+    if (!dir) GTEST_SKIP() << "../shared/data/fallen_person_pcd not found (see tests/README)";
+    const auto models = LoadShipped();
+    if (!models) GTEST_SKIP() << "shipped fall models not found";
+    FallDetector det({}, models->patch, models->cluster);
+    int files = 0;
+    for (const char* name : {"fallen_person_0000.pcd", "fallen_person_0003.pcd", "fallen_person_0113.pcd",
+                             "fallen_person_0216.pcd"}) {
+        SCOPED_TRACE(name);
+        const std::vector<Eigen::Vector3f> body = ToFloorFrame(io::ReadPcd(*dir / name));
+        ASSERT_GT(body.size(), 2000u);
+        FallResult r = det.SegmentPoints(body);
+        det.Classify(r);
+        ASSERT_FALSE(r.patches.empty());
+        float best = -1e9f;
+        for (const auto& c : r.candidates) best = std::max(best, c.accepted ? c.score : -1e9f);
+        EXPECT_EQ(r.Detections(), 1u) << "best score " << best;
+        // The same body standing: rotated up about its long axis' end, the ROI (0.7 m) cut.
+        const Obb box = FloorAlignedObb(body);
+        const Eigen::Vector2d dir_long(std::cos(box.yaw), std::sin(box.yaw));
+        std::vector<Eigen::Vector3f> standing;
+        for (const auto& p : body) {
+            const Eigen::Vector2d d = p.head<2>().cast<double>() - box.center.head<2>();
+            const double along = d.dot(dir_long) + box.size.x() / 2;  // 0 at the feet end
+            const double across = d.dot(Eigen::Vector2d(-dir_long.y(), dir_long.x()));
+            const Eigen::Vector3f q(static_cast<float>(box.center.x() + p.z() - box.size.z() / 2),
+                                    static_cast<float>(box.center.y() + across), static_cast<float>(along));
+            if (q.z() <= 0.7f && q.z() > 0.03f) standing.push_back(q);
+        }
+        FallResult s = det.SegmentPoints(standing);
+        det.Classify(s);
+        EXPECT_EQ(s.Detections(), 0u);
+        ++files;
+    }
+    EXPECT_EQ(files, 4);
+}
+
+}  // namespace
+}  // namespace percept::fall
