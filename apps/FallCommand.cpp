@@ -50,18 +50,6 @@ pipeline::FallModels LoadModels(const std::string& dir) {
     return m;
 }
 
-/// Patrol k of a robot scenario: another seed (sensor noise, timing) and the patrol started at
-/// another waypoint, so the robot sees each place at other times and from other sides.
-sim::Scenario PatrolVariant(sim::Scenario s, int k) {
-    s.seed += static_cast<std::uint64_t>(k);
-    if (s.robot && !s.robot->patrol.empty() && k > 0) {
-        auto& w = s.robot->patrol;
-        std::rotate(w.begin(), w.begin() + static_cast<std::ptrdiff_t>((3 * k) % w.size()), w.end());
-    }
-    s.name += fmt::format(" (patrol {})", k + 1);
-    return s;
-}
-
 nlohmann::json ToJson(const fall::ConfirmedFall& f) {
     return {{"x", f.location.x()}, {"y", f.location.y()}, {"confirmed_s", ToSeconds(f.confirmed_ns - sim::kEpochNs)},
             {"first_s", ToSeconds(f.first_ns - sim::kEpochNs)}, {"last_s", ToSeconds(f.last_ns - sim::kEpochNs)},
@@ -155,7 +143,7 @@ int Patrol(const Options& o) {
         pc.duration_s = o.duration_s;
         pc.use_map = !o.no_map;
         for (int k = 0; k < o.patrols; ++k) {
-            const auto r = eval::RunFallPatrol(PatrolVariant(base, k), models, pc,
+            const auto r = eval::RunFallPatrol(eval::PatrolVariant(base, k), models, pc,
                                                [](const std::string& s) { std::cout << s << '\r' << std::flush; });
             std::cout << fmt::format(
                 "\n{}: {} frames ({:.1f} ms each), {} detections, {} rejected by the map; {} of {} lying people "
@@ -297,7 +285,7 @@ int Eval(const Options& o) {
         pc.duration_s = o.duration_s;
         std::size_t fps = 0;
         for (int k = 0; k < o.patrols; ++k) {
-            const auto r = eval::RunFallPatrol(PatrolVariant(base, k), shipped, pc,
+            const auto r = eval::RunFallPatrol(eval::PatrolVariant(base, k), shipped, pc,
                                                [](const std::string& s) { std::cout << s << '\r' << std::flush; });
             std::cout << '\n';
             fps += r.false_positives;

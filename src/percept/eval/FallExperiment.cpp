@@ -97,6 +97,17 @@ FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, con
     return s;
 }
 
+sim::Scenario PatrolVariant(sim::Scenario s, int k) {
+    s.seed += static_cast<std::uint64_t>(k);
+    if (s.robot && !s.robot->patrol.empty() && k > 0) {
+        auto& w = s.robot->patrol;
+        std::rotate(w.begin(), w.begin() + static_cast<std::ptrdiff_t>((3 * static_cast<std::size_t>(k)) % w.size()),
+                    w.end());
+    }
+    s.name += fmt::format(" (patrol {})", k + 1);
+    return s;
+}
+
 PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& models, const PatrolConfig& config,
                            const std::function<void(const std::string&)>& progress) {
     PERCEPT_ENSURE(scenario.robot.has_value(), "scenario '{}' has no robot: a patrol needs one", scenario.name);
@@ -179,11 +190,7 @@ PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& m
     std::vector<Eigen::Vector3d> lying;
     for (const PersonTruth& p : truth.people) {
         if (!p.fallen) continue;
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        int n = 0;
-        for (const auto& j : p.skeleton.joints)
-            if (j.confidence > 0) sum += j.position, ++n;
-        lying.push_back(n ? Eigen::Vector3d(sum.x() / n, sum.y() / n, 0) : p.position);
+        lying.push_back(p.position);  // the pelvis on the floor
     }
     res.lying = lying.size();
     std::vector<int> hits(lying.size(), 0);

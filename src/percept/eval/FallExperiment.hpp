@@ -46,6 +46,10 @@ struct PatrolConfig {
     bool use_map = true;
 };
 
+/// Patrol k (from 0) of a robot scenario: seed + k (sensor noise, timing) and the patrol started
+/// at waypoint 3k, so the robot sees each place at other times and from other sides.
+sim::Scenario PatrolVariant(sim::Scenario s, int k);
+
 /// Runs the robot camera of `scenario` through detector, map verification (the scene's map, the
 /// robot's odometry pose) and the multi-view validator (every period_s of simulated time).
 PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& models, const PatrolConfig& config,

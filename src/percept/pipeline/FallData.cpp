@@ -218,12 +218,8 @@ std::vector<FallFrame> MakeFallFrames(SceneFamily family, std::uint64_t first_se
                     if (pt.id == spec[p].id && pt.fallen) {
                         LyingTruth lt;
                         lt.id = pt.id;
-                        // The body's centre: the mean of its joints on the floor.
-                        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-                        int n = 0;
-                        for (const auto& j : pt.skeleton.joints)
-                            if (j.confidence > 0) sum += j.position, ++n;
-                        lt.position = n ? Eigen::Vector3d(sum.x() / n, sum.y() / n, 0) : pt.position;
+                        // Where the person lies: the pelvis on the floor (the scenario's rest point).
+                        lt.position = pt.position;
                         lying_index[p] = static_cast<int>(f.lying.size());
                         f.lying.push_back(lt);
                     }

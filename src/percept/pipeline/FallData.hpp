@@ -28,7 +28,7 @@ sim::Scenario LyingScene(SceneFamily family, std::uint64_t seed, int views = 5);
 /// A person lying in one frame's view.
 struct LyingTruth {
     std::int64_t id = -1;
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< floor frame (body centre on the floor)
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< floor frame: the pelvis on the floor
     std::size_t points = 0;  ///< of the frame's segmented points that are this person's
 };
 
