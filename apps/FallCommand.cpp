@@ -130,7 +130,7 @@ int Patrol(const Options& o) {
             }
         }
         for (const auto& c : validator.Validate(std::max(last, next))) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
-        std::cout << fmt::format("{}: {} frames, {} detections, {} rejected by the map, {} fallen people\n", o.recording,
+        std::cout << fmt::format("{}: {} frames, {} detections, {} rejected by the map; fallen people reported: {}\n", o.recording,
                                  frames, dets, rejected, validator.confirmed().size());
         nlohmann::json j = {{"recording", o.recording}, {"frames", frames}, {"detections", dets}, {"map_rejected", rejected}};
         j["reports"] = nlohmann::json::array();

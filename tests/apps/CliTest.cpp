@@ -386,6 +386,14 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
         << p.out;
     EXPECT_EQ(p.out.find(" 0 of 4 lying people"), std::string::npos) << p.out;
     EXPECT_NE(test::ReadText(json).find("\"found_once\""), std::string::npos);
+    // A recording of the robot (its map included) goes through the same stages.
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario home-patrol --duration 3 --quiet --no-labels --out " + rec).code, 0);
+    const Result r = Percept("fall --recording " + rec + " --out " + (tmp / "rec.json").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find(rec + ": 45 frames"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("fallen people reported: 1"), std::string::npos) << r.out;  // ben, 5 m ahead
+    EXPECT_NE(test::ReadText(tmp / "rec.json").find("\"map_rejected\""), std::string::npos);
 }
 
 }  // namespace
