@@ -35,7 +35,7 @@ struct Options {
     unsigned long long first_seed = 1, test_seed = 1001;
     double duration_s = 0;
     bool no_map = false, no_grid_search = false, skip_patrols = false;
-    std::vector<std::string> families = {"open", "cluttered"};
+    std::vector<std::string> families = {"open", "cluttered", "negatives"};
 };
 
 pipeline::FallModels LoadModels(const std::string& dir) {
@@ -60,7 +60,7 @@ std::vector<pipeline::SceneFamily> Families(const std::vector<std::string>& name
     std::vector<pipeline::SceneFamily> out;
     for (const auto& n : names) {
         pipeline::SceneFamily f;
-        if (!pipeline::ParseSceneFamily(n, f)) PERCEPT_THROW("unknown scene family '{}' (open, cluttered)", n);
+        if (!pipeline::ParseSceneFamily(n, f)) PERCEPT_THROW("unknown scene family '{}' (open, cluttered, negatives)", n);
         out.push_back(f);
     }
     return out;
@@ -207,6 +207,10 @@ std::string StageTable(const eval::FallStageScores& s) {
     t += Row("baseline B", s.baseline);
     t += Row("single view (SV)", s.single_view);
     t += Row("SV + map verification", s.single_view_map);
+    t += fmt::format("\nSingle-view misses of the {} lying people seen: no cluster of positive patches near them {}, "
+                     "their cluster dropped as dense in negatives {}, rejected by classifier 2 {} (a person can "
+                     "also be missed when a detection of them is counted for another).\n",
+                     s.lying_seen, s.miss_no_cluster, s.miss_dense, s.miss_rejected);
     return t;
 }
 
@@ -229,7 +233,10 @@ int Eval(const Options& o) {
         const auto train_f = split == 0 ? open : clut, test_f = split == 0 ? clut : open;
         std::cout << fmt::format("split {}: train on {}, test on {}\n", split + 1, pipeline::ToString(train_f),
                                  pipeline::ToString(test_f));
-        const auto train = Frames({train_f}, o.first_seed, o.scenes, o.views, true);
+        auto train = Frames({train_f}, o.first_seed, o.scenes, o.views, true);
+        // Extra negatives from rooms with nobody in them (the seed's NYU Depth v2 frames).
+        auto neg = Frames({pipeline::SceneFamily::kNegatives}, o.first_seed, o.scenes / 2, o.views, true);
+        std::move(neg.begin(), neg.end(), std::back_inserter(train));
         pipeline::FallTrainingStats st;
         const auto models = pipeline::TrainFallModels(train, cfg, &st, [](const std::string& s) { std::cout << s << '\n'; });
         const auto test = Frames({test_f}, o.test_seed, o.test_scenes, o.views, true);
@@ -248,8 +255,10 @@ int Eval(const Options& o) {
             with_map.single_view_map.tn += sm.single_view_map.tn, with_map.single_view_map.fn += sm.single_view_map.fn;
         }
         s.single_view_map = with_map.single_view_map;
-        md += fmt::format("## Split {}: trained on `{}` (seeds {}..{}), tested on `{}` (seeds {}..{})\n\n", split + 1,
-                          pipeline::ToString(train_f), o.first_seed, o.first_seed + o.scenes - 1,
+        md += fmt::format("## Split {}: trained on `{}` (seeds {}..{}) and `negatives` (seeds {}..{}), tested on `{}` "
+                          "(seeds {}..{})\n\n",
+                          split + 1, pipeline::ToString(train_f), o.first_seed, o.first_seed + o.scenes - 1,
+                          o.first_seed, o.first_seed + o.scenes / 2 - 1,
                           pipeline::ToString(test_f), o.test_seed, o.test_seed + o.test_scenes - 1);
         md += fmt::format("Training: {} frames, {} / {} patches (positive / negative), {} / {} clusters, baseline {} / {}; "
                           "grid search chose C = {}, gamma = {} (classifier 1) and C = {}, gamma = {} (classifier 2). "
@@ -329,7 +338,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
         "train",
         "Train classifier 1 (patches), classifier 2 (clusters) and baseline B's forest on generated lying-pose "
         "scenes, with grid search and 10-fold cross-validation; writes the three model files percept ships.");
-    train->add_option("--families", o->families, "scene families (open, cluttered)")->capture_default_str();
+    train->add_option("--families", o->families, "scene families (open, cluttered, negatives)")->capture_default_str();
     train->add_option("--scenes", o->scenes, "scenes per family")->capture_default_str();
     train->add_option("--first-seed", o->first_seed, "seed of the first scene")->capture_default_str();
     train->add_option("--views", o->views, "robot viewpoints per scene")->capture_default_str();

@@ -30,6 +30,6 @@ cameras:
   - {id: head, sensor: kinect2, mount: robot, position: [0.1, 0.0, 1.1], look_at: [2.0, 0.0, 0.1], rate_hz: 15}
 people:
   - {id: 1, name: ann, height_m: 1.62, start: [1.8, 1.8], heading_deg: 30, script: [{fall: back}, {lie: 400}]}
-  - {id: 2, name: ben, height_m: 1.80, start: [4.0, 6.6], heading_deg: 0, script: [{fall: front}, {lie: 400}]}
+  - {id: 2, name: ben, height_m: 1.80, start: [4.0, 6.6], heading_deg: -90, script: [{fall: front}, {lie: 400}]}
   - {id: 3, name: cid, height_m: 1.70, start: [8.0, 5.2], heading_deg: 0, script: [{fall: side}, {lie: 400}]}
   - {id: 4, name: dot, height_m: 1.55, start: [7.0, 3.2], heading_deg: 180, script: [{fall: curled}, {lie: 400}]}

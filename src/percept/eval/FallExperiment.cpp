@@ -83,6 +83,16 @@ FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, con
                               (!map || map->Check(f.T_map_floor * c.position) == fall::MapVerdict::kFree));
         }
         ScoreByLocation(f, acc, pos, score, config.match_m, s.single_view);
+        for (const auto& person : f.lying) {
+            auto near = [&](const Eigen::Vector3d& p) { return (p - person.position).head<2>().norm() <= config.match_m; };
+            bool hit = false, rejected = false;
+            for (const auto& c : r.candidates)
+                if (near(c.position)) (c.accepted ? hit : rejected) = true;
+            if (hit) continue;
+            if (rejected) ++s.miss_rejected;
+            else if (std::any_of(r.dropped_positions.begin(), r.dropped_positions.end(), near)) ++s.miss_dense;
+            else ++s.miss_no_cluster;
+        }
         ScoreByLocation(f, acc_map, pos, score, config.match_m, s.single_view_map);
         if (models.baseline) {
             acc.clear(), pos.clear(), score.clear();

@@ -12,6 +12,9 @@ namespace percept::eval {
 struct FallStageScores {
     BinaryCounts classifier1, classifier2, single_view, single_view_map, baseline;
     std::size_t frames = 0, lying_seen = 0;
+    /// Why single-view misses happened: no cluster of positive patches near the person, the
+    /// nearest one dropped as dense in negatives, or rejected by classifier 2.
+    std::size_t miss_no_cluster = 0, miss_dense = 0, miss_rejected = 0;
 };
 
 /// Classifier 1 on labelled patches; classifier 2 on labelled clusters; single view: per frame

@@ -409,6 +409,7 @@ void FallDetector::Classify(FallResult& r) const {
     const FallDetectorConfig& c = config_;
     r.candidates.clear();
     r.dropped_dense_negative = 0;
+    r.dropped_positions.clear();
     auto t0 = Clock::now();
     std::vector<int> positive;
     std::vector<float> rows, scores(r.patches.size(), -std::numeric_limits<float>::infinity());
@@ -463,6 +464,7 @@ void FallDetector::Classify(FallResult& r) const {
         const double fraction = double(g.size()) / double(g.size() + cand.negatives_inside);
         if (fraction < c.min_positive_fraction) {
             ++r.dropped_dense_negative;
+            r.dropped_positions.emplace_back(cand.obb.center.x(), cand.obb.center.y(), 0.0);
             continue;
         }
         cand.features = ComputeClusterFeatures(cand.obb, static_cast<int>(g.size()), fraction, patch_scores);

@@ -107,8 +107,9 @@ struct FallResult {
     std::vector<Eigen::Vector3f> points;  ///< patch points, floor frame, grouped by patch
     std::vector<int> pixels;              ///< their pixel indices (with keep_pixels)
     std::vector<FallCandidate> candidates;
-    /// Candidates dropped as dense in negatives (not classified).
+    /// Candidates dropped as dense in negatives (not classified), and where they were (floor frame).
     std::size_t dropped_dense_negative = 0;
+    std::vector<Eigen::Vector3d> dropped_positions;
     std::size_t valid_points = 0, floor_points = 0, roi_points = 0, outliers = 0;
     /// The floor planes found (z = a x + b y + c in the floor frame) near and far; false when
     /// that half borrowed the other's.

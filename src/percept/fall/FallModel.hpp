@@ -71,6 +71,7 @@ public:
     /// Signed score: > 0 means person. For SVMs the distance to the separating hyperplane in
     /// the standardized feature space; for the forest the vote margin in [-1, 1]. `features`
     /// must have FeatureCount(kind()) values; non-finite features give -inf (not a person).
+    /// Score reuses a buffer of the model: one thread at a time; ScoreBatch is thread-safe.
     float Score(std::span<const float> features) const;
     /// Scores of `rows` samples stored row-major (FeatureCount(kind()) floats each) in one call
     /// (much cheaper per sample than Score). Non-finite rows score -inf.

@@ -29,11 +29,19 @@ std::string PieceYaml(const Piece& p) {
 
 }  // namespace
 
-std::string ToString(SceneFamily f) { return f == SceneFamily::kOpen ? "open" : "cluttered"; }
+std::string ToString(SceneFamily f) {
+    switch (f) {
+        case SceneFamily::kOpen: return "open";
+        case SceneFamily::kCluttered: return "cluttered";
+        case SceneFamily::kNegatives: return "negatives";
+    }
+    return "?";
+}
 
 bool ParseSceneFamily(const std::string& s, SceneFamily& out) {
     if (s == "open") out = SceneFamily::kOpen;
     else if (s == "cluttered") out = SceneFamily::kCluttered;
+    else if (s == "negatives") out = SceneFamily::kNegatives;
     else return false;
     return true;
 }
@@ -47,15 +55,17 @@ bool Clear(const sim::Scene& scene, const Vector2d& xy, double clearance) {
 }
 
 sim::Scenario LyingSceneAttempt(SceneFamily family, std::uint64_t seed, int views, std::uint64_t attempt) {
-    sim::Rng rng(sim::SubSeed(seed, family == SceneFamily::kOpen ? 11 : 23, attempt));
-    const bool open = family == SceneFamily::kOpen;
-    const double sx = open ? rng.Uniform(7, 11) : rng.Uniform(4.5, 7);
-    const double sy = open ? rng.Uniform(6, 9) : rng.Uniform(4, 6);
+    const int fam = static_cast<int>(family);
+    sim::Rng rng(sim::SubSeed(seed, 11 + 12 * static_cast<std::uint64_t>(fam), attempt));
+    const bool open = family == SceneFamily::kOpen, empty = family == SceneFamily::kNegatives;
+    const double sx = open ? rng.Uniform(7, 11) : empty ? rng.Uniform(4, 9) : rng.Uniform(4.5, 7);
+    const double sy = open ? rng.Uniform(6, 9) : empty ? rng.Uniform(4, 8) : rng.Uniform(4, 6);
     const std::string head = fmt::format("scenario: {}-{}\nseed: {}\nduration_s: 10\nlights: {}\nroom: {{size: [{:.3f}, {:.3f}], height: 2.7}}\n",
                                          ToString(family), seed, seed, rng.Chance(0.5) ? "true" : "false", sx, sy);
     // Furniture along the walls and in the room, then small objects.
     std::vector<Piece> pieces;
-    const int big = open ? 3 + static_cast<int>(rng.Uniform(0, 4)) : 4 + static_cast<int>(rng.Uniform(0, 3));
+    const int big = open ? 3 + static_cast<int>(rng.Uniform(0, 4))
+                         : empty ? 5 + static_cast<int>(rng.Uniform(0, 6)) : 4 + static_cast<int>(rng.Uniform(0, 3));
     const char* kinds[] = {"table", "chair", "cabinet", "sofa", "box", "table", "chair"};
     for (int i = 0; i < big; ++i) {
         Piece p;
@@ -70,7 +80,8 @@ sim::Scenario LyingSceneAttempt(SceneFamily family, std::uint64_t seed, int view
         pieces.push_back(p);
     }
     // Small things on the floor: bags, pets, clothes, a rolled carpet (hard negatives).
-    const int small = open ? 2 + static_cast<int>(rng.Uniform(0, 4)) : 6 + static_cast<int>(rng.Uniform(0, 8));
+    const int small = open ? 2 + static_cast<int>(rng.Uniform(0, 4))
+                           : empty ? 10 + static_cast<int>(rng.Uniform(0, 16)) : 6 + static_cast<int>(rng.Uniform(0, 8));
     for (int i = 0; i < small; ++i) {
         Piece p;
         const double k = rng.Uniform();
@@ -105,7 +116,7 @@ sim::Scenario LyingSceneAttempt(SceneFamily family, std::uint64_t seed, int view
     const char* poses[] = {"back", "front", "side", "curled", "spread"};
     std::string people = "people:\n";
     std::vector<Vector2d> placed;
-    const int lying = 1 + static_cast<int>(rng.Uniform(0, open ? 3 : 2));
+    const int lying = empty ? 0 : 1 + static_cast<int>(rng.Uniform(0, open ? 3 : 2));
     int id = 1;
     for (int tries = 0; tries < 300 && id <= lying; ++tries) {
         const Vector2d xy(rng.Uniform(0.9, sx - 0.9), rng.Uniform(0.9, sy - 0.9));
@@ -121,7 +132,7 @@ sim::Scenario LyingSceneAttempt(SceneFamily family, std::uint64_t seed, int view
                               id, rng.Uniform(1.5, 1.9), xy.x(), xy.y(), heading * 180 / M_PI, pose);
         ++id;
     }
-    if (rng.Chance(0.4)) {
+    if (!empty && rng.Chance(0.4)) {
         for (int tries = 0; tries < 100; ++tries) {
             const Vector2d xy(rng.Uniform(0.8, sx - 0.8), rng.Uniform(0.8, sy - 0.8));
             bool far = Clear(room.scene, xy, 0.4);
@@ -150,6 +161,7 @@ sim::Scenario LyingSceneAttempt(SceneFamily family, std::uint64_t seed, int view
                             v, pos.x(), pos.y(), look.x(), look.y());
         ++v;
     }
+    if (people == "people:\n") people.clear();  // nobody in the room
     return sim::ParseScenario(head + kept + cams + people, fmt::format("lying-scene {}-{}", ToString(family), seed));
 }
 

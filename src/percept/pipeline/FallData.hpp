@@ -16,8 +16,10 @@ namespace percept::pipeline {
 
 /// kOpen: large rooms (7-11 x 6-9 m) with a few pieces of furniture and little clutter
 /// (the seed's Lab A); kCluttered: small furnished rooms (4.5-7 x 4-6 m) with a sofa, glass, and
-/// many small objects: bags, pet-sized blobs, clothes on the floor, a rolled carpet (Lab B).
-enum class SceneFamily { kOpen, kCluttered };
+/// many small objects: bags, pet-sized blobs, clothes on the floor, a rolled carpet (Lab B);
+/// kNegatives: rooms of any size full of furniture and small objects and nobody in them, extra
+/// negatives for training (the seed adds NYU Depth v2 frames for this).
+enum class SceneFamily { kOpen, kCluttered, kNegatives };
 std::string ToString(SceneFamily f);
 bool ParseSceneFamily(const std::string& s, SceneFamily& out);
 
@@ -46,7 +48,9 @@ struct FallFrame {
 struct FallDataConfig {
     int views = 5;
     double render_time_s = 4.0;      ///< after the falls (1.2 s) have ended
-    std::size_t min_points = 80;     ///< a lying person with fewer segmented points is not "seen"
+    /// A lying person with fewer segmented points (every second pixel: a fully seen body 4 m away
+    /// gives ~1,000) is not "seen": neither a hit nor a miss.
+    std::size_t min_points = 150;
     fall::FallDetectorConfig detector;
 };
 

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <random>
 
@@ -23,14 +25,14 @@ bool Finite(const std::array<float, N>& f) {
     return std::all_of(f.begin(), f.end(), [](float v) { return std::isfinite(v); });
 }
 
-fall::TrainingSet Subsample(const fall::TrainingSet& all, std::size_t per_class, std::uint32_t seed) {
+fall::TrainingSet Subsample(const fall::TrainingSet& all, std::size_t max_pos, double neg_ratio, std::uint32_t seed) {
     std::vector<std::size_t> pos, neg;
     for (std::size_t i = 0; i < all.size(); ++i) (all.y[i] ? pos : neg).push_back(i);
     std::mt19937 rng(seed);
     std::shuffle(pos.begin(), pos.end(), rng);
     std::shuffle(neg.begin(), neg.end(), rng);
-    pos.resize(std::min(pos.size(), per_class));
-    neg.resize(std::min(neg.size(), per_class));
+    pos.resize(std::min(pos.size(), max_pos));
+    neg.resize(std::min(neg.size(), static_cast<std::size_t>(neg_ratio * double(pos.size()))));
     fall::TrainingSet out;
     out.features = all.features;
     for (const auto* v : {&pos, &neg})
@@ -62,7 +64,8 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
                 patches.Add(f.segmented.patches[i].features, f.patch_label[i] == 1);
     st.patches_pos = patches.Positives();
     st.patches_neg = patches.size() - st.patches_pos;
-    const fall::TrainingSet patch_set = Subsample(patches, config.max_patches_per_class, config.seed);
+    const fall::TrainingSet patch_set =
+        Subsample(patches, config.max_positive_patches, config.negatives_per_positive, config.seed);
     if (progress)
         progress(fmt::format("classifier 1: {} positive, {} negative patches ({} used){}", st.patches_pos,
                              st.patches_neg, patch_set.size(),
@@ -71,15 +74,51 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
     models.patch = std::make_shared<fall::FallModel>(fall::FallModel::TrainSvm(fall::ModelKind::kPatch, patch_set, config.patch_svm));
     if (progress) progress(fmt::format("classifier 1: C = {}, gamma = {}", models.patch->c(), models.patch->gamma()));
 
-    // Classifier 2 learns from the clusters classifier 1 makes.
-    fall::FallDetector detector(fall::FallDetectorConfig{}, models.patch, nullptr);
+    // Classifier 2 learns from the clusters classifier 1 makes, on frames that classifier 1 has
+    // not seen (two folds by scene, each classified by a classifier 1 trained on the other fold
+    // with the C and gamma chosen above): on its own training frames classifier 1 is cleaner
+    // than on new rooms, and classifier 2 would learn clusters it never meets.
+    std::vector<int> fold(frames.size());
+    std::map<std::string, int> scene_order;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const std::string scene = frames[i].scene.substr(0, frames[i].scene.find('/'));
+        const int ordinal = scene_order.emplace(scene, static_cast<int>(scene_order.size())).first->second;
+        fold[i] = ordinal % 2;
+    }
+    std::array<std::shared_ptr<fall::FallModel>, 2> fold_model;
+    for (int k = 0; k < 2; ++k) {
+        fall::TrainingSet part;
+        part.features = fall::kPatchFeatureCount;
+        for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+            if (fold[fi] == k) continue;
+            const FallFrame& f = frames[fi];
+            for (std::size_t i = 0; i < f.segmented.patches.size(); ++i)
+                if (f.patch_label[i] >= 0 && Finite(f.segmented.patches[i].features))
+                    part.Add(f.segmented.patches[i].features, f.patch_label[i] == 1);
+        }
+        fall::SvmParams fixed = config.patch_svm;
+        fixed.grid_search = false;
+        fixed.c = models.patch->c();
+        fixed.gamma = models.patch->gamma();
+        const std::size_t pos = part.Positives();
+        fold_model[k] = pos > 0 && pos < part.size()
+                            ? std::make_shared<fall::FallModel>(fall::FallModel::TrainSvm(
+                                  fall::ModelKind::kPatch,
+                                  Subsample(part, config.max_positive_patches, config.negatives_per_positive, config.seed + 1 + k),
+                                  fixed))
+                            : models.patch;  // one fold holds a class alone: fall back to the full model
+    }
+
+    const std::array<fall::FallDetector, 2> detectors{fall::FallDetector({}, fold_model[0], nullptr),
+                                                      fall::FallDetector({}, fold_model[1], nullptr)};
     fall::TrainingSet clusters, boxes;
     std::size_t predicted_pos = 0, dropped = 0;
     clusters.features = fall::kClusterFeatureCount;
     boxes.features = fall::kBaselineFeatureCount;
-    for (const FallFrame& f : frames) {
+    for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+        const FallFrame& f = frames[fi];
         fall::FallResult r = f.segmented;
-        detector.Classify(r);
+        detectors[static_cast<std::size_t>(fold[fi])].Classify(r);
         for (const auto& p : r.patches) predicted_pos += p.positive;
         dropped += r.dropped_dense_negative;
         for (const auto& c : r.candidates) {

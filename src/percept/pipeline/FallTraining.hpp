@@ -18,9 +18,12 @@ struct FallTrainingConfig {
     fall::SvmParams patch_svm{};  ///< C = 62.5, gamma = 0.51 without grid search
     fall::SvmParams cluster_svm{.c = 312.5, .gamma = 2.25e-3};
     fall::ForestParams forest{};
-    /// At most this many patches of each class train classifier 1 (a random subset: the grid
-    /// search trains 300 SVMs).
-    std::size_t max_patches_per_class = 2500;
+    /// Classifier 1 trains on a random subset (the grid search trains 300 SVMs): at most
+    /// max_positive_patches positives and negatives_per_positive times as many negatives.
+    /// Frames hold ~9 negative patches per positive; a balanced subset made a classifier that
+    /// called too many furniture patches persons in the cluttered rooms.
+    std::size_t max_positive_patches = 2000;
+    double negatives_per_positive = 2.0;
     double match_m = 1.0;  ///< a cluster within this of a lying person is a person (Sec. 6.3)
     fall::BaselineConfig baseline{};
     std::uint32_t seed = 1;
