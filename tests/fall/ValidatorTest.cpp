@@ -28,6 +28,19 @@ TEST(MultiViewValidator, ConfirmsAFrequentClusterOnceAndAbsorbsLaterDetections) 
     EXPECT_EQ(v.confirmed().size(), 1u);
 }
 
+TEST(MultiViewValidator, TwoClustersOfOnePersonAreReportedOnce) {
+    MultiViewValidator v;
+    // The legs seen from one side, the whole body from another: members 1.05 m apart, so
+    // Eq. 6.2 makes two clusters; their means (3.3 and 4.15) are 0.85 m apart.
+    for (int i = 0; i < 6; ++i) v.Add(At(3.0 + 0.6 * (i % 2), 6.0, 1 + 0.2 * i));
+    for (int i = 0; i < 6; ++i) v.Add(At(4.05 + 0.2 * (i % 2), 6.0, 1.1 + 0.2 * i));
+    EXPECT_EQ(v.open_clusters(), 2u);
+    EXPECT_EQ(v.Validate(10 * kS).size(), 1u);
+    EXPECT_EQ(v.confirmed().size(), 1u);
+    EXPECT_EQ(v.absorbed(), 6u);
+    EXPECT_EQ(v.open_clusters(), 0u);
+}
+
 TEST(MultiViewValidator, RareOrFewDetectionsAreNotConfirmed) {
     MultiViewValidator v;
     for (int i = 0; i < 6; ++i) v.Add(At(1, 1, 5.0 * i));  // 6 detections over 25 s: 0.24 Hz

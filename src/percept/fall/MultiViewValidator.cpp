@@ -63,8 +63,19 @@ std::vector<ConfirmedFall> MultiViewValidator::Validate(Stamp now_ns) {
         const double span = ToSeconds(tM - tm);
         const double rate = span > 0 ? double(c.size()) / span : double(c.size());
         if (static_cast<int>(c.size()) >= config_.min_detections && rate >= config_.min_rate_hz) {
+            const Eigen::Vector3d location = sum / double(c.size());
+            // Another cluster of the same person (Eq. 6.2 keeps clusters tight, and views of one
+            // body differ by more than th) that is confirmed already: absorbed, not reported again.
+            const double th2 = config_.cluster_m * config_.cluster_m;
+            if (std::any_of(confirmed_.begin(), confirmed_.end(), [&](const ConfirmedFall& k) {
+                    return (k.location - location).head<2>().squaredNorm() < th2;
+                })) {
+                absorbed_ += c.size();
+                clusters_.erase(clusters_.begin() + static_cast<std::ptrdiff_t>(ci));
+                continue;
+            }
             ConfirmedFall f;
-            f.location = sum / double(c.size());
+            f.location = location;
             f.confirmed_ns = now_ns;
             f.first_ns = tm, f.last_ns = tM;
             f.detections = static_cast<int>(c.size());

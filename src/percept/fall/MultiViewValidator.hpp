@@ -4,7 +4,9 @@
 /// within cluster_m of every other); every period_s a validation drops detections older than
 /// max_age_s, and confirms a cluster as a fallen person when it holds at least min_detections
 /// at a rate of at least min_rate_hz. A confirmed location is reported once: later detections
-/// within cluster_m of it are absorbed.
+/// within cluster_m of it are absorbed, and so is a second cluster that would be confirmed
+/// within cluster_m of it (views of one body can differ by more than cluster_m, so Eq. 6.2 can
+/// hold one person in two clusters).
 ///
 /// MultiViewValidator is the algorithm on explicit times (deterministic: recordings, tests);
 /// ValidatorThread runs it concurrently on the wall clock, as on the robot.
