@@ -171,6 +171,10 @@ std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c)
             s += "\n";
         }
     }
+    s += "\n## Other results\n\n- People detection and the people tracker: [results-people.md](results-people.md) "
+         "(`percept eval --people --duration 0 --out docs/results-people.md`).\n- Fallen-person detection from a "
+         "patrolling robot, per stage and over whole patrols: [results-fall.md](results-fall.md) (`percept fall eval "
+         "--out docs/results-fall.md`).\n";
     return s;
 }
 
