@@ -22,10 +22,13 @@ TEST(MultiViewValidator, ConfirmsAFrequentClusterOnceAndAbsorbsLaterDetections) 
     EXPECT_NEAR(found[0].location.x(), 2.05, 0.03);
     EXPECT_EQ(found[0].detections, 8);
     EXPECT_GE(found[0].rate_hz, 1.0);
-    for (int i = 0; i < 10; ++i) v.Add(At(2.2, 3.1, 12 + 0.2 * i));
+    for (int i = 0; i < 10; ++i) v.Add(At(2.2 + 1.2 * (i % 2), 3.1, 12 + 0.2 * i));  // legs, head
     EXPECT_TRUE(v.Validate(20 * kS).empty());
     EXPECT_EQ(v.absorbed(), 10u);
-    EXPECT_EQ(v.confirmed().size(), 1u);
+    // Somebody else 2 m away is reported.
+    for (int i = 0; i < 6; ++i) v.Add(At(4.1, 3.0, 21 + 0.2 * i));
+    EXPECT_EQ(v.Validate(30 * kS).size(), 1u);
+    EXPECT_EQ(v.confirmed().size(), 2u);
 }
 
 TEST(MultiViewValidator, TwoClustersOfOnePersonAreReportedOnce) {

@@ -9,9 +9,9 @@ namespace percept::fall {
 
 MultiViewValidator::MultiViewValidator(ValidatorConfig config) : config_(config) {
     PERCEPT_ENSURE(config_.cluster_m > 0 && config_.max_age_s > 0 && config_.min_rate_hz > 0 &&
-                       config_.min_detections >= 1 && config_.period_s > 0,
-                   "multi-view validator: cluster_m, max_age_s, min_rate_hz, period_s must be > 0 and "
-                   "min_detections >= 1");
+                       config_.min_detections >= 1 && config_.period_s > 0 && config_.same_person_m >= 0,
+                   "multi-view validator: cluster_m, max_age_s, min_rate_hz, period_s must be > 0, "
+                   "same_person_m >= 0 and min_detections >= 1");
 }
 
 void MultiViewValidator::Add(const FallDetection& d) {
@@ -20,9 +20,10 @@ void MultiViewValidator::Add(const FallDetection& d) {
         return;
     }
     const double th2 = config_.cluster_m * config_.cluster_m;
+    const double same2 = config_.same_person_m * config_.same_person_m;
     auto near = [&](const Eigen::Vector3d& a) { return (a - d.location).head<2>().squaredNorm() < th2; };
     for (const ConfirmedFall& f : confirmed_)
-        if (near(f.location)) {
+        if ((f.location - d.location).head<2>().squaredNorm() < same2) {
             ++absorbed_;
             return;
         }
@@ -66,9 +67,9 @@ std::vector<ConfirmedFall> MultiViewValidator::Validate(Stamp now_ns) {
             const Eigen::Vector3d location = sum / double(c.size());
             // Another cluster of the same person (Eq. 6.2 keeps clusters tight, and views of one
             // body differ by more than th) that is confirmed already: absorbed, not reported again.
-            const double th2 = config_.cluster_m * config_.cluster_m;
+            const double same2 = config_.same_person_m * config_.same_person_m;
             if (std::any_of(confirmed_.begin(), confirmed_.end(), [&](const ConfirmedFall& k) {
-                    return (k.location - location).head<2>().squaredNorm() < th2;
+                    return (k.location - location).head<2>().squaredNorm() < same2;
                 })) {
                 absorbed_ += c.size();
                 clusters_.erase(clusters_.begin() + static_cast<std::ptrdiff_t>(ci));

@@ -4,9 +4,9 @@
 /// within cluster_m of every other); every period_s a validation drops detections older than
 /// max_age_s, and confirms a cluster as a fallen person when it holds at least min_detections
 /// at a rate of at least min_rate_hz. A confirmed location is reported once: later detections
-/// within cluster_m of it are absorbed, and so is a second cluster that would be confirmed
-/// within cluster_m of it (views of one body can differ by more than cluster_m, so Eq. 6.2 can
-/// hold one person in two clusters).
+/// within same_person_m of it are absorbed, and so is a second cluster that would be confirmed
+/// there (views of one body differ by more than cluster_m, so Eq. 6.2 can hold one person in
+/// two clusters).
 ///
 /// MultiViewValidator is the algorithm on explicit times (deterministic: recordings, tests);
 /// ValidatorThread runs it concurrently on the wall clock, as on the robot.
@@ -29,6 +29,10 @@ struct ValidatorConfig {
     double min_rate_hz = 1.0;   ///< f^ (Table 6.3)
     int min_detections = 5;     ///< n^ (Table 6.3)
     double period_s = 10;       ///< the concurrent thread's period (Sec. 6.2.3)
+    /// Detections and clusters within this of a reported fall are the same person and are not
+    /// reported again: a lying body is up to ~1.8 m long, and detections of its legs and of its
+    /// upper body (other views) fall more than cluster_m apart.
+    double same_person_m = 1.5;
 };
 
 struct FallDetection {
