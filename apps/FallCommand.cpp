@@ -34,7 +34,7 @@ struct Options {
     int patrols = 1, frame_step = 2, scenes = 60, test_scenes = 30, views = 5;
     unsigned long long first_seed = 1, test_seed = 1001;
     double duration_s = 0;
-    bool no_map = false, no_grid_search = false, skip_patrols = false;
+    bool no_map = false, no_grid_search = false, skip_patrols = false, odometry = false;
     std::vector<std::string> families = {"open", "cluttered", "negatives"};
 };
 
@@ -142,6 +142,7 @@ int Patrol(const Options& o) {
         pc.frame_step = o.frame_step;
         pc.duration_s = o.duration_s;
         pc.use_map = !o.no_map;
+        pc.localized = !o.odometry;
         for (int k = 0; k < o.patrols; ++k) {
             const auto r = eval::RunFallPatrol(eval::PatrolVariant(base, k), models, pc,
                                                [](const std::string& s) { std::cout << s << '\r' << std::flush; });
@@ -285,7 +286,8 @@ int Eval(const Options& o) {
         const pipeline::FallModels shipped = LoadModels(o.models);
         md += fmt::format("## Patrols of `{}` with the shipped models (single view + map + multi-view)\n\n", o.scenario);
         md += "Every second frame of the robot's camera (7.5 Hz); map verification on the scene's map through the "
-              "robot's odometry pose (1 % drift); validation every 10 s of simulated time. Patrol k uses seed + k and "
+              "robot's localized pose (exact in the simulator; `--odometry` uses its 1 % drift instead); "
+              "validation every 10 s of simulated time. Patrol k uses seed + k and "
               "starts at waypoint 3k.\n\n| patrol | frames | detections | rejected by map | lying | reported once | "
               "more than once | false positives | detector ms/frame |\n|---|---|---|---|---|---|---|---|---|\n";
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
@@ -329,6 +331,8 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--frame-step", o->frame_step, "process every n-th frame")->capture_default_str()->check(CLI::Range(1, 100));
     cmd->add_option("--models", o->models, "folder with the three model files (default: the shipped ones)");
     cmd->add_flag("--no-map", o->no_map, "skip map verification");
+    cmd->add_flag("--odometry", o->odometry,
+                  "project detections with the robot's drifting odometry instead of its localized pose");
     cmd->add_option("--out", o->out, "JSON report to write");
     cmd->callback([&run, o, cmd] {
         if (cmd->get_subcommands().empty()) run = [o] { return Patrol(*o); };

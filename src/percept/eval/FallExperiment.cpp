@@ -170,7 +170,7 @@ PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& m
         m.patch_features_ms += r.times.patch_features_ms, m.classify_patches_ms += r.times.classify_patches_ms;
         m.cluster_features_ms += r.times.cluster_features_ms, m.classify_clusters_ms += r.times.classify_clusters_ms;
         detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        const Isometry3d T_map_base = sim.RobotPose(cap->t_s, true);
+        const Isometry3d T_map_base = config.localized ? T_world_base : sim.RobotPose(cap->t_s, true);
         for (const auto& c : r.candidates) {
             if (!c.accepted) continue;
             ++res.detections;

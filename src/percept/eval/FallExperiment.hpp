@@ -47,6 +47,10 @@ struct PatrolConfig {
     fall::ValidatorConfig validator;
     fall::MapVerifierConfig map;
     bool use_map = true;
+    /// The robot's pose in the map: true: localized against the map (exact in the simulator, as
+    /// a robot running map-based localization with a few cm of error); false: its odometry,
+    /// whose drift (1 % of the distance on home-patrol) grows without bound over a patrol.
+    bool localized = true;
 };
 
 /// Patrol k (from 0) of a robot scenario: seed + k (sensor noise, timing) and the patrol started
