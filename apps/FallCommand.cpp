@@ -242,7 +242,7 @@ int Eval(const Options& o) {
         const auto models = pipeline::TrainFallModels(train, cfg, &st, [](const std::string& s) { std::cout << s << '\n'; });
         const auto test = Frames({test_f}, o.test_seed, o.test_scenes, o.views, true);
         // The test rooms' own maps.
-        eval::FallStageScores s = eval::EvaluateFall(test, models, {}, nullptr, cfg);
+        eval::FallStageScores s = eval::EvaluateFall(test, models, cfg.detector, nullptr, cfg);
         // Map verification needs each frame's room map: evaluate per scene.
         eval::FallStageScores with_map;
         for (int k = 0; k < o.test_scenes; ++k) {
@@ -251,7 +251,7 @@ int Eval(const Options& o) {
             for (const auto& f : test)
                 if (f.scene.rfind(prefix, 0) == 0) scene.push_back(f);
             const fall::MapVerifier map(pipeline::LyingScene(test_f, o.test_seed + k, o.views).scene.Map());
-            const auto sm = eval::EvaluateFall(scene, models, {}, &map, cfg);
+            const auto sm = eval::EvaluateFall(scene, models, cfg.detector, &map, cfg);
             with_map.single_view_map.tp += sm.single_view_map.tp, with_map.single_view_map.fp += sm.single_view_map.fp;
             with_map.single_view_map.tn += sm.single_view_map.tn, with_map.single_view_map.fn += sm.single_view_map.fn;
         }

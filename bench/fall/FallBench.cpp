@@ -58,22 +58,18 @@ void BM_FallDetector(benchmark::State& state, bool pcl, double t, int stride = 2
     for (auto _ : state) {
         const fall::FallResult r = det.Detect(in.cloud, in.T_base_cam);
         benchmark::DoNotOptimize(r.candidates.data());
-        const auto& x = r.times;
-        sum.preprocess_ms += x.preprocess_ms, sum.floor_ms += x.floor_ms, sum.outliers_ms += x.outliers_ms;
-        sum.supervoxels_ms += x.supervoxels_ms, sum.patch_features_ms += x.patch_features_ms;
-        sum.classify_patches_ms += x.classify_patches_ms, sum.cluster_features_ms += x.cluster_features_ms;
-        sum.classify_clusters_ms += x.classify_clusters_ms;
+        sum += r.times;
         ++n, roi = r.roi_points, patches = r.patches.size(), dets = r.Detections(), outliers = r.outliers;
     }
-    const double k = n ? 1.0 / double(n) : 0;
-    state.counters["pre_ms"] = sum.preprocess_ms * k;
-    state.counters["floor_ms"] = sum.floor_ms * k;
-    state.counters["sor_ms"] = sum.outliers_ms * k;
-    state.counters["supervox_ms"] = sum.supervoxels_ms * k;
-    state.counters["feat_ms"] = sum.patch_features_ms * k;
-    state.counters["svm1_ms"] = sum.classify_patches_ms * k;
-    state.counters["clust_ms"] = sum.cluster_features_ms * k;
-    state.counters["svm2_ms"] = sum.classify_clusters_ms * k;
+    sum *= n ? 1.0 / double(n) : 0;
+    state.counters["pre_ms"] = sum.preprocess_ms;
+    state.counters["floor_ms"] = sum.floor_ms;
+    state.counters["sor_ms"] = sum.outliers_ms;
+    state.counters["supervox_ms"] = sum.supervoxels_ms;
+    state.counters["feat_ms"] = sum.patch_features_ms;
+    state.counters["svm1_ms"] = sum.classify_patches_ms;
+    state.counters["clust_ms"] = sum.cluster_features_ms;
+    state.counters["svm2_ms"] = sum.classify_clusters_ms;
     state.counters["roi_points"] = static_cast<double>(roi);
     state.counters["patches"] = static_cast<double>(patches);
     state.counters["outliers"] = static_cast<double>(outliers);

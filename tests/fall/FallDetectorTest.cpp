@@ -171,3 +171,55 @@ TEST(FallDetector, RealLyingPeopleAreFallenAndTheSameBodyStandingIsNot) {
 
 }  // namespace
 }  // namespace percept::fall
+
+namespace percept::fall {
+namespace {
+
+// A patch of 20 points in a 10 cm square around (x, y), 0.2 m above the floor.
+void AddPatch(FallResult& r, float x, float y) {
+    Patch p;
+    p.begin = r.points.size();
+    for (int i = 0; i < 20; ++i)
+        r.points.emplace_back(x + 0.05f * static_cast<float>(i % 5 - 2) / 2, y + 0.05f * static_cast<float>(i / 5 - 2) / 2, 0.2f);
+    p.end = r.points.size();
+    p.centroid = Eigen::Vector3f(x, y, 0.2f);
+    r.patches.push_back(p);
+}
+
+TEST(FallDetector, ClustersLongerThanAPersonAreSplitAtTheGap) {
+    // A lying person: patches every 0.15 m along x from 0 to 1.8 m. Clutter: a chain of patches
+    // starting 0.9 m past the feet (within the 1 m linkage) and running 1.2 m on.
+    FallResult r;
+    std::vector<int> all;
+    for (int i = 0; i <= 12; ++i) AddPatch(r, 0.15f * static_cast<float>(i), 0.f);
+    const int person = static_cast<int>(r.patches.size());
+    for (int i = 0; i <= 6; ++i) AddPatch(r, 2.7f + 0.2f * static_cast<float>(i), 0.f);
+    for (int i = 0; i < static_cast<int>(r.patches.size()); ++i) all.push_back(i);
+
+    FallDetectorConfig off;
+    off.max_cluster_length_m = 0;
+    ASSERT_EQ(GroupPatches(r, all, off).size(), 1u);  // the seed's 1 m single linkage: one 3.9 m cluster
+
+    const auto groups = GroupPatches(r, all, FallDetectorConfig{});
+    ASSERT_EQ(groups.size(), 2u);
+    for (const auto& g : groups) {
+        const bool is_person = g.front() < person;
+        EXPECT_EQ(g.size(), is_person ? 13u : 7u);
+        for (int pi : g) EXPECT_EQ(pi < person, is_person);
+    }
+
+    // A person alone (1.8 m + the patch) is never split, even with a tight bound on length
+    // that stops at min_split_tolerance_m.
+    std::vector<int> only(all.begin(), all.begin() + person);
+    EXPECT_EQ(GroupPatches(r, only, FallDetectorConfig{}).size(), 1u);
+    FallDetectorConfig tight;
+    tight.max_cluster_length_m = 1.0;
+    tight.min_split_tolerance_m = 0.2;  // 1.0 -> 0.5 -> 0.25 m: patches 0.15 m apart stay linked
+    EXPECT_EQ(GroupPatches(r, only, tight).size(), 1u);
+
+    EXPECT_TRUE(GroupPatches(r, {}, FallDetectorConfig{}).empty());
+    EXPECT_THROW(GroupPatches(r, {static_cast<int>(r.patches.size())}, FallDetectorConfig{}), percept::Error);
+}
+
+}  // namespace
+}  // namespace percept::fall

@@ -165,10 +165,7 @@ PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& m
         const auto t0 = std::chrono::steady_clock::now();
         const fall::FallResult r = detector.Detect(cloud, T_base_cam);
         auto& m = res.mean_times;
-        m.preprocess_ms += r.times.preprocess_ms, m.floor_ms += r.times.floor_ms, m.outliers_ms += r.times.outliers_ms;
-        m.supervoxels_ms += r.times.supervoxels_ms;
-        m.patch_features_ms += r.times.patch_features_ms, m.classify_patches_ms += r.times.classify_patches_ms;
-        m.cluster_features_ms += r.times.cluster_features_ms, m.classify_clusters_ms += r.times.classify_clusters_ms;
+        m += r.times;
         detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const Isometry3d T_map_base = config.localized ? T_world_base : sim.RobotPose(cap->t_s, true);
         for (const auto& c : r.candidates) {
@@ -188,13 +185,7 @@ PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& m
     validator.Validate(std::max(last, next_validation));
     res.reports = validator.confirmed();
     res.mean_detect_ms = res.frames ? detect_ms / double(res.frames) : 0;
-    if (res.frames) {
-        const double n = double(res.frames);
-        auto& m = res.mean_times;
-        for (double* v : {&m.preprocess_ms, &m.floor_ms, &m.outliers_ms, &m.supervoxels_ms, &m.patch_features_ms, &m.classify_patches_ms,
-                          &m.cluster_features_ms, &m.classify_clusters_ms})
-            *v /= n;
-    }
+    if (res.frames) res.mean_times *= 1.0 / double(res.frames);
     // Score against the people lying at the end.
     const GroundTruthFrame truth = sim.TruthAt(sim.scenario().duration_s);
     std::vector<Eigen::Vector3d> lying;

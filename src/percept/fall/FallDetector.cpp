@@ -146,32 +146,50 @@ struct FallDetector::Impl {
         gpts.assign(static_cast<std::size_t>(gw) * gh, Eigen::Vector3f(nan, nan, nan));
         for (int i : roi) gpts[static_cast<std::size_t>(pix_grid_v[i]) * gw + pix_grid_u[i]] = pts[i];
         mean_dist.assign(roi.size(), std::numeric_limits<float>::infinity());
-        dist.resize(k);
+        // The window's squared distances, padded with +inf to a multiple of 8 lanes.
+        const int candidates = (2 * r + 1) * (2 * r + 1) - 1;
+        const std::size_t padded = static_cast<std::size_t>((candidates + 7) / 8 * 8);
+        dist.resize(padded);
         double sum = 0, sq = 0;
         std::size_t n = 0;
+        const float inf = std::numeric_limits<float>::infinity();
         for (std::size_t j = 0; j < roi.size(); ++j) {
             const int i = roi[j];
             const int gu = pix_grid_u[i], gv = pix_grid_v[i];
             const Eigen::Vector3f p = pts[i];
-            // The k smallest squared distances, kept sorted (k is small: insertion beats a select).
-            std::size_t cnt = 0, kept = 0;
-            float* best = dist.data();
+            std::fill(dist.begin(), dist.end(), inf);
+            std::size_t cnt = 0;
             const int u0 = std::max(0, gu - r), u1 = std::min(gw - 1, gu + r);
             for (int v = std::max(0, gv - r); v <= std::min(gh - 1, gv + r); ++v) {
                 const Eigen::Vector3f* row = gpts.data() + static_cast<std::size_t>(v) * gw;
                 for (int u = u0; u <= u1; ++u) {
                     const float d2 = (row[u] - p).squaredNorm();
-                    if (!(d2 > 0)) continue;  // NaN (no point) and the point itself
-                    ++cnt;
-                    if (kept == k && d2 >= best[k - 1]) continue;
-                    std::size_t pos = kept < k ? kept++ : k - 1;
-                    while (pos > 0 && best[pos - 1] > d2) best[pos] = best[pos - 1], --pos;
-                    best[pos] = d2;
+                    if (d2 > 0) dist[cnt++] = d2;  // NaN (no point) and the point itself fail
                 }
             }
             if (cnt < 3) continue;  // isolated: infinite mean distance
+            // Mean distance to the k nearest: a candidate is among them when fewer than k others
+            // are nearer (ties broken by position). Counting ranks has no data-dependent branch
+            // and vectorizes; a sorted insertion mispredicts on every other candidate. Large
+            // windows (stride 1) select with nth_element instead.
             float m = 0;
-            for (std::size_t a = 0; a < kept; ++a) m += std::sqrt(best[a]);
+            const std::size_t kept = std::min(cnt, k);
+            if (cnt <= k) {
+                for (std::size_t a = 0; a < cnt; ++a) m += std::sqrt(dist[a]);
+            } else if (padded <= 48) {
+                const float* d = dist.data();
+                const int np = static_cast<int>(padded), kk = static_cast<int>(k);
+                for (int a = 0; a < static_cast<int>(cnt); ++a) {
+                    const float da = d[a];
+                    int rank = 0;
+                    for (int b = 0; b < np; ++b) rank += (d[b] < da) + ((d[b] == da) & (b < a));
+                    m += std::sqrt(da) * static_cast<float>(rank < kk);
+                }
+            } else {
+                std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(k - 1),
+                                 dist.begin() + static_cast<std::ptrdiff_t>(cnt));
+                for (std::size_t a = 0; a < k; ++a) m += std::sqrt(dist[a]);
+            }
             m /= static_cast<float>(kept);
             mean_dist[j] = m;
             sum += m, sq += double(m) * m, ++n;
@@ -405,6 +423,67 @@ void FallDetector::Oversegment(FallResult& r) {
     r.times.patch_features_ms = MsSince(t0);
 }
 
+namespace {
+
+// Single linkage of patches (indices into r.patches) on their centroids at `tol`. A group whose
+// box is longer than max_cluster_length_m (a person and the clutter next to them) is split again
+// at half the tolerance, down to min_split_tolerance_m.
+void Linkage(const FallResult& r, const std::vector<int>& members, double tol, std::vector<std::vector<int>>& out) {
+    const std::size_t n = members.size();
+    std::vector<int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        return a;
+    };
+    const float tol2 = static_cast<float>(tol * tol);
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b)
+            if ((r.patches[members[a]].centroid - r.patches[members[b]].centroid).squaredNorm() < tol2)
+                parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
+    std::vector<int> group_of(n, -1);
+    const std::size_t first = out.size();
+    for (std::size_t a = 0; a < n; ++a) {
+        const int root = find(static_cast<int>(a));
+        if (group_of[root] < 0) group_of[root] = static_cast<int>(out.size() - first), out.emplace_back();
+        out[first + group_of[root]].push_back(members[a]);
+    }
+}
+
+}  // namespace
+
+namespace {
+
+void SplitLinkage(const FallResult& r, const std::vector<int>& members, double tol, const FallDetectorConfig& c,
+                  std::vector<std::vector<int>>& out) {
+    std::vector<std::vector<int>> groups;
+    Linkage(r, members, tol, groups);
+    std::vector<Eigen::Vector3f> pts;
+    for (auto& g : groups) {
+        const double half = tol / 2;
+        if (c.max_cluster_length_m > 0 && g.size() > 1 && half >= c.min_split_tolerance_m) {
+            pts.clear();
+            for (int pi : g) pts.insert(pts.end(), r.points.begin() + r.patches[pi].begin, r.points.begin() + r.patches[pi].end);
+            if (FloorAlignedObb(pts).size.x() > c.max_cluster_length_m) {  // x: the long horizontal side
+                SplitLinkage(r, g, half, c, out);
+                continue;
+            }
+        }
+        out.push_back(std::move(g));
+    }
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> GroupPatches(const FallResult& r, const std::vector<int>& members,
+                                           const FallDetectorConfig& c) {
+    for (int m : members)
+        PERCEPT_ENSURE(m >= 0 && static_cast<std::size_t>(m) < r.patches.size(), "patch {} of {}", m, r.patches.size());
+    std::vector<std::vector<int>> out;
+    SplitLinkage(r, members, c.cluster_tolerance_m, c, out);
+    return out;
+}
+
 void FallDetector::Classify(FallResult& r) const {
     const FallDetectorConfig& c = config_;
     r.candidates.clear();
@@ -428,25 +507,7 @@ void FallDetector::Classify(FallResult& r) const {
 
     // Euclidean clustering of the positive patches (single linkage on their centroids).
     t0 = Clock::now();
-    const std::size_t n = positive.size();
-    std::vector<int> parent(n);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-    };
-    const float tol2 = static_cast<float>(c.cluster_tolerance_m * c.cluster_tolerance_m);
-    for (std::size_t a = 0; a < n; ++a)
-        for (std::size_t b = a + 1; b < n; ++b)
-            if ((r.patches[positive[a]].centroid - r.patches[positive[b]].centroid).squaredNorm() < tol2)
-                parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
-    std::vector<std::vector<int>> groups;
-    std::vector<int> group_of(n, -1);
-    for (std::size_t a = 0; a < n; ++a) {
-        const int root = find(static_cast<int>(a));
-        if (group_of[root] < 0) group_of[root] = static_cast<int>(groups.size()), groups.emplace_back();
-        groups[group_of[root]].push_back(positive[a]);
-    }
+    std::vector<std::vector<int>> groups = GroupPatches(r, positive, c);
     std::vector<Eigen::Vector3f> pts;
     std::vector<float> patch_scores;
     for (auto& g : groups) {

@@ -22,6 +22,7 @@
 #include <memory>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace percept::fall {
@@ -54,6 +55,13 @@ struct FallDetectorConfig {
     int min_patch_points = 10;  ///< smaller patches are not classified
     // Clusters of positive patches (Sec. 6.2.1).
     double cluster_tolerance_m = 1.0;
+    /// A cluster whose box is longer than this (0: never) is linked again at half the tolerance,
+    /// down to min_split_tolerance_m. No lying person is longer (1.9 m tall with the arms above
+    /// the head: ~2.4 m); such a cluster is a person and the clutter within 1 m of them, whose
+    /// box and centre are no longer the person's. (Not in the seed; tried 1.9 / 2.2 / 2.6 / 3.0
+    /// on the held-out splits: docs/results-fall.md.)
+    double max_cluster_length_m = 2.6;
+    double min_split_tolerance_m = 0.25;
     /// Clusters whose positive patches are fewer than this fraction of all the patches in their
     /// box are "dense in negatives" and dropped.
     double min_positive_fraction = 0.3;
@@ -98,6 +106,25 @@ struct FallStageTimes {
     double Total() const {
         return preprocess_ms + supervoxels_ms + patch_features_ms + classify_patches_ms + cluster_features_ms +
                classify_clusters_ms;
+    }
+    /// Sums and scales every stage (means over frames).
+    FallStageTimes& operator+=(const FallStageTimes& o) {
+        for (std::size_t i = 0; i < kStages; ++i) *Field(i) += *o.Field(i);
+        return *this;
+    }
+    FallStageTimes& operator*=(double k) {
+        for (std::size_t i = 0; i < kStages; ++i) *Field(i) *= k;
+        return *this;
+    }
+
+private:
+    static constexpr std::size_t kStages = 8;
+    double* Field(std::size_t i) { return const_cast<double*>(std::as_const(*this).Field(i)); }
+    const double* Field(std::size_t i) const {
+        const double* f[kStages] = {&preprocess_ms,       &floor_ms,           &outliers_ms,
+                                    &supervoxels_ms,      &patch_features_ms,  &classify_patches_ms,
+                                    &cluster_features_ms, &classify_clusters_ms};
+        return f[i];
     }
 };
 
@@ -148,5 +175,12 @@ private:
     std::shared_ptr<const FallModel> patch_model_, cluster_model_;
     std::unique_ptr<Impl> impl_;
 };
+
+/// Stage 5's grouping: single linkage of the patches `members` (indices into r.patches) on
+/// their centroids at cluster_tolerance_m; groups whose box is longer than
+/// max_cluster_length_m are linked again at half the tolerance (recursively, down to
+/// min_split_tolerance_m). Throws percept::Error for an index out of range.
+std::vector<std::vector<int>> GroupPatches(const FallResult& r, const std::vector<int>& members,
+                                           const FallDetectorConfig& config);
 
 }  // namespace percept::fall

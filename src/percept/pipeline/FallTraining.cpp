@@ -42,6 +42,21 @@ fall::TrainingSet Subsample(const fall::TrainingSet& all, std::size_t max_pos, d
     return out;
 }
 
+// The labelled patches of the frames `use` accepts.
+template <typename Use>
+fall::TrainingSet LabelledPatches(const std::vector<FallFrame>& frames, Use use) {
+    fall::TrainingSet set;
+    set.features = fall::kPatchFeatureCount;
+    for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+        if (!use(fi)) continue;
+        const FallFrame& f = frames[fi];
+        for (std::size_t i = 0; i < f.segmented.patches.size(); ++i)
+            if (f.patch_label[i] >= 0 && Finite(f.segmented.patches[i].features))
+                set.Add(f.segmented.patches[i].features, f.patch_label[i] == 1);
+    }
+    return set;
+}
+
 }  // namespace
 
 std::vector<std::size_t> CandidatePoints(const fall::FallResult& r, const fall::FallCandidate& c) {
@@ -56,12 +71,7 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
     PERCEPT_ENSURE(!frames.empty(), "fall training needs frames");
     FallTrainingStats st;
     st.frames = frames.size();
-    fall::TrainingSet patches;
-    patches.features = fall::kPatchFeatureCount;
-    for (const FallFrame& f : frames)
-        for (std::size_t i = 0; i < f.segmented.patches.size(); ++i)
-            if (f.patch_label[i] >= 0 && Finite(f.segmented.patches[i].features))
-                patches.Add(f.segmented.patches[i].features, f.patch_label[i] == 1);
+    const fall::TrainingSet patches = LabelledPatches(frames, [](std::size_t) { return true; });
     st.patches_pos = patches.Positives();
     st.patches_neg = patches.size() - st.patches_pos;
     const fall::TrainingSet patch_set =
@@ -87,15 +97,7 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
     }
     std::array<std::shared_ptr<fall::FallModel>, 2> fold_model;
     for (int k = 0; k < 2; ++k) {
-        fall::TrainingSet part;
-        part.features = fall::kPatchFeatureCount;
-        for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-            if (fold[fi] == k) continue;
-            const FallFrame& f = frames[fi];
-            for (std::size_t i = 0; i < f.segmented.patches.size(); ++i)
-                if (f.patch_label[i] >= 0 && Finite(f.segmented.patches[i].features))
-                    part.Add(f.segmented.patches[i].features, f.patch_label[i] == 1);
-        }
+        const fall::TrainingSet part = LabelledPatches(frames, [&](std::size_t fi) { return fold[fi] != k; });
         fall::SvmParams fixed = config.patch_svm;
         fixed.grid_search = false;
         fixed.c = models.patch->c();
@@ -109,8 +111,8 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
                             : models.patch;  // one fold holds a class alone: fall back to the full model
     }
 
-    const std::array<fall::FallDetector, 2> detectors{fall::FallDetector({}, fold_model[0], nullptr),
-                                                      fall::FallDetector({}, fold_model[1], nullptr)};
+    const std::array<fall::FallDetector, 2> detectors{fall::FallDetector(config.detector, fold_model[0], nullptr),
+                                                      fall::FallDetector(config.detector, fold_model[1], nullptr)};
     fall::TrainingSet clusters, boxes;
     std::size_t predicted_pos = 0, dropped = 0;
     clusters.features = fall::kClusterFeatureCount;

@@ -24,6 +24,8 @@ struct FallTrainingConfig {
     /// called too many furniture patches persons in the cluttered rooms.
     std::size_t max_positive_patches = 2000;
     double negatives_per_positive = 2.0;
+    /// The detector whose clusters classifier 2 learns (its clustering settings matter).
+    fall::FallDetectorConfig detector{};
     double match_m = 1.0;  ///< a cluster within this of a lying person is a person (Sec. 6.3)
     fall::BaselineConfig baseline{};
     std::uint32_t seed = 1;
