@@ -7,6 +7,7 @@
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/eval/FallExperiment.hpp"
+#include "percept/fall/FallPipeline.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/sim/Scenario.hpp"
 #include "percept/sim/Simulator.hpp"
@@ -95,13 +96,13 @@ int Patrol(const Options& o) {
         io::RecordingReader reader(o.recording);
         std::optional<fall::MapVerifier> map;
         if (reader.HasMap() && !o.no_map) map.emplace(reader.ReadMap());
-        fall::MultiViewValidator validator;
-        fall::FallDetector detector({}, models.patch, models.cluster);
+        fall::FallPipeline pipe(fall::FallDetector({}, models.patch, models.cluster), std::move(map));
         std::map<std::string, std::unique_ptr<cloud::CloudGenerator>> gens;
         PointCloud cloud;
-        std::size_t frames = 0, dets = 0, rejected = 0;
-        Stamp next = 0, last = 0;
-        const Stamp period = FromSeconds(validator.config().period_s);
+        std::size_t frames = 0;
+        auto print = [](const std::vector<fall::ConfirmedFall>& falls) {
+            for (const auto& c : falls) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
+        };
         while (auto f = reader.Next()) {
             if (f->depth.empty() || !f->camera || !f->camera->depth) continue;
             if (frames++ % static_cast<std::size_t>(o.frame_step) != 0) continue;
@@ -112,24 +113,12 @@ int Patrol(const Options& o) {
                 gen = std::make_unique<cloud::CloudGenerator>(*f->camera->depth, cc);
             }
             gen->Process(f->depth, nullptr, nullptr, cloud);
-            if (next == 0) next = f->stamp_ns + period;
-            while (f->stamp_ns >= next) {
-                for (const auto& c : validator.Validate(next)) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
-                next += period;
-            }
-            last = std::max(last, f->stamp_ns);
-            const fall::FallResult r = detector.Detect(cloud, f->T_world_cam);
-            for (const auto& c : r.candidates) {
-                if (!c.accepted) continue;
-                ++dets;
-                if (map && map->Check(c.position) != fall::MapVerdict::kFree) {
-                    ++rejected;
-                    continue;
-                }
-                validator.Add({c.position, f->stamp_ns, c.score});
-            }
+            // World-frame cameras: the floor frame is the map's.
+            print(pipe.Process(cloud, f->T_world_cam, Isometry3d::Identity(), f->stamp_ns).confirmed);
         }
-        for (const auto& c : validator.Validate(std::max(last, next))) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
+        print(pipe.Finish());
+        const auto& validator = pipe.validator();
+        const std::size_t dets = pipe.detections(), rejected = pipe.map_rejected();
         std::cout << fmt::format("{}: {} frames, {} detections, {} rejected by the map; fallen people reported: {}\n", o.recording,
                                  frames, dets, rejected, validator.confirmed().size());
         nlohmann::json j = {{"recording", o.recording}, {"frames", frames}, {"detections", dets}, {"map_rejected", rejected}};

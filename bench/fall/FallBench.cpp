@@ -46,7 +46,7 @@ std::shared_ptr<const fall::FallModel> Model(const char* name, fall::ModelKind k
     return m;
 }
 
-void BM_FallDetector(benchmark::State& state, bool pcl, double t, int stride = 2) {
+void BM_FallDetector(benchmark::State& state, bool pcl, double t, int stride = 3) {
     const Input& in = Get(t);
     fall::FallDetectorConfig cfg;
     cfg.pcl_stages = pcl;
@@ -81,7 +81,7 @@ void BM_FallDetector(benchmark::State& state, bool pcl, double t, int stride = 2
 BENCHMARK_CAPTURE(BM_FallDetector, percept_t5, false, 5.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FallDetector, pcl_defaults_t5, true, 5.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FallDetector, percept_t40, false, 40.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FallDetector, percept_stride3_t5, false, 5.0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FallDetector, percept_stride2_t5, false, 5.0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FallDetector, percept_stride1_t5, false, 5.0, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FallDetector, pcl_defaults_t40, true, 40.0)->Unit(benchmark::kMillisecond);
 

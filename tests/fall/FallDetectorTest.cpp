@@ -1,4 +1,5 @@
 #include "percept/fall/FallDetector.hpp"
+#include "percept/fall/FallPipeline.hpp"
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/io/PointCloudIo.hpp"
@@ -219,6 +220,51 @@ TEST(FallDetector, ClustersLongerThanAPersonAreSplitAtTheGap) {
 
     EXPECT_TRUE(GroupPatches(r, {}, FallDetectorConfig{}).empty());
     EXPECT_THROW(GroupPatches(r, {static_cast<int>(r.patches.size())}, FallDetectorConfig{}), percept::Error);
+}
+
+}  // namespace
+}  // namespace percept::fall
+
+namespace percept::fall {
+namespace {
+
+TEST(FallPipeline, ConfirmsAPersonSeenAtTwoHertzOnceAndLateOrRepeatedFramesChangeNothingElse) {
+    const auto models = LoadShipped();
+    if (!models) GTEST_SKIP() << "shipped fall models not found";
+    const Rendered in = Render(pipeline::SceneFamily::kOpen, 3, 0);
+    const FallResult single = FallDetector({}, models->patch, models->cluster).Detect(in.cloud, in.T_world_cam);
+    ASSERT_GE(single.Detections(), 1u) << "the view shows a lying person";
+
+    // Free map around the scene: everything verified; a fully occupied one: nothing is.
+    OccupancyGrid free_map(200, 200, 0.1, {-10, -10, 0}), wall(200, 200, 0.1, {-10, -10, 0});
+    for (int y = 0; y < 200; ++y)
+        for (int x = 0; x < 200; ++x) free_map.at(x, y) = 0, wall.at(x, y) = 100;
+    auto at = [](int k) { return Stamp{1'000'000'000'000} + Stamp{k} * 500'000'000; };  // 2 Hz
+
+    FallPipeline pipe(FallDetector({}, models->patch, models->cluster), MapVerifier(free_map));
+    std::size_t confirmed = 0;
+    for (int k = 0; k < 12; ++k)  // 6 s; every frame arrives twice
+        for (int twice = 0; twice < 2; ++twice)
+            confirmed += pipe.Process(in.cloud, in.T_world_cam, Isometry3d::Identity(), at(k)).confirmed.size();
+    // A late frame (older stamp) is processed without moving the validation clock back.
+    confirmed += pipe.Process(in.cloud, in.T_world_cam, Isometry3d::Identity(), at(0)).confirmed.size();
+    EXPECT_EQ(confirmed, 0u) << "nothing is validated before the first 10 s";
+    EXPECT_EQ(pipe.frames(), 25u);
+    EXPECT_EQ(pipe.detections(), 25u * single.Detections());
+    EXPECT_EQ(pipe.map_rejected(), 0u);
+    const auto falls = pipe.Finish();
+    ASSERT_EQ(falls.size(), 1u) << "one person, reported once";
+    EXPECT_EQ(pipe.validator().confirmed().size(), 1u);
+    EXPECT_TRUE(pipe.Finish().empty()) << "a second finish reports nothing again";
+
+    FallPipeline walled(FallDetector({}, models->patch, models->cluster), MapVerifier(wall));
+    for (int k = 0; k < 12; ++k) walled.Process(in.cloud, in.T_world_cam, Isometry3d::Identity(), at(k));
+    EXPECT_EQ(walled.map_rejected(), walled.detections());
+    EXPECT_GT(walled.detections(), 0u);
+    EXPECT_TRUE(walled.Finish().empty());
+
+    FallPipeline unused(FallDetector({}, models->patch, models->cluster), std::nullopt);
+    EXPECT_TRUE(unused.Finish().empty());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/fall/FallPipeline.hpp"
 #include "percept/sim/Simulator.hpp"
 
 #include <fmt/format.h>
@@ -137,53 +138,34 @@ PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& m
     cloud::CloudConfig cc;
     cc.depth_unit_m = cam.depth_unit_m;
     cloud::CloudGenerator gen(*cam.depth, cc);
-    fall::FallDetector detector(config.detector, models.patch, models.cluster);
     std::optional<fall::MapVerifier> map;
     if (config.use_map) map.emplace(sim.Map(), config.map);
-    fall::MultiViewValidator validator(config.validator);
+    fall::FallPipeline pipe(fall::FallDetector(config.detector, models.patch, models.cluster), std::move(map),
+                            config.validator);
     PointCloud cloud;
     sim::SimFrame sf;
     std::size_t seen = 0;
-    const Stamp period = FromSeconds(config.validator.period_s);
-    Stamp next_validation = sim::kEpochNs + period, last = sim::kEpochNs;
     double detect_ms = 0;
     while (auto cap = sim.NextCapture()) {
         if (cap->camera != cam_index) continue;
         if (seen++ % static_cast<std::size_t>(config.frame_step) != 0) continue;
         sim.RenderInto(cap->camera, cap->index, cap->t_s, sf);
-        const Stamp now = sf.frame.stamp_ns;
-        while (now >= next_validation) {
-            validator.Validate(next_validation);
-            next_validation += period;
-        }
-        last = std::max(last, now);
-        ++res.frames;
         gen.Process(sf.frame.depth, nullptr, nullptr, cloud);
-        // The detector works in the robot's base frame; the map through the odometry pose.
+        // The detector works in the robot's base frame; the map through the localized pose
+        // (or the drifting odometry).
         const Isometry3d T_world_base = sim.RobotPose(cap->t_s);
         const Isometry3d T_base_cam = T_world_base.inverse() * sf.frame.T_world_cam;
-        const auto t0 = std::chrono::steady_clock::now();
-        const fall::FallResult r = detector.Detect(cloud, T_base_cam);
-        auto& m = res.mean_times;
-        m += r.times;
-        detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const Isometry3d T_map_base = config.localized ? T_world_base : sim.RobotPose(cap->t_s, true);
-        for (const auto& c : r.candidates) {
-            if (!c.accepted) continue;
-            ++res.detections;
-            const Eigen::Vector3d p_map = T_map_base * c.position;
-            if (map && map->Check(p_map) != fall::MapVerdict::kFree) {
-                ++res.map_rejected;
-                continue;
-            }
-            validator.Add({p_map, now, c.score});
-        }
-        if (progress && res.frames % 200 == 0)
-            progress(fmt::format("{}: {} frames, {} detections, {} confirmed", res.scenario, res.frames, res.detections,
-                                 validator.confirmed().size()));
+        const auto step = pipe.Process(cloud, T_base_cam, T_map_base, sf.frame.stamp_ns);
+        res.mean_times += step.result.times;
+        detect_ms += step.detect_ms;
+        if (progress && pipe.frames() % 200 == 0)
+            progress(fmt::format("{}: {} frames, {} detections, {} confirmed", res.scenario, pipe.frames(),
+                                 pipe.detections(), pipe.validator().confirmed().size()));
     }
-    validator.Validate(std::max(last, next_validation));
-    res.reports = validator.confirmed();
+    pipe.Finish();
+    res.frames = pipe.frames(), res.detections = pipe.detections(), res.map_rejected = pipe.map_rejected();
+    res.reports = pipe.validator().confirmed();
     res.mean_detect_ms = res.frames ? detect_ms / double(res.frames) : 0;
     if (res.frames) res.mean_times *= 1.0 / double(res.frames);
     // Score against the people lying at the end.

@@ -146,50 +146,32 @@ struct FallDetector::Impl {
         gpts.assign(static_cast<std::size_t>(gw) * gh, Eigen::Vector3f(nan, nan, nan));
         for (int i : roi) gpts[static_cast<std::size_t>(pix_grid_v[i]) * gw + pix_grid_u[i]] = pts[i];
         mean_dist.assign(roi.size(), std::numeric_limits<float>::infinity());
-        // The window's squared distances, padded with +inf to a multiple of 8 lanes.
-        const int candidates = (2 * r + 1) * (2 * r + 1) - 1;
-        const std::size_t padded = static_cast<std::size_t>((candidates + 7) / 8 * 8);
-        dist.resize(padded);
+        dist.resize(k);
         double sum = 0, sq = 0;
         std::size_t n = 0;
-        const float inf = std::numeric_limits<float>::infinity();
         for (std::size_t j = 0; j < roi.size(); ++j) {
             const int i = roi[j];
             const int gu = pix_grid_u[i], gv = pix_grid_v[i];
             const Eigen::Vector3f p = pts[i];
-            std::fill(dist.begin(), dist.end(), inf);
-            std::size_t cnt = 0;
+            // The k smallest squared distances, kept sorted (k is small: insertion beats a select).
+            std::size_t cnt = 0, kept = 0;
+            float* best = dist.data();
             const int u0 = std::max(0, gu - r), u1 = std::min(gw - 1, gu + r);
             for (int v = std::max(0, gv - r); v <= std::min(gh - 1, gv + r); ++v) {
                 const Eigen::Vector3f* row = gpts.data() + static_cast<std::size_t>(v) * gw;
                 for (int u = u0; u <= u1; ++u) {
                     const float d2 = (row[u] - p).squaredNorm();
-                    if (d2 > 0) dist[cnt++] = d2;  // NaN (no point) and the point itself fail
+                    if (!(d2 > 0)) continue;  // NaN (no point) and the point itself
+                    ++cnt;
+                    if (kept == k && d2 >= best[k - 1]) continue;
+                    std::size_t pos = kept < k ? kept++ : k - 1;
+                    while (pos > 0 && best[pos - 1] > d2) best[pos] = best[pos - 1], --pos;
+                    best[pos] = d2;
                 }
             }
             if (cnt < 3) continue;  // isolated: infinite mean distance
-            // Mean distance to the k nearest: a candidate is among them when fewer than k others
-            // are nearer (ties broken by position). Counting ranks has no data-dependent branch
-            // and vectorizes; a sorted insertion mispredicts on every other candidate. Large
-            // windows (stride 1) select with nth_element instead.
             float m = 0;
-            const std::size_t kept = std::min(cnt, k);
-            if (cnt <= k) {
-                for (std::size_t a = 0; a < cnt; ++a) m += std::sqrt(dist[a]);
-            } else if (padded <= 48) {
-                const float* d = dist.data();
-                const int np = static_cast<int>(padded), kk = static_cast<int>(k);
-                for (int a = 0; a < static_cast<int>(cnt); ++a) {
-                    const float da = d[a];
-                    int rank = 0;
-                    for (int b = 0; b < np; ++b) rank += (d[b] < da) + ((d[b] == da) & (b < a));
-                    m += std::sqrt(da) * static_cast<float>(rank < kk);
-                }
-            } else {
-                std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(k - 1),
-                                 dist.begin() + static_cast<std::ptrdiff_t>(cnt));
-                for (std::size_t a = 0; a < k; ++a) m += std::sqrt(dist[a]);
-            }
+            for (std::size_t a = 0; a < kept; ++a) m += std::sqrt(best[a]);
             m /= static_cast<float>(kept);
             mean_dist[j] = m;
             sum += m, sq += double(m) * m, ++n;

@@ -38,9 +38,11 @@ struct FallDetectorConfig {
     int floor_iterations = 100;
     std::size_t floor_min_points = 200;  ///< fewer candidates in a half: that half uses the other plane
     /// Organized decimation before the outlier removal (1: every pixel). The supervoxels are
-    /// 6 cm voxels, which every second pixel of a 512x424 Kinect v2 image still fills densely up
-    /// to ~6 m.
-    int stride = 2;
+    /// 6 cm voxels; every third pixel of a 512x424 Kinect v2 image (fx ~365) is 4.1 cm apart at
+    /// 5 m and 6.6 cm at the 8 m limit, so voxels stay filled where people are detected. Stride 3
+    /// scored as stride 2 on the held-out splits (F0.5 0.904 / 0.953 against 0.905 / 0.959, one
+    /// training run each) at ~70 % of the time (docs/fall.md).
+    int stride = 3;
     // Statistical outlier removal (Sec. 6.2.1).
     int sor_neighbours = 50;
     double sor_std_mul = 0.3;

@@ -255,9 +255,10 @@ std::vector<FallFrame> MakeFallFrames(SceneFamily family, std::uint64_t first_se
             }
             // People with too few points are not "seen" in this view.
             std::vector<LyingTruth> seen;
+            const std::size_t stride2 = static_cast<std::size_t>(config.detector.stride * config.detector.stride);
             std::vector<int> remap(f.lying.size(), -1);
             for (std::size_t p = 0; p < f.lying.size(); ++p)
-                if (f.lying[p].points >= config.min_points) remap[p] = static_cast<int>(seen.size()), seen.push_back(f.lying[p]);
+                if (f.lying[p].points * stride2 >= config.min_pixels) remap[p] = static_cast<int>(seen.size()), seen.push_back(f.lying[p]);
                 else f.lying_unseen.push_back(f.lying[p].position);
             for (int& pp : f.point_person)
                 if (pp >= 0) pp = remap[static_cast<std::size_t>(pp)];

@@ -40,7 +40,7 @@ struct FallFrame {
     fall::FallResult segmented;  ///< patches, points and their pixels (keep_pixels)
     std::vector<int> point_person;    ///< per segmented point: lying person's index in `lying`, or -1
     std::vector<int> patch_label;     ///< 1 lying person, 0 not, -1 ambiguous (10-50 %)
-    std::vector<LyingTruth> lying;    ///< lying people with at least min_points segmented points
+    std::vector<LyingTruth> lying;    ///< lying people seen (min_pixels)
     std::vector<Eigen::Vector3d> lying_unseen;  ///< the other lying people (neither hit nor miss)
     Isometry3d T_map_floor = Isometry3d::Identity();  ///< floor frame to the map (world)
 };
@@ -48,9 +48,10 @@ struct FallFrame {
 struct FallDataConfig {
     int views = 5;
     double render_time_s = 4.0;      ///< after the falls (1.2 s) have ended
-    /// A lying person with fewer segmented points (every second pixel: a fully seen body 4 m away
-    /// gives ~1,000) is not "seen": neither a hit nor a miss.
-    std::size_t min_points = 150;
+    /// A lying person whose segmented points stand for fewer full-resolution pixels (points x
+    /// stride^2; a fully seen body 4 m away covers ~4,000) is not "seen": neither a hit nor a
+    /// miss. 600: 150 points at stride 2, 67 at stride 3.
+    std::size_t min_pixels = 600;
     fall::FallDetectorConfig detector;
 };
 
