@@ -5,6 +5,7 @@
 #include "percept/io/PointCloudIo.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/pipeline/FallData.hpp"
+#include "percept/pipeline/FallTraining.hpp"
 #include "percept/sim/Simulator.hpp"
 
 #include "TestSupport.hpp"
@@ -150,21 +151,13 @@ TEST(FallDetector, RealLyingPeopleAreFallenAndTheSameBodyStandingIsNot) {
         float best = -1e9f;
         for (const auto& c : r.candidates) best = std::max(best, c.accepted ? c.score : -1e9f);
         EXPECT_EQ(r.Detections(), 1u) << "best score " << best;
-        // The same body standing: rotated up about its long axis' end, the ROI (0.7 m) cut.
-        const Obb box = FloorAlignedObb(body);
-        const Eigen::Vector2d dir_long(std::cos(box.yaw), std::sin(box.yaw));
-        std::vector<Eigen::Vector3f> standing;
-        for (const auto& p : body) {
-            const Eigen::Vector2d d = p.head<2>().cast<double>() - box.center.head<2>();
-            const double along = d.dot(dir_long) + box.size.x() / 2;  // 0 at the feet end
-            const double across = d.dot(Eigen::Vector2d(-dir_long.y(), dir_long.x()));
-            const Eigen::Vector3f q(static_cast<float>(box.center.x() + p.z() - box.size.z() / 2),
-                                    static_cast<float>(box.center.y() + across), static_cast<float>(along));
-            if (q.z() <= 0.7f && q.z() > 0.03f) standing.push_back(q);
+        // The same body standing (either end down), the ROI (0.7 m) cut.
+        for (bool other_end : {false, true}) {
+            SCOPED_TRACE(other_end ? "other end down" : "one end down");
+            FallResult s = det.SegmentPoints(pipeline::StandUp(body, other_end));
+            det.Classify(s);
+            EXPECT_EQ(s.Detections(), 0u);
         }
-        FallResult s = det.SegmentPoints(standing);
-        det.Classify(s);
-        EXPECT_EQ(s.Detections(), 0u);
         ++files;
     }
     EXPECT_EQ(files, 4);

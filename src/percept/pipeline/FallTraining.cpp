@@ -59,6 +59,22 @@ fall::TrainingSet LabelledPatches(const std::vector<FallFrame>& frames, Use use)
 
 }  // namespace
 
+std::vector<Eigen::Vector3f> StandUp(std::span<const Eigen::Vector3f> body, bool other_end, double roi_height_m) {
+    std::vector<Eigen::Vector3f> standing;
+    if (body.empty()) return standing;
+    const fall::Obb box = fall::FloorAlignedObb(body);
+    const Eigen::Vector2d dir(std::cos(box.yaw), std::sin(box.yaw));
+    const Eigen::Vector2d side(-dir.y(), dir.x());
+    for (const auto& p : body) {
+        const Eigen::Vector2d d = p.head<2>().cast<double>() - box.center.head<2>();
+        const double along = (other_end ? -1.0 : 1.0) * d.dot(dir) + box.size.x() / 2;  // 0 at the end down
+        const Eigen::Vector3f q(static_cast<float>(box.center.x() + p.z() - box.size.z() / 2),
+                                static_cast<float>(box.center.y() + d.dot(side)), static_cast<float>(along));
+        if (q.z() <= roi_height_m && q.z() > 0.03f) standing.push_back(q);
+    }
+    return standing;
+}
+
 std::vector<std::size_t> CandidatePoints(const fall::FallResult& r, const fall::FallCandidate& c) {
     std::vector<std::size_t> pts;
     for (int pi : c.patches)
@@ -111,7 +127,7 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
                             : models.patch;  // one fold holds a class alone: fall back to the full model
     }
 
-    const std::array<fall::FallDetector, 2> detectors{fall::FallDetector(config.detector, fold_model[0], nullptr),
+    std::array<fall::FallDetector, 2> detectors{fall::FallDetector(config.detector, fold_model[0], nullptr),
                                                       fall::FallDetector(config.detector, fold_model[1], nullptr)};
     fall::TrainingSet clusters, boxes;
     std::size_t predicted_pos = 0, dropped = 0;
@@ -124,8 +140,20 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
         for (const auto& p : r.patches) predicted_pos += p.positive;
         dropped += r.dropped_dense_negative;
         for (const auto& c : r.candidates) {
-            const int label = ClusterLabel(f, CandidatePoints(r, c));
+            const std::vector<std::size_t> idx = CandidatePoints(r, c);
+            const int label = ClusterLabel(f, idx);
             if (label >= 0 && Finite(c.features)) clusters.Add(c.features, label == 1);
+            if (label != 1 || !config.standing_negatives) continue;
+            std::vector<Eigen::Vector3f> body;
+            body.reserve(idx.size());
+            for (std::size_t k : idx) body.push_back(r.points[k]);
+            for (bool other_end : {false, true}) {
+                auto& det = detectors[static_cast<std::size_t>(fold[fi])];
+                fall::FallResult s = det.SegmentPoints(StandUp(body, other_end, config.detector.roi_height_m));
+                det.Classify(s);
+                for (const auto& sc : s.candidates)
+                    if (Finite(sc.features)) clusters.Add(sc.features, false), ++st.clusters_standing;
+            }
         }
         for (const auto& b : fall::BaselineDetect(f.segmented, config.baseline, nullptr)) {
             const int label = ClusterLabel(f, b.points);
@@ -137,9 +165,9 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
     st.baseline_pos = boxes.Positives();
     st.baseline_neg = boxes.size() - st.baseline_pos;
     if (progress)
-        progress(fmt::format("classifier 2: {} positive, {} negative clusters ({} patches classified positive, {} "
-                             "clusters dense in negatives dropped)",
-                             st.clusters_pos, st.clusters_neg, predicted_pos, dropped));
+        progress(fmt::format("classifier 2: {} positive, {} negative clusters ({} of them lying people stood up; {} "
+                             "patches classified positive, {} clusters dense in negatives dropped)",
+                             st.clusters_pos, st.clusters_neg, st.clusters_standing, predicted_pos, dropped));
     models.cluster =
         std::make_shared<fall::FallModel>(fall::FallModel::TrainSvm(fall::ModelKind::kCluster, clusters, config.cluster_svm));
     if (progress) progress(fmt::format("classifier 2: C = {}, gamma = {}", models.cluster->c(), models.cluster->gamma()));

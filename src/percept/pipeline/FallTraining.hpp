@@ -27,6 +27,10 @@ struct FallTrainingConfig {
     /// The detector whose clusters classifier 2 learns (its clustering settings matter).
     fall::FallDetectorConfig detector{};
     double match_m = 1.0;  ///< a cluster within this of a lying person is a person (Sec. 6.3)
+    /// Classifier 2 also learns every training lying person stood up (StandUp, both ends down)
+    /// as not fallen: the clusters it sees of people standing are otherwise only the simulator's
+    /// few standing people's legs.
+    bool standing_negatives = true;
     fall::BaselineConfig baseline{};
     std::uint32_t seed = 1;
 };
@@ -34,7 +38,14 @@ struct FallTrainingConfig {
 struct FallTrainingStats {
     std::size_t frames = 0, patches_pos = 0, patches_neg = 0, clusters_pos = 0, clusters_neg = 0;
     std::size_t baseline_pos = 0, baseline_neg = 0;
+    std::size_t clusters_standing = 0;  ///< of clusters_neg: from lying people stood up
 };
+
+/// A lying body stood up: its points rotated about one end of their floor-aligned box's long
+/// axis (`other_end`: the other end down) so that axis is vertical, then cut to the detector's
+/// band above the floor (0.03 m < z <= roi_height_m). What the detector sees of the same body
+/// standing.
+std::vector<Eigen::Vector3f> StandUp(std::span<const Eigen::Vector3f> body, bool other_end, double roi_height_m = 0.7);
 
 /// The points (indices into r.points) of a candidate's patches.
 std::vector<std::size_t> CandidatePoints(const fall::FallResult& r, const fall::FallCandidate& c);
