@@ -37,6 +37,7 @@ struct Options {
     double duration_s = 0;
     bool no_map = false, no_grid_search = false, skip_patrols = false, odometry = false;
     std::vector<std::string> families = {"open", "cluttered", "negatives"};
+    fall::FallDetectorConfig detector;  ///< --stride, --max-cluster-length
 };
 
 pipeline::FallModels LoadModels(const std::string& dir) {
@@ -68,9 +69,10 @@ std::vector<pipeline::SceneFamily> Families(const std::vector<std::string>& name
 }
 
 std::vector<pipeline::FallFrame> Frames(const std::vector<pipeline::SceneFamily>& fams, std::uint64_t seed, int n,
-                                        int views, bool verbose) {
+                                        const Options& o, bool verbose) {
     pipeline::FallDataConfig dc;
-    dc.views = views;
+    dc.views = o.views;
+    dc.detector = o.detector;
     std::vector<pipeline::FallFrame> all;
     for (auto f : fams) {
         auto part = pipeline::MakeFallFrames(f, seed, n, dc, [&](const std::string& s) {
@@ -85,6 +87,7 @@ std::vector<pipeline::FallFrame> Frames(const std::vector<pipeline::SceneFamily>
 pipeline::FallTrainingConfig TrainingConfig(const Options& o) {
     pipeline::FallTrainingConfig cfg;
     cfg.patch_svm.grid_search = cfg.cluster_svm.grid_search = !o.no_grid_search;
+    cfg.detector = o.detector;
     return cfg;
 }
 
@@ -96,7 +99,7 @@ int Patrol(const Options& o) {
         io::RecordingReader reader(o.recording);
         std::optional<fall::MapVerifier> map;
         if (reader.HasMap() && !o.no_map) map.emplace(reader.ReadMap());
-        fall::FallPipeline pipe(fall::FallDetector({}, models.patch, models.cluster), std::move(map));
+        fall::FallPipeline pipe(fall::FallDetector(o.detector, models.patch, models.cluster), std::move(map));
         std::map<std::string, std::unique_ptr<cloud::CloudGenerator>> gens;
         PointCloud cloud;
         std::size_t frames = 0;
@@ -129,6 +132,7 @@ int Patrol(const Options& o) {
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
         eval::PatrolConfig pc;
         pc.frame_step = o.frame_step;
+        pc.detector = o.detector;
         pc.duration_s = o.duration_s;
         pc.use_map = !o.no_map;
         pc.localized = !o.odometry;
@@ -172,7 +176,7 @@ void SaveModels(const pipeline::FallModels& m, const fs::path& dir, const std::s
 
 int Train(const Options& o) {
     const auto fams = Families(o.families);
-    const auto frames = Frames(fams, o.first_seed, o.scenes, o.views, true);
+    const auto frames = Frames(fams, o.first_seed, o.scenes, o, true);
     pipeline::FallTrainingStats st;
     const auto models = pipeline::TrainFallModels(frames, TrainingConfig(o), &st, [](const std::string& s) { std::cout << s << '\n'; });
     std::string fam;
@@ -211,6 +215,12 @@ int Eval(const Options& o) {
     if (o.test_scenes != 30) md += fmt::format(" --test-scenes {}", o.test_scenes);
     if (o.patrols != 4) md += fmt::format(" --patrols {}", o.patrols);
     if (o.duration_s > 0) md += fmt::format(" --duration {}", o.duration_s);
+    const fall::FallDetectorConfig defaults;
+    if (o.detector.stride != defaults.stride) md += fmt::format(" --stride {}", o.detector.stride);
+    if (o.detector.max_cluster_length_m != defaults.max_cluster_length_m)
+        md += fmt::format(" --max-cluster-length {}", o.detector.max_cluster_length_m);
+    if (o.skip_patrols) md += " --skip-patrols";
+    if (o.no_grid_search) md += " --no-grid-search";
     md += fmt::format(" --out {}`", o.out);
     md += " (deterministic). Scenes are generated lying-pose rooms (docs/fall.md): `open` (large rooms, little "
           "clutter; the seed's Lab A) and `cluttered` (small furnished rooms, bags, pets, clothes, glass; Lab B), "
@@ -223,13 +233,13 @@ int Eval(const Options& o) {
         const auto train_f = split == 0 ? open : clut, test_f = split == 0 ? clut : open;
         std::cout << fmt::format("split {}: train on {}, test on {}\n", split + 1, pipeline::ToString(train_f),
                                  pipeline::ToString(test_f));
-        auto train = Frames({train_f}, o.first_seed, o.scenes, o.views, true);
+        auto train = Frames({train_f}, o.first_seed, o.scenes, o, true);
         // Extra negatives from rooms with nobody in them (the seed's NYU Depth v2 frames).
-        auto neg = Frames({pipeline::SceneFamily::kNegatives}, o.first_seed, o.scenes / 2, o.views, true);
+        auto neg = Frames({pipeline::SceneFamily::kNegatives}, o.first_seed, o.scenes / 2, o, true);
         std::move(neg.begin(), neg.end(), std::back_inserter(train));
         pipeline::FallTrainingStats st;
         const auto models = pipeline::TrainFallModels(train, cfg, &st, [](const std::string& s) { std::cout << s << '\n'; });
-        const auto test = Frames({test_f}, o.test_seed, o.test_scenes, o.views, true);
+        const auto test = Frames({test_f}, o.test_seed, o.test_scenes, o, true);
         // The test rooms' own maps.
         eval::FallStageScores s = eval::EvaluateFall(test, models, cfg.detector, nullptr, cfg);
         // Map verification needs each frame's room map: evaluate per scene.
@@ -282,6 +292,7 @@ int Eval(const Options& o) {
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
         eval::PatrolConfig pc;
         pc.frame_step = o.frame_step;
+        pc.detector = o.detector;
         pc.duration_s = o.duration_s;
         std::size_t fps = 0;
         for (int k = 0; k < o.patrols; ++k) {
@@ -301,6 +312,16 @@ int Eval(const Options& o) {
     f << md;
     std::cout << "wrote " << o.out << '\n';
     return kOk;
+}
+
+void AddDetectorOptions(CLI::App* cmd, fall::FallDetectorConfig& d) {
+    cmd->add_option("--stride", d.stride, "decimation of the depth image before the outlier removal")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 8));
+    cmd->add_option("--max-cluster-length", d.max_cluster_length_m,
+                    "clusters longer than this (m) are linked again at half the tolerance (0: never)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100.0));
 }
 
 }  // namespace
@@ -323,6 +344,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     cmd->add_flag("--odometry", o->odometry,
                   "project detections with the robot's drifting odometry instead of its localized pose");
     cmd->add_option("--out", o->out, "JSON report to write");
+    AddDetectorOptions(cmd, o->detector);
     cmd->callback([&run, o, cmd] {
         if (cmd->get_subcommands().empty()) run = [o] { return Patrol(*o); };
     });
@@ -336,6 +358,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     train->add_option("--first-seed", o->first_seed, "seed of the first scene")->capture_default_str();
     train->add_option("--views", o->views, "robot viewpoints per scene")->capture_default_str();
     train->add_flag("--no-grid-search", o->no_grid_search, "use the seed's C and gamma");
+    AddDetectorOptions(train, o->detector);
     train->add_option("--out-dir", o->out_dir, "folder for the model files")->required();
     train->callback([&run, o] { run = [o] { return Train(*o); }; });
 
@@ -352,6 +375,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     ev->add_option("--models", o->models, "folder with the shipped models");
     ev->add_flag("--no-grid-search", o->no_grid_search, "use the seed's C and gamma");
     ev->add_flag("--skip-patrols", o->skip_patrols, "only the per-stage tables");
+    AddDetectorOptions(ev, o->detector);
     ev->add_option("--out", o->out, "Markdown file to write")->required();
     ev->callback([&run, o] {
         o->patrols = o->patrols == 1 ? 4 : o->patrols;

@@ -376,6 +376,8 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
     EXPECT_EQ(bad.code, 1);
     EXPECT_NE(bad.err.find("a 'cluster' model, but a 'patch' model is needed"), std::string::npos) << bad.err;
     EXPECT_EQ(Percept("fall --frame-step 0").code, 2);
+    EXPECT_EQ(Percept("fall --stride 0").code, 2);
+    EXPECT_EQ(Percept("fall eval --max-cluster-length -1 --out x.md").code, 2);
     // The shipped models on the first 12 s of home-patrol: ben (lying 5 m ahead) is reported,
     // nothing is reported twice or falsely.
     if (nn::TryFindModelFile("percept/fall_patch_svm.yaml").empty()) GTEST_SKIP() << "shipped fall models not found";
