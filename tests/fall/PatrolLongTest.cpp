@@ -1,7 +1,6 @@
 // Four whole patrols of home-patrol with the shipped models (ctest -L long, ~8 min): every lying
-// person is reported exactly once in each patrol (the seed's Table 6.7). The target of at most
-// one false report over the four patrols is not reached yet: the bound below is the measured 10
-// (docs/results-fall.md), so that the test catches a regression.
+// person is reported exactly once in each patrol (the seed's Table 6.7), and at most one false
+// report over the four patrols (issue 8's target; measured: 0, docs/results-fall.md).
 #include "percept/eval/FallExperiment.hpp"
 #include "percept/nn/ModelPath.hpp"
 
@@ -27,7 +26,7 @@ TEST(FallPatrol, FourPatrolsReportEveryLyingPersonExactlyOnce) {
         EXPECT_EQ(r.found_twice, 0u);
         fps += r.false_positives;
     }
-    EXPECT_LE(fps, 10u) << "issue 8's target is <= 1";
+    EXPECT_LE(fps, 1u);
 }
 
 }  // namespace
