@@ -163,11 +163,6 @@ TEST(FallDetector, RealLyingPeopleAreFallenAndTheSameBodyStandingIsNot) {
     EXPECT_EQ(files, 4);
 }
 
-}  // namespace
-}  // namespace percept::fall
-
-namespace percept::fall {
-namespace {
 
 // A patch of 20 points in a 10 cm square around (x, y), 0.2 m above the floor.
 void AddPatch(FallResult& r, float x, float y) {
@@ -215,11 +210,6 @@ TEST(FallDetector, ClustersLongerThanAPersonAreSplitAtTheGap) {
     EXPECT_THROW(GroupPatches(r, {static_cast<int>(r.patches.size())}, FallDetectorConfig{}), percept::Error);
 }
 
-}  // namespace
-}  // namespace percept::fall
-
-namespace percept::fall {
-namespace {
 
 TEST(FallPipeline, ConfirmsAPersonSeenAtTwoHertzOnceAndLateOrRepeatedFramesChangeNothingElse) {
     const auto models = LoadShipped();

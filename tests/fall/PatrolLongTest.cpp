@@ -9,7 +9,7 @@
 namespace percept::eval {
 namespace {
 
-TEST(FallPatrol, FourPatrolsReportEveryLyingPersonExactlyOnce) {
+TEST(FallPatrol, FourPatrolsReportEveryLyingPersonOnceWithAtMostOneFalsePositive) {
     const auto p = nn::TryFindModelFile("percept/fall_patch_svm.yaml");
     const auto c = nn::TryFindModelFile("percept/fall_cluster_svm.yaml");
     if (p.empty() || c.empty()) GTEST_SKIP() << "shipped fall models not found";

@@ -407,9 +407,8 @@ void FallDetector::Oversegment(FallResult& r) {
 
 namespace {
 
-// Single linkage of patches (indices into r.patches) on their centroids at `tol`. A group whose
-// box is longer than max_cluster_length_m (a person and the clutter next to them) is split again
-// at half the tolerance, down to min_split_tolerance_m.
+// Single linkage of patches (indices into r.patches) on their centroids at `tol`; the groups are
+// appended to `out`.
 void Linkage(const FallResult& r, const std::vector<int>& members, double tol, std::vector<std::vector<int>>& out) {
     const std::size_t n = members.size();
     std::vector<int> parent(n);
@@ -432,18 +431,18 @@ void Linkage(const FallResult& r, const std::vector<int>& members, double tol, s
     }
 }
 
-}  // namespace
 
-namespace {
-
+// Linkage at `tol`; a group whose box is longer than max_cluster_length_m (a person and the
+// clutter next to them) is linked again at half the tolerance, down to min_split_tolerance_m.
 void SplitLinkage(const FallResult& r, const std::vector<int>& members, double tol, const FallDetectorConfig& c,
                   std::vector<std::vector<int>>& out) {
     std::vector<std::vector<int>> groups;
     Linkage(r, members, tol, groups);
+    const double half = tol / 2;
+    const bool may_split = c.max_cluster_length_m > 0 && half >= c.min_split_tolerance_m;
     std::vector<Eigen::Vector3f> pts;
     for (auto& g : groups) {
-        const double half = tol / 2;
-        if (c.max_cluster_length_m > 0 && g.size() > 1 && half >= c.min_split_tolerance_m) {
+        if (may_split && g.size() > 1) {
             pts.clear();
             for (int pi : g) pts.insert(pts.end(), r.points.begin() + r.patches[pi].begin, r.points.begin() + r.patches[pi].end);
             if (FloorAlignedObb(pts).size.x() > c.max_cluster_length_m) {  // x: the long horizontal side

@@ -22,7 +22,6 @@
 #include <memory>
 #include <span>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 namespace percept::fall {
@@ -111,23 +110,20 @@ struct FallStageTimes {
     }
     /// Sums and scales every stage (means over frames).
     FallStageTimes& operator+=(const FallStageTimes& o) {
-        for (std::size_t i = 0; i < kStages; ++i) *Field(i) += *o.Field(i);
+        for (auto m : kStages) this->*m += o.*m;
         return *this;
     }
     FallStageTimes& operator*=(double k) {
-        for (std::size_t i = 0; i < kStages; ++i) *Field(i) *= k;
+        for (auto m : kStages) this->*m *= k;
         return *this;
     }
 
 private:
-    static constexpr std::size_t kStages = 8;
-    double* Field(std::size_t i) { return const_cast<double*>(std::as_const(*this).Field(i)); }
-    const double* Field(std::size_t i) const {
-        const double* f[kStages] = {&preprocess_ms,       &floor_ms,           &outliers_ms,
-                                    &supervoxels_ms,      &patch_features_ms,  &classify_patches_ms,
-                                    &cluster_features_ms, &classify_clusters_ms};
-        return f[i];
-    }
+    static constexpr double FallStageTimes::*kStages[] = {
+        &FallStageTimes::preprocess_ms,       &FallStageTimes::floor_ms,
+        &FallStageTimes::outliers_ms,         &FallStageTimes::supervoxels_ms,
+        &FallStageTimes::patch_features_ms,   &FallStageTimes::classify_patches_ms,
+        &FallStageTimes::cluster_features_ms, &FallStageTimes::classify_clusters_ms};
 };
 
 struct FallResult {

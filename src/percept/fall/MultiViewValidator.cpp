@@ -14,19 +14,23 @@ MultiViewValidator::MultiViewValidator(ValidatorConfig config) : config_(config)
                    "same_person_m >= 0 and min_detections >= 1");
 }
 
+bool MultiViewValidator::NearConfirmed(const Eigen::Vector3d& p) const {
+    const double same2 = config_.same_person_m * config_.same_person_m;
+    return std::any_of(confirmed_.begin(), confirmed_.end(),
+                       [&](const ConfirmedFall& f) { return (f.location - p).head<2>().squaredNorm() < same2; });
+}
+
 void MultiViewValidator::Add(const FallDetection& d) {
     if (!d.location.head<2>().allFinite()) {
         ++invalid_;
         return;
     }
     const double th2 = config_.cluster_m * config_.cluster_m;
-    const double same2 = config_.same_person_m * config_.same_person_m;
     auto near = [&](const Eigen::Vector3d& a) { return (a - d.location).head<2>().squaredNorm() < th2; };
-    for (const ConfirmedFall& f : confirmed_)
-        if ((f.location - d.location).head<2>().squaredNorm() < same2) {
-            ++absorbed_;
-            return;
-        }
+    if (NearConfirmed(d.location)) {
+        ++absorbed_;
+        return;
+    }
     // Eq. 6.2: every member of a cluster within th of every other.
     for (auto& c : clusters_)
         if (std::all_of(c.begin(), c.end(), [&](const FallDetection& m) { return near(m.location); })) {
@@ -67,10 +71,7 @@ std::vector<ConfirmedFall> MultiViewValidator::Validate(Stamp now_ns) {
             const Eigen::Vector3d location = sum / double(c.size());
             // Another cluster of the same person (Eq. 6.2 keeps clusters tight, and views of one
             // body differ by more than th) that is confirmed already: absorbed, not reported again.
-            const double same2 = config_.same_person_m * config_.same_person_m;
-            if (std::any_of(confirmed_.begin(), confirmed_.end(), [&](const ConfirmedFall& k) {
-                    return (k.location - location).head<2>().squaredNorm() < same2;
-                })) {
+            if (NearConfirmed(location)) {
                 absorbed_ += c.size();
                 clusters_.erase(clusters_.begin() + static_cast<std::ptrdiff_t>(ci));
                 continue;

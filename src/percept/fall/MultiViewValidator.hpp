@@ -68,6 +68,8 @@ public:
     const ValidatorConfig& config() const { return config_; }
 
 private:
+    /// Within same_person_m of a reported fall.
+    bool NearConfirmed(const Eigen::Vector3d& p) const;
     ValidatorConfig config_;
     std::vector<std::vector<FallDetection>> clusters_;
     std::vector<ConfirmedFall> confirmed_;

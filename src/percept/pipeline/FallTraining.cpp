@@ -128,7 +128,7 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
     }
 
     std::array<fall::FallDetector, 2> detectors{fall::FallDetector(config.detector, fold_model[0], nullptr),
-                                                      fall::FallDetector(config.detector, fold_model[1], nullptr)};
+                                                fall::FallDetector(config.detector, fold_model[1], nullptr)};
     fall::TrainingSet clusters, boxes;
     std::size_t predicted_pos = 0, dropped = 0;
     clusters.features = fall::kClusterFeatureCount;
@@ -147,8 +147,8 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
             std::vector<Eigen::Vector3f> body;
             body.reserve(idx.size());
             for (std::size_t k : idx) body.push_back(r.points[k]);
+            auto& det = detectors[static_cast<std::size_t>(fold[fi])];
             for (bool other_end : {false, true}) {
-                auto& det = detectors[static_cast<std::size_t>(fold[fi])];
                 fall::FallResult s = det.SegmentPoints(StandUp(body, other_end, config.detector.roi_height_m));
                 det.Classify(s);
                 for (const auto& sc : s.candidates)
