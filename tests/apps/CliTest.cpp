@@ -42,7 +42,9 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
+        EXPECT_NE(h.out.find("--box-centre"), std::string::npos) << sub;
     }
+    EXPECT_NE(Percept("fall eval --help").out.find("--test-seed"), std::string::npos);
     EXPECT_EQ(Percept("--version").out, "0.1.0\n");
 }
 
@@ -378,6 +380,10 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
     EXPECT_EQ(Percept("fall --frame-step 0").code, 2);
     EXPECT_EQ(Percept("fall --stride 0").code, 2);
     EXPECT_EQ(Percept("fall eval --max-cluster-length -1 --out x.md").code, 2);
+    EXPECT_EQ(Percept("fall eval --test-seed 0 --out x.md").code, 2);
+    const Result overlap = Percept("fall eval --test-seed 50 --out x.md");  // training uses seeds 1..60
+    EXPECT_EQ(overlap.code, 1);
+    EXPECT_NE(overlap.err.find("overlap"), std::string::npos) << overlap.err;
     // The shipped models on the first 12 s of home-patrol: ben (lying 5 m ahead) is reported,
     // nothing is reported twice or falsely.
     if (nn::TryFindModelFile("percept/fall_patch_svm.yaml").empty()) GTEST_SKIP() << "shipped fall models not found";

@@ -210,6 +210,32 @@ TEST(FallDetector, ClustersLongerThanAPersonAreSplitAtTheGap) {
     EXPECT_THROW(GroupPatches(r, {static_cast<int>(r.patches.size())}, FallDetectorConfig{}), percept::Error);
 }
 
+TEST(FallDetector, CandidatesLieWhereTheirMostPersonLikePatchesAre) {
+    // A lying person (patches 0..1.8 m along x, classifier-1 score 2) tied by the linkage to
+    // clutter that classifier 1 barely calls positive (score 0.1, 2.7..3.9 m).
+    FallResult r;
+    std::vector<int> all;
+    for (int i = 0; i <= 12; ++i) AddPatch(r, 0.15f * static_cast<float>(i), 0.f), r.patches.back().score = 2.f;
+    for (int i = 0; i <= 6; ++i) AddPatch(r, 2.7f + 0.2f * static_cast<float>(i), 0.f), r.patches.back().score = 0.1f;
+    for (int i = 0; i < static_cast<int>(r.patches.size()); ++i) all.push_back(i);
+    std::vector<Eigen::Vector3f> pts(r.points.begin(), r.points.end());
+    const Obb box = FloorAlignedObb(pts);
+    ASSERT_NEAR(box.center.x(), 1.95, 0.05);
+
+    const Eigen::Vector3d p = CandidatePosition(r, all, box, FallDetectorConfig{});
+    EXPECT_NEAR(p.x(), 0.9, 0.02) << "the clutter's weight is (0.1 / 2)^2 of a person patch's";
+    EXPECT_NEAR(p.y(), 0.0, 1e-6);
+    EXPECT_EQ(p.z(), 0.0);
+
+    FallDetectorConfig seed;
+    seed.weighted_position = false;
+    EXPECT_NEAR(CandidatePosition(r, all, box, seed).x(), box.center.x(), 1e-9);
+    // No patch scored above 0 (or a NaN score): the box centre.
+    for (auto& patch : r.patches) patch.score = -1.f;
+    r.patches[0].score = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_NEAR(CandidatePosition(r, all, box, FallDetectorConfig{}).x(), box.center.x(), 1e-9);
+    EXPECT_THROW(CandidatePosition(r, {static_cast<int>(r.patches.size())}, box, FallDetectorConfig{}), percept::Error);
+}
 
 TEST(FallPipeline, ConfirmsAPersonSeenAtTwoHertzOnceAndLateOrRepeatedFramesChangeNothingElse) {
     const auto models = LoadShipped();

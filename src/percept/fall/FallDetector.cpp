@@ -465,6 +465,23 @@ std::vector<std::vector<int>> GroupPatches(const FallResult& r, const std::vecto
     return out;
 }
 
+Eigen::Vector3d CandidatePosition(const FallResult& r, const std::vector<int>& patches, const Obb& box,
+                                  const FallDetectorConfig& c) {
+    if (c.weighted_position) {
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        double weight = 0;
+        for (int pi : patches) {
+            PERCEPT_ENSURE(pi >= 0 && static_cast<std::size_t>(pi) < r.patches.size(), "patch {} of {}", pi, r.patches.size());
+            const Patch& p = r.patches[static_cast<std::size_t>(pi)];
+            const double s = std::isfinite(p.score) ? std::max(0.0, double(p.score)) : 0.0;
+            sum += s * s * p.centroid.head<2>().cast<double>();
+            weight += s * s;
+        }
+        if (weight > 0 && sum.allFinite()) return {sum.x() / weight, sum.y() / weight, 0.0};
+    }
+    return {box.center.x(), box.center.y(), 0.0};
+}
+
 void FallDetector::Classify(FallResult& r) const {
     const FallDetectorConfig& c = config_;
     r.candidates.clear();
@@ -510,7 +527,7 @@ void FallDetector::Classify(FallResult& r) const {
             continue;
         }
         cand.features = ComputeClusterFeatures(cand.obb, static_cast<int>(g.size()), fraction, patch_scores);
-        cand.position = Eigen::Vector3d(cand.obb.center.x(), cand.obb.center.y(), 0.0);
+        cand.position = CandidatePosition(r, g, cand.obb, c);
         cand.patches = std::move(g);
         r.candidates.push_back(std::move(cand));
     }

@@ -68,6 +68,13 @@ struct FallDetectorConfig {
     double min_positive_fraction = 0.3;
     double negative_margin_m = 0.1;  ///< negatives within this of the cluster's box count
     float min_confidence = 0.0f;     ///< classifier 2 score for a detection
+    /// Where a candidate is (CandidatePosition): true: the mean of its positive patches'
+    /// centroids weighted by their squared classifier-1 scores; false: its box centre (the
+    /// seed's). Clutter that classifier 1 calls barely positive and that the 1 m linkage ties to
+    /// a person moves the box centre by up to a metre, and a detection that far from the person
+    /// is both a miss and a false alarm. (Not in the seed; chosen on validation scenes,
+    /// docs/results-fall.md.)
+    bool weighted_position = true;
     /// Call PCL's classes with their defaults for floor removal and outlier removal, on every
     /// pixel (the benchmark's reference).
     bool pcl_stages = false;
@@ -180,5 +187,11 @@ private:
 /// min_split_tolerance_m). Throws percept::Error for an index out of range.
 std::vector<std::vector<int>> GroupPatches(const FallResult& r, const std::vector<int>& members,
                                            const FallDetectorConfig& config);
+
+/// A candidate's location on the floor (z = 0) from its patches (indices into r.patches) and
+/// their box: with config.weighted_position the mean of the patch centroids weighted by
+/// max(0, score)^2, else (or when no patch scores above 0) the box centre.
+Eigen::Vector3d CandidatePosition(const FallResult& r, const std::vector<int>& patches, const Obb& box,
+                                  const FallDetectorConfig& config);
 
 }  // namespace percept::fall
