@@ -42,9 +42,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
-        EXPECT_NE(h.out.find("--box-centre"), std::string::npos) << sub;
     }
-    EXPECT_NE(Percept("fall eval --help").out.find("--test-seed"), std::string::npos);
     EXPECT_EQ(Percept("--version").out, "0.1.0\n");
 }
 
@@ -363,7 +361,9 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
+        EXPECT_NE(h.out.find("--box-centre"), std::string::npos) << sub;
     }
+    EXPECT_NE(Percept("fall eval --help").out.find("--test-seed"), std::string::npos);
     const std::string models = (tmp / "m").string();
     const Result t = Percept("fall train --scenes 2 --views 3 --no-grid-search --out-dir " + models);
     ASSERT_EQ(t.code, 0) << t.err;
