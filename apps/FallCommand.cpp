@@ -379,8 +379,8 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     ev->add_option("--scenes", o->scenes, "training scenes per split")->capture_default_str();
     ev->add_option("--test-scenes", o->test_scenes, "test scenes per split")->capture_default_str();
     ev->add_option("--test-seed", o->test_seed,
-                   "seed of the first test scene (training uses 1..--scenes; 2001: the validation scenes the "
-                   "detector's own settings were chosen on)")
+                   "seed of the first test scene (training uses 1..--scenes; 2001: the validation scenes, where the "
+                   "weighted detection position was chosen)")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     ev->add_option("--patrols", o->patrols, "patrols of --scenario")->capture_default_str();

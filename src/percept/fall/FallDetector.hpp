@@ -71,7 +71,7 @@ struct FallDetectorConfig {
     /// Where a candidate is (CandidatePosition): true: the mean of its positive patches'
     /// centroids weighted by their squared classifier-1 scores; false: its box centre (the
     /// seed's). Clutter that classifier 1 calls barely positive and that the 1 m linkage ties to
-    /// a person moves the box centre by up to a metre, and a detection that far from the person
+    /// a person moves the box centre by a metre or more, and a detection that far from the person
     /// is both a miss and a false alarm. (Not in the seed; chosen on validation scenes,
     /// docs/results-fall.md.)
     bool weighted_position = true;
