@@ -91,6 +91,15 @@ pipeline::FallTrainingConfig TrainingConfig(const Options& o) {
     return cfg;
 }
 
+// The patrol settings `percept fall` and `fall eval` share (frame step, detector, duration).
+eval::PatrolConfig PatrolSettings(const Options& o) {
+    eval::PatrolConfig pc;
+    pc.frame_step = o.frame_step;
+    pc.detector = o.detector;
+    pc.duration_s = o.duration_s;
+    return pc;
+}
+
 int Patrol(const Options& o) {
     const pipeline::FallModels models = LoadModels(o.models);
     nlohmann::json out = nlohmann::json::array();
@@ -130,10 +139,7 @@ int Patrol(const Options& o) {
         out.push_back(j);
     } else {
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
-        eval::PatrolConfig pc;
-        pc.frame_step = o.frame_step;
-        pc.detector = o.detector;
-        pc.duration_s = o.duration_s;
+        eval::PatrolConfig pc = PatrolSettings(o);
         pc.use_map = !o.no_map;
         pc.localized = !o.odometry;
         for (int k = 0; k < o.patrols; ++k) {
@@ -295,10 +301,7 @@ int Eval(const Options& o) {
               "starts at waypoint 3k.\n\n| patrol | frames | detections | rejected by map | lying | reported once | "
               "more than once | false positives | detector ms/frame |\n|---|---|---|---|---|---|---|---|---|\n";
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
-        eval::PatrolConfig pc;
-        pc.frame_step = o.frame_step;
-        pc.detector = o.detector;
-        pc.duration_s = o.duration_s;
+        const eval::PatrolConfig pc = PatrolSettings(o);
         std::size_t fps = 0;
         for (int k = 0; k < o.patrols; ++k) {
             const auto r = eval::RunFallPatrol(eval::PatrolVariant(base, k), shipped, pc,

@@ -218,8 +218,7 @@ TEST(FallDetector, CandidatesLieWhereTheirMostPersonLikePatchesAre) {
     for (int i = 0; i <= 12; ++i) AddPatch(r, 0.15f * static_cast<float>(i), 0.f), r.patches.back().score = 2.f;
     for (int i = 0; i <= 6; ++i) AddPatch(r, 2.7f + 0.2f * static_cast<float>(i), 0.f), r.patches.back().score = 0.1f;
     for (int i = 0; i < static_cast<int>(r.patches.size()); ++i) all.push_back(i);
-    std::vector<Eigen::Vector3f> pts(r.points.begin(), r.points.end());
-    const Obb box = FloorAlignedObb(pts);
+    const Obb box = FloorAlignedObb(r.points);
     ASSERT_NEAR(box.center.x(), 1.95, 0.05);
 
     const Eigen::Vector3d p = CandidatePosition(r, all, box, FallDetectorConfig{});

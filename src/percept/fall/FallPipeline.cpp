@@ -14,7 +14,8 @@ FallPipeline::Step FallPipeline::Process(const PointCloud& cloud, const Isometry
     const Stamp period = FromSeconds(validator_.config().period_s);
     if (!started_) next_ = stamp + period, last_ = stamp, started_ = true;
     while (stamp >= next_) {
-        for (const auto& c : validator_.Validate(next_)) step.confirmed.push_back(c);
+        const std::vector<ConfirmedFall> falls = validator_.Validate(next_);
+        step.confirmed.insert(step.confirmed.end(), falls.begin(), falls.end());
         next_ += period;
     }
     last_ = std::max(last_, stamp);
