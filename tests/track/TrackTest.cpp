@@ -3,10 +3,13 @@
 
 #include "TestSupport.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -77,6 +80,92 @@ TEST(Hungarian, GatingDropsExpensivePairsAndNeverTakesInfinity) {
     nan(0, 1) = std::numeric_limits<double>::quiet_NaN();
     EXPECT_ERROR_CONTAINS(SolveAssignment(nan), "must be finite");
     EXPECT_EQ(AssignWithGate(nan, 1.0).size(), 2u);  // NaN treated as never
+}
+
+// The most valid pairs (finite, at most the gate), then the least total cost, by enumerating
+// every partial assignment of rows to distinct columns.
+std::pair<int, double> GatedBruteForce(const Eigen::MatrixXd& c, double gate) {
+    const int n = static_cast<int>(c.rows()), m = static_cast<int>(c.cols());
+    std::pair<int, double> best{0, 0.0};
+    std::vector<char> used(m, 0);
+    std::function<void(int, int, double)> visit = [&](int row, int count, double total) {
+        if (row == n) {
+            if (count > best.first || (count == best.first && total < best.second)) {
+                best = {count, total};
+            }
+            return;
+        }
+        visit(row + 1, count, total);  // row unassigned
+        for (int j = 0; j < m; ++j) {
+            const double v = c(row, j);
+            if (used[j] || !std::isfinite(v) || v > gate) continue;
+            used[j] = 1;
+            visit(row + 1, count + 1, total + v);
+            used[j] = 0;
+        }
+    };
+    visit(0, 0, 0.0);
+    return best;
+}
+
+TEST(Hungarian, GatingBeforeSolvingKeepsEveryValidMatch) {
+    // The review's case: Munkres on the raw costs picks A-X (1) + B-Y (30), and the gate then
+    // drops B-Y; gating first keeps A-Y (20) and B-X (20).
+    Eigen::MatrixXd c(2, 2);
+    c << 1, 20,  //
+        20, 30;
+    auto pairs = AssignWithGate(c, 25.9);
+    std::sort(pairs.begin(), pairs.end());
+    ASSERT_EQ(pairs.size(), 2u);
+    EXPECT_EQ(pairs[0], std::make_pair(0, 1));
+    EXPECT_EQ(pairs[1], std::make_pair(1, 0));
+}
+
+TEST(Hungarian, GatedAssignmentEqualsGatedBruteForce) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-5, 40);
+    std::uniform_int_distribution<int> size(1, 5);
+    std::bernoulli_distribution never(0.2);
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int trial = 0; trial < 400; ++trial) {
+        const int n = size(rng), m = size(rng);
+        Eigen::MatrixXd c(n, m);
+        for (int i = 0; i < c.size(); ++i) {
+            const double v = trial % 4 == 0 ? std::floor(u(rng) / 10) * 10 : u(rng);  // ties
+            c.data()[i] = never(rng) ? (trial % 2 ? inf : std::nan("")) : v;
+        }
+        const double gate = trial % 5 == 0 ? 1e9 : 20.0;
+        const auto pairs = AssignWithGate(c, gate);
+        std::vector<char> row_used(n, 0), col_used(m, 0);
+        double total = 0;
+        for (const auto& [r, col] : pairs) {
+            ASSERT_EQ(row_used[r]++, 0) << "row used twice";
+            ASSERT_EQ(col_used[col]++, 0) << "column used twice";
+            ASSERT_TRUE(std::isfinite(c(r, col)) && c(r, col) <= gate) << c;
+            total += c(r, col);
+        }
+        const auto [count, cost] = GatedBruteForce(c, gate);
+        ASSERT_EQ(static_cast<int>(pairs.size()), count) << c << "\ngate " << gate;
+        EXPECT_NEAR(total, cost, 1e-9) << c;
+    }
+}
+
+TEST(Hungarian, NearTiesSurviveLargeCosts) {
+    // Valid costs that differ by 1e-6 next to entries far above the gate: the sentinel is
+    // bounded by the valid range, so the cheaper pairing still wins.
+    Eigen::MatrixXd c(2, 2);
+    c << 1.000001, 1.0,  //
+        1.0, 1e15;
+    const auto pairs = AssignWithGate(c, 10);
+    ASSERT_EQ(pairs.size(), 2u);
+    Eigen::MatrixXd d(2, 2);
+    d << 5.0, 5.000001,  //
+        5.000001, 5.0;
+    auto q = AssignWithGate(d, 10);
+    std::sort(q.begin(), q.end());
+    ASSERT_EQ(q.size(), 2u);
+    EXPECT_EQ(q[0], std::make_pair(0, 0));
+    EXPECT_EQ(q[1], std::make_pair(1, 1));
 }
 
 bool SymmetricPositiveDefinite(const Matrix6d& P) {

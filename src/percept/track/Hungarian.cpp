@@ -2,6 +2,7 @@
 
 #include "percept/core/Error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,8 +10,9 @@ namespace percept::track {
 
 namespace {
 
-// Shortest augmenting paths with row and column potentials, for n <= m. a is 1-based with a
-// dummy row and column 0; returns the column of each row.
+// Shortest augmenting paths with row and column potentials, for n <= m. `a` is indexed from 0;
+// the potentials u, v and the matching p are indexed from 1, with a dummy row and column 0.
+// Returns the column of each row.
 std::vector<int> SolveRowsLeqCols(const Eigen::MatrixXd& a) {
     const int n = static_cast<int>(a.rows()), m = static_cast<int>(a.cols());
     const double inf = std::numeric_limits<double>::infinity();
@@ -77,24 +79,33 @@ std::vector<int> SolveAssignment(const Eigen::MatrixXd& cost) {
 }
 
 std::vector<std::pair<int, int>> AssignWithGate(const Eigen::MatrixXd& cost, double gate) {
-    // Non-finite entries become a cost above every finite one, so that they are only taken
-    // when nothing else is possible, and then dropped.
-    Eigen::MatrixXd c = cost;
-    double big = 1.0;
-    for (Eigen::Index i = 0; i < c.size(); ++i) {
-        if (std::isfinite(c.data()[i])) big = std::max(big, std::abs(c.data()[i]));
+    // Valid entries are shifted to [0, range]; every other entry becomes one sentinel larger
+    // than the total of any k = min(n, m) valid entries, so trading a sentinel for a valid
+    // entry always lowers the total: the solver maximizes the number of valid pairs first,
+    // then minimizes their cost. The sentinel stays ~k * range, so potentials stay small and
+    // near-ties are kept (a 1e12 "never" would swamp them).
+    const auto valid = [gate](double v) { return std::isfinite(v) && v <= gate; };
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (Eigen::Index i = 0; i < cost.size(); ++i) {
+        const double v = cost.data()[i];
+        if (!valid(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
     }
-    big = 1e3 * big + 1e6;
+    std::vector<std::pair<int, int>> pairs;
+    if (!(lo <= hi)) return pairs;  // nothing within the gate (or an empty matrix)
+    const double range = hi - lo;
+    const double k = static_cast<double>(std::min(cost.rows(), cost.cols()));
+    const double sentinel = (k + 1.0) * (range + 1.0);
+    Eigen::MatrixXd c(cost.rows(), cost.cols());
     for (Eigen::Index i = 0; i < c.size(); ++i) {
-        if (!std::isfinite(c.data()[i])) c.data()[i] = big;
+        const double v = cost.data()[i];
+        c.data()[i] = valid(v) ? v - lo : sentinel;
     }
     const std::vector<int> rows = SolveAssignment(c);
-    std::vector<std::pair<int, int>> pairs;
     for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
         const int col = rows[r];
-        if (col < 0) continue;
-        const double v = cost(r, col);
-        if (std::isfinite(v) && v <= gate) pairs.emplace_back(r, col);
+        if (col >= 0 && valid(cost(r, col))) pairs.emplace_back(r, col);
     }
     return pairs;
 }

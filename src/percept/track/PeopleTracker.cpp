@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace percept::track {
 
@@ -66,7 +67,7 @@ void PeopleTracker::Process(Stamp stamp_ns, const std::vector<WorldDetection>& d
     const auto sigma = [&](const WorldDetection& d) {
         return config_.position_sigma_m + config_.position_sigma_per_m * std::max(0.0, d.range_m);
     };
-    const double kNever = 1e12;
+    const double kNever = std::numeric_limits<double>::infinity();  // never assigned
     Eigen::MatrixXd cost(static_cast<Eigen::Index>(tracks_.size()), static_cast<Eigen::Index>(dets.size()));
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
         const Eigen::Matrix2d P = tracks_[i].P.topLeftCorner<2, 2>();
