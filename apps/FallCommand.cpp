@@ -32,7 +32,7 @@ constexpr const char* kBaselineFile = "fall_baseline_forest.yaml";
 
 struct Options {
     std::string scenario = "home-patrol", recording, models, out, out_dir;
-    int patrols = 1, frame_step = 2, scenes = 60, test_scenes = 30, views = 5;
+    int patrols = 1, eval_patrols = 4, frame_step = 2, scenes = 60, test_scenes = 30, views = 5;
     unsigned long long first_seed = 1, test_seed = 1001;
     double duration_s = 0;
     bool no_map = false, no_grid_search = false, skip_patrols = false, odometry = false;
@@ -111,13 +111,17 @@ int Patrol(const Options& o) {
         fall::FallPipeline pipe(fall::FallDetector(o.detector, models.patch, models.cluster), std::move(map));
         std::map<std::string, std::unique_ptr<cloud::CloudGenerator>> gens;
         PointCloud cloud;
-        std::size_t frames = 0;
+        std::size_t frames = 0, read = 0;
+        std::map<std::string, std::size_t> seen, processed;  // per camera: --frame-step counts each camera's frames
         auto print = [](const std::vector<fall::ConfirmedFall>& falls) {
             for (const auto& c : falls) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
         };
         while (auto f = reader.Next()) {
             if (f->depth.empty() || !f->camera || !f->camera->depth) continue;
-            if (frames++ % static_cast<std::size_t>(o.frame_step) != 0) continue;
+            ++read;
+            if (seen[f->camera_id]++ % static_cast<std::size_t>(o.frame_step) != 0) continue;
+            ++frames;
+            ++processed[f->camera_id];
             auto& gen = gens[f->camera_id];
             if (!gen) {
                 cloud::CloudConfig cc;
@@ -131,9 +135,11 @@ int Patrol(const Options& o) {
         print(pipe.Finish());
         const auto& validator = pipe.validator();
         const std::size_t dets = pipe.detections(), rejected = pipe.map_rejected();
-        std::cout << fmt::format("{}: {} frames, {} detections, {} rejected by the map; fallen people reported: {}\n", o.recording,
-                                 frames, dets, rejected, validator.confirmed().size());
-        nlohmann::json j = {{"recording", o.recording}, {"frames", frames}, {"detections", dets}, {"map_rejected", rejected}};
+        std::cout << fmt::format("{}: {} frames processed of {} read ({} cameras), {} detections, {} rejected by the map; "
+                                 "fallen people reported: {}\n",
+                                 o.recording, frames, read, processed.size(), dets, rejected, validator.confirmed().size());
+        nlohmann::json j = {{"recording", o.recording}, {"frames", frames},       {"frames_read", read},
+                            {"detections", dets},       {"map_rejected", rejected}, {"frames_per_camera", processed}};
         j["reports"] = nlohmann::json::array();
         for (const auto& c : validator.confirmed()) j["reports"].push_back(ToJson(c));
         out.push_back(j);
@@ -223,7 +229,7 @@ int Eval(const Options& o) {
     if (o.scenes != 60) md += fmt::format(" --scenes {}", o.scenes);
     if (o.test_scenes != 30) md += fmt::format(" --test-scenes {}", o.test_scenes);
     if (o.test_seed != 1001) md += fmt::format(" --test-seed {}", o.test_seed);
-    if (o.patrols != 4) md += fmt::format(" --patrols {}", o.patrols);
+    if (o.eval_patrols != 4) md += fmt::format(" --patrols {}", o.eval_patrols);
     if (o.duration_s > 0) md += fmt::format(" --duration {}", o.duration_s);
     const fall::FallDetectorConfig defaults;
     if (o.detector.stride != defaults.stride) md += fmt::format(" --stride {}", o.detector.stride);
@@ -303,7 +309,7 @@ int Eval(const Options& o) {
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));
         const eval::PatrolConfig pc = PatrolSettings(o);
         std::size_t fps = 0;
-        for (int k = 0; k < o.patrols; ++k) {
+        for (int k = 0; k < o.eval_patrols; ++k) {
             const auto r = eval::RunFallPatrol(eval::PatrolVariant(base, k), shipped, pc,
                                                [](const std::string& s) { std::cout << s << '\r' << std::flush; });
             std::cout << '\n';
@@ -311,7 +317,7 @@ int Eval(const Options& o) {
             md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} |\n", k + 1, r.frames, r.detections,
                               r.map_rejected, r.lying, r.found_once, r.found_twice, r.false_positives, r.mean_detect_ms);
         }
-        md += fmt::format("\nFalse positives over {} patrols: {}.\n", o.patrols, fps);
+        md += fmt::format("\nFalse positives over {} patrols: {}.\n", o.eval_patrols, fps);
     }
     md += fmt::format("\nRun time: {:.0f} s.\n",
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -386,7 +392,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
                    "weighted detection position was chosen)")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
-    ev->add_option("--patrols", o->patrols, "patrols of --scenario")->capture_default_str();
+    ev->add_option("--patrols", o->eval_patrols, "patrols of --scenario")->capture_default_str();
     ev->add_option("--scenario", o->scenario, "robot scenario")->capture_default_str();
     ev->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str();
     ev->add_option("--models", o->models, "folder with the shipped models");
@@ -394,10 +400,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     ev->add_flag("--skip-patrols", o->skip_patrols, "only the per-stage tables");
     AddDetectorOptions(ev, o->detector);
     ev->add_option("--out", o->out, "Markdown file to write")->required();
-    ev->callback([&run, o] {
-        o->patrols = o->patrols == 1 ? 4 : o->patrols;
-        run = [o] { return Eval(*o); };
-    });
+    ev->callback([&run, o] { run = [o] { return Eval(*o); }; });
 }
 
 }  // namespace percept::apps

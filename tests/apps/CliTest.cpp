@@ -355,6 +355,21 @@ TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
 namespace percept {
 namespace {
 
+// --frame-step counts each camera's own frames: in a recording of four interleaved cameras,
+// every camera is processed (the step once counted across cameras and skipped two of them).
+TEST(Cli, FallRecordingFrameStepProcessesEveryCamera) {
+    if (nn::TryFindModelFile("percept/fall_patch_svm.yaml").empty()) GTEST_SKIP() << "shipped fall models not found";
+    test::TempDir tmp;
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario office-4cam --duration 0.5 --quiet --no-labels --out " + rec).code, 0);
+    const std::string json = (tmp / "rec.json").string();
+    const Result r = Percept("fall --recording " + rec + " --frame-step 2 --out " + json);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("(4 cameras)"), std::string::npos) << r.out;
+    const std::string j = test::ReadText(json);
+    for (const char* cam : {"\"cam0\"", "\"cam1\"", "\"cam2\"", "\"cam3\""}) EXPECT_NE(j.find(cam), std::string::npos) << j;
+}
+
 TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson) {
     test::TempDir tmp;
     for (const char* sub : {"fall --help", "fall train --help", "fall eval --help"}) {
@@ -399,7 +414,7 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
     ASSERT_EQ(Percept("sim --scenario home-patrol --duration 3 --quiet --no-labels --out " + rec).code, 0);
     const Result r = Percept("fall --recording " + rec + " --out " + (tmp / "rec.json").string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find(rec + ": 45 frames"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(rec + ": 23 frames processed of 45 read (1 cameras)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("fallen people reported: 1"), std::string::npos) << r.out;  // ben, 5 m ahead
     EXPECT_NE(test::ReadText(tmp / "rec.json").find("\"map_rejected\""), std::string::npos);
 }
