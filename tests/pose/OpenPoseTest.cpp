@@ -165,6 +165,53 @@ TEST(OpenPoseDecoder, EmptyMapsFindNobody) {
     EXPECT_EQ(pose::LayoutForChannels(78).name, "BODY_25");
 }
 
+// The layouts against literal copies of OpenPose's own tables (include/openpose/pose/
+// poseParametersRender.hpp and poseParameters.cpp, v1.7): POSE_*_PAIRS and POSE_*_MAP_IDX, the
+// PAF channel indices relative to the first PAF channel.
+TEST(OpenPoseLayouts, MatchOpenPosesPairAndMapIndexLists) {
+    auto flat = [](const std::vector<std::array<int, 2>>& v) {
+        std::vector<int> f;
+        for (const auto& p : v) f.insert(f.end(), {p[0], p[1]});
+        return f;
+    };
+    const std::vector<int> coco_pairs = {1, 2, 1, 5, 2, 3, 3, 4, 5, 6, 6, 7, 1, 8, 8, 9, 9, 10, 1, 11,
+                                         11, 12, 12, 13, 1, 0, 0, 14, 14, 16, 0, 15, 15, 17, 2, 16, 5, 17};
+    const std::vector<int> coco_map_idx = {12, 13, 20, 21, 14, 15, 16, 17, 22, 23, 24, 25, 0, 1, 2, 3, 4, 5,
+                                           6, 7, 8, 9, 10, 11, 28, 29, 30, 31, 34, 35, 32, 33, 36, 37, 18, 19,
+                                           26, 27};
+    const std::vector<int> body25_pairs = {1, 8, 1, 2, 1, 5, 2, 3, 3, 4, 5, 6, 6, 7, 8, 9, 9, 10, 10, 11,
+                                           8, 12, 12, 13, 13, 14, 1, 0, 0, 15, 15, 17, 0, 16, 16, 18, 2, 17,
+                                           5, 18, 14, 19, 19, 20, 14, 21, 11, 22, 22, 23, 11, 24};
+    const std::vector<int> body25_map_idx = {0, 1, 14, 15, 22, 23, 16, 17, 18, 19, 24, 25, 26, 27, 6, 7, 2, 3,
+                                             4, 5, 8, 9, 10, 11, 12, 13, 30, 31, 32, 33, 36, 37, 34, 35, 38, 39,
+                                             20, 21, 28, 29, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51};
+    EXPECT_EQ(flat(pose::Coco18Layout().limbs), coco_pairs);
+    EXPECT_EQ(flat(pose::Coco18Layout().paf), coco_map_idx);
+    EXPECT_EQ(flat(pose::Body25Layout().limbs), body25_pairs);
+    EXPECT_EQ(flat(pose::Body25Layout().paf), body25_map_idx);
+    EXPECT_EQ(pose::Coco18Layout().HeatmapChannels() + pose::Coco18Layout().PafChannels(), 57);
+    EXPECT_EQ(pose::Body25Layout().HeatmapChannels() + pose::Body25Layout().PafChannels(), 78);
+}
+
+// OpenPose feeds its networks BGR as x / 256 - 0.5; a constant image keeps its values through
+// the resize, so each channel is exact.
+TEST(OpenPoseInput, IsBgrOverTwoFiftySixMinusAHalfAndKeepsTheAspect) {
+    ColorImage rgb(64, 48, 3);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+            rgb(x, y, 0) = 255;  // R
+            rgb(x, y, 1) = 128;  // G
+            rgb(x, y, 2) = 0;    // B
+        }
+    const nn::Tensor t = pose::OpenPoseInput(rgb, 96);
+    ASSERT_EQ(t.shape, (std::vector<int>{1, 3, 96, 128}));
+    const std::size_t plane = 96 * 128;
+    EXPECT_NEAR(t.data[0], 0.0f / 256 - 0.5f, 1e-6);             // B first
+    EXPECT_NEAR(t.data[plane], 128.0f / 256 - 0.5f, 1e-6);       // G
+    EXPECT_NEAR(t.data[2 * plane + 77], 255.0f / 256 - 0.5f, 1e-6);  // R last
+    EXPECT_ERROR_CONTAINS(pose::OpenPoseInput(ColorImage{}, 96), "non-empty RGB");
+}
+
 TEST(OpenPoseEstimator, MissingModelIsAClearError) {
     pose::OpenPoseConfig c;
     c.model = "/nonexistent/pose_iter_440000.caffemodel";

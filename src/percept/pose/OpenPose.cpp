@@ -119,14 +119,11 @@ std::vector<Skeleton2D> DecodeOpenPose(const float* heatmaps, const float* pafs,
     };
     // Peaks per part, in upsampled-map pixels.
     std::vector<std::vector<Peak>> parts(layout.num_parts);
-    std::vector<Peak> all;
     int next_id = 0;
-    for (int p = 0; p < layout.num_parts; ++p) {
-        parts[p] = FindPeaks(map_at(heatmaps, p), c.peak_threshold, next_id);
-        all.insert(all.end(), parts[p].begin(), parts[p].end());
-    }
-    // Limb candidates and greedy matching, limb by limb.
-    std::vector<std::vector<Connection>> limbs(layout.limbs.size());
+    for (int p = 0; p < layout.num_parts; ++p) parts[p] = FindPeaks(map_at(heatmaps, p), c.peak_threshold, next_id);
+    // Limb candidates: the PAF line integral with OpenPose's distance prior; 0 where it fails.
+    PartCandidates cand;
+    cand.limb_scores.resize(layout.limbs.size());
     const double max_len = big.height;  // distance prior: half the image height is free
     for (std::size_t k = 0; k < layout.limbs.size(); ++k) {
         const auto& A = parts[layout.limbs[k][0]];
@@ -134,8 +131,8 @@ std::vector<Skeleton2D> DecodeOpenPose(const float* heatmaps, const float* pafs,
         if (A.empty() || B.empty()) continue;
         const cv::Mat px = map_at(pafs, layout.paf[k][0]);
         const cv::Mat py = map_at(pafs, layout.paf[k][1]);
-        struct Cand { int i, j; float score; };
-        std::vector<Cand> cands;
+        std::vector<float>& scores = cand.limb_scores[k];
+        scores.assign(A.size() * B.size(), 0.f);
         for (std::size_t i = 0; i < A.size(); ++i)
             for (std::size_t j = 0; j < B.size(); ++j) {
                 const double dx = B[j].x - A[i].x, dy = B[j].y - A[i].y;
@@ -151,21 +148,60 @@ std::vector<Skeleton2D> DecodeOpenPose(const float* heatmaps, const float* pafs,
                     sum += v;
                     if (v > c.paf_threshold) ++above;
                 }
-                const double mean = sum / c.paf_samples;
-                const double prior = mean + std::min(0.5 * max_len / norm - 1.0, 0.0);
+                const double prior = sum / c.paf_samples + std::min(0.5 * max_len / norm - 1.0, 0.0);
                 if (above > c.min_sample_fraction * c.paf_samples && prior > 0)
-                    cands.push_back({static_cast<int>(i), static_cast<int>(j), static_cast<float>(prior)});
+                    scores[i * B.size() + j] = static_cast<float>(prior);
             }
-        std::sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.score > b.score; });
-        std::vector<char> used_a(A.size(), 0), used_b(B.size(), 0);
+    }
+    // Upsampled-map pixel -> map pixel -> image pixel (pixel-centre convention).
+    const double sx = scale_x / up, sy = scale_y / up;
+    cand.parts.resize(layout.num_parts);
+    for (int p = 0; p < layout.num_parts; ++p)
+        for (const Peak& pk : parts[p])
+            cand.parts[p].push_back({Eigen::Vector2d((pk.x + 0.5) * sx - 0.5, (pk.y + 0.5) * sy - 0.5), pk.score});
+    return AssembleOpenPose(cand, layout, c);
+}
+
+std::vector<Skeleton2D> AssembleOpenPose(const PartCandidates& cand, const OpenPoseLayout& layout,
+                                         const OpenPoseConfig& c) {
+    PERCEPT_ENSURE(static_cast<int>(cand.parts.size()) == layout.num_parts &&
+                       cand.limb_scores.size() == layout.limbs.size(),
+                   "{} candidates need {} part lists and {} limb score matrices, not {} and {}", layout.name,
+                   layout.num_parts, layout.limbs.size(), cand.parts.size(), cand.limb_scores.size());
+    // Every candidate gets an id over all parts.
+    std::vector<int> first_id(layout.num_parts + 1, 0);
+    for (int p = 0; p < layout.num_parts; ++p)
+        first_id[p + 1] = first_id[p] + static_cast<int>(cand.parts[p].size());
+    std::vector<float> peak_score(static_cast<std::size_t>(first_id.back()));
+    for (int p = 0; p < layout.num_parts; ++p)
+        for (std::size_t i = 0; i < cand.parts[p].size(); ++i)
+            peak_score[first_id[p] + i] = cand.parts[p][i].score;
+    // Greedy bipartite matching limb by limb: the strongest pairs first, each candidate once.
+    std::vector<std::vector<Connection>> limbs(layout.limbs.size());
+    for (std::size_t k = 0; k < layout.limbs.size(); ++k) {
+        const int pa = layout.limbs[k][0], pb = layout.limbs[k][1];
+        const std::size_t na = cand.parts[pa].size(), nb = cand.parts[pb].size();
+        const auto& scores = cand.limb_scores[k];
+        if (na == 0 || nb == 0) continue;
+        PERCEPT_ENSURE(scores.size() == na * nb || scores.empty(),
+                       "{} limb {} ({}-{}) has {} scores for {}x{} candidates", layout.name, k, pa, pb, scores.size(),
+                       na, nb);
+        struct Cand { int i, j; float score; };
+        std::vector<Cand> cands;
+        for (std::size_t i = 0; i < na && !scores.empty(); ++i)
+            for (std::size_t j = 0; j < nb; ++j)
+                if (const float v = scores[i * nb + j]; v > 0 && std::isfinite(v))
+                    cands.push_back({static_cast<int>(i), static_cast<int>(j), v});
+        std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.score > b.score; });
+        std::vector<char> used_a(na, 0), used_b(nb, 0);
         for (const auto& cd : cands) {
             if (used_a[cd.i] || used_b[cd.j]) continue;
             used_a[cd.i] = used_b[cd.j] = 1;
-            limbs[k].push_back({A[cd.i].id, B[cd.j].id, cd.score});
-            if (limbs[k].size() >= std::min(A.size(), B.size())) break;
+            limbs[k].push_back({first_id[pa] + cd.i, first_id[pb] + cd.j, cd.score});
+            if (limbs[k].size() >= std::min(na, nb)) break;
         }
     }
-    // Assembly: each person is a peak id per part (-1 when absent) and a running score.
+    // Assembly: each person is a candidate id per part (-1 when absent) and a running score.
     struct Person { std::vector<int> part; double score = 0; int count = 0; };
     std::vector<Person> people;
     auto owner_of = [&](int part, int peak) {
@@ -177,57 +213,54 @@ std::vector<Skeleton2D> DecodeOpenPose(const float* heatmaps, const float* pafs,
         const int pa = layout.limbs[k][0], pb = layout.limbs[k][1];
         for (const auto& cn : limbs[k]) {
             const int ia = owner_of(pa, cn.a), ib = owner_of(pb, cn.b);
-            if (ia >= 0 && ib >= 0 && ia != ib) {
+            if (ia >= 0 && ib >= 0) {
+                if (ia == ib) continue;
                 Person& x = people[ia];
                 Person& y = people[ib];
                 bool disjoint = true;
                 for (int p = 0; p < layout.num_parts; ++p)
                     if (x.part[p] >= 0 && y.part[p] >= 0) disjoint = false;
-                if (disjoint) {
-                    for (int p = 0; p < layout.num_parts; ++p)
-                        if (y.part[p] >= 0) x.part[p] = y.part[p];
-                    x.score += y.score + cn.score;
-                    x.count += y.count;
-                    people.erase(people.begin() + ib);
-                } else {
-                    // Conflicting people: keep the stronger claim of this limb only.
-                    continue;
-                }
+                // Conflicting people keep the stronger claims made before this limb.
+                if (!disjoint) continue;
+                for (int p = 0; p < layout.num_parts; ++p)
+                    if (y.part[p] >= 0) x.part[p] = y.part[p];
+                x.score += y.score + cn.score;
+                x.count += y.count;
+                people.erase(people.begin() + ib);
             } else if (ia >= 0 || ib >= 0) {
                 Person& x = people[ia >= 0 ? ia : ib];
                 const int part = ia >= 0 ? pb : pa;
                 const int peak = ia >= 0 ? cn.b : cn.a;
                 if (x.part[part] < 0) {
                     x.part[part] = peak;
-                    x.score += all[peak].score + cn.score;
+                    x.score += peak_score[peak] + cn.score;
                     ++x.count;
                 }
-            } else if (ia < 0 && ib < 0) {
+            } else {
                 Person x;
                 x.part.assign(layout.num_parts, -1);
                 x.part[pa] = cn.a;
                 x.part[pb] = cn.b;
-                x.score = all[cn.a].score + all[cn.b].score + cn.score;
+                x.score = peak_score[cn.a] + peak_score[cn.b] + cn.score;
                 x.count = 2;
                 people.push_back(std::move(x));
             }
         }
     }
     std::vector<Skeleton2D> out;
-    const double sx = scale_x / up, sy = scale_y / up;
     for (const auto& person : people) {
         if (person.count < c.min_parts || person.score / person.count < c.min_mean_score) continue;
         Skeleton2D s;
         float sum = 0;
         for (int j = 0; j < kNumCocoJoints; ++j) {
-            const int peak = person.part[layout.coco_part[j]];
-            if (peak < 0) continue;
-            const Peak& p = all[peak];
-            // Upsampled-map pixel -> map pixel -> image pixel (pixel-centre convention).
-            s.joints[j].pixel = {(p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5};
-            s.joints[j].score = p.score;
+            const int id = person.part[layout.coco_part[j]];
+            if (id < 0) continue;
+            const int p = layout.coco_part[j];
+            const PartCandidate& pc = cand.parts[p][static_cast<std::size_t>(id - first_id[p])];
+            s.joints[j].pixel = pc.pixel;
+            s.joints[j].score = pc.score;
             s.joints[j].valid = true;
-            sum += p.score;
+            sum += pc.score;
         }
         s.DeriveChest();
         s.score = sum / kNumCocoJoints;
@@ -260,14 +293,24 @@ OpenPoseEstimator::OpenPoseEstimator(OpenPoseConfig config) : config_(std::move(
 
 OpenPoseEstimator::~OpenPoseEstimator() = default;
 
-std::vector<Skeleton2D> OpenPoseEstimator::Estimate(const ColorImage& rgb) {
+nn::Tensor OpenPoseInput(const ColorImage& rgb, int input_height) {
     PERCEPT_ENSURE(!rgb.empty() && rgb.channels() == 3, "OpenPose needs a non-empty RGB image");
+    PERCEPT_ENSURE(input_height >= 8, "OpenPose input height must be at least 8, not {}", input_height);
     const cv::Mat src(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
-    const int h = config_.input_height;
+    const int h = input_height;
     const int w = std::max(8, static_cast<int>(std::lround(double(rgb.width()) * h / rgb.height() / 8.0)) * 8);
-    // OpenPose's Caffe models take BGR scaled to [0, 1].
-    const cv::Mat blob = cv::dnn::blobFromImage(src, 1.0 / 255, cv::Size(w, h), cv::Scalar(), true, false);
-    impl_->net.setInput(blob);
+    // OpenPose's Caffe models take BGR as x / 256 - 0.5 (its normalizeImage, mode 1);
+    // blobFromImage computes (x - mean) * scale = (x - 128) / 256, swapping RGB to BGR.
+    const cv::Mat blob = cv::dnn::blobFromImage(src, 1.0 / 256, cv::Size(w, h), cv::Scalar(128, 128, 128), true, false);
+    nn::Tensor t({1, 3, h, w});
+    std::copy(blob.ptr<float>(), blob.ptr<float>() + t.size(), t.data.begin());
+    return t;
+}
+
+std::vector<Skeleton2D> OpenPoseEstimator::Estimate(const ColorImage& rgb) {
+    nn::Tensor input = OpenPoseInput(rgb, config_.input_height);
+    const int dims[4] = {1, 3, input.shape[2], input.shape[3]};
+    impl_->net.setInput(cv::Mat(4, dims, CV_32F, input.data.data()));
     cv::Mat out = impl_->net.forward();
     PERCEPT_ENSURE(out.dims == 4 && out.size[0] == 1, "OpenPose output must be 1xCxHxW");
     const OpenPoseLayout& layout = LayoutForChannels(out.size[1]);

@@ -4,6 +4,7 @@
 /// decoder: part peaks from the confidence maps, limb candidates scored by the line integral of
 /// the part affinity field, greedy bipartite matching per limb, and assembly into people.
 
+#include "percept/nn/Tensor.hpp"
 #include "percept/pose/PoseEstimator2D.hpp"
 
 #include <array>
@@ -48,6 +49,32 @@ struct OpenPoseConfig {
 std::vector<Skeleton2D> DecodeOpenPose(const float* heatmaps, const float* pafs, int width, int height,
                                        const OpenPoseLayout& layout, const OpenPoseConfig& config,
                                        double scale_x = 1.0, double scale_y = 1.0);
+
+/// The network input for an RGB image: 1x3xHxW (NCHW), BGR, resized to `input_height` with the
+/// width keeping the aspect (a multiple of 8), each value x / 256 - 0.5 as OpenPose feeds its
+/// Caffe models.
+nn::Tensor OpenPoseInput(const ColorImage& rgb, int input_height);
+
+/// A joint candidate of a bottom-up detector: image pixels and the part confidence.
+struct PartCandidate {
+    Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+    float score = 0.0f;
+};
+/// The input of the decoder's grouping stage: the candidates of every part of a layout and, for
+/// each limb of the layout (in layout order), the affinity score of every candidate pair as a
+/// |parts[a]| x |parts[b]| row-major matrix (<= 0: no limb; empty: no candidate pairs).
+struct PartCandidates {
+    std::vector<std::vector<PartCandidate>> parts;
+    std::vector<std::vector<float>> limb_scores;
+};
+
+/// The grouping stage alone (what DecodeOpenPose runs after peak finding and PAF scoring):
+/// greedy bipartite matching per limb, strongest pairs first, then assembly of limbs into people
+/// and the min_parts / min_mean_score filter. Used on detections that come without heatmaps
+/// (e.g. the Shelf benchmark's published candidates and PAF scores). Throws percept::Error when
+/// the sizes do not fit the layout.
+std::vector<Skeleton2D> AssembleOpenPose(const PartCandidates& candidates, const OpenPoseLayout& layout,
+                                         const OpenPoseConfig& config);
 
 class OpenPoseEstimator final : public PoseEstimator2D {
 public:
