@@ -55,7 +55,7 @@ inline nlohmann::json ToJson(const track::SkeletonTrackerStats& s) {
             {"skeletons", s.skeletons},
             {"late_inputs", s.late_inputs},
             {"rejected_joints", s.rejected_joints},
-            {"reinitialized_joints", s.reinitialized_joints},
+            {"reinitialized_joints", s.reinitialized_joints}, {"failed_joint_filters", s.failed_joint_filters},
             {"tracks_created", s.tracks_created},
             {"tracks_removed", s.tracks_removed},
             {"tracks_merged", s.tracks_merged},

@@ -146,6 +146,44 @@ TEST(SkeletonTracker, BadInputIsCountedNotApplied) {
     EXPECT_EQ(tracker.stats().tracks_removed, 1u);
 }
 
+// A joint whose measurements are all rejected coasts in its filter but is not fresh: after the
+// report timeout it is no longer reported, while the measured joints are.
+TEST(SkeletonTracker, AJointCoastingThroughRejectionsIsNotReportedAsFresh) {
+    SkeletonTrackerConfig cfg;
+    cfg.reinit_after_rejections = 1000;  // keep rejecting
+    SkeletonTracker tracker(cfg);
+    auto person = [](double wrist_dx) {
+        Skeleton3D s;
+        for (int j = 0; j < kNumJoints; ++j) {
+            s.joints[static_cast<std::size_t>(j)].position = {1, 1, 0.2 + 0.08 * j};
+            s.joints[static_cast<std::size_t>(j)].covariance = 1e-4 * Eigen::Matrix3d::Identity();
+            s.joints[static_cast<std::size_t>(j)].valid = true;
+        }
+        s[Joint::kLeftWrist].position.x() += wrist_dx;
+        return s;
+    };
+    Stamp t = 1'000'000'000;
+    auto feed = [&](double wrist_dx, int n) {
+        for (int i = 0; i < n; ++i, t += 33'000'000) {
+            NodeOutput out;
+            out.camera_id = "a";
+            out.stamp_ns = t;
+            out.skeletons = {person(wrist_dx)};
+            tracker.Process(out);
+        }
+    };
+    feed(0, 10);
+    ASSERT_EQ(tracker.Tracks().size(), 1u);
+    EXPECT_TRUE((*tracker.Tracks()[0].skeleton)[Joint::kLeftWrist].valid);
+    feed(2.0, 15);  // 0.5 s of wrist measurements 2 m off: all rejected
+    EXPECT_GE(tracker.stats().rejected_joints, 15u);
+    ASSERT_EQ(tracker.Tracks().size(), 1u);
+    const Skeleton3D& s = *tracker.Tracks()[0].skeleton;
+    EXPECT_FALSE(s[Joint::kLeftWrist].valid) << "a joint unmeasured for 0.5 s was reported";
+    EXPECT_TRUE(s[Joint::kRightWrist].valid);
+    EXPECT_EQ(tracker.stats().failed_joint_filters, 0u);
+}
+
 // A person who leaves every view and comes back where they left keeps their id.
 TEST(SkeletonTracker, ATrackLostAndFoundAgainNearbyKeepsItsId) {
     auto person = [](double x) {

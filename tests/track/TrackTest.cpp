@@ -226,6 +226,109 @@ TEST(KalmanFilter, MahalanobisGrowsWithPredictionTimeAndGatesOutliers) {
     EXPECT_ERROR_CONTAINS(KalmanFilter(Eigen::Vector3d(NAN, 0, 0), R), "finite position");
 }
 
+// The unscented transform with the filter's sigma points and weights, for several (alpha,
+// kappa): exact for the mean of a quadratic and the covariance of a linear map (whatever the
+// spread), exact in closed form for the covariance of a square, and within Monte-Carlo error
+// of the true mean of a smooth non-linear map.
+TEST(UnscentedKalmanFilter, UnscentedTransformMatchesExactAndMonteCarloMoments) {
+    Vector6d m;
+    m << 0.3, -0.2, 1.0, 0.5, 0.1, -0.4;
+    Matrix6d P = Matrix6d::Zero();
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n01(0, 1);
+    Matrix6d A;
+    for (int i = 0; i < 36; ++i) A(i / 6, i % 6) = 0.1 * n01(rng);
+    P = A * A.transpose() + 0.01 * Matrix6d::Identity();
+    const Eigen::LLT<Matrix6d> chol(P);
+    const Matrix6d L = chol.matrixL();
+    // Monte-Carlo moments of the non-linear map, once.
+    auto smooth = [](const Vector6d& x) {
+        Eigen::VectorXd y(3);
+        y << std::sin(x(0)) + x(3), std::exp(0.5 * x(1)), x(0) * x(2) + x(4);
+        return y;
+    };
+    const int kSamples = 400000;
+    Eigen::VectorXd mc_mean = Eigen::VectorXd::Zero(3);
+    for (int k = 0; k < kSamples; ++k) {
+        Vector6d z;
+        for (int i = 0; i < 6; ++i) z(i) = n01(rng);
+        mc_mean += smooth(m + L * z);
+    }
+    mc_mean /= kSamples;
+    for (const auto& [alpha, kappa] : {std::pair{1.0, 0.0}, std::pair{0.5, 0.0}, std::pair{1e-1, 3.0},
+                                       std::pair{1.0, -3.0}, std::pair{2.0, 1.0}}) {
+        UkfConfig c;
+        c.alpha = alpha;
+        c.kappa = kappa;
+        const auto f = UnscentedKalmanFilter::FromState(m, P, c);
+        // Quadratic: E[x0²] = m0² + P00, E[x1 x2] = m1 m2 + P12, E[x0 + x3²] = m0 + m3² + P33.
+        const auto q = f.Transform([](const Vector6d& x) {
+            Eigen::VectorXd y(3);
+            y << x(0) * x(0), x(1) * x(2), x(0) + x(3) * x(3);
+            return y;
+        });
+        EXPECT_NEAR(q.mean(0), m(0) * m(0) + P(0, 0), 1e-12) << alpha << " " << kappa;
+        EXPECT_NEAR(q.mean(1), m(1) * m(2) + P(1, 2), 1e-12) << alpha << " " << kappa;
+        EXPECT_NEAR(q.mean(2), m(0) + m(3) * m(3) + P(3, 3), 1e-12) << alpha << " " << kappa;
+        // Linear: mean B m, covariance B P Bᵀ.
+        Eigen::Matrix<double, 3, 6> B;
+        for (int i = 0; i < 18; ++i) B(i / 6, i % 6) = 0.1 * (i % 7) - 0.3;
+        const auto lin = f.Transform([&](const Vector6d& x) { return Eigen::VectorXd(B * x); });
+        EXPECT_TRUE(lin.mean.isApprox(B * m, 1e-12));
+        EXPECT_LT((lin.covariance - B * P * B.transpose()).norm(), 1e-12) << alpha << " " << kappa;
+        // Smooth non-linear: the mean is exact to second order; the fourth-order residual here
+        // (P ~ 0.07) and the Monte-Carlo error (~5e-4) are both below 2e-3.
+        const auto nl = f.Transform(smooth);
+        EXPECT_LT((nl.mean - mc_mean).cwiseAbs().maxCoeff(), 2e-3) << alpha << " " << kappa;
+        // The covariance of y = x0² under a diagonal P, in closed form: the sigma points sit at
+        // m ± sqrt(c) σ along each axis (c = n + λ = α²(n + κ)), which gives
+        // Var = 4 m0² σ² + (α² (n + κ − 1) + β) σ⁴ (the Gaussian's own is 4 m0² σ² + 2 σ⁴: the two
+        // agree when β = 2 − α²(n + κ − 1)). Every weight, wc0 and β
+        // included, enters this number.
+        for (double beta : {0.0, 2.0}) {
+            UkfConfig cb = c;
+            cb.beta = beta;
+            const Matrix6d D = Eigen::Vector<double, 6>(0.04, 0.02, 0.03, 0.01, 0.05, 0.02).asDiagonal();
+            const auto g = UnscentedKalmanFilter::FromState(m, D, cb);
+            const auto sq = g.Transform([](const Vector6d& x) { return Eigen::VectorXd::Constant(1, x(0) * x(0)); });
+            const double s2 = D(0, 0), n = 6;
+            EXPECT_NEAR(sq.mean(0), m(0) * m(0) + s2, 1e-12);
+            EXPECT_NEAR(sq.covariance(0, 0),
+                        4 * m(0) * m(0) * s2 + (alpha * alpha * (n + kappa - 1) + beta) * s2 * s2, 1e-12)
+                << alpha << " " << kappa << " " << beta;
+        }
+    }
+}
+
+TEST(UnscentedKalmanFilter, BadSettingsAndBrokenCovariancesAreClearErrors) {
+    UkfConfig c;
+    c.motion.initial_velocity_sigma = 0;
+    EXPECT_ERROR_CONTAINS(UnscentedKalmanFilter(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), c),
+                          "initial_velocity_sigma");
+    c.motion.initial_velocity_sigma = -1;
+    EXPECT_ERROR_CONTAINS(KalmanFilter(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), c.motion),
+                          "initial_velocity_sigma");
+    c = UkfConfig{};
+    c.alpha = 0.1;
+    c.kappa = -6;
+    EXPECT_ERROR_CONTAINS(UnscentedKalmanFilter(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), c),
+                          "n + lambda");
+    // A covariance made indefinite by rounding (an eigenvalue of -1e-14) gets a jitter and works.
+    Matrix6d P = 1e-2 * Matrix6d::Identity();
+    P(0, 0) = -1e-14;
+    auto rounding = UnscentedKalmanFilter::FromState(Vector6d::Zero(), P, UkfConfig{});
+    rounding.Predict(0.033);
+    EXPECT_TRUE(rounding.state().allFinite() && rounding.covariance().allFinite());
+    // A clearly indefinite one is an error, not NaNs.
+    P(0, 0) = -1.0;
+    auto broken = UnscentedKalmanFilter::FromState(Vector6d::Zero(), P, UkfConfig{});
+    EXPECT_ERROR_CONTAINS(broken.Predict(0.033), "not positive definite");
+    EXPECT_ERROR_CONTAINS(broken.Update(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()), "not positive definite");
+    Vector6d nan_state = Vector6d::Zero();
+    nan_state(2) = std::nan("");
+    EXPECT_ERROR_CONTAINS(UnscentedKalmanFilter::FromState(nan_state, Matrix6d::Identity(), UkfConfig{}), "finite");
+}
+
 TEST(AlphaBeta, ConvergesOnConstantVelocityAsAlgorithm2) {
     AlphaBetaFilter f({0, 0, 0});
     const Eigen::Vector3d v(0.8, 0.1, -0.2);

@@ -5,7 +5,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace percept::track {
 
@@ -35,6 +37,10 @@ PositionVelocityState::PositionVelocityState(const Eigen::Vector3d& p, const Eig
                                              const MotionModelConfig& c)
     : motion_(c) {
     PERCEPT_ENSURE(p.allFinite() && cov.allFinite(), "a track must start from a finite position");
+    PERCEPT_ENSURE(std::isfinite(c.initial_velocity_sigma) && c.initial_velocity_sigma > 0,
+                   "initial_velocity_sigma must be a positive number of m/s, not {}", c.initial_velocity_sigma);
+    PERCEPT_ENSURE(std::isfinite(c.accel_variance) && c.accel_variance >= 0,
+                   "accel_variance must be a non-negative number of m²/s⁴, not {}", c.accel_variance);
     x_.head<3>() = p;
     x_.tail<3>().setZero();
     P_.setZero();
@@ -84,8 +90,44 @@ UnscentedKalmanFilter::UnscentedKalmanFilter(const Eigen::Vector3d& p, const Eig
     wc_(0) = wm0 + (1 - c.alpha * c.alpha + c.beta);
 }
 
+UnscentedKalmanFilter UnscentedKalmanFilter::FromState(const Vector6d& state, const Matrix6d& covariance,
+                                                       const UkfConfig& c) {
+    PERCEPT_ENSURE(state.allFinite() && covariance.allFinite(), "a UKF state must be finite");
+    UnscentedKalmanFilter f(Eigen::Vector3d(state.head<3>()), Eigen::Matrix3d(covariance.topLeftCorner<3, 3>()), c);
+    f.x_ = state;
+    f.P_ = covariance;
+    Symmetrize(f.P_);
+    return f;
+}
+
+UnscentedKalmanFilter::Moments UnscentedKalmanFilter::Transform(
+    const std::function<Eigen::VectorXd(const Vector6d&)>& f) const {
+    const Eigen::Matrix<double, 6, 13> X = SigmaPoints();
+    std::vector<Eigen::VectorXd> Y;
+    Y.reserve(13);
+    for (int i = 0; i < 13; ++i) Y.push_back(f(X.col(i)));
+    Moments m;
+    m.mean = Eigen::VectorXd::Zero(Y[0].size());
+    for (int i = 0; i < 13; ++i) m.mean += wm_(i) * Y[static_cast<std::size_t>(i)];
+    m.covariance = Eigen::MatrixXd::Zero(m.mean.size(), m.mean.size());
+    for (int i = 0; i < 13; ++i) {
+        const Eigen::VectorXd d = Y[static_cast<std::size_t>(i)] - m.mean;
+        m.covariance += wc_(i) * d * d.transpose();
+    }
+    return m;
+}
+
 Eigen::Matrix<double, 6, 13> UnscentedKalmanFilter::SigmaPoints() const {
-    const Matrix6d L = Eigen::LLT<Matrix6d>((6 + lambda_) * P_).matrixL();
+    // The Cholesky factor of (n + λ) P; a covariance that rounding made slightly indefinite gets
+    // a growing diagonal jitter; one that stays indefinite (or is not finite) is an error the
+    // caller handles (the skeleton tracker restarts the joint).
+    Eigen::LLT<Matrix6d> llt((6 + lambda_) * P_);
+    const double scale = std::max(1e-12, P_.diagonal().cwiseAbs().maxCoeff());
+    for (double jitter = 1e-10; llt.info() != Eigen::Success && jitter <= 1e-4 && P_.allFinite(); jitter *= 100)
+        llt.compute((6 + lambda_) * (P_ + jitter * scale * Matrix6d::Identity()));
+    PERCEPT_ENSURE(llt.info() == Eigen::Success && P_.allFinite() && x_.allFinite(),
+                   "the UKF covariance is not positive definite (or not finite)");
+    const Matrix6d L = llt.matrixL();
     Eigen::Matrix<double, 6, 13> X;
     X.col(0) = x_;
     for (int i = 0; i < 6; ++i) {
@@ -108,6 +150,7 @@ void UnscentedKalmanFilter::Predict(double dt) {
     P_.noalias() = DW.lazyProduct(D.transpose());
     P_ += ProcessNoise(dt, motion_.accel_variance);
     Symmetrize(P_);
+    PERCEPT_ENSURE(x_.allFinite() && P_.allFinite(), "the UKF prediction is not finite");
 }
 
 void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
@@ -123,6 +166,7 @@ void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix
     x_ += K * (z - zm);
     P_ -= K * S * K.transpose();
     Symmetrize(P_);
+    PERCEPT_ENSURE(x_.allFinite() && P_.allFinite(), "the UKF update is not finite");
 }
 
 AlphaBetaFilter::AlphaBetaFilter(const Eigen::Vector3d& p, double alpha, double beta)

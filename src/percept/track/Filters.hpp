@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <functional>
 
 namespace percept::track {
 
@@ -67,8 +68,21 @@ class UnscentedKalmanFilter : public PositionVelocityState {
 public:
     UnscentedKalmanFilter(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
                           const UkfConfig& config = {});
+    /// From a whole state (position, velocity) and its 6x6 covariance. Throws percept::Error
+    /// when either is not finite.
+    static UnscentedKalmanFilter FromState(const Vector6d& state, const Matrix6d& covariance, const UkfConfig& config);
+    /// Moves the state dt seconds ahead (dt <= 0 does nothing). Throws percept::Error when the
+    /// covariance is not positive definite even after jitter, or the result is not finite.
     void Predict(double dt);
+    /// Updates with a position measurement of covariance R. Throws as Predict.
     void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
+    /// The unscented transform of the current state's distribution through f, with the
+    /// filter's own sigma points and weights: the mean and covariance of f(x).
+    struct Moments {
+        Eigen::VectorXd mean;
+        Eigen::MatrixXd covariance;
+    };
+    Moments Transform(const std::function<Eigen::VectorXd(const Vector6d&)>& f) const;
 
 private:
     /// The 13 sigma points of the current state.

@@ -99,6 +99,7 @@ void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid
         if (!s.joints[j].valid) continue;
         track.joints[j].filter.emplace(s.joints[j].position, JointCovariance(s.joints[j]), config_.joint_filter);
         track.joints[j].last_ns = t;
+        track.joints[j].measured_ns = t;
         Measure(track.joints[j], s.joints[j].position, t, camera);
     }
     if (config_.confirm_hits <= 1) Confirm(track, t);
@@ -116,24 +117,35 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
         if (!s.joints[j].valid) continue;  // missing joints keep their prediction
         const Eigen::Matrix3d R = JointCovariance(s.joints[j]);
         const Eigen::Vector3d& z = s.joints[j].position;
+        auto restart = [&] {
+            js.filter.emplace(z, R, config_.joint_filter);
+            js.mafs.clear();
+            js.views.clear();
+        };
         if (!js.filter) {
             js.filter.emplace(z, R, config_.joint_filter);
         } else {
-            js.filter->Predict(ToSeconds(t - js.last_ns));
-            js.last_ns = t;
-            if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
-                ++stats_.rejected_joints;
-                if (++js.rejected < config_.reinit_after_rejections) continue;
-                js.filter.emplace(z, R, config_.joint_filter);  // the filter lost the joint: restart
-                js.mafs.clear();
-                js.views.clear();
-                ++stats_.reinitialized_joints;
-            } else {
-                js.filter->Update(z, R);
+            try {
+                js.filter->Predict(ToSeconds(t - js.last_ns));
+                js.last_ns = t;  // filter time; measured_ns stays until a measurement is taken
+                if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
+                    ++stats_.rejected_joints;
+                    if (++js.rejected < config_.reinit_after_rejections) continue;
+                    restart();  // the filter lost the joint
+                    ++stats_.reinitialized_joints;
+                } else {
+                    js.filter->Update(z, R);
+                }
+            } catch (const Error&) {
+                // A covariance that lost positive definiteness (or went non-finite) even after
+                // jitter: the filter restarts from this measurement, counted apart.
+                restart();
+                ++stats_.failed_joint_filters;
             }
         }
         js.rejected = 0;
         js.last_ns = t;
+        js.measured_ns = t;
         Measure(js, z, t, camera);
     }
     track.last_ns = t;
@@ -309,7 +321,7 @@ void SkeletonTracker::MergeDuplicates(Stamp t) {
                 const JointState& ja = tracks_[a].joints[j];
                 const JointState& jb = tracks_[b].joints[j];
                 if (!ja.filter || !jb.filter) continue;
-                if (ToSeconds(t - ja.last_ns) > horizon || ToSeconds(t - jb.last_ns) > horizon)
+                if (ToSeconds(t - ja.measured_ns) > horizon || ToSeconds(t - jb.measured_ns) > horizon)
                     continue;  // compare joints both measured lately
                 d[static_cast<std::size_t>(n++)] = (Predicted(ja, t) - Predicted(jb, t)).norm();
             }
@@ -358,7 +370,7 @@ std::vector<Track> SkeletonTracker::Tracks(const TrackOutputOptions& options) co
         Skeleton3D s;
         for (int j = 0; j < kNumJoints; ++j) {
             const JointState& js = tr.joints[j];
-            if (!js.filter || ToSeconds(newest_ns_ - js.last_ns) > config_.joint_report_timeout_s) continue;
+            if (!js.filter || ToSeconds(newest_ns_ - js.measured_ns) > config_.joint_report_timeout_s) continue;
             Joint3D& o = s.joints[j];
             if (options.joints == JointOutput::kUkf) {
                 UnscentedKalmanFilter f = *js.filter;

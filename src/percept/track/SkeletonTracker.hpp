@@ -102,6 +102,7 @@ struct SkeletonTrackerStats {
     std::size_t invalid_joints = 0;       ///< NaN or infinite joints: ignored
     std::size_t rejected_joints = 0;      ///< joint measurements outside the joint gate
     std::size_t reinitialized_joints = 0; ///< joint filters restarted after repeated rejections
+    std::size_t failed_joint_filters = 0; ///< joint filters whose covariance broke down: restarted
     std::size_t tracks_created = 0, tracks_removed = 0;
     std::size_t tracks_merged = 0;        ///< duplicates removed
     std::size_t not_started = 0;          ///< unmatched skeletons too partial or too close to start a track
@@ -134,7 +135,8 @@ private:
     };
     struct JointState {
         std::optional<UnscentedKalmanFilter> filter;
-        Stamp last_ns = 0;
+        Stamp last_ns = 0;      // the filter's time (it predicts through rejected measurements)
+        Stamp measured_ns = 0;  // the last measurement taken: what "fresh" means in reports and merges
         std::vector<MovingAverageFilter> mafs;  // one per config.maf_windows
         std::vector<ViewSample> views;          // latest per camera
         int rejected = 0;                        // consecutive gated-out measurements
