@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string_view>
 #include <iostream>
 #include <memory>
 
@@ -52,7 +53,12 @@ int Run(const Options& o) {
     j["git"] = build::kGitDescribe;
     j["build_type"] = build::kBuildType;
     j["compiler"] = build::kCompiler;
-    j["modules"] = {"core", "io", "cloud", "sim"};
+    j["modules"] = nlohmann::json::array();
+    for (std::string_view rest = build::kModules; !rest.empty();) {
+        const auto comma = rest.find(", ");
+        j["modules"].push_back(std::string(rest.substr(0, comma)));
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 2);
+    }
     j["cuda_device"] = cloud::CudaStatus();
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
     j["sensors"] = {{"openni2", build::kWithOpenNI2}, {"libfreenect2", false}};
@@ -84,7 +90,7 @@ int Run(const Options& o) {
     }
     std::cout << fmt::format("percept {} ({}, {} build, {})\n", build::kVersion,
                              build::kGitDescribe, build::kBuildType, build::kCompiler);
-    std::cout << "modules:   core, io, cloud, sim\n";
+    std::cout << "modules:   " << build::kModules << "\n";
     std::cout << "CUDA:      "
               << (build::kWithCuda ? std::string("enabled (") + build::kCudaCompiler +
                                          "); device: " + cloud::CudaStatus()

@@ -47,7 +47,7 @@ inline nlohmann::json ToJson(const pipeline::MasterStats& s) {
 inline nlohmann::json ToJson(const track::PeopleTrackerStats& s) {
     return {{"detections", s.detections}, {"associated", s.associated}, {"started", s.started},
             {"confirmed", s.confirmed},   {"removed", s.removed},       {"suppressed", s.suppressed},
-            {"nonfinite", s.nonfinite}};
+            {"nonfinite", s.nonfinite},   {"late_inputs", s.late_inputs}, {"late_detections", s.late_detections}};
 }
 
 inline nlohmann::json ToJson(const track::SkeletonTrackerStats& s) {

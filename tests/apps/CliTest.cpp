@@ -68,6 +68,13 @@ TEST(Cli, InfoIsHonestAboutTheBuild) {
     const Result j = Percept("info --json");
     EXPECT_EQ(j.code, 0);
     EXPECT_NE(j.out.find("\"model_folders\""), std::string::npos);
+    // Every module of src/percept is listed.
+    const auto at = r.out.find("modules:");
+    ASSERT_NE(at, std::string::npos);
+    const std::string line = r.out.substr(at, r.out.find('\n', at) - at) + ",";
+    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(PERCEPT_SOURCE_DIR) / "src/percept"))
+        if (e.is_directory())
+            EXPECT_NE(line.find(" " + e.path().filename().string() + ","), std::string::npos) << line;
 }
 
 TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {

@@ -97,10 +97,17 @@ TEST(PeopleTracker, NonFiniteDetectionsAreIgnoredAndStampsGoingBackDoNotBreakIt)
     WorldDetection bad = At(std::nan(""), 0);
     for (int k = 0; k < 5; ++k) t.Process(kS + k * kS / 30, {At(1, 1), bad});
     EXPECT_EQ(t.stats().nonfinite, 5u);
-    t.Process(kS, {At(1, 1)});  // older than what was seen: treated as the newest stamp
+    const auto before = t.Tracks(kS + kS / 5);
+    t.Process(kS, {At(1, 1), At(4, 4)});  // older than what was seen: dropped and counted
+    EXPECT_EQ(t.stats().late_inputs, 1u);
+    EXPECT_EQ(t.stats().late_detections, 2u);
+    EXPECT_EQ(t.stats().detections, 10u);  // the late ones never reached the filters
     const auto tracks = t.Tracks(kS + kS / 5);
     ASSERT_EQ(tracks.size(), 1u);
     EXPECT_TRUE(tracks[0].position.allFinite());
+    EXPECT_EQ(tracks[0].position, before[0].position);
+    t.Process(kS + 4 * kS / 30, {At(1, 1)});  // the same stamp again is not late
+    EXPECT_EQ(t.stats().late_inputs, 1u);
 }
 
 }  // namespace

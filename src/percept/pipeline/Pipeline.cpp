@@ -165,7 +165,7 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
     if (config.deterministic) {
         while (auto ticket = source.Next()) {
             if (auto out = process(*ticket, nodes[ticket->camera])) delay.Push(std::move(*out), ticket->camera);
-            if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
+            if (++stats.frames % 64 == 0 && progress) progress(stats.frames, total);
         }
     } else {
         std::vector<std::unique_ptr<Queue<FrameSource::Ticket>>> inputs;
@@ -198,7 +198,7 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
             const std::size_t cam = ticket->camera;
             ticket->seq = seq++;
             inputs[cam]->Push(std::move(*ticket));
-            if (progress && ++stats.frames % 64 == 0) progress(stats.frames, total);
+            if (++stats.frames % 64 == 0 && progress) progress(stats.frames, total);
         }
         for (auto& q : inputs) q->Close();
         for (auto& w : workers) w.join();
@@ -207,8 +207,7 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
     }
     delay.Flush();
     stats.failed_frames = failed;
-    if (progress) progress(total, total);
-    stats.frames = total;
+    if (progress) progress(stats.frames, total);  // frames the source delivered (total is its estimate)
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& n : nodes) stats.nodes.push_back(n.stats());
     return stats;

@@ -69,7 +69,7 @@ private:
 };
 
 struct RunStats {
-    std::size_t frames = 0;
+    std::size_t frames = 0;         ///< frames the source delivered to the nodes
     std::size_t failed_frames = 0;  ///< frames whose node threw (logged, rate-limited)
     double seconds = 0;
     std::vector<NodeStats> nodes;  ///< per camera, network order

@@ -40,7 +40,12 @@ void PeopleTracker::Predict(State& s, Stamp t) const {
 }
 
 void PeopleTracker::Process(Stamp stamp_ns, const std::vector<WorldDetection>& detections) {
-    const Stamp t = std::max(stamp_ns, newest_ns_);
+    if (stamp_ns < newest_ns_) {  // never applied backwards: dropped and counted
+        ++stats_.late_inputs;
+        stats_.late_detections += detections.size();
+        return;
+    }
+    const Stamp t = stamp_ns;
     newest_ns_ = t;
     // Removal: tentative tracks not confirmed in time, confirmed ones unseen too long.
     const auto gone = [&](const State& s) {

@@ -45,13 +45,16 @@ struct WorldDetection {
 struct PeopleTrackerStats {
     std::size_t detections = 0, associated = 0, started = 0, confirmed = 0, removed = 0, suppressed = 0;
     std::size_t nonfinite = 0;  ///< detections with NaN/inf values: ignored
+    std::size_t late_inputs = 0;      ///< inputs older than the newest processed: dropped
+    std::size_t late_detections = 0;  ///< the detections they held
 };
 
 class PeopleTracker {
 public:
     explicit PeopleTracker(PeopleTrackerConfig config = {});
-    /// One camera's detections at `stamp_ns`. Stamps should not decrease (the master orders
-    /// them); an older stamp is treated as the newest one seen.
+    /// One camera's detections at `stamp_ns`. Stamps must not decrease (the master orders
+    /// them); an input older than the newest one processed is dropped and counted in
+    /// stats().late_inputs, never applied backwards (equal stamps are fine).
     void Process(Stamp stamp_ns, const std::vector<WorldDetection>& detections);
     /// The confirmed tracks seen within report_timeout_s of `now_ns` (position on the floor,
     /// z = 0), predicted to `now_ns` if later than their last update; sorted by id.
