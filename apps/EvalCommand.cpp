@@ -4,9 +4,11 @@
 #include "JsonStats.hpp"
 #include "Paths.hpp"
 
+#include "percept/core/BuildInfo.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/eval/Experiment.hpp"
 #include "percept/eval/PeopleExperiment.hpp"
+#include "percept/eval/Shelf.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 namespace percept::apps {
 namespace {
@@ -27,6 +30,10 @@ struct Options {
     int reference = 0;
     bool people = false;
     std::vector<std::string> people_scenarios = {"office-4cam", "crowd-8cam", "dark-2cam"};
+    // eval shelf
+    std::string shelf_data, scored = "tracks";
+    double shelf_rate_hz = 25.0;
+    std::size_t first_frame = 0, frame_count = 0;
 };
 
 // The Markdown report into --out and the numbers into --json, when asked for.
@@ -101,6 +108,41 @@ int Run(const Options& o) {
     return kOk;
 }
 
+int RunShelfEval(const Options& o) {
+    eval::ShelfConfig c;
+    if (!o.config.empty()) c.pipeline = pipeline::LoadPipelineConfig(o.config);
+    c.rate_hz = o.shelf_rate_hz;
+    c.first_frame = o.first_frame;
+    c.frame_count = o.frame_count;
+    c.scored = o.scored;
+    const eval::ShelfData data = eval::LoadShelf(o.shelf_data);
+    const eval::ShelfResult r = eval::RunShelf(data, c, [](const std::string& s) { std::cerr << "eval shelf: " << s << "\n"; });
+    std::string md = "# Results: the Shelf benchmark (real OpenPose detections, 5 RGB cameras)\n\n"
+                     "Made by `percept eval shelf --data ../shared/data/shelf_4dassoc --out docs/results-shelf.md`"
+                     " (deterministic). How it is run and scored: docs/shelf.md.\n\n" +
+                     eval::ShelfMarkdownReport(r, c) +
+                     fmt::format("Machine: {} hardware threads, percept {} ({} build).\n",
+                                 std::thread::hardware_concurrency(), build::kVersion, build::kBuildType);
+    std::cout << md;
+    nlohmann::json j = {{"frames", r.frames},
+                        {"scored", c.scored},
+                        {"pcp", {{"actor1", r.Pcp(0)}, {"actor2", r.Pcp(1)}, {"actor3", r.Pcp(2)}, {"average", r.PcpAverage()}}},
+                        {"mpjpe_m", {{"mean", r.mpjpe_m.mean}, {"std", r.mpjpe_m.Std()}, {"n", r.mpjpe_m.n}}},
+                        {"mot", apps::ToJson(r.mot)},
+                        {"frames_per_second", r.FramesPerSecond()},
+                        {"seconds_grouping", r.seconds_grouping},
+                        {"seconds_master", r.seconds_master},
+                        {"master", apps::ToJson(r.master)},
+                        {"tracker", apps::ToJson(r.tracker)}};
+    static const char* kNames[eval::kShelfJoints] = {"r_ankle", "r_knee", "r_hip", "l_hip", "l_knee",
+                                                      "l_ankle", "r_wrist", "r_elbow", "r_shoulder", "l_shoulder",
+                                                      "l_elbow", "l_wrist", "head_bottom", "head_top", "pelvis"};
+    for (int k = 0; k < eval::kShelfJoints; ++k)
+        j["joint_error_m"][kNames[k]] = apps::ToJson(r.joint_error_m[static_cast<std::size_t>(k)]);
+    WriteReports(o, md, j);
+    return kOk;
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& app, Runner& run) {
@@ -121,7 +163,25 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
                   "score people detection (precision, recall per camera) and the people tracker (CLEAR MOT) "
                   "instead, on --people-scenario");
     cmd->add_option("--people-scenario", o->people_scenarios, "scenarios for --people (repeatable)")->capture_default_str();
-    cmd->callback([&run, o] { run = [o] { return o->people ? RunPeople(*o) : Run(*o); }; });
+    CLI::App* shelf = cmd->add_subcommand(
+        "shelf", "Score the master on the Shelf benchmark's real OpenPose detections (5 RGB cameras, 3D ground truth): "
+                 "PCP per actor beside the published results, MPJPE, CLEAR MOT, speed after the CNN (docs/shelf.md).");
+    shelf->add_option("--data", o->shelf_data, "the Shelf folder (calibration.json, detection/, gt.txt)")
+        ->required()->check(CLI::ExistingDirectory);
+    shelf->add_option("--config", o->config, "pipeline YAML (config/pipeline.yaml)")->check(CLI::ExistingFile);
+    shelf->add_option("--out", o->out, "also write the Markdown report here");
+    shelf->add_option("--json", o->json, "also write every number as JSON here (pcp.actor1 .. pcp.average in %)");
+    shelf->add_option("--rate", o->shelf_rate_hz, "frame rate used for the stamps (Hz)")->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    shelf->add_option("--first-frame", o->first_frame, "first frame scored")->capture_default_str();
+    shelf->add_option("--frames", o->frame_count, "frames scored (0: to the end)")->capture_default_str();
+    shelf->add_option("--scored", o->scored, "the estimate scored: tracks (the skeleton tracker) or triangulated "
+                                             "(each frame's triangulation, no tracking)")
+        ->capture_default_str()->check(CLI::IsMember({"tracks", "triangulated"}));
+    cmd->callback([&run, o, shelf] {
+        if (shelf->parsed()) run = [o] { return RunShelfEval(*o); };
+        else run = [o] { return o->people ? RunPeople(*o) : Run(*o); };
+    });
 }
 
 }  // namespace percept::apps

@@ -44,6 +44,7 @@ triangulation:                     # cameras without depth: joints triangulated 
   pixel_sigma_px: 3.0              # 2D noise of a joint with score 1 (for the covariance)
   max_error_px: 25.0               # views reprojecting farther after refinement are dropped
   sync_window_s: 0.05              # 2D views this close in time are triangulated together
+  association_gate_m: 0.15         # views are one person when their joints' rays pass this close (median)
 
 node:
   min_joints: 4                    # lifted skeletons with fewer 3D joints are not sent

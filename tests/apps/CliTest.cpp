@@ -291,6 +291,24 @@ TEST(Cli, RunTracksARecordingAndScoresItAgainstItsTruth) {
     EXPECT_EQ(Percept("run --recording " + (tmp / "nowhere").string()).code, 2);
 }
 
+TEST(Cli, EvalShelfWritesPcpPerActorAndRefusesAMissingFolder) {
+    EXPECT_EQ(Percept("eval shelf --data /nonexistent/shelf").code, 2);  // a usage error
+    test::TempDir tmp;
+    std::filesystem::create_directories(tmp / "empty");
+    const Result bad = Percept("eval shelf --data " + (tmp / "empty").string());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("calibration.json"), std::string::npos) << bad.err;
+    PERCEPT_REQUIRE_DATA(dir, "shelf_4dassoc");
+    const std::string json = (tmp / "shelf.json").string(), md = (tmp / "shelf.md").string();
+    const Result r = Percept("eval shelf --data " + dir.string() + " --frames 30 --json " + json + " --out " + md);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("4D Association (CVPR 2020), published | 99.0 | 96.2 | 97.6 | 97.6"), std::string::npos);
+    const std::string j = test::ReadText(json);
+    for (const char* key : {"\"actor1\"", "\"actor2\"", "\"actor3\"", "\"average\"", "\"frames_per_second\""})
+        EXPECT_NE(j.find(key), std::string::npos) << key;
+    EXPECT_EQ(test::ReadText(md), r.out);
+}
+
 TEST(Cli, EvalComparesCameraCountsAndBaselines) {
     test::TempDir tmp;
     const Result r = Percept("eval --duration 2 --cameras 1,4 --out " + (tmp / "r.md").string() + " --json " +

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace percept::pipeline {
 namespace {
@@ -150,6 +153,93 @@ TEST_F(MasterFaults, OutputsWithinTheWindowAreReordered) {
     EXPECT_EQ(master_.stats().late, 0u);
     EXPECT_EQ(master_.stats().processed, 58u);
     ExpectTracked();
+}
+
+// Three RGB-only cameras around two people: each instant is triangulated once, when its three
+// views are in; each view's skeleton joins one person; a camera that goes quiet delays nothing
+// beyond the next instant.
+class RgbOnly : public ::testing::Test {
+protected:
+    RgbOnly() {
+        const Intrinsics k(1032, 776, 1000, 1000, 515.5, 387.5);
+        for (int c = 0; c < 3; ++c) {
+            CameraInfo cam;
+            cam.id = "c" + std::to_string(c);
+            cam.has_depth = false;
+            cam.color = k;
+            const double a = 2.0 * M_PI * c / 3.0;
+            const Eigen::Vector3d centre(4 * std::cos(a), 4 * std::sin(a), 2.0);
+            // Looking at the origin, z forward, y down.
+            const Eigen::Vector3d z = (Eigen::Vector3d(0, 0, 1.0) - centre).normalized();
+            const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+            const Eigen::Vector3d y = z.cross(x);
+            cam.T_world_cam.linear() << x, y, z;
+            cam.T_world_cam.translation() = centre;
+            net.cameras.push_back(cam);
+        }
+        // Two people 0.8 m apart: joints in a column at their spot.
+        for (double px : {-0.4, 0.4})
+            for (int j = 0; j < kNumCocoJoints; ++j)
+                people[px > 0].push_back(Eigen::Vector3d(px + 0.03 * (j % 4), 0.02 * (j % 3), 0.1 + 0.09 * j));
+    }
+    NodeOutput View(std::size_t c, Stamp t, bool swap_order = false) const {
+        NodeOutput o;
+        o.camera_id = net.cameras[c].id;
+        o.stamp_ns = t;
+        o.T_world_cam = net.cameras[c].T_world_cam;
+        for (int p = 0; p < 2; ++p) {
+            Skeleton2D s;
+            for (int j = 0; j < kNumCocoJoints; ++j) {
+                const Eigen::Vector3d q = net.cameras[c].T_world_cam.inverse() * people[p][static_cast<std::size_t>(j)];
+                s.joints[j].pixel = net.cameras[c].color->Project(q);
+                s.joints[j].score = 0.9f;
+                s.joints[j].valid = true;
+            }
+            s.DeriveChest();
+            o.skeletons_2d.push_back(s);
+        }
+        if (swap_order) std::swap(o.skeletons_2d[0], o.skeletons_2d[1]);
+        return o;
+    }
+    NetworkInfo net;
+    std::array<std::vector<Eigen::Vector3d>, 2> people;
+};
+
+TEST_F(RgbOnly, EachInstantIsTriangulatedOnceWithEveryViewInOnePerson) {
+    PipelineConfig config;
+    config.reorder_window_s = 0;
+    std::size_t calls = 0;
+    Master master(net, config, [&](const NodeOutput&, const track::SkeletonTracker&) { ++calls; });
+    for (int f = 0; f < 10; ++f)
+        for (std::size_t c = 0; c < 3; ++c) master.Push(View(c, kSecond + f * kSecond / 25, c == 1));
+    master.Finish();
+    EXPECT_EQ(calls, 30u);
+    EXPECT_EQ(master.stats().instants_triangulated, 10u);
+    EXPECT_EQ(master.stats().triangulated, 20u);  // two people a frame, never a mixed group
+    EXPECT_EQ(master.tracker().stats().inputs, 10u);
+    ASSERT_EQ(master.last_triangulated().size(), 2u);
+    for (const Skeleton3D& s : master.last_triangulated()) {
+        const int p = s[Joint::kNose].position.x() > 0;
+        for (int j = 0; j < kNumCocoJoints; ++j)
+            EXPECT_LT((s.joints[j].position - people[p][static_cast<std::size_t>(j)]).norm(), 1e-6) << j;
+    }
+    const auto tracks = master.Tracks();
+    EXPECT_EQ(tracks.size(), 2u);
+}
+
+TEST_F(RgbOnly, AQuietCameraDelaysAnInstantOnlyUntilTheNextOne) {
+    PipelineConfig config;
+    config.reorder_window_s = 0;
+    Master master(net, config);
+    master.Push(View(0, kSecond));
+    master.Push(View(1, kSecond));
+    EXPECT_EQ(master.stats().instants_triangulated, 0u);  // waiting for c2
+    master.Push(View(0, kSecond + kSecond / 25));         // the next instant: the first one goes
+    EXPECT_EQ(master.stats().instants_triangulated, 1u);
+    EXPECT_EQ(master.stats().triangulated, 2u);           // from two views
+    master.Finish();
+    EXPECT_EQ(master.stats().instants_triangulated, 2u);
+    EXPECT_EQ(master.stats().triangulated, 2u);           // one view alone triangulates nothing
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
 percept_add_module(eval
-  SOURCES Metrics.cpp Experiment.cpp PeopleExperiment.cpp FallExperiment.cpp
-  PUBLIC_DEPS percept::core percept::track percept::pipeline percept::sim)
+  SOURCES Metrics.cpp Experiment.cpp PeopleExperiment.cpp FallExperiment.cpp Shelf.cpp
+  PUBLIC_DEPS percept::core percept::track percept::pipeline percept::sim
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -14,33 +16,50 @@ namespace {
 
 constexpr double kLogPeriodS = 10.0;
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& t) {
-    Eigen::Matrix3d m;
-    m << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-    return m;
+// The distance (m) between the viewing rays of one joint in two views, or infinity when their
+// closest points lie behind either camera (parallel rays: the distance of the second centre to
+// the first ray).
+double RayDistance(const Eigen::Vector3d& c1, const Eigen::Vector3d& d1, const Eigen::Vector3d& c2,
+                   const Eigen::Vector3d& d2) {
+    const Eigen::Vector3d w = c1 - c2;
+    const double b = d1.dot(d2), d = d1.dot(w), e = d2.dot(w);
+    const double den = 1.0 - b * b;  // unit directions
+    if (den < 1e-9) return (w - d1 * d1.dot(w)).norm();
+    const double s = (b * e - d) / den, t = (e - b * d) / den;
+    if (s <= 0 || t <= 0) return std::numeric_limits<double>::infinity();
+    return (w + s * d1 - t * d2).norm();
 }
 
-// Mean symmetric epipolar distance (pixels) over the joints two 2D skeletons share; infinity
-// with fewer than 3 shared joints.
-double EpipolarCost(const pose::CalibratedView& v1, const Skeleton2D& a, const pose::CalibratedView& v2,
-                    const Skeleton2D& b) {
-    const Isometry3d T21 = v2.T_world_cam.inverse() * v1.T_world_cam;
-    const Eigen::Matrix3d E = Skew(T21.translation()) * T21.linear();
-    double sum = 0;
-    int n = 0;
+// A skeleton's joints as world rays (unit directions; a zero direction for a missing joint).
+struct Rays {
+    Eigen::Vector3d centre;
+    std::array<Eigen::Vector3d, kNumCocoJoints> dir;
+};
+
+Rays MakeRays(const pose::CalibratedView& v, const Skeleton2D& s) {
+    Rays r;
+    r.centre = v.T_world_cam.translation();
     for (int j = 0; j < kNumCocoJoints; ++j) {
-        if (!a.joints[j].valid || !b.joints[j].valid) continue;
-        const Eigen::Vector2d n1 = v1.intrinsics.Normalize(a.joints[j].pixel);
-        const Eigen::Vector2d n2 = v2.intrinsics.Normalize(b.joints[j].pixel);
-        const Eigen::Vector3d x1(n1.x(), n1.y(), 1), x2(n2.x(), n2.y(), 1);
-        const Eigen::Vector3d l2 = E * x1, l1 = E.transpose() * x2;
-        const double r = x2.dot(l2);
-        const double d2 = std::abs(r) / std::max(1e-12, l2.head<2>().norm()) * v2.intrinsics.fx();
-        const double d1 = std::abs(r) / std::max(1e-12, l1.head<2>().norm()) * v1.intrinsics.fx();
-        sum += 0.5 * (d1 + d2);
-        ++n;
+        r.dir[j].setZero();
+        if (!s.joints[j].valid) continue;
+        const Eigen::Vector2d n = v.intrinsics.Normalize(s.joints[j].pixel);
+        r.dir[j] = (v.T_world_cam.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0)).normalized();
     }
-    return n >= 3 ? sum / n : std::numeric_limits<double>::infinity();
+    return r;
+}
+
+// The median over shared joints of the distance between their rays (metres); infinity with
+// fewer than 3 shared joints. Metric, so the same gate holds for any image size, focal length
+// and distance to the camera; the median keeps one mismatched joint from deciding.
+double RayCost(const Rays& a, const Rays& b) {
+    std::vector<double> d;
+    d.reserve(kNumCocoJoints);
+    for (int j = 0; j < kNumCocoJoints; ++j)
+        if (!a.dir[j].isZero() && !b.dir[j].isZero()) d.push_back(RayDistance(a.centre, a.dir[j], b.centre, b.dir[j]));
+    if (d.size() < 3) return std::numeric_limits<double>::infinity();
+    auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    return *mid;
 }
 
 }  // namespace
@@ -86,6 +105,7 @@ void Master::Push(NodeOutput out) {
 
 void Master::Finish() {
     for (auto& ready : reorder_.Flush()) Process(std::move(ready));
+    FlushInstant();
 }
 
 void Master::CheckStopped(Stamp now) {
@@ -158,69 +178,104 @@ void Master::Process(NodeOutput out) {
         people_.Process(out.stamp_ns, people);  // also when empty: time moves on
     }
     if (!out.skeletons_2d.empty() || (camera && !camera->has_depth)) {
-        Triangulate(out);
+        AddToInstant(out);
         ++stats_.processed;
         if (on_processed_) on_processed_(out, tracker_);
         return;
     }
+    FlushInstant();  // the tracker takes inputs in stamp order
     tracker_.Process(out);
     ++stats_.processed;
     if (on_processed_) on_processed_(out, tracker_);
 }
 
-// Cameras without depth: group this output's 2D skeletons with those of the other depth-less
-// cameras taken within rgb_sync_window_s (by epipolar consistency, Hungarian per view pair),
-// triangulate each group seen in two or more views, and give the results to the tracker.
-void Master::Triangulate(const NodeOutput& out) {
-    latest_2d_[out.camera_id] = out;
+// Cameras without depth: the 2D outputs of one instant (within rgb_sync_window_s of its first
+// output, one per camera) are held until every live camera without depth has sent its own, or
+// a later instant (or an output with depth) comes; then the instant is triangulated once.
+void Master::AddToInstant(const NodeOutput& out) {
+    if (!instant_.empty()) {
+        bool again = false;
+        for (const auto& o : instant_) again = again || o.camera_id == out.camera_id;
+        if (again || ToSeconds(out.stamp_ns - instant_.front().stamp_ns) > config_.rgb_sync_window_s) FlushInstant();
+    }
+    instant_.push_back(out);
+    for (const auto& cam : network_.cameras) {
+        if (cam.has_depth) continue;
+        const auto st = cameras_.find(cam.id);
+        if (st != cameras_.end() && st->second.stopped) continue;
+        bool in = false;
+        for (const auto& o : instant_) in = in || o.camera_id == cam.id;
+        if (!in) return;  // still waiting for this camera
+    }
+    FlushInstant();
+}
+
+// Groups the instant's 2D skeletons across views (each skeleton of each view in at most one
+// group; a skeleton joins the group whose members' rays it meets best, by the Hungarian
+// algorithm under the metric gate), triangulates each group seen in two or more views, and
+// gives the results to the tracker at the instant's newest stamp.
+void Master::FlushInstant() {
+    if (instant_.empty()) return;
     std::vector<pose::CalibratedView> views;
     std::vector<const NodeOutput*> outs;
-    for (const auto& [id, o] : latest_2d_) {
-        if (std::abs(ToSeconds(o.stamp_ns - out.stamp_ns)) > config_.rgb_sync_window_s) continue;
-        const CameraInfo* cam = network_.Find(id);
+    for (const auto& o : instant_) {
+        const CameraInfo* cam = network_.Find(o.camera_id);
         if (!cam || !(cam->color || cam->depth)) continue;
         views.push_back({cam->color ? *cam->color : *cam->depth, o.T_world_cam});
         outs.push_back(&o);
     }
     NodeOutput world;
     world.camera_id = "triangulated";
-    world.stamp_ns = out.stamp_ns;
-    world.frame_index = out.frame_index;
-    std::size_t self = 0;
-    for (std::size_t v = 0; v < outs.size(); ++v)
-        if (outs[v]->camera_id == out.camera_id) self = v;
-    if (views.size() >= 2) {
-        const auto& anchors = outs[self]->skeletons_2d;
-        // group[a][v] = index of the skeleton in view v that goes with anchor a (-1: none)
-        std::vector<std::vector<int>> group(anchors.size(), std::vector<int>(views.size(), -1));
-        for (std::size_t a = 0; a < anchors.size(); ++a) group[a][self] = static_cast<int>(a);
-        const double gate = config_.triangulation.max_error_px;
-        for (std::size_t v = 0; v < views.size(); ++v) {
-            if (v == self) continue;
-            const auto& others = outs[v]->skeletons_2d;
-            if (anchors.empty() || others.empty()) continue;
-            Eigen::MatrixXd cost(static_cast<Eigen::Index>(anchors.size()), static_cast<Eigen::Index>(others.size()));
-            for (std::size_t a = 0; a < anchors.size(); ++a)
-                for (std::size_t b = 0; b < others.size(); ++b)
-                    cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
-                        EpipolarCost(views[self], anchors[a], views[v], others[b]);
-            for (const auto& [a, b] : track::AssignWithGate(cost, gate)) group[a][v] = static_cast<int>(b);
-        }
-        for (std::size_t a = 0; a < anchors.size(); ++a) {
-            std::vector<pose::CalibratedView> vs;
-            std::vector<Skeleton2D> sk;
-            for (std::size_t v = 0; v < views.size(); ++v)
-                if (group[a][v] >= 0) {
-                    vs.push_back(views[v]);
-                    sk.push_back(outs[v]->skeletons_2d[static_cast<std::size_t>(group[a][v])]);
+    world.stamp_ns = instant_.back().stamp_ns;
+    world.frame_index = instant_.back().frame_index;
+    last_triangulated_.clear();
+    // groups[g][v] = index of the skeleton in view v (-1: none); rays[g] its members' rays.
+    std::vector<std::vector<int>> groups;
+    std::vector<std::vector<Rays>> rays;
+    const double gate = config_.rgb_association_gate_m;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        const auto& sk = outs[v]->skeletons_2d;
+        std::vector<Rays> mine;
+        mine.reserve(sk.size());
+        for (const auto& s : sk) mine.push_back(MakeRays(views[v], s));
+        std::vector<int> group_of(sk.size(), -1);
+        if (!groups.empty() && !sk.empty()) {
+            Eigen::MatrixXd cost(static_cast<Eigen::Index>(groups.size()), static_cast<Eigen::Index>(sk.size()));
+            for (std::size_t g = 0; g < groups.size(); ++g)
+                for (std::size_t b = 0; b < sk.size(); ++b) {
+                    double sum = 0;
+                    for (const Rays& r : rays[g]) sum += RayCost(r, mine[b]);
+                    cost(static_cast<Eigen::Index>(g), static_cast<Eigen::Index>(b)) = sum / double(rays[g].size());
                 }
-            if (vs.size() < 2) continue;
-            Skeleton3D s = pose::TriangulateSkeleton(vs, sk, config_.triangulation);
-            if (s.CountValid() < config_.min_joints) continue;
-            world.skeletons.push_back(std::move(s));
-            ++stats_.triangulated;
+            for (const auto& [g, b] : track::AssignWithGate(cost, gate)) group_of[b] = static_cast<int>(g);
+        }
+        for (std::size_t b = 0; b < sk.size(); ++b) {
+            if (group_of[b] < 0) {
+                group_of[b] = static_cast<int>(groups.size());
+                groups.emplace_back(views.size(), -1);
+                rays.emplace_back();
+            }
+            groups[static_cast<std::size_t>(group_of[b])][v] = static_cast<int>(b);
+            rays[static_cast<std::size_t>(group_of[b])].push_back(mine[b]);
         }
     }
+    for (const auto& group : groups) {
+        std::vector<pose::CalibratedView> vs;
+        std::vector<Skeleton2D> sk;
+        for (std::size_t v = 0; v < views.size(); ++v)
+            if (group[v] >= 0) {
+                vs.push_back(views[v]);
+                sk.push_back(outs[v]->skeletons_2d[static_cast<std::size_t>(group[v])]);
+            }
+        if (vs.size() < 2) continue;
+        Skeleton3D s = pose::TriangulateSkeleton(vs, sk, config_.triangulation);
+        if (s.CountValid() < config_.min_joints) continue;
+        world.skeletons.push_back(s);
+        last_triangulated_.push_back(std::move(s));
+        ++stats_.triangulated;
+    }
+    ++stats_.instants_triangulated;
+    instant_.clear();
     tracker_.Process(world);  // also when empty: time moves on for the tracker
 }
 

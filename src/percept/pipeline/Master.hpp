@@ -1,7 +1,8 @@
 #pragma once
 /// The master of the main job: it takes every camera node's output, in whatever order and at
 /// whatever rate they arrive, checks it, puts it in stamp order (ReorderBuffer), triangulates
-/// the 2D skeletons of cameras without depth, and feeds the multi-view skeleton tracker.
+/// the 2D skeletons of cameras without depth (each instant once, when all its views are in or
+/// the sync window has passed), and feeds the multi-view skeleton tracker.
 ///
 /// Faults never stop it: an unknown camera, a stamp that goes backwards or repeats, a stamp
 /// that jumps, a camera that stops or comes back, NaN joints, empty outputs, skeletons with no
@@ -35,6 +36,7 @@ struct MasterStats {
     std::size_t nan_joints = 0;        ///< joints with non-finite positions: made invalid
     std::size_t empty_skeletons = 0;   ///< skeletons without any valid joint: ignored
     std::size_t triangulated = 0;      ///< skeletons made from 2D views of cameras without depth
+    std::size_t instants_triangulated = 0;  ///< instants of 2D views grouped and triangulated (once each)
     std::size_t people_detections = 0; ///< person detections given to the people tracker
 };
 
@@ -59,6 +61,8 @@ public:
     std::vector<Track> PeopleTracks(Stamp now_ns) const { return people_.Tracks(now_ns); }
     const track::PeopleTracker& people_tracker() const { return people_; }
     const MasterStats& stats() const { return stats_; }
+    /// The world-frame skeletons of the last triangulated instant (cameras without depth).
+    const std::vector<Skeleton3D>& last_triangulated() const { return last_triangulated_; }
 
 private:
     struct CameraState {
@@ -67,7 +71,8 @@ private:
     };
     void Process(NodeOutput out);
     void CheckStopped(Stamp now);
-    void Triangulate(const NodeOutput& out);
+    void AddToInstant(const NodeOutput& out);
+    void FlushInstant();
 
     NetworkInfo network_;
     PipelineConfig config_;
@@ -76,7 +81,8 @@ private:
     track::SkeletonTracker tracker_;
     track::PeopleTracker people_;
     std::map<std::string, CameraState> cameras_;
-    std::map<std::string, NodeOutput> latest_2d_;  // newest 2D output per camera without depth
+    std::vector<NodeOutput> instant_;  // the 2D outputs of the instant being gathered, one per camera
+    std::vector<Skeleton3D> last_triangulated_;
     MasterStats stats_;
     Stamp newest_ns_ = 0;
 };

@@ -96,11 +96,12 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     }
     if (root.Has("triangulation")) {
         const YamlMap t = root.GetMap("triangulation");
-        t.AllowOnly({"cauchy_scale_px", "pixel_sigma_px", "max_error_px", "sync_window_s"});
+        t.AllowOnly({"cauchy_scale_px", "pixel_sigma_px", "max_error_px", "sync_window_s", "association_gate_m"});
         c.triangulation.cauchy_scale_px = Positive(t, "cauchy_scale_px", c.triangulation.cauchy_scale_px);
         c.triangulation.pixel_sigma_px = Positive(t, "pixel_sigma_px", c.triangulation.pixel_sigma_px);
         c.triangulation.max_error_px = Positive(t, "max_error_px", c.triangulation.max_error_px);
         c.rgb_sync_window_s = Positive(t, "sync_window_s", c.rgb_sync_window_s);
+        c.rgb_association_gate_m = Positive(t, "association_gate_m", c.rgb_association_gate_m);
     }
     if (root.Has("node")) {
         const YamlMap n = root.GetMap("node");

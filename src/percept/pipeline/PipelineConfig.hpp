@@ -41,6 +41,10 @@ struct PipelineConfig {
     double camera_timeout_s = 1.0;   ///< a camera silent this long counts as stopped
     double max_stamp_jump_s = 5.0;   ///< a forward jump larger than this is counted and logged
     double rgb_sync_window_s = 0.05; ///< 2D views this close in time are triangulated together
+    /// Two views' skeletons are one person when the rays of their shared joints pass closer
+    /// than this (median over joints, metres; a person's body is ~0.3 m across, so other
+    /// people's rays miss by more). Metric, so it holds for any image size and range.
+    double rgb_association_gate_m = 0.15;
 
     bool deterministic = false;  ///< one thread, frames in order: identical runs (tests)
     int queue_depth = 4;         ///< frames waiting per camera node before the source waits

@@ -1,0 +1,114 @@
+#pragma once
+/// The Shelf multi-view benchmark (Belagiannis et al., CVPR 2014) in the form the 4D Association
+/// code publishes it: per camera and frame, OpenPose BODY_25 joint candidates with the
+/// part-affinity score of every candidate pair of every limb, five calibrated RGB cameras, and
+/// 3D ground truth for the actors (15 joints). Everything after the CNN runs on it: per-view
+/// grouping (the OpenPose decoder's assembly stage), the master's cross-view association,
+/// triangulation and the skeleton tracker. Scored by PCP per actor, as the literature does.
+///
+/// Formats: see docs/results-shelf.md and the data's own description; a malformed file is a
+/// percept::Error naming the file, the frame and what was expected.
+#include "percept/core/Camera.hpp"
+#include "percept/core/Skeleton.hpp"
+#include "percept/eval/Metrics.hpp"
+#include "percept/pipeline/Master.hpp"
+#include "percept/pipeline/PipelineConfig.hpp"
+#include "percept/pose/OpenPose.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace percept::eval {
+
+/// The 15 joints of the Shelf ground truth, in its order.
+constexpr int kShelfJoints = 15;
+/// One ground-truth person of one frame (world frame, metres).
+struct ShelfPerson {
+    int id = -1;  ///< 0, 1, 2: actors 1, 2, 3 (scored); others are not scored
+    std::array<Eigen::Vector3d, kShelfJoints> joints{};
+    std::array<bool, kShelfJoints> valid{};
+};
+
+struct ShelfData {
+    NetworkInfo network;  ///< the RGB-only cameras "0".."4" with their calibration
+    /// detections[frame][camera]: BODY_25 candidates in image pixels, limb scores in
+    /// Body25Layout() limb order.
+    std::vector<std::vector<pose::PartCandidates>> detections;
+    std::vector<std::vector<ShelfPerson>> truth;  ///< truth[frame]
+};
+
+/// Reads calibration.json, detection/<camera>.txt and gt.txt from `dir`. Throws percept::Error.
+ShelfData LoadShelf(const std::filesystem::path& dir);
+
+/// The Shelf ground truth's 15 joints estimated from a percept skeleton (COCO-17 + chest), and
+/// which of them it has. Head: from the chest c (mid-shoulders) and the midpoint e of the ears
+/// (of the eyes when an ear is missing): bottom = c + 0.5 (e − c), top = e + 0.5 (e − c); the
+/// pelvis is the midpoint of the hips.
+std::array<std::optional<Eigen::Vector3d>, kShelfJoints> ShelfJointsFromSkeleton(const Skeleton3D& s);
+
+/// The ten PCP limbs: (joint a, joint b) of the Shelf ground truth, and their names.
+struct ShelfLimb {
+    int a, b;
+    const char* name;
+};
+const std::array<ShelfLimb, 10>& ShelfLimbs();
+
+struct ShelfConfig {
+    pipeline::PipelineConfig pipeline;  ///< the master's settings (tracker, triangulation)
+    pose::OpenPoseConfig grouping;      ///< the per-view grouping's thresholds
+    double rate_hz = 25.0;              ///< frame stamps are index / rate_hz
+    std::size_t first_frame = 0;
+    std::size_t frame_count = 0;        ///< 0: to the end
+    /// The estimate scored: the skeleton tracker's tracks ("tracks"), or each frame's
+    /// triangulated skeletons before tracking ("triangulated").
+    std::string scored = "tracks";
+};
+
+struct ShelfResult {
+    std::size_t frames = 0;
+    std::array<std::size_t, 3> limbs_total{}, limbs_correct{};      ///< per actor
+    std::array<std::array<std::size_t, 10>, 3> limb_correct_by_type{};  ///< [actor][limb]
+    std::array<std::array<std::size_t, 10>, 3> limb_total_by_type{};
+    std::array<std::size_t, 3> person_frames{}, person_missed{};  ///< actor present / no estimate matched
+    RunningStat mpjpe_m;  ///< over the joints of matched actors
+    std::array<RunningStat, kShelfJoints> joint_error_m;
+    ClearMot mot;         ///< the actors, pelvis within 0.5 m
+    std::size_t estimates = 0, truth_people = 0;  ///< people estimated / in the truth, over all frames
+    double seconds_grouping = 0, seconds_master = 0;  ///< CPU time after the CNN, one thread
+    pipeline::MasterStats master;
+    track::SkeletonTrackerStats tracker;
+    double Pcp(int actor) const {
+        return limbs_total[actor] ? 100.0 * double(limbs_correct[actor]) / double(limbs_total[actor]) : 0.0;
+    }
+    /// The mean over the actors that appear in the frames scored.
+    double PcpAverage() const {
+        double sum = 0;
+        int n = 0;
+        for (int a = 0; a < 3; ++a)
+            if (limbs_total[a]) sum += Pcp(a), ++n;
+        return n ? sum / n : 0.0;
+    }
+    double FramesPerSecond() const {
+        const double s = seconds_grouping + seconds_master;
+        return s > 0 ? double(frames) / s : 0.0;
+    }
+};
+
+/// Runs the frames through per-view grouping and one Master (deterministic, one thread) and
+/// scores each frame after all its views are in. A ground-truth actor is matched, per frame, to
+/// the estimated person with the smallest mean distance over the joints both have (within 0.5 m
+/// at the pelvis-free mean); an actor with no estimate scores 0 for every limb.
+ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
+                     const std::function<void(const std::string&)>& progress = {});
+
+/// The Markdown report: PCP per actor and limb beside the published results, MPJPE, MOT, speed.
+std::string ShelfMarkdownReport(const ShelfResult& r, const ShelfConfig& config);
+
+}  // namespace percept::eval
