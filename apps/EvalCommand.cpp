@@ -8,11 +8,17 @@
 #include "percept/core/Error.hpp"
 #include "percept/eval/Experiment.hpp"
 #include "percept/eval/PeopleExperiment.hpp"
+#include "percept/eval/Keypoints2D.hpp"
 #include "percept/eval/Shelf.hpp"
+#include "percept/io/ImageIo.hpp"
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pose/PoseNet.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -34,6 +40,10 @@ struct Options {
     std::string shelf_data, scored = "tracks";
     double shelf_rate_hz = 25.0;
     std::size_t first_frame = 0, frame_count = 0;
+    // eval pose2d
+    std::string pose_data;
+    pose::PoseNetConfig posenet;
+    bool squash = false;
 };
 
 // The Markdown report into --out and the numbers into --json, when asked for.
@@ -143,6 +153,84 @@ int RunShelfEval(const Options& o) {
     return kOk;
 }
 
+// The six sample photos of @vladmandic/face-api and the people in each (counted by eye; the
+// PoseNet test uses the same counts).
+constexpr int kSamplePeople[6] = {3, 3, 3, 4, 5, 4};
+
+int RunPose2dEval(const Options& o) {
+    pose::PoseNetConfig c = o.posenet;
+    c.letterbox = !o.squash;
+    pose::PoseNetEstimator est(c);
+    auto estimate = [&](const ColorImage& rgb) { return est.Estimate(rgb); };
+    std::string md = "# Results: 2D pose on real photos\n\nMade by `percept eval pose2d --data ../shared/data/pose2d_mmpose "
+                     "--out docs/results-pose2d.md`. People matched at OKS >= 0.5 by COCO's greedy matching (COCO's "
+                     "keypoint constants; area from the annotation, else 0.53 x box); \"twice\": poses whose best "
+                     "match was already taken (a person drawn twice); \"other\": poses near no annotated person "
+                     "(unannotated people, or false). docs/pose.md.\n\n";
+    md += fmt::format("PoseNet MobileNetV1, input {}, {}, pose score >= {}, duplicate OKS {}.\n\n",
+                      fmt::join(c.input_sizes, "+"), c.letterbox ? "letterboxed" : "squashed to the square",
+                      c.pose_score_threshold, c.duplicate_oks);
+    md += "| set | image | size | annotated | matched | mean OKS | twice | other | ms |\n|---|---|---|---|---|---|---|---|---|\n";
+    nlohmann::json j;
+    eval::KeypointScore total;
+    double seconds = 0;
+    std::size_t images = 0;
+    std::vector<fs::path> sets;
+    for (const auto& e : fs::directory_iterator(o.pose_data))
+        if (e.is_directory()) sets.push_back(e.path());
+    std::sort(sets.begin(), sets.end());
+    for (const fs::path& dir : sets) {
+        std::vector<fs::path> files;
+        for (const auto& e : fs::directory_iterator(dir))
+            if (e.path().extension() == ".json") files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        eval::KeypointScore set_score;
+        for (const auto& file : files)
+            for (const auto& r : eval::ScoreEstimator(file, estimate)) {
+                md += fmt::format("| {} | {} | {}x{} | {} | {} | {:.2f} | {} | {} | {:.0f} |\n", dir.filename().string(),
+                                  r.file.filename().string(), r.width, r.height, r.score.annotated, r.score.matched,
+                                  r.score.MeanOks(), r.score.duplicates, r.score.unmatched, 1000 * r.seconds);
+                set_score += r.score;
+                seconds += r.seconds;
+                ++images;
+            }
+        if (files.empty()) continue;
+        j["sets"][dir.filename().string()] = {{"annotated", set_score.annotated}, {"matched", set_score.matched},
+                                              {"mean_oks", set_score.MeanOks()}, {"duplicates", set_score.duplicates},
+                                              {"unmatched", set_score.unmatched}};
+        md += fmt::format("| **{}** | | | **{}** | **{}** | **{:.2f}** | **{}** | **{}** | |\n", dir.filename().string(),
+                          set_score.annotated, set_score.matched, set_score.MeanOks(), set_score.duplicates,
+                          set_score.unmatched);
+        total += set_score;
+    }
+    if (images == 0) PERCEPT_THROW("{} holds no folder with a COCO-style .json annotation file", o.pose_data);
+    md += fmt::format("| **all** | | | **{}** | **{}** | **{:.2f}** | **{}** | **{}** | **{:.0f}** |\n\n", total.annotated,
+                      total.matched, total.MeanOks(), total.duplicates, total.unmatched, 1000 * seconds / double(images));
+    j["all"] = {{"annotated", total.annotated}, {"matched", total.matched}, {"mean_oks", total.MeanOks()},
+                {"duplicates", total.duplicates}, {"unmatched", total.unmatched},
+                {"ms_per_image", 1000 * seconds / double(images)}};
+    // The six face-api sample photos: people counted.
+    int counted_right = 0, photos = 0;
+    std::string counts;
+    for (int i = 1; i <= 6; ++i) {
+        const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / fmt::format("sample{}.jpg", i));
+        if (photo.empty()) continue;
+        const auto found = est.Estimate(io::ReadColor(photo)).size();
+        counts += fmt::format("{}{} of {}", photos ? ", " : "", found, kSamplePeople[i - 1]);
+        counted_right += static_cast<int>(found) == kSamplePeople[i - 1];
+        ++photos;
+        j["samples"].push_back({{"photo", photo.filename().string()}, {"found", found}, {"people", kSamplePeople[i - 1]}});
+    }
+    if (photos)
+        md += fmt::format("The six face-api sample photos (group photos, people counted): {} — {} of {} counted right.\n",
+                          counts, counted_right, photos);
+    md += fmt::format("Machine: {} hardware threads, percept {} ({} build).\n", std::thread::hardware_concurrency(),
+                      build::kVersion, build::kBuildType);
+    std::cout << md;
+    WriteReports(o, md, j);
+    return kOk;
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& app, Runner& run) {
@@ -178,8 +266,21 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
     shelf->add_option("--scored", o->scored, "the estimate scored: tracks (the skeleton tracker) or triangulated "
                                              "(each frame's triangulation, no tracking)")
         ->capture_default_str()->check(CLI::IsMember({"tracks", "triangulated"}));
-    cmd->callback([&run, o, shelf] {
-        if (shelf->parsed()) run = [o] { return RunShelfEval(*o); };
+    CLI::App* p2d = cmd->add_subcommand(
+        "pose2d", "Score the 2D pose CNN on real photos with COCO-style keypoint annotations (a folder of sets, each "
+                  "with a .json and its images, e.g. ../shared/data/pose2d_mmpose): people matched at OKS >= 0.5, "
+                  "mean OKS, people drawn twice; and people counted on the six face-api sample photos.");
+    p2d->add_option("--data", o->pose_data, "folder of annotated sets")->required()->check(CLI::ExistingDirectory);
+    p2d->add_option("--input-size", o->posenet.input_sizes, "PoseNet input size(s), 16k+1")->capture_default_str();
+    p2d->add_option("--threshold", o->posenet.pose_score_threshold, "pose score threshold")->capture_default_str();
+    p2d->add_option("--duplicate-oks", o->posenet.duplicate_oks, "pose-to-pose OKS above which the weaker pose is "
+                                                                 "a duplicate (0: off)")->capture_default_str();
+    p2d->add_flag("--squash", o->squash, "resize to the square input without keeping the aspect (the old behaviour)");
+    p2d->add_option("--out", o->out, "also write the Markdown report here");
+    p2d->add_option("--json", o->json, "also write the numbers as JSON here");
+    cmd->callback([&run, o, shelf, p2d] {
+        if (p2d->parsed()) run = [o] { return RunPose2dEval(*o); };
+        else if (shelf->parsed()) run = [o] { return RunShelfEval(*o); };
         else run = [o] { return o->people ? RunPeople(*o) : Run(*o); };
     });
 }

@@ -20,11 +20,13 @@ oracle:
 
 posenet:
   model: human-models/posenet.json # found in models/ (scripts/fetch-models.sh)
-  input_sizes: [385]               # several sizes: multi-scale, merged by keypoint NMS
+  input_sizes: [385]               # several sizes: multi-scale, duplicates merged (duplicate_oks)
   pose_score_threshold: 0.25       # poses below are dropped
   keypoint_score_threshold: 0.3    # joints below are kept but marked invalid
   max_poses: 10
   threads: 0                       # OpenCV threads per node; 0: OpenCV's default
+  letterbox: true                  # keep the aspect (pad); false squashes the frame to the square input
+  duplicate_oks: 0.5               # a pose this similar (OKS) to a stronger one, or its mirror, is dropped
 
 lift:                              # 2D joint -> 3D (seed thesis Eq. 4.2-4.4)
   radius_px: 4.0                   # epsilon: median of the valid depths in this disc

@@ -1,5 +1,5 @@
 percept_add_test(test_pipeline
-  SOURCES PipelineConfigTest.cpp MasterTest.cpp PipelineTest.cpp MetricsTest.cpp ShelfTest.cpp
+  SOURCES PipelineConfigTest.cpp MasterTest.cpp PipelineTest.cpp MetricsTest.cpp ShelfTest.cpp Keypoints2DTest.cpp
   LIBS percept::eval percept::pipeline percept::sim percept::track percept::pose)
 
 # 30 simulated minutes through the master, resident memory sampled: ctest -L long.

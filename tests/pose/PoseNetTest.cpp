@@ -168,5 +168,61 @@ TEST(PoseNet, ThresholdMargin) {
     EXPECT_GT(weakest_true, strongest_false);
 }
 
+// A standing person's keypoints in a box at (x0, y0), 100 px wide, 300 px tall.
+Skeleton2D Standing(double x0, double y0, float score = 0.9f) {
+    const double xy[kNumCocoJoints][2] = {{50, 20},  {45, 15},  {55, 15},  {40, 20},  {60, 20},  {30, 60},
+                                          {70, 60},  {25, 110}, {75, 110}, {20, 160}, {80, 160}, {40, 160},
+                                          {60, 160}, {40, 230}, {60, 230}, {40, 300}, {60, 300}};
+    Skeleton2D s;
+    for (int j = 0; j < kNumCocoJoints; ++j) {
+        s.joints[j].pixel = {x0 + xy[j][0], y0 + xy[j][1]};
+        s.joints[j].score = score;
+        s.joints[j].valid = true;
+    }
+    s.score = score;
+    return s;
+}
+
+TEST(PoseNetDuplicates, PartialAndMirroredCopiesGoNeighboursStay) {
+    const Skeleton2D a = Standing(100, 50);
+    EXPECT_NEAR(pose::PoseOks(a, a), 1.0, 1e-12);
+    Skeleton2D partial = Standing(103, 52, 0.5f);  // 5 upper-body keypoints of the same person
+    for (int j = 0; j < kNumCocoJoints; ++j) partial.joints[j].valid = j < 5;
+    Skeleton2D mirror = pose::Mirrored(Standing(101, 51, 0.6f));  // left/right exchanged
+    EXPECT_LT(pose::PoseOks(a, mirror), 0.5);                     // only the mirror test catches it
+    const Skeleton2D neighbour = Standing(230, 50, 0.4f);         // the next person, 30 px apart
+    EXPECT_LT(pose::PoseOks(a, neighbour), 0.1);
+    const auto kept = pose::SuppressDuplicatePoses({partial, a, mirror, neighbour}, 0.5);
+    ASSERT_EQ(kept.size(), 2u);
+    EXPECT_EQ(kept[0].score, a.score);
+    EXPECT_EQ(kept[1].score, neighbour.score);
+    EXPECT_EQ(pose::SuppressDuplicatePoses({partial, a, mirror, neighbour}, 0).size(), 4u);  // off
+    EXPECT_EQ(pose::PoseOks(a, Skeleton2D{}), 0.0);
+}
+
+TEST(PoseNet, LetterboxKeepsTheAspectAndMapsBack) {
+    PERCEPT_REQUIRE_POSENET();
+    pose::PoseNetEstimator est;
+    const auto p = est.PlacementFor(1920, 1080, 385);
+    EXPECT_DOUBLE_EQ(p.scale_x, 385.0 / 1920);
+    EXPECT_DOUBLE_EQ(p.scale_y, p.scale_x);
+    EXPECT_DOUBLE_EQ(p.pad_x, 0);
+    EXPECT_DOUBLE_EQ(p.pad_y, std::floor(0.5 * (385 - 1080 * 385.0 / 1920)));
+    // A photo widened to 2:1 with black on the right: letterboxed, its people are found where
+    // they are in the photo alone (the input resolution halves, so within a few pixels).
+    const ColorImage photo = io::ReadColor(Sample(1));
+    ColorImage wide(2 * photo.width(), photo.height(), 3, 0);
+    for (int y = 0; y < photo.height(); ++y)
+        std::copy(photo.Row(y), photo.Row(y) + 3 * photo.width(), wide.Row(y));
+    const auto alone = est.Estimate(photo), widened = est.Estimate(wide);
+    ASSERT_EQ(alone.size(), 3u);
+    ASSERT_EQ(widened.size(), alone.size());
+    for (const auto& a : alone) {
+        double best = 1e9;
+        for (const auto& w : widened) best = std::min(best, (w[Joint::kNose].pixel - a[Joint::kNose].pixel).norm());
+        EXPECT_LT(best, 0.05 * photo.height()) << "a nose moved when the frame was widened";
+    }
+}
+
 }  // namespace
 }  // namespace percept::test

@@ -58,7 +58,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     }
     if (root.Has("posenet")) {
         const YamlMap p = root.GetMap("posenet");
-        p.AllowOnly({"model", "input_sizes", "pose_score_threshold", "keypoint_score_threshold", "max_poses", "threads"});
+        p.AllowOnly({"model", "input_sizes", "pose_score_threshold", "keypoint_score_threshold", "max_poses", "threads",
+                     "letterbox", "duplicate_oks"});
         auto& q = c.posenet;
         q.model = p.GetString("model", q.model);
         if (p.Has("input_sizes")) {
@@ -69,6 +70,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.keypoint_score_threshold = static_cast<float>(Probability(p, "keypoint_score_threshold", q.keypoint_score_threshold));
         q.max_poses = static_cast<int>(p.GetInt("max_poses", q.max_poses));
         q.threads = static_cast<int>(p.GetInt("threads", q.threads));
+        q.letterbox = p.GetBool("letterbox", q.letterbox);
+        q.duplicate_oks = static_cast<float>(Probability(p, "duplicate_oks", q.duplicate_oks));
     }
     if (root.Has("lift")) {
         const YamlMap l = root.GetMap("lift");

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace percept::pose {
@@ -192,26 +193,45 @@ std::vector<Skeleton2D> DecodePoseNet(const PoseNetOutputs& out, const PoseNetCo
     return Decoder(out, config).Run();
 }
 
-std::vector<Skeleton2D> SuppressDuplicatePoses(std::vector<Skeleton2D> poses, double radius_px) {
+double PoseOks(const Skeleton2D& a, const Skeleton2D& b) {
+    // COCO's keypoint constants sigma (k = 2 sigma), in COCO-17 order.
+    static constexpr double kSigma[kNumCocoJoints] = {0.026, 0.025, 0.025, 0.035, 0.035, 0.079, 0.079, 0.072, 0.072,
+                                                      0.062, 0.062, 0.107, 0.107, 0.087, 0.087, 0.089, 0.089};
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    int na = 0, nb = 0;
+    for (int j = 0; j < kNumCocoJoints; ++j) {
+        if (a.joints[j].valid) lo = lo.cwiseMin(a.joints[j].pixel), hi = hi.cwiseMax(a.joints[j].pixel), ++na;
+        nb += b.joints[j].valid;
+    }
+    if (na == 0 || nb == 0) return 0.0;
+    const double area = std::max(1.0, (hi - lo).prod());
+    double sum = 0;
+    for (int j = 0; j < kNumCocoJoints; ++j) {
+        if (!a.joints[j].valid || !b.joints[j].valid) continue;
+        const double k = 2 * kSigma[j];
+        sum += std::exp(-(a.joints[j].pixel - b.joints[j].pixel).squaredNorm() / (2 * area * k * k));
+    }
+    return sum / nb;
+}
+
+Skeleton2D Mirrored(const Skeleton2D& pose) {
+    Skeleton2D m = pose;
+    for (int j = 0; j < kNumJoints; ++j) m.joints[Index(Mirror(static_cast<Joint>(j)))] = pose.joints[j];
+    return m;
+}
+
+std::vector<Skeleton2D> SuppressDuplicatePoses(std::vector<Skeleton2D> poses, double max_oks) {
     std::stable_sort(poses.begin(), poses.end(),
                      [](const Skeleton2D& a, const Skeleton2D& b) { return a.score > b.score; });
-    std::vector<Skeleton2D> kept;
-    const double sq = radius_px * radius_px;
+    if (max_oks <= 0) return poses;
+    std::vector<Skeleton2D> kept, mirrors;
     for (const auto& p : poses) {
         bool duplicate = false;
-        for (const auto& k : kept) {
-            int valid = 0, close = 0;
-            for (int j = 0; j < kNumCocoJoints; ++j) {
-                if (!p.joints[j].valid) continue;
-                ++valid;
-                if ((p.joints[j].pixel - k.joints[j].pixel).squaredNorm() <= sq) ++close;
-            }
-            if (valid > 0 && 2 * close > valid) {
-                duplicate = true;
-                break;
-            }
-        }
-        if (!duplicate) kept.push_back(p);
+        for (std::size_t k = 0; k < kept.size() && !duplicate; ++k)
+            duplicate = PoseOks(kept[k], p) > max_oks || PoseOks(mirrors[k], p) > max_oks;
+        if (duplicate) continue;
+        kept.push_back(p);
+        mirrors.push_back(Mirrored(p));
     }
     return kept;
 }
@@ -248,11 +268,34 @@ PoseNetEstimator::PoseNetEstimator(PoseNetConfig config) : config_(std::move(con
 
 PoseNetEstimator::~PoseNetEstimator() = default;
 
+PoseNetEstimator::Placement PoseNetEstimator::PlacementFor(int width, int height, int size) const {
+    Placement p;
+    if (!config_.letterbox) {
+        p.scale_x = double(size) / width;
+        p.scale_y = double(size) / height;
+        return p;
+    }
+    p.scale_x = p.scale_y = double(size) / std::max(width, height);
+    p.pad_x = std::floor(0.5 * (size - width * p.scale_x));
+    p.pad_y = std::floor(0.5 * (size - height * p.scale_y));
+    return p;
+}
+
 PoseNetOutputs PoseNetEstimator::Forward(const ColorImage& rgb, int size) {
     PERCEPT_ENSURE(!rgb.empty() && rgb.channels() == 3, "PoseNet needs a non-empty RGB image, got {}x{}x{}",
                    rgb.width(), rgb.height(), rgb.channels());
     const cv::Mat src(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
-    cv::resize(src, impl_->resized, cv::Size(size, size), 0, 0, cv::INTER_LINEAR);
+    const Placement pl = PlacementFor(rgb.width(), rgb.height(), size);
+    if (config_.letterbox) {
+        const int w = std::clamp(static_cast<int>(std::lround(rgb.width() * pl.scale_x)), 1, size);
+        const int h = std::clamp(static_cast<int>(std::lround(rgb.height() * pl.scale_y)), 1, size);
+        impl_->resized.create(size, size, CV_8UC3);
+        impl_->resized.setTo(cv::Scalar::all(0));
+        cv::Mat roi = impl_->resized(cv::Rect(static_cast<int>(pl.pad_x), static_cast<int>(pl.pad_y), w, h));
+        cv::resize(src, roi, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
+    } else {
+        cv::resize(src, impl_->resized, cv::Size(size, size), 0, 0, cv::INTER_LINEAR);
+    }
     // RGB scaled to [-1, 1], planar.
     nn::Tensor& in = impl_->input;
     in.shape = {1, 3, size, size};
@@ -279,15 +322,15 @@ PoseNetOutputs PoseNetEstimator::Forward(const ColorImage& rgb, int size) {
 
 std::vector<Skeleton2D> PoseNetEstimator::Estimate(const ColorImage& rgb) {
     std::vector<Skeleton2D> all;
-    double nms_image = 0;
     for (int size : config_.input_sizes) {
         const auto outs = Forward(rgb, size);
-        const double sx = double(rgb.width()) / size, sy = double(rgb.height()) / size;
-        nms_image = std::max(nms_image, config_.nms_radius_px * std::max(sx, sy));
+        const Placement pl = PlacementFor(rgb.width(), rgb.height(), size);
         for (auto p : DecodePoseNet(outs, config_)) {
             if (p.score < config_.pose_score_threshold) continue;
             for (auto& j : p.joints) {
-                j.pixel = {(j.pixel.x() + 0.5) * sx - 0.5, (j.pixel.y() + 0.5) * sy - 0.5};
+                // Input pixel -> image pixel (pixel-centre convention), undoing the padding.
+                j.pixel = {(j.pixel.x() - pl.pad_x + 0.5) / pl.scale_x - 0.5,
+                           (j.pixel.y() - pl.pad_y + 0.5) / pl.scale_y - 0.5};
                 // Extrapolated past the border (a limb out of the picture): no pixel to look at.
                 if (j.pixel.x() < -0.5 || j.pixel.y() < -0.5 || j.pixel.x() > rgb.width() - 0.5 ||
                     j.pixel.y() > rgb.height() - 0.5)
@@ -297,10 +340,7 @@ std::vector<Skeleton2D> PoseNetEstimator::Estimate(const ColorImage& rgb) {
             all.push_back(p);
         }
     }
-    if (config_.input_sizes.size() > 1) return SuppressDuplicatePoses(std::move(all), nms_image);
-    std::stable_sort(all.begin(), all.end(),
-                     [](const Skeleton2D& a, const Skeleton2D& b) { return a.score > b.score; });
-    return all;
+    return SuppressDuplicatePoses(std::move(all), config_.duplicate_oks);
 }
 
 }  // namespace percept::pose

@@ -27,6 +27,13 @@ struct PoseNetConfig {
     float pose_score_threshold = 0.25f;
     float keypoint_score_threshold = 0.3f;  ///< joints below are kept but marked invalid
     int threads = 0;                         ///< OpenCV threads; 0: OpenCV's default
+    /// Keep the aspect ratio: the image is scaled to fit the square input and padded (black,
+    /// as TF.js PoseNet's padAndResizeTo). Off: squashed to the square (distorts 16:9 frames).
+    bool letterbox = true;
+    /// A pose is dropped when its pose-to-pose OKS with a stronger one (or with that one's
+    /// left/right mirror) exceeds this: the same person drawn twice, whole, partly or
+    /// mirrored. 0 turns the suppression off.
+    float duplicate_oks = 0.5f;
 };
 
 /// The raw heads of one PoseNet forward pass, NHWC with batch 1 (H x W cells).
@@ -43,9 +50,18 @@ struct PoseNetOutputs {
 /// zero for a keypoint within nms_radius of the same keypoint of a stronger pose.
 std::vector<Skeleton2D> DecodePoseNet(const PoseNetOutputs& out, const PoseNetConfig& config);
 
-/// Suppresses duplicate poses (from several scales): a pose is dropped when more than half of
-/// its valid keypoints lie within radius_px of the same keypoints of a stronger pose.
-std::vector<Skeleton2D> SuppressDuplicatePoses(std::vector<Skeleton2D> poses, double radius_px);
+/// Object keypoint similarity of pose `b` against pose `a` (COCO's per-keypoint constants):
+/// the mean over the keypoints valid in both of exp(−d² / (2 s² k²)), with s² the area of a's
+/// keypoint box; the denominator counts b's valid keypoints, so a partial copy of a (few
+/// keypoints, all on a's) scores as high as a whole one. 0 when they share none.
+double PoseOks(const Skeleton2D& a, const Skeleton2D& b);
+/// The same pose with left and right exchanged (left_eye <-> right_eye, ...).
+Skeleton2D Mirrored(const Skeleton2D& pose);
+
+/// Suppresses duplicate poses, strongest first: a pose is dropped when its PoseOks with a kept
+/// pose, or with that pose's mirror, exceeds `max_oks` (the same person found twice by the
+/// decoder, at two scales, in part, or left/right mirrored).
+std::vector<Skeleton2D> SuppressDuplicatePoses(std::vector<Skeleton2D> poses, double max_oks);
 
 class PoseNetEstimator final : public PoseEstimator2D {
 public:
@@ -57,8 +73,14 @@ public:
     std::vector<Skeleton2D> Estimate(const ColorImage& rgb) override;
     std::string Name() const override { return "posenet"; }
 
-    /// The forward pass alone at one input size (for benchmarks and tests).
+    /// The forward pass alone at one input size (for benchmarks and tests). `scale` and
+    /// `pad_x`, `pad_y` (input pixels) map input pixels back: image = (input − pad) / scale.
     PoseNetOutputs Forward(const ColorImage& rgb, int input_size);
+    struct Placement {
+        double scale_x = 1, scale_y = 1, pad_x = 0, pad_y = 0;
+    };
+    /// Where the image lies in a square input of `input_size` (letterboxed or squashed).
+    Placement PlacementFor(int width, int height, int input_size) const;
     const PoseNetConfig& config() const { return config_; }
 
 private:
