@@ -1,5 +1,11 @@
 // The master under faults: every cause is counted, and the person is still tracked.
+#include "percept/pipeline/CameraNode.hpp"
 #include "percept/pipeline/Master.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/io/ImageIo.hpp"
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pose/PoseNet.hpp"
 
 #include <gtest/gtest.h>
 
@@ -240,6 +246,57 @@ TEST_F(RgbOnly, AQuietCameraDelaysAnInstantOnlyUntilTheNextOne) {
     master.Finish();
     EXPECT_EQ(master.stats().instants_triangulated, 2u);
     EXPECT_EQ(master.stats().triangulated, 2u);           // one view alone triangulates nothing
+}
+
+TEST(CameraNode, RegisteredColorMustMatchTheScaledDepthIntrinsics) {
+    const Intrinsics depth(512, 424, 365, 365, 256, 212);
+    EXPECT_TRUE(RegisteredToDepth(depth.Resized(1024, 848), depth, Isometry3d::Identity()));
+    EXPECT_TRUE(RegisteredToDepth(depth, depth, Isometry3d::Identity()));
+    // Same aspect ratio, another focal length: joints would be lifted from the wrong pixels.
+    EXPECT_FALSE(RegisteredToDepth(Intrinsics(1024, 848, 1060, 1060, 512, 424), depth, Isometry3d::Identity()));
+    EXPECT_FALSE(RegisteredToDepth(Intrinsics(1024, 848, 730, 730, 530, 424), depth, Isometry3d::Identity()));
+    EXPECT_FALSE(RegisteredToDepth(Intrinsics(1920, 1080, 1060, 1060, 960, 540), depth, Isometry3d::Identity()));
+    Isometry3d moved = Isometry3d::Identity();
+    moved.translation().x() = 0.05;
+    EXPECT_FALSE(RegisteredToDepth(depth, depth, moved));
+    CameraInfo cam;
+    cam.id = "k";
+    cam.depth = depth;
+    cam.color = Intrinsics(1024, 848, 1060, 1060, 512, 424);
+    PipelineConfig config;
+    config.people_detection = false;
+    try {
+        CameraNode node(cam, config, 0);
+        ADD_FAILURE() << "an unregistered color camera was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("not registered"), std::string::npos) << e.what();
+    }
+}
+
+// A camera without depth whose frames were stored at half its calibrated size: the node's 2D
+// joints come out in the pixels of the color intrinsics the master triangulates with.
+TEST(CameraNode, DepthlessJointsAreInTheColorIntrinsicsPixels) {
+    if (nn::TryFindModelFile(nn::kPoseNetModel).empty() ||
+        nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample1.jpg").empty())
+        GTEST_SKIP() << "PoseNet or the sample photos not found: run scripts/fetch-models.sh";
+    Frame frame;
+    frame.color = io::ReadColor(nn::FindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample1.jpg"));
+    const int w = frame.color.width(), h = frame.color.height();
+    CameraInfo cam;
+    cam.id = "rgb";
+    cam.has_depth = false;
+    cam.color = Intrinsics(2 * w, 2 * h, 2000, 2000, w - 0.5, h - 0.5);
+    PipelineConfig config;
+    config.estimator = "posenet";
+    CameraNode node(cam, config, 0);
+    const NodeOutput out = node.Process(frame, nullptr);
+    pose::PoseNetEstimator est(config.posenet);
+    const auto direct = est.Estimate(frame.color);
+    ASSERT_EQ(out.skeletons_2d.size(), direct.size());
+    ASSERT_FALSE(direct.empty());
+    const Eigen::Vector2d a = out.skeletons_2d[0][Joint::kNose].pixel, b = direct[0][Joint::kNose].pixel;
+    EXPECT_NEAR(a.x(), 2 * (b.x() + 0.5) - 0.5, 1e-6);
+    EXPECT_NEAR(a.y(), 2 * (b.y() + 0.5) - 0.5, 1e-6);
 }
 
 }  // namespace

@@ -23,18 +23,28 @@ struct CameraNode::Impl {
     Image<std::uint8_t> image_buffer;
 };
 
+bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color) {
+    if (!T_cam_color.isApprox(Isometry3d::Identity(), 1e-9)) return false;
+    const double sx = double(color.width()) / depth.width(), sy = double(color.height()) / depth.height();
+    if (std::abs(sx - sy) > 1e-3 * sx) return false;  // another aspect ratio
+    // The depth intrinsics scaled to the color size (pixel-centre convention: c + 0.5 scales).
+    const double tol_f = 2e-3, tol_c_px = 1.0;
+    return std::abs(color.fx() - sx * depth.fx()) <= tol_f * color.fx() &&
+           std::abs(color.fy() - sy * depth.fy()) <= tol_f * color.fy() &&
+           std::abs(color.cx() + 0.5 - sx * (depth.cx() + 0.5)) <= tol_c_px &&
+           std::abs(color.cy() + 0.5 - sy * (depth.cy() + 0.5)) <= tol_c_px &&
+           color.distortion() == depth.distortion();
+}
+
 CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, std::size_t camera_index)
     : camera_(camera), config_(config), impl_(std::make_unique<Impl>()) {
     camera_.Validate();
-    if (camera_.has_depth && camera_.has_color && camera_.color && camera_.depth) {
-        const bool same_pose = camera_.T_cam_color.isApprox(Isometry3d::Identity(), 1e-9);
-        const double ar_c = double(camera_.color->width()) / camera_.color->height();
-        const double ar_d = double(camera_.depth->width()) / camera_.depth->height();
-        if (!same_pose || std::abs(ar_c - ar_d) > 1e-3)
-            PERCEPT_THROW("camera '{}': the color image is not registered to the depth image (another pose "
-                          "or aspect ratio); percept's node lifts 2D joints from registered color",
-                          camera_.id);
-    }
+    if (camera_.has_depth && camera_.has_color && camera_.color && camera_.depth &&
+        !RegisteredToDepth(*camera_.color, *camera_.depth, camera_.T_cam_color))
+        PERCEPT_THROW("camera '{}': the color image is not registered to the depth image (another pose, aspect "
+                      "ratio, focal length or principal point than the depth intrinsics scaled to its size); "
+                      "percept's node lifts 2D joints from registered color",
+                      camera_.id);
     if (config_.estimator == "oracle") {
         pose::OracleConfig oc = config_.oracle;
         oc.seed = config_.oracle.seed * 1000003u + camera_index;  // independent errors per camera
@@ -92,7 +102,10 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             log::WarnLimited("node-no-color", 10.0, "camera '{}': frame {} has no color image", camera_.id, frame.index);
         } else {
             people = impl_->posenet->Estimate(frame.color);
-            if (camera_.has_depth && (frame.color.width() != image_k.width() || frame.color.height() != image_k.height())) {
+            // Joints go out in the pixels of the intrinsics that use them: the depth image's
+            // (lifting), or the color intrinsics' (triangulation) when the frame was stored at
+            // another size.
+            if (frame.color.width() != image_k.width() || frame.color.height() != image_k.height()) {
                 const double sx = double(image_k.width()) / frame.color.width();
                 const double sy = double(image_k.height()) / frame.color.height();
                 for (auto& p : people) p = pose::ScalePixels(p, sx, sy);
@@ -110,22 +123,21 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
                              camera_.id, frame.index);
         }
     } else {
+        const bool millimetres = std::abs(camera_.depth_unit_m - 0.001) < 1e-12;
+        if (!millimetres && !people.empty()) {  // once per frame, not per person
+            auto& m = impl_->metres;
+            m.Resize(frame.depth.width(), frame.depth.height());
+            for (std::size_t i = 0; i < frame.depth.size(); ++i)
+                m.data()[i] = static_cast<float>(frame.depth.data()[i] * camera_.depth_unit_m);
+        }
         for (const auto& p : people) {
-            Skeleton3D s;
-            if (std::abs(camera_.depth_unit_m - 0.001) < 1e-12) {
-                s = pose::LiftSkeleton(p, frame.depth.View(), image_k, config_.lift);
-            } else {
-                auto& m = impl_->metres;
-                m.Resize(frame.depth.width(), frame.depth.height());
-                for (std::size_t i = 0; i < frame.depth.size(); ++i)
-                    m.data()[i] = static_cast<float>(frame.depth.data()[i] * camera_.depth_unit_m);
-                s = pose::LiftSkeleton(p, m.View(), image_k, config_.lift);
-            }
+            const Skeleton3D s = millimetres ? pose::LiftSkeleton(p, frame.depth.View(), image_k, config_.lift)
+                                             : pose::LiftSkeleton(p, impl_->metres.View(), image_k, config_.lift);
             if (s.CountValid() < config_.min_joints) {
                 ++stats_.dropped_few_joints;
                 continue;
             }
-            out.skeletons.push_back(std::move(s));
+            out.skeletons.push_back(s);
         }
         stats_.people_3d += out.skeletons.size();
     }

@@ -27,6 +27,12 @@ struct NodeStats {
     double seconds = 0;                  ///< time spent in Process
 };
 
+/// True when a color imager is registered to the depth imager: the same pose, and intrinsics
+/// equal to the depth intrinsics scaled to the color size (aspect ratio, focal lengths within
+/// 0.2 %, principal point within 1 px, the same distortion). Only then does a joint found in
+/// the color image sit at the same scaled pixel of the depth image.
+bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color);
+
 class CameraNode {
 public:
     /// Throws percept::Error when the camera cannot be served: a color image that is not
