@@ -221,8 +221,11 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     const Stamp write_period = options.track_rate_hz > 0 ? static_cast<Stamp>(1e9 / options.track_rate_hz) : 0;
     std::size_t lines = 0;
     const pipeline::Master* master_ptr = nullptr;
+    NodeOutput last_out;  // the newest output processed (its stamp and camera), for the final line
     auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
         if (!any) first_stamp = out.stamp_ns, any = true;
+        last_out.camera_id = out.camera_id;
+        last_out.stamp_ns = out.stamp_ns;
         std::vector<Track> tracks;
         bool have = false;
         auto get = [&]() -> const std::vector<Track>& {
@@ -270,6 +273,11 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     pipeline::Master master(network, config, on_processed);
     master_ptr = &master;
     const pipeline::RunStats run = pipeline::RunPipeline(source, config, master, hooks);
+    // The last state, when the rate limit skipped it: a short run still ends with its tracks.
+    if (any && last_out.stamp_ns > last_written) {
+        tracks_file << TracksLine(last_out, master.Tracks(), master.PeopleTracks(last_out.stamp_ns)).dump() << '\n';
+        ++lines;
+    }
     tracks_file.close();
     if (!tracks_file) PERCEPT_THROW("writing {} failed", (options.out_dir / "tracks.jsonl").string());
 

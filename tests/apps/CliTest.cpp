@@ -283,6 +283,14 @@ TEST(Cli, RunTracksARecordingAndScoresItAgainstItsTruth) {
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("accuracy on cam0"), std::string::npos) << r.out;
     EXPECT_NE(test::ReadText(tmp / "run/metrics.json").find("\"mota\""), std::string::npos);
+    // At one line a second, the 1.5 s run still ends with a line of its final state (tracks
+    // confirmed after the first line was written).
+    const Result slow = Percept("run --quiet --track-rate 1 --recording " + rec + " --out " + (tmp / "slow").string());
+    ASSERT_EQ(slow.code, 0) << slow.err;
+    const std::string lines = test::ReadText(tmp / "slow/tracks.jsonl");
+    EXPECT_EQ(Lines(lines), 3) << lines;  // t = 0, t = 1 s, and the end
+    const std::string last = lines.substr(lines.rfind('{', lines.rfind("\"stamp_ns\"")));
+    EXPECT_NE(last.find("\"left_wrist\""), std::string::npos) << last;
     // Without ground truth the oracle cannot run: a clear error, not an empty result.
     std::filesystem::remove_all(tmp / "rec/groundtruth");
     const Result no_truth = Percept("run --recording " + rec + " --out " + (tmp / "run2").string());

@@ -215,11 +215,16 @@ TEST_F(RgbOnly, EachInstantIsTriangulatedOnceWithEveryViewInOnePerson) {
     PipelineConfig config;
     config.reorder_window_s = 0;
     std::size_t calls = 0;
-    Master master(net, config, [&](const NodeOutput&, const track::SkeletonTracker&) { ++calls; });
+    std::size_t stale = 0;
+    Master master(net, config, [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
+        ++calls;
+        stale += tracker.newest_ns() < out.stamp_ns;  // called before its instant was tracked
+    });
     for (int f = 0; f < 10; ++f)
         for (std::size_t c = 0; c < 3; ++c) master.Push(View(c, kSecond + f * kSecond / 25, c == 1));
     master.Finish();
     EXPECT_EQ(calls, 30u);
+    EXPECT_EQ(stale, 0u);
     EXPECT_EQ(master.stats().instants_triangulated, 10u);
     EXPECT_EQ(master.stats().triangulated, 20u);  // two people a frame, never a mixed group
     EXPECT_EQ(master.tracker().stats().inputs, 10u);

@@ -178,9 +178,8 @@ void Master::Process(NodeOutput out) {
         people_.Process(out.stamp_ns, people);  // also when empty: time moves on
     }
     if (!out.skeletons_2d.empty() || (camera && !camera->has_depth)) {
-        AddToInstant(out);
         ++stats_.processed;
-        if (on_processed_) on_processed_(out, tracker_);
+        AddToInstant(std::move(out));  // its callback comes once its instant is triangulated
         return;
     }
     FlushInstant();  // the tracker takes inputs in stamp order
@@ -192,13 +191,13 @@ void Master::Process(NodeOutput out) {
 // Cameras without depth: the 2D outputs of one instant (within rgb_sync_window_s of its first
 // output, one per camera) are held until every live camera without depth has sent its own, or
 // a later instant (or an output with depth) comes; then the instant is triangulated once.
-void Master::AddToInstant(const NodeOutput& out) {
+void Master::AddToInstant(NodeOutput out) {
     if (!instant_.empty()) {
         bool again = false;
         for (const auto& o : instant_) again = again || o.camera_id == out.camera_id;
         if (again || ToSeconds(out.stamp_ns - instant_.front().stamp_ns) > config_.rgb_sync_window_s) FlushInstant();
     }
-    instant_.push_back(out);
+    instant_.push_back(std::move(out));
     for (const auto& cam : network_.cameras) {
         if (cam.has_depth) continue;
         const auto st = cameras_.find(cam.id);
@@ -275,8 +274,12 @@ void Master::FlushInstant() {
         ++stats_.triangulated;
     }
     ++stats_.instants_triangulated;
-    instant_.clear();
     tracker_.Process(world);  // also when empty: time moves on for the tracker
+    // The instant's outputs, in arrival order, now that the tracker holds their result.
+    std::vector<NodeOutput> done;
+    done.swap(instant_);
+    if (on_processed_)
+        for (const NodeOutput& o : done) on_processed_(o, tracker_);
 }
 
 }  // namespace percept::pipeline

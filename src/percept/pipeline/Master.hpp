@@ -42,7 +42,9 @@ struct MasterStats {
 
 class Master {
 public:
-    /// Called after each output has gone through the tracker (in stamp order).
+    /// Called after each output has gone through the tracker (in stamp order); for cameras
+    /// without depth, once the output's instant has been triangulated and tracked, for each of
+    /// the instant's outputs in arrival order.
     using Callback = std::function<void(const NodeOutput&, const track::SkeletonTracker&)>;
 
     Master(const NetworkInfo& network, const PipelineConfig& config, Callback on_processed = {});
@@ -71,7 +73,7 @@ private:
     };
     void Process(NodeOutput out);
     void CheckStopped(Stamp now);
-    void AddToInstant(const NodeOutput& out);
+    void AddToInstant(NodeOutput out);
     void FlushInstant();
 
     NetworkInfo network_;
