@@ -39,6 +39,7 @@ struct Options {
     // eval shelf
     std::string shelf_data, scored = "tracks";
     double shelf_rate_hz = 25.0;
+    bool detector_stats = false;
     std::size_t first_frame = 0, frame_count = 0;
     // eval pose2d
     std::string pose_data;
@@ -109,6 +110,11 @@ int Run(const Options& o) {
     c.camera_counts = o.cameras;
     c.reference_camera = static_cast<std::size_t>(o.reference);
     if (!o.config.empty()) c.pipeline = pipeline::LoadPipelineConfig(o.config);
+    c.command = "percept eval";
+    if (o.scenario != "office-4cam") c.command += " --scenario " + o.scenario;
+    if (!o.config.empty()) c.command += " --config " + o.config;
+    c.command += o.duration_s > 0 ? fmt::format(" --duration {}", o.duration_s) : std::string(" --duration 0");
+    if (!o.out.empty()) c.command += " --out " + o.out;
     const auto r = eval::RunExperiment(c, [](const std::string& s) { std::cerr << "eval: " << s << "\n"; });
     const std::string md = eval::MarkdownReport(r, c);
     std::cout << md;
@@ -126,6 +132,18 @@ int RunShelfEval(const Options& o) {
     c.frame_count = o.frame_count;
     c.scored = o.scored;
     const eval::ShelfData data = eval::LoadShelf(o.shelf_data);
+    if (o.detector_stats) {
+        const eval::DetectorBehaviour b = eval::MeasureShelfDetector(data);
+        std::string md = "# The real detector on Shelf, against the projected truth\n\nMade by `percept eval shelf --data "
+                         "../shared/data/shelf_4dassoc --detector-behaviour --out docs/detector-shelf.md`: the OpenPose "
+                         "BODY_25 detections of the 4D Association release, grouped per view by percept, against the "
+                         "3D ground truth projected into each camera. The oracle parameters below are what "
+                         "config/oracle-shelf.yaml holds.\n\n" +
+                         eval::DetectorBehaviourMarkdown(b) + "\n```yaml\n" + eval::DetectorBehaviourOracleYaml(b) + "```\n";
+        std::cout << md;
+        WriteReports(o, md, {});
+        return kOk;
+    }
     const eval::ShelfResult r = eval::RunShelf(data, c, [](const std::string& s) { std::cerr << "eval shelf: " << s << "\n"; });
     std::string md = "# Results: the Shelf benchmark (real OpenPose detections, 5 RGB cameras)\n\n"
                      "Made by `percept eval shelf --data ../shared/data/shelf_4dassoc --out docs/results-shelf.md`"
@@ -261,6 +279,9 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
     shelf->add_option("--json", o->json, "also write every number as JSON here (pcp.actor1 .. pcp.average in %)");
     shelf->add_option("--rate", o->shelf_rate_hz, "frame rate used for the stamps (Hz)")->capture_default_str()
         ->check(CLI::PositiveNumber);
+    shelf->add_flag("--detector-behaviour", o->detector_stats,
+                    "measure the real detector per view against the projected truth instead (errors relative to "
+                    "person size, misses, swaps) and print the oracle parameters that reproduce it");
     shelf->add_option("--first-frame", o->first_frame, "first frame scored")->capture_default_str();
     shelf->add_option("--frames", o->frame_count, "frames scored (0: to the end)")->capture_default_str();
     shelf->add_option("--scored", o->scored, "the estimate scored: tracks (the skeleton tracker) or triangulated "

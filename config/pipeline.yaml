@@ -13,6 +13,10 @@ oracle:
   occluded_sigma_px: 8.0           # ... with this much noise
   swap_probability: 0.02           # a person's left and right sides swapped in a frame
   false_detections_per_frame: 0.02 # mean of a Poisson number of phantom people per frame
+  relative_sigma: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]  # per joint, x person height (config/oracle-shelf.yaml)
+  gross_error_probability: 0.0     # a reported joint far off ...
+  gross_error_rel: 0.2             # ... by this fraction of the person's height
+  person_miss_probability: 0.0     # a whole person not detected in a view
   min_joints: 4                    # people with fewer reported joints are not detected
   latency_s: 0.0                   # a result reaches the master this long after capture ...
   latency_step_s: 0.0              # ... plus i times this for camera i (network order)

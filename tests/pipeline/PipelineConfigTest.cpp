@@ -101,6 +101,16 @@ TEST(PipelineConfig, ValuesAreRead) {
     EXPECT_TRUE(c.deterministic);
 }
 
+// The shipped calibrated oracle (config/oracle-shelf.yaml) parses and holds its measured values.
+TEST(PipelineConfig, TheShelfCalibratedOracleLoads) {
+    const PipelineConfig c = LoadPipelineConfig(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/oracle-shelf.yaml");
+    EXPECT_EQ(c.oracle.pixel_sigma_px, 0.0);
+    EXPECT_GT(c.oracle.relative_sigma[Index(Joint::kRightHip)], 0.0);
+    EXPECT_GT(c.oracle.person_miss_probability, 0.0);
+    EXPECT_GT(c.oracle.gross_error_probability, 0.0);
+    EXPECT_EQ(c.tracker.confirm_hits, PipelineConfig{}.tracker.confirm_hits);  // the rest: defaults
+}
+
 TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     const std::string unknown = ErrorOf("tracker:\n  gate_chi: 3\n");
     EXPECT_NE(unknown.find("net.yaml"), std::string::npos) << unknown;
@@ -114,6 +124,10 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("lift: {surface_offset_m: [0.1, 0.2]}\n").find("surface_offset_m"), std::string::npos);
     EXPECT_NE(ErrorOf("node: {queue_depth: 0}\n").find("queue_depth"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {timeout_s: abc}\n").find("timeout_s"), std::string::npos);
+    EXPECT_NE(ErrorOf("oracle: {relative_sigma: [0.1, 0.2]}\n").find("17 values"), std::string::npos);
+    EXPECT_NE(ErrorOf("oracle: {person_miss_probability: -0.1}\n").find("person_miss_probability"), std::string::npos);
+    EXPECT_NE(ErrorOf("triangulation: {association_gate_m: 0}\n").find("association_gate_m"), std::string::npos);
+    EXPECT_NE(ErrorOf("posenet: {duplicate_oks: 2}\n").find("duplicate_oks"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: [1, 2\n"), "");  // malformed YAML
     EXPECT_THROW(LoadPipelineConfig("/nonexistent/net.yaml"), Error);
 }

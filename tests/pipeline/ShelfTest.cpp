@@ -153,5 +153,24 @@ TEST(Shelf, RealBenchmarkStretchScoresAboveItsFloor) {
     EXPECT_LT(r.mpjpe_m.mean, 0.10);
 }
 
+// The real detector's behaviour on Shelf, the source of config/oracle-shelf.yaml: its numbers
+// must stay those the file holds (regenerate both together).
+TEST(Shelf, DetectorBehaviourIsWhatTheCalibratedOracleHolds) {
+    PERCEPT_REQUIRE_DATA(dir, "shelf_4dassoc");
+    const eval::DetectorBehaviour b = eval::MeasureShelfDetector(eval::LoadShelf(dir));
+    EXPECT_GT(b.actor_views, 2000u);
+    const std::string yaml = eval::DetectorBehaviourOracleYaml(b);
+    const std::string shipped = ReadText(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/oracle-shelf.yaml");
+    std::istringstream lines(yaml);
+    for (std::string line; std::getline(lines, line);)
+        if (line != "oracle:") {
+            EXPECT_NE(shipped.find(line), std::string::npos) << "config/oracle-shelf.yaml lacks: " << line;
+        }
+    for (int j = 0; j < 12; ++j) {
+        EXPECT_GT(b.sigma_rel[j], 0.005) << j;  // a real detector: not the 2 px oracle
+        EXPECT_LT(b.sigma_rel[j], 0.08) << j;
+    }
+}
+
 }  // namespace
 }  // namespace percept::test

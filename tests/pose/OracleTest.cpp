@@ -101,5 +101,52 @@ TEST(Oracle, EstimateNeedsTruthAndIsSeeded) {
     EXPECT_ERROR_CONTAINS(pose::OracleEstimator{bad}, "probabilities");
 }
 
+// The calibrated error model: noise relative to the person's height (shoulders to ankles
+// here span 110 px: joints 5..16 at y = 80 + 10 j), gross errors, whole people missed.
+TEST(Oracle, RelativeNoiseGrossErrorsAndMissedPeople) {
+    pose::OracleConfig c;
+    c.pixel_sigma_px = 0;
+    c.miss_probability = 0;
+    c.swap_probability = 0;
+    c.false_detections_per_frame = 0;
+    c.relative_sigma.fill(0.02);
+    c.relative_sigma[Index(Joint::kLeftHip)] = 0.05;
+    c.gross_error_probability = 0.1;
+    c.gross_error_rel = 0.5;
+    c.person_miss_probability = 0.2;
+    pose::OracleEstimator oracle(c);
+    const auto truth = Truth(1);
+    const double size = 10.0 * (16 - 5);
+    double sq = 0, sq_hip = 0;
+    int n = 0, n_hip = 0, gross = 0, total = 0, people = 0;
+    const int frames = 4000;
+    for (int f = 0; f < frames; ++f) {
+        const auto out = oracle.Detect(truth, 640, 480);
+        people += static_cast<int>(out.size());
+        for (const auto& s : out)
+            for (int j = 0; j < kNumCocoJoints; ++j) {
+                if (!s.joints[j].valid) continue;
+                ++total;
+                const double e2 = (s.joints[j].pixel - truth.people[0].joints[j].pixel).squaredNorm();
+                if (std::sqrt(e2) > 0.3 * size) {  // 0.5 size off, noise 0.02-0.05: never confused
+                    ++gross;
+                    continue;
+                }
+                if (j == Index(Joint::kLeftHip)) sq_hip += e2, n_hip += 2;
+                else sq += e2, n += 2;
+            }
+    }
+    EXPECT_NEAR(std::sqrt(sq / n), 0.02 * size, 0.05 * 0.02 * size);
+    EXPECT_NEAR(std::sqrt(sq_hip / n_hip), 0.05 * size, 0.1 * 0.05 * size);
+    EXPECT_NEAR(double(gross) / total, 0.1, 0.01);
+    EXPECT_NEAR(double(people) / frames, 0.8, 0.02);
+    pose::OracleConfig bad;
+    bad.relative_sigma[3] = -0.1;
+    EXPECT_ERROR_CONTAINS(pose::OracleEstimator{bad}, "relative_sigma");
+    bad = {};
+    bad.person_miss_probability = 2;
+    EXPECT_ERROR_CONTAINS(pose::OracleEstimator{bad}, "probabilities");
+}
+
 }  // namespace
 }  // namespace percept::test

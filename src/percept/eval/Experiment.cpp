@@ -130,8 +130,8 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
 std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c) {
     std::string s;
     s += fmt::format("# Results: multi-view, multi-person 3D pose tracking on `{}`\n\n", r.scenario_name);
-    s += "Made by `percept eval --duration 0 --out docs/results.md` (deterministic: the same numbers on every "
-         "machine). Metrics: docs/pipeline.md.\n\n";
+    s += fmt::format("Made by `{}` (deterministic: the same numbers on every machine). Metrics: docs/pipeline.md.\n\n",
+                     c.command);
     s += fmt::format("Scenario `{}`, {:.0f} s, estimator `{}`, scored at every frame of camera {} "
                      "(reference), {} camera frames rendered.\n\n",
                      r.scenario_name, r.duration_s, c.pipeline.estimator, c.reference_camera, r.frames);
@@ -171,7 +171,13 @@ std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c)
             s += "\n";
         }
     }
-    s += "\n## Other results\n\n- People detection and the people tracker: [results-people.md](results-people.md) "
+    s += "\n## Other results\n\n"
+         "- The same table with the oracle calibrated on a real detector (OpenPose on the Shelf benchmark: noise "
+         "relative to the person's size, gross errors, missed people; config/oracle-shelf.yaml): "
+         "[results-oracle-shelf.md](results-oracle-shelf.md).\n"
+         "- The main job on real detections (Shelf, 5 RGB cameras, PCP): [results-shelf.md](results-shelf.md); 2D "
+         "pose on real photos: [results-pose2d.md](results-pose2d.md).\n"
+         "- People detection and the people tracker: [results-people.md](results-people.md) "
          "(`percept eval --people --duration 0 --out docs/results-people.md`).\n- Fallen-person detection from a "
          "patrolling robot, per stage and over whole patrols: [results-fall.md](results-fall.md) (`percept fall eval "
          "--out docs/results-fall.md`).\n";

@@ -22,6 +22,8 @@ struct ExperimentConfig {
     pipeline::PipelineConfig pipeline;       ///< nodes and tracker (deterministic is forced on)
     EvalConfig eval;
     std::size_t reference_camera = 0;        ///< scored on this camera's frames and image
+    /// The command that makes the report, quoted in its header.
+    std::string command = "percept eval --duration 0 --out docs/results.md";
 };
 
 struct MethodResult {

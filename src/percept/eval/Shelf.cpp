@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -353,6 +354,137 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
     r.master = master.stats();
     r.tracker = master.tracker().stats();
     return r;
+}
+
+int DetectorBehaviourJoint(int k) {
+    static constexpr int kCoco[12] = {5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
+    return kCoco[k];
+}
+
+namespace {
+// The Shelf truth joint of each of the 12 body joints (COCO 5..16 order: l/r shoulder, l/r
+// elbow, l/r wrist, l/r hip, l/r knee, l/r ankle).
+constexpr int kTruthOf[12] = {9, 8, 10, 7, 11, 6, 3, 2, 4, 1, 5, 0};
+}  // namespace
+
+DetectorBehaviour MeasureShelfDetector(const ShelfData& data, const pose::OpenPoseConfig& grouping) {
+    DetectorBehaviour b;
+    std::array<double, 12> sq{};
+    std::array<std::size_t, 12> sq_n{};
+    for (std::size_t f = 0; f < data.detections.size(); ++f) {
+        for (std::size_t c = 0; c < data.network.cameras.size(); ++c) {
+            const CameraInfo& cam = data.network.cameras[c];
+            const Intrinsics& k = *cam.color;
+            const auto skeletons = pose::AssembleOpenPose(data.detections[f][c], pose::Body25Layout(), grouping);
+            b.skeletons += skeletons.size();
+            std::vector<char> used(skeletons.size(), 0);
+            for (const ShelfPerson& p : data.truth[f]) {
+                if (p.id < 0 || p.id >= 3) continue;
+                std::array<Eigen::Vector2d, 12> px;
+                std::array<bool, 12> in{};
+                int inside = 0;
+                Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = -lo;
+                for (int j = 0; j < 12; ++j) {
+                    const Eigen::Vector3d q = cam.T_world_cam.inverse() * p.joints[kTruthOf[j]];
+                    if (!p.valid[kTruthOf[j]] || q.z() <= 0.1) continue;
+                    px[j] = k.Project(q);
+                    lo = lo.cwiseMin(px[j]), hi = hi.cwiseMax(px[j]);
+                    in[j] = k.Contains(px[j]);
+                    inside += in[j];
+                }
+                if (inside < 8) continue;
+                const double size = std::max(1.0, hi.y() - lo.y());
+                ++b.actor_views;
+                b.size_px.Add(size);
+                // The skeleton that fits best, as is or mirrored.
+                int best = -1;
+                bool best_mirrored = false;
+                double best_err = 0.15;
+                for (std::size_t s = 0; s < skeletons.size(); ++s)
+                    for (bool mirrored : {false, true}) {
+                        double sum = 0;
+                        int n = 0;
+                        for (int j = 0; j < 12; ++j) {
+                            const int coco = DetectorBehaviourJoint(mirrored ? (j ^ 1) : j);
+                            if (!in[j] || !skeletons[s].joints[coco].valid) continue;
+                            sum += (skeletons[s].joints[coco].pixel - px[j]).norm() / size;
+                            ++n;
+                        }
+                        if (n >= 4 && sum / n < best_err) best_err = sum / n, best = static_cast<int>(s), best_mirrored = mirrored;
+                    }
+                if (best < 0) {
+                    ++b.actor_views_missed;
+                    continue;
+                }
+                used[static_cast<std::size_t>(best)] = 1;
+                b.whole_swaps += best_mirrored;
+                const Skeleton2D& s = skeletons[static_cast<std::size_t>(best)];
+                for (int j = 0; j < 12; ++j) {
+                    if (!in[j]) continue;
+                    ++b.joints[j];
+                    const Joint2D& d = s.joints[DetectorBehaviourJoint(best_mirrored ? (j ^ 1) : j)];
+                    if (!d.valid) {
+                        ++b.missed[j];
+                        continue;
+                    }
+                    const Eigen::Vector2d e = (d.pixel - px[j]) / size;
+                    if (e.norm() > 0.1) {
+                        ++b.gross[j];
+                        b.gross_rel.Add(e.norm());
+                        continue;
+                    }
+                    sq[j] += e.squaredNorm();
+                    ++sq_n[j];
+                    b.error_rel[j].Add(e.norm());
+                }
+            }
+            for (char u : used) b.unmatched_skeletons += !u;
+        }
+        ++b.frames_processed;
+    }
+    for (int j = 0; j < 12; ++j) b.sigma_rel[j] = sq_n[j] ? std::sqrt(sq[j] / (2.0 * double(sq_n[j]))) : 0.0;
+    return b;
+}
+
+std::string DetectorBehaviourMarkdown(const DetectorBehaviour& b) {
+    std::string s = "| joint | seen | missed | gross (> 0.1 size) | σ per axis (/ size) | mean \\|e\\| (/ size) |\n"
+                    "|---|---|---|---|---|---|\n";
+    for (int j = 0; j < 12; ++j) {
+        const auto n = double(std::max<std::size_t>(1, b.joints[j]));
+        s += fmt::format("| {} | {} | {:.1f} % | {:.1f} % | {:.4f} | {:.4f} |\n",
+                         JointName(static_cast<Joint>(DetectorBehaviourJoint(j))), b.joints[j], 100 * b.missed[j] / n,
+                         100 * b.gross[j] / n, b.sigma_rel[j], b.error_rel[j].mean);
+    }
+    s += fmt::format("\nActors in view (>= 8 of 12 joints inside): {}; no skeleton matched: {} ({:.1f} %); matched "
+                     "skeletons fitting better mirrored (left/right swapped): {} ({:.1f} %). Person size (box height "
+                     "of the 12 joints): {:.0f} ± {:.0f} px; gross errors average {:.2f} of the size. 2D skeletons per view: {:.2f}, of which near no actor: "
+                     "{:.2f} (the fourth person is not in the truth).\n",
+                     b.actor_views, b.actor_views_missed, 100.0 * b.actor_views_missed / std::max<std::size_t>(1, b.actor_views),
+                     b.whole_swaps, 100.0 * b.whole_swaps / std::max<std::size_t>(1, b.actor_views - b.actor_views_missed),
+                     b.size_px.mean, b.size_px.Std(), b.gross_rel.mean, b.skeletons / std::max(1.0, 5 * b.frames_processed),
+                     b.unmatched_skeletons / std::max(1.0, 5 * b.frames_processed));
+    return s;
+}
+
+std::string DetectorBehaviourOracleYaml(const DetectorBehaviour& b) {
+    std::size_t joints = 0, missed = 0, gross = 0;
+    for (int j = 0; j < 12; ++j) joints += b.joints[j], missed += b.missed[j], gross += b.gross[j];
+    const double n = double(std::max<std::size_t>(1, joints));
+    // The face joints (not in the truth) take the shoulders' spread.
+    std::array<double, 17> sigma{};
+    const double face = 0.5 * (b.sigma_rel[0] + b.sigma_rel[1]);
+    for (int j = 0; j < 5; ++j) sigma[static_cast<std::size_t>(j)] = face;
+    for (int k = 0; k < 12; ++k) sigma[static_cast<std::size_t>(DetectorBehaviourJoint(k))] = b.sigma_rel[k];
+    const double matched = double(std::max<std::size_t>(1, b.actor_views - b.actor_views_missed));
+    std::string s = "oracle:\n";
+    s += fmt::format("  relative_sigma: [{:.4f}]\n", fmt::join(sigma, ", "));
+    s += fmt::format("  miss_probability: {:.4f}\n", missed / n);
+    s += fmt::format("  gross_error_probability: {:.4f}\n", gross / n);
+    s += fmt::format("  gross_error_rel: {:.4f}\n", b.gross_rel.mean);
+    s += fmt::format("  swap_probability: {:.4f}\n", b.whole_swaps / matched);
+    s += fmt::format("  person_miss_probability: {:.4f}\n",
+                     double(b.actor_views_missed) / double(std::max<std::size_t>(1, b.actor_views)));
+    return s;
 }
 
 std::string ShelfMarkdownReport(const ShelfResult& r, const ShelfConfig& config) {

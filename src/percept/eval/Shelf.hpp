@@ -108,6 +108,32 @@ struct ShelfResult {
 ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
                      const std::function<void(const std::string&)>& progress = {});
 
+/// How the real detector behaves on Shelf, per view, against the ground truth projected into
+/// each camera: the errors an oracle must reproduce. Measured on the 12 body joints the
+/// truth has (shoulders to ankles); a person's size is the height of the box of those 12
+/// projected joints. An actor is matched, per view, to the 2D skeleton with the smallest
+/// mean relative error over the joints both have (at most 0.15 of the size); a joint error
+/// over 0.1 of the size is "gross" (a limb on the wrong person, the background).
+struct DetectorBehaviour {
+    std::size_t actor_views = 0;        ///< actor x view instants with >= 8 of the 12 joints inside the image
+    std::size_t actor_views_missed = 0; ///< ... with no skeleton matched
+    std::size_t whole_swaps = 0;        ///< matched skeletons fitting better with left and right exchanged
+    std::size_t skeletons = 0;          ///< 2D skeletons grouped per view
+    std::size_t unmatched_skeletons = 0;  ///< near no actor (the fourth person is not in the truth)
+    std::array<std::size_t, 12> joints{}, missed{}, gross{};  ///< per body joint of matched skeletons
+    std::array<double, 12> sigma_rel{};  ///< RMS per axis of the non-gross errors / size
+    std::array<RunningStat, 12> error_rel;  ///< |error| / size of the non-gross ones
+    RunningStat gross_rel;                  ///< |error| / size of the gross ones
+    RunningStat size_px;
+    double frames_processed = 0;
+};
+/// Body joint k (0..11) of the measurement: COCO-17 index.
+int DetectorBehaviourJoint(int k);
+DetectorBehaviour MeasureShelfDetector(const ShelfData& data, const pose::OpenPoseConfig& grouping = {});
+/// The behaviour as a Markdown section and as the `oracle:` keys of a pipeline YAML file.
+std::string DetectorBehaviourMarkdown(const DetectorBehaviour& b);
+std::string DetectorBehaviourOracleYaml(const DetectorBehaviour& b);
+
 /// The Markdown report: PCP per actor and limb beside the published results, MPJPE, MOT, speed.
 std::string ShelfMarkdownReport(const ShelfResult& r, const ShelfConfig& config);
 

@@ -43,7 +43,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("oracle")) {
         const YamlMap o = root.GetMap("oracle");
         o.AllowOnly({"pixel_sigma_px", "miss_probability", "occluded_report_probability", "occluded_sigma_px",
-                     "swap_probability", "false_detections_per_frame", "min_joints", "latency_s", "latency_step_s", "seed"});
+                     "swap_probability", "false_detections_per_frame", "min_joints", "latency_s", "latency_step_s", "seed",
+                     "relative_sigma", "gross_error_probability", "gross_error_rel", "person_miss_probability"});
         auto& q = c.oracle;
         q.pixel_sigma_px = NonNegative(o, "pixel_sigma_px", q.pixel_sigma_px);
         q.miss_probability = Probability(o, "miss_probability", q.miss_probability);
@@ -55,6 +56,18 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.latency_ns = static_cast<Stamp>(NonNegative(o, "latency_s", 0.0) * 1e9);
         q.latency_step_ns = static_cast<Stamp>(NonNegative(o, "latency_step_s", 0.0) * 1e9);
         q.seed = static_cast<std::uint64_t>(o.GetInt("seed", static_cast<long long>(q.seed)));
+        if (o.Has("relative_sigma")) {
+            const auto v = o.GetDoubles("relative_sigma");
+            if (v.size() != static_cast<std::size_t>(kNumCocoJoints))
+                o.Fail("relative_sigma", fmt::format("needs {} values (COCO-17 order)", kNumCocoJoints));
+            for (std::size_t j = 0; j < v.size(); ++j) {
+                if (!(v[j] >= 0 && v[j] < 1)) o.Fail("relative_sigma", "values must be in [0, 1) (fractions of the person's height)");
+                q.relative_sigma[j] = v[j];
+            }
+        }
+        q.gross_error_probability = Probability(o, "gross_error_probability", q.gross_error_probability);
+        q.gross_error_rel = NonNegative(o, "gross_error_rel", q.gross_error_rel);
+        q.person_miss_probability = Probability(o, "person_miss_probability", q.person_miss_probability);
     }
     if (root.Has("posenet")) {
         const YamlMap p = root.GetMap("posenet");

@@ -2,6 +2,9 @@
 
 #include "percept/core/Error.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace percept::pose {
@@ -19,6 +22,11 @@ OracleEstimator::OracleEstimator(OracleConfig config)
     for (double p : {config_.miss_probability, config_.occluded_report_probability, config_.swap_probability})
         PERCEPT_ENSURE(p >= 0 && p <= 1, "oracle: probabilities must be in [0, 1], got {}", p);
     PERCEPT_ENSURE(config_.false_detections_per_frame >= 0, "oracle: false detection rate must be >= 0");
+    for (double p : {config_.gross_error_probability, config_.person_miss_probability})
+        PERCEPT_ENSURE(p >= 0 && p <= 1, "oracle: probabilities must be in [0, 1], got {}", p);
+    for (double r : config_.relative_sigma)
+        PERCEPT_ENSURE(r >= 0 && r < 1, "oracle: relative_sigma values must be in [0, 1), got {}", r);
+    PERCEPT_ENSURE(config_.gross_error_rel >= 0 && config_.gross_error_rel < 10, "oracle: gross_error_rel must be in [0, 10)");
     impl_->rng.seed(config_.seed);
 }
 
@@ -45,10 +53,20 @@ std::vector<Skeleton2D> OracleEstimator::Detect(const CameraTruthFrame& truth, i
     auto inside = [&](const Eigen::Vector2d& p) {
         return p.x() >= -0.5 && p.y() >= -0.5 && p.x() < width - 0.5 && p.y() < height - 0.5;
     };
+    bool relative = false;
+    for (double r : c.relative_sigma) relative = relative || r > 0;
     auto corrupt = [&](const PersonProjection& person, const Eigen::Vector2d& shift) {
         Skeleton2D s;
         s.id = person.id;
         const bool swap = u(rng) < c.swap_probability;
+        // The person's size: the height of the box of the projected body joints.
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int j = Index(Joint::kLeftShoulder); j <= Index(Joint::kRightAnkle); ++j)
+            if (person.joints[j].state != JointProjection::kOutside || person.joints[j].depth_m > 0) {
+                lo = std::min(lo, person.joints[j].pixel.y());
+                hi = std::max(hi, person.joints[j].pixel.y());
+            }
+        const double size = hi > lo ? hi - lo : 0.0;
         for (int j = 0; j < kNumCocoJoints; ++j) {
             const JointProjection& p = person.joints[j];
             const int dst = swap ? Index(Mirror(static_cast<Joint>(j))) : j;
@@ -64,7 +82,12 @@ std::vector<Skeleton2D> OracleEstimator::Detect(const CameraTruthFrame& truth, i
             } else {
                 continue;
             }
+            if (relative) sigma = std::hypot(sigma, c.relative_sigma[static_cast<std::size_t>(j)] * size);
             o.pixel = p.pixel + shift + sigma * Eigen::Vector2d(g(rng), g(rng));
+            if (c.gross_error_probability > 0 && u(rng) < c.gross_error_probability) {
+                const double a = 2 * M_PI * u(rng);
+                o.pixel += c.gross_error_rel * size * Eigen::Vector2d(std::cos(a), std::sin(a));
+            }
             if (!inside(o.pixel)) continue;
             o.score = score;
             o.valid = true;
@@ -79,6 +102,7 @@ std::vector<Skeleton2D> OracleEstimator::Detect(const CameraTruthFrame& truth, i
     };
     std::vector<Skeleton2D> out;
     for (const PersonProjection& person : truth.people) {
+        if (c.person_miss_probability > 0 && u(rng) < c.person_miss_probability) continue;
         auto [s, n] = corrupt(person, Eigen::Vector2d::Zero());
         if (n >= c.min_joints) out.push_back(s);
     }

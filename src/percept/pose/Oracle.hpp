@@ -7,6 +7,7 @@
 #include "percept/core/Time.hpp"
 #include "percept/pose/PoseEstimator2D.hpp"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -18,6 +19,14 @@ struct OracleConfig {
     double occluded_report_probability = 0.3;  ///< an occluded joint is still reported (a guess)
     double occluded_sigma_px = 8.0;      ///< ... with this much noise
     double swap_probability = 0.02;      ///< a person's left and right sides swapped in a frame
+    /// Noise that scales with the person's size in the image, as a real detector's does: per
+    /// COCO-17 joint, the standard deviation per axis as a fraction of the height of the box
+    /// of the person's projected body joints (shoulders to ankles), added in quadrature to
+    /// pixel_sigma_px. All zero (the default): pixel_sigma_px alone.
+    std::array<double, kNumCocoJoints> relative_sigma{};
+    double gross_error_probability = 0;  ///< a reported joint is far off (a limb on the background) ...
+    double gross_error_rel = 0.2;        ///< ... by this fraction of the person's size, in a random direction
+    double person_miss_probability = 0;  ///< a whole person is not detected in a view
     double false_detections_per_frame = 0.02;  ///< mean of a Poisson number of phantom people
     int min_joints = 4;                  ///< people with fewer reported joints are not detected
     /// When the result reaches the master after capture: camera i (network order) takes
