@@ -18,6 +18,8 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -43,7 +45,9 @@ std::shared_ptr<const detect::PersonClassifier> LoadClassifier(const Options& o,
     return detect::HogSvmClassifier::Load(file);
 }
 
-ColorImage Picture(const Frame& f, const detect::ByteImage& image, double unit_m) {
+// What --draw draws on: the color image, else the classifier's image, else the depth (or, for
+// a cloud without an image, its z) in false color.
+ColorImage Picture(const Frame& f, const detect::ByteImage& image, double unit_m, const PointCloud* cloud) {
     if (!f.color.empty()) return f.color;
     if (!image.empty()) {
         ColorImage out(image.width(), image.height(), 3);
@@ -51,6 +55,15 @@ ColorImage Picture(const Frame& f, const detect::ByteImage& image, double unit_m
             for (int x = 0; x < image.width(); ++x)
                 for (int c = 0; c < 3; ++c) out.data()[(std::size_t(y) * image.width() + x) * 3 + c] = image(x, y);
         return out;
+    }
+    if (f.depth.empty() && cloud) {
+        DepthImage z(cloud->width(), cloud->height());
+        for (int y = 0; y < cloud->height(); ++y)
+            for (int x = 0; x < cloud->width(); ++x) {
+                const float d = cloud->Point(static_cast<std::size_t>(y) * cloud->width() + x).z();
+                z(x, y) = std::isfinite(d) && d > 0 && d < 65.0f ? static_cast<std::uint16_t>(d * 1000.0f) : 0;
+            }
+        return io::FalseColorDepth(z, 0.001, 0.5, 8.0);
     }
     return io::FalseColorDepth(f.depth, unit_m, 0.5, 8.0);
 }
@@ -86,6 +99,12 @@ public:
                                                            : detect::ImageKind::kNone;
         detect::ByteImage image;
         const detect::ImageKind kind = detect::ClassifierImage(f, want, buffer_, image);
+        if (want != detect::ImageKind::kNone && kind != want)
+            PERCEPT_THROW("--image {}: {} frame {} has no {} image", o_.image, f.camera_id, f.index, o_.image);
+        if (kind == detect::ImageKind::kNone && !o_.no_classifier)
+            PERCEPT_THROW("{} frame {} has no color or IR image for the person classifier: give --color or --ir "
+                          "(registered to the depth), or --no-classifier to accept every person-sized cluster",
+                          f.camera_id, f.index);
         if (!detector_) {
             classifier_ = LoadClassifier(o_, kind);
             detector_ = std::make_unique<detect::PeopleDetector>(*cam_.depth, config_, classifier_);
@@ -97,7 +116,15 @@ public:
             cloud = &cloud_;
         }
         std::optional<detect::Plane> ground;
-        if (calibrated && !o_.estimate_ground) ground = detect::Plane::FromCalibration(f.T_world_cam);
+        // A camera at the world origin with the identity pose (an import without calibration)
+        // would put the floor through the camera: estimate it from the cloud instead.
+        const bool uncalibrated = calibrated && f.T_world_cam.isApprox(Isometry3d::Identity(), 1e-12);
+        if (uncalibrated && !warned_identity_) {
+            std::cout << f.camera_id << ": the camera pose is the identity (no extrinsic calibration): the floor is "
+                                        "estimated from the cloud\n";
+            warned_identity_ = true;
+        }
+        if (calibrated && !uncalibrated && !o_.estimate_ground) ground = detect::Plane::FromCalibration(f.T_world_cam);
         const auto r = detector_->Detect(*cloud, image.empty() ? nullptr : &image, ground);
         std::cout << fmt::format("{} frame {}: {}, ground {} (camera {:.2f} m above it), {} voxels, {} clusters, "
                                  "{} candidates ({} rejected by size), {} people\n",
@@ -105,13 +132,14 @@ public:
                                  r.plane ? r.plane->CameraHeight() : 0.0, r.voxels, r.clusters, r.candidates.size(), r.rejected_size,
                                  r.people.size());
         for (const auto& c : r.candidates) {
-            const Eigen::Vector3d w = calibrated ? Eigen::Vector3d(f.T_world_cam * c.detection.top_cam) : c.detection.top_cam;
+            const bool world = calibrated && !uncalibrated;
+            const Eigen::Vector3d w = world ? Eigen::Vector3d(f.T_world_cam * c.detection.top_cam) : c.detection.top_cam;
             std::cout << fmt::format("  {} {} ({:.2f}, {:.2f}, {:.2f}) height {:.2f} m, confidence {:.3f}\n",
-                                     c.accepted ? "person   " : "rejected ", calibrated ? "world" : "camera", w.x(),
+                                     c.accepted ? "person   " : "rejected ", world ? "world" : "camera", w.x(),
                                      w.y(), w.z(), c.detection.height_m, c.confidence);
         }
         if (!draw.empty()) {
-            ColorImage pic = Picture(f, image, cam_.depth_unit_m);
+            ColorImage pic = Picture(f, image, cam_.depth_unit_m, given);
             Draw(pic, r, double(pic.width()) / (image.empty() ? cam_.depth->width() : image.width()),
                  double(pic.height()) / (image.empty() ? cam_.depth->height() : image.height()));
             io::WriteColor(draw, pic);
@@ -128,6 +156,7 @@ private:
     std::shared_ptr<const detect::PersonClassifier> classifier_;
     Image<std::uint8_t> buffer_;
     PointCloud cloud_;
+    bool warned_identity_ = false;
 };
 
 int FromFiles(const Options& o) {
@@ -149,7 +178,14 @@ int FromFiles(const Options& o) {
     }
     const int w = cam.depth->width(), h = cam.depth->height();
     if (!o.ir.empty()) f.ir = io::ReadImage16(o.ir, {w, h});
-    if (!o.color.empty()) f.color = io::ReadColor(o.color, {w, h});
+    if (!o.color.empty()) {
+        f.color = io::ReadColor(o.color, {w, h});
+    } else if (!o.pcd.empty() && pc.color_kind() == PointCloud::ColorKind::kRgb) {
+        // An organized RGB cloud carries its registered color image: the classifier uses it.
+        f.color = ColorImage(w, h, 3);
+        std::copy(pc.rgb().begin(), pc.rgb().end(), f.color.data());
+        std::cout << o.pcd << ": the cloud's own RGB is the color image\n";
+    }
     DetectRunner runner(cam, o);
     runner.Run(f, o.pcd.empty() ? nullptr : &pc, false, o.draw);
     return kOk;

@@ -367,6 +367,44 @@ TEST(Cli, DetectFindsPeopleInARecordingAndNoneOnTheRealDesk) {
     EXPECT_NE(pcl.out.find(" 0 people"), std::string::npos) << pcl.out;
 }
 
+// detect on files and imports: the cloud's own RGB feeds the classifier, a missing image is an
+// error (or --no-classifier), --image ir without IR is an error, an identity-pose import gets
+// an estimated floor instead of one through the camera, and --draw works from a bare cloud.
+TEST(Cli, DetectOnCloudsAndImportsSaysWhatItUses) {
+    test::TempDir tmp;
+    const std::string rec = (tmp / "rec").string();
+    ASSERT_EQ(Percept("sim --scenario office-4cam --duration 0.2 --quiet --no-labels --out " + rec).code, 0);
+    test::WriteText(tmp / "k.yaml", "width: 512\nheight: 424\nfx: 365.5\nfy: 365.5\ncx: 255.5\ncy: 211.5\n");
+    const std::string k = (tmp / "k.yaml").string(), depth = rec + "/cam1/depth/000000.png";
+    ASSERT_EQ(Percept("cloud --recording " + rec + " --camera cam1 --point-color rgb --out " + (tmp / "c.pcd").string()).code, 0);
+    const Result rgb = Percept("detect --pcd " + (tmp / "c.pcd").string() + " --intrinsics " + k + " --draw " +
+                               (tmp / "d.png").string());
+    ASSERT_EQ(rgb.code, 0) << rgb.err;
+    EXPECT_NE(rgb.out.find("the cloud's own RGB is the color image"), std::string::npos) << rgb.out;
+    EXPECT_NE(rgb.out.find("HOG + linear SVM (color"), std::string::npos) << rgb.out;
+    EXPECT_GT(std::filesystem::file_size(tmp / "d.png"), 1000u);
+    ASSERT_EQ(Percept("cloud --recording " + rec + " --camera cam1 --point-color none --out " + (tmp / "n.pcd").string()).code, 0);
+    const Result bare = Percept("detect --pcd " + (tmp / "n.pcd").string() + " --intrinsics " + k);
+    EXPECT_EQ(bare.code, 1);
+    EXPECT_NE(bare.err.find("--no-classifier"), std::string::npos) << bare.err;
+    const Result drawn = Percept("detect --pcd " + (tmp / "n.pcd").string() + " --intrinsics " + k +
+                                 " --no-classifier --draw " + (tmp / "n.png").string());
+    ASSERT_EQ(drawn.code, 0) << drawn.err;
+    EXPECT_GT(std::filesystem::file_size(tmp / "n.png"), 1000u);
+    EXPECT_EQ(Percept("detect --depth " + depth + " --intrinsics " + k).code, 1);
+    const std::string imp = (tmp / "imp").string();
+    ASSERT_EQ(Percept("recording import --depth " + depth + " --color " + rec + "/cam1/color/000000.jpg --intrinsics " + k +
+                      " --out " + imp).code, 0);
+    const Result imported = Percept("detect --recording " + imp);
+    ASSERT_EQ(imported.code, 0) << imported.err;
+    EXPECT_NE(imported.out.find("the floor is estimated from the cloud"), std::string::npos) << imported.out;
+    EXPECT_NE(imported.out.find("ground estimated"), std::string::npos) << imported.out;
+    EXPECT_EQ(imported.out.find(" 0 people"), std::string::npos) << imported.out;
+    const Result ir = Percept("detect --recording " + imp + " --image ir");
+    EXPECT_EQ(ir.code, 1);
+    EXPECT_NE(ir.err.find("has no ir image"), std::string::npos) << ir.err;
+}
+
 TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
     test::TempDir tmp;
     const std::string out = (tmp / "c.yaml").string();

@@ -37,6 +37,9 @@ constexpr int kNumJoints = 18;      ///< kNumCocoJoints + the derived chest
 
 constexpr int Index(Joint j) { return static_cast<int>(j); }
 
+/// COCO's per-keypoint OKS constants σ (cocoeval.py), COCO-17 order: OKS uses k = 2σ.
+inline constexpr std::array<double, kNumCocoJoints> kCocoKeypointSigma = {
+    0.026, 0.025, 0.025, 0.035, 0.035, 0.079, 0.079, 0.072, 0.072, 0.062, 0.062, 0.107, 0.107, 0.087, 0.087, 0.089, 0.089};
 /// snake_case name ("left_shoulder", "chest").
 std::string_view JointName(Joint joint);
 /// The joint with this name, if any.

@@ -15,10 +15,6 @@
 namespace percept::eval {
 namespace {
 
-// COCO's per-keypoint constants (cocoeval.py), COCO-17 order.
-constexpr std::array<double, kNumCocoJoints> kSigma = {0.026, 0.025, 0.025, 0.035, 0.035, 0.079, 0.079, 0.072, 0.072,
-                                                       0.062, 0.062, 0.107, 0.107, 0.087, 0.087, 0.089, 0.089};
-
 // The COCO-17 index of each keypoint name, for the layouts read here.
 int CocoIndex(const std::string& name) {
     static const std::map<std::string, int> k = {
@@ -99,7 +95,7 @@ double Oks(const AnnotatedPerson& t, const Skeleton2D& d) {
     double sum = 0;
     for (int j = 0; j < kNumCocoJoints; ++j) {
         if (t.visibility[j] <= 0 || !d.joints[j].valid) continue;
-        const double k = 2 * kSigma[static_cast<std::size_t>(j)];
+        const double k = 2 * kCocoKeypointSigma[static_cast<std::size_t>(j)];
         sum += std::exp(-(d.joints[j].pixel - t.keypoints[j]).squaredNorm() / (2 * t.area * k * k));
     }
     return sum / t.labelled;

@@ -194,9 +194,6 @@ std::vector<Skeleton2D> DecodePoseNet(const PoseNetOutputs& out, const PoseNetCo
 }
 
 double PoseOks(const Skeleton2D& a, const Skeleton2D& b) {
-    // COCO's keypoint constants sigma (k = 2 sigma), in COCO-17 order.
-    static constexpr double kSigma[kNumCocoJoints] = {0.026, 0.025, 0.025, 0.035, 0.035, 0.079, 0.079, 0.072, 0.072,
-                                                      0.062, 0.062, 0.107, 0.107, 0.087, 0.087, 0.089, 0.089};
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     int na = 0, nb = 0;
     for (int j = 0; j < kNumCocoJoints; ++j) {
@@ -208,7 +205,7 @@ double PoseOks(const Skeleton2D& a, const Skeleton2D& b) {
     double sum = 0;
     for (int j = 0; j < kNumCocoJoints; ++j) {
         if (!a.joints[j].valid || !b.joints[j].valid) continue;
-        const double k = 2 * kSigma[j];
+        const double k = 2 * kCocoKeypointSigma[static_cast<std::size_t>(j)];
         sum += std::exp(-(a.joints[j].pixel - b.joints[j].pixel).squaredNorm() / (2 * area * k * k));
     }
     return sum / nb;
