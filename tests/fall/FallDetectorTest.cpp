@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 
 namespace percept::fall {
@@ -109,6 +110,52 @@ TEST(FallDetector, PclDefaultStagesFindTheSameFloorAndSimilarPatches) {
     EXPECT_NEAR(double(a.patches.size()), double(b.patches.size()), 0.3 * double(b.patches.size()));
 }
 
+// The robot pitched by 5 degrees (about a horizontal axis through the camera): the prior floor
+// frame is then 5 degrees off the real floor, 35 cm at 4 m. Points are taken into the frame of
+// the fitted plane that covers them, so every pixel gets the same height, and the patches the
+// same normal angles, as without the tilt; the supervoxel grid is not rotation invariant, so
+// patches are compared as distributions.
+TEST(FallDetector, ATiltedPriorGivesTheSameHeightsAndPatches) {
+    const Rendered in = Render(pipeline::SceneFamily::kOpen, 3, 0);
+    const Eigen::Vector3d cam = in.T_world_cam.translation();
+    const Eigen::Vector3d axis = in.T_world_cam.linear() * Eigen::Vector3d::UnitX();  // image x
+    Isometry3d pitch = Isometry3d::Identity();
+    pitch.linear() = Eigen::AngleAxisd(5.0 * M_PI / 180, Eigen::Vector3d(axis.x(), axis.y(), 0).normalized()).toRotationMatrix();
+    pitch.translation() = cam - pitch.linear() * cam;
+    FallDetectorConfig c;
+    c.keep_pixels = true;
+    FallDetector det(c);
+    const FallResult flat = det.Segment(in.cloud, in.T_world_cam);
+    const FallResult tilted = det.Segment(in.cloud, pitch * in.T_world_cam);
+    ASSERT_EQ(flat.status, FallStatus::kOk);
+    ASSERT_EQ(tilted.status, FallStatus::kOk);
+    EXPECT_NEAR(double(tilted.floor_points), double(flat.floor_points), 0.05 * double(flat.floor_points));
+    EXPECT_NEAR(double(tilted.roi_points), double(flat.roi_points), 0.05 * double(flat.roi_points));
+    EXPECT_NEAR(double(tilted.patches.size()), double(flat.patches.size()), 0.15 * double(flat.patches.size()));
+    // The height of each pixel both keep.
+    std::map<int, float> height;
+    for (std::size_t i = 0; i < flat.points.size(); ++i) height[flat.pixels[i]] = flat.points[i].z();
+    std::vector<float> diff;
+    for (std::size_t i = 0; i < tilted.points.size(); ++i)
+        if (const auto it = height.find(tilted.pixels[i]); it != height.end())
+            diff.push_back(std::abs(it->second - tilted.points[i].z()));
+    ASSERT_GT(diff.size(), flat.points.size() / 2);
+    std::sort(diff.begin(), diff.end());
+    EXPECT_LT(diff[diff.size() / 2], 0.01f);
+    EXPECT_LT(diff[diff.size() * 95 / 100], 0.03f);
+    // The patches' mean normal angle (feature 3) as a distribution.
+    auto sorted = [](const FallResult& r) {
+        std::vector<float> v;
+        for (const Patch& p : r.patches) v.push_back(p.features[3]);
+        std::sort(v.begin(), v.end());
+        return v;
+    };
+    const auto a = sorted(flat), b = sorted(tilted);
+    for (double q : {0.25, 0.5, 0.75})
+        EXPECT_NEAR(a[static_cast<std::size_t>(q * (a.size() - 1))], b[static_cast<std::size_t>(q * (b.size() - 1))], 0.05)
+            << "quantile " << q;
+}
+
 // The shipped models, or a skip.
 struct Shipped {
     std::shared_ptr<const FallModel> patch, cluster;
@@ -131,6 +178,36 @@ std::vector<Eigen::Vector3f> ToFloorFrame(const PointCloud& c) {
     std::vector<Eigen::Vector3f> out;
     for (std::size_t i = 0; i < c.size(); ++i) out.emplace_back(c.z()[i], -c.x()[i], floor_y - c.y()[i]);
     return out;
+}
+
+// With the shipped models, the 5-degree pitch changes no decision: the same people are found
+// lying, at the same places.
+TEST(FallDetector, ATiltedPriorFindsTheSameFallenPeople) {
+    const auto models = LoadShipped();
+    if (!models) GTEST_SKIP() << "shipped fall models not found";
+    FallDetector det({}, models->patch, models->cluster);
+    std::size_t found = 0;
+    for (std::uint64_t seed : {3u, 4u}) {
+        const Rendered in = Render(pipeline::SceneFamily::kOpen, seed, 0);
+        const Eigen::Vector3d cam = in.T_world_cam.translation();
+        const Eigen::Vector3d axis = in.T_world_cam.linear() * Eigen::Vector3d::UnitX();
+        Isometry3d pitch = Isometry3d::Identity();
+        pitch.linear() =
+            Eigen::AngleAxisd(5.0 * M_PI / 180, Eigen::Vector3d(axis.x(), axis.y(), 0).normalized()).toRotationMatrix();
+        pitch.translation() = cam - pitch.linear() * cam;
+        const FallResult flat = det.Detect(in.cloud, in.T_world_cam);
+        const FallResult tilted = det.Detect(in.cloud, pitch * in.T_world_cam);
+        EXPECT_EQ(tilted.Detections(), flat.Detections()) << "seed " << seed;
+        found += flat.Detections();
+        for (const FallCandidate& a : flat.candidates) {
+            if (!a.accepted) continue;
+            double best = 1e9;
+            for (const FallCandidate& b : tilted.candidates)
+                if (b.accepted) best = std::min(best, (a.position - b.position).head<2>().norm());
+            EXPECT_LT(best, 0.25) << "seed " << seed;
+        }
+    }
+    EXPECT_GT(found, 0u);  // the scenes hold lying people the models find
 }
 
 TEST(FallDetector, RealLyingPeopleAreFallenAndTheSameBodyStandingIsNot) {

@@ -11,6 +11,8 @@
 
 #include <Eigen/Dense>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -50,9 +52,12 @@ std::optional<FloorFit> LeastSquares(const std::vector<Eigen::Vector3f>& pts, co
     return FloorFit(s[0], s[1], s[2]);
 }
 
-bool Plausible(const FloorFit& f, const FallDetectorConfig& c) {
+// A plane tilted at most floor_max_tilt_deg from the prior that passes within floor_search_m of
+// the prior floor under the camera (`at`: the camera's x, y in the floor frame; the offset at
+// the frame's origin would grow with the distance to it under any tilt).
+bool Plausible(const FloorFit& f, const FallDetectorConfig& c, const Eigen::Vector2f& at) {
     const double tilt = std::atan(std::hypot(f.a, f.b)) * 180 / M_PI;
-    return tilt <= c.floor_max_tilt_deg && std::abs(f.c) <= c.floor_search_m;
+    return tilt <= c.floor_max_tilt_deg && std::abs(f.a * at.x() + f.b * at.y() + f.c) <= c.floor_search_m;
 }
 
 }  // namespace
@@ -78,6 +83,7 @@ struct FallDetector::Impl {
     std::vector<int> near_idx, far_idx, roi;
     std::vector<float> mean_dist, dist;
     std::uint64_t rng = 0;
+    Eigen::Vector2f cam_xy = Eigen::Vector2f::Zero();  // the camera in the floor frame, this frame
 
     std::uint64_t Next() {
         rng ^= rng << 13, rng ^= rng >> 7, rng ^= rng << 17;
@@ -98,7 +104,7 @@ struct FallDetector::Impl {
             if (std::abs(n.z()) < 1e-6f) continue;
             const double a = -n.x() / n.z(), b = -n.y() / n.z();
             const FloorFit f(a, b, p0.z() - a * p0.x() - b * p0.y());
-            if (!Plausible(f, c)) continue;
+            if (!Plausible(f, c, cam_xy)) continue;
             std::size_t count = 0;
             for (std::size_t k = 0; k < cand.size(); k += step)
                 count += std::abs(f.Height(pts[cand[k]])) < c.floor_threshold_m;
@@ -110,7 +116,7 @@ struct FallDetector::Impl {
             if (std::abs(best->Height(pts[i])) < c.floor_threshold_m) inliers.push_back(i);
         if (inliers.size() < c.floor_min_points / 2) return std::nullopt;
         auto refined = LeastSquares(pts, inliers);
-        if (refined && Plausible(*refined, c)) return refined;
+        if (refined && Plausible(*refined, c, cam_xy)) return refined;
         return best;
     }
 
@@ -130,7 +136,7 @@ struct FallDetector::Impl {
         if (inliers.indices.empty() || coef.values.size() != 4 || std::abs(coef.values[2]) < 1e-6f) return std::nullopt;
         const double cz = coef.values[2];
         const FloorFit f(-coef.values[0] / cz, -coef.values[1] / cz, -coef.values[3] / cz);
-        if (!Plausible(f, c)) return std::nullopt;
+        if (!Plausible(f, c, cam_xy)) return std::nullopt;
         return f;
     }
 
@@ -223,6 +229,7 @@ FallDetector::FallDetector(FallDetectorConfig config, std::shared_ptr<const Fall
     PERCEPT_ENSURE(c.floor_threshold_m > 0 && c.floor_search_m > c.floor_threshold_m && c.floor_split_m > 0,
                    "fall detector: need 0 < floor_threshold_m < floor_search_m and floor_split_m > 0");
     PERCEPT_ENSURE(c.stride >= 1 && c.stride <= 8, "fall detector: stride must be in 1..8, not {}", c.stride);
+    PERCEPT_ENSURE(c.max_pitch_deg >= 0 && c.max_pitch_deg < 45, "fall detector: max_pitch_deg must be in [0, 45)");
     PERCEPT_ENSURE(c.sor_neighbours >= 1, "fall detector: sor_neighbours must be >= 1");
     PERCEPT_ENSURE(c.voxel_m > 0 && c.seed_m >= c.voxel_m, "fall detector: need 0 < voxel_m <= seed_m");
     PERCEPT_ENSURE(c.cluster_tolerance_m > 0, "fall detector: cluster_tolerance_m must be > 0");
@@ -257,7 +264,11 @@ FallResult FallDetector::Segment(const PointCloud& cloud, const Isometry3d& T_fl
     m.grid.assign(static_cast<std::size_t>(gw) * gh, -1);
     const Eigen::Isometry3f T = T_floor_cam.cast<float>();
     const Eigen::Vector3f cam = T.translation();
-    const float zmax = static_cast<float>(c.roi_height_m + 0.3), zmin = -static_cast<float>(c.floor_search_m);
+    // The band kept around the prior floor: wide enough for a camera pitched or rolled by
+    // max_pitch_deg against it (the fitted planes decide what is floor and what is in the ROI).
+    const float margin = static_cast<float>(c.max_range_m * std::tan(c.max_pitch_deg * M_PI / 180));
+    const float zmax = static_cast<float>(c.roi_height_m + 0.3) + margin;
+    const float zmin = -static_cast<float>(c.floor_search_m) - margin;
     const float max_range2 = static_cast<float>(c.max_range_m * c.max_range_m);
     const auto xs = cloud.x(), ys = cloud.y(), zs = cloud.z();
     if (!cloud.empty()) {
@@ -282,17 +293,23 @@ FallResult FallDetector::Segment(const PointCloud& cloud, const Isometry3d& T_fl
         r.times.preprocess_ms = MsSince(t0);
         return r;
     }
-    // Two floor planes (Sec. 6.2.1).
+    // Two floor planes (Sec. 6.2.1). The near half's candidates lie near the prior floor; the
+    // far half's near the near plane when there is one (a tilt of the prior grows with range).
     m.near_idx.clear(), m.far_idx.clear();
+    m.cam_xy = cam.head<2>();
     const float split2 = static_cast<float>(c.floor_split_m * c.floor_split_m);
     for (std::size_t i = 0; i < m.pts.size(); ++i) {
         const Eigen::Vector3f& q = m.pts[i];
         if (std::abs(q.z()) >= c.floor_search_m) continue;
-        const float d2 = (q.head<2>() - cam.head<2>()).squaredNorm();
-        (d2 < split2 ? m.near_idx : m.far_idx).push_back(static_cast<int>(i));
+        if ((q.head<2>() - cam.head<2>()).squaredNorm() < split2) m.near_idx.push_back(static_cast<int>(i));
     }
     m.rng = 0x9E3779B97F4A7C15ull;  // the same hypotheses for the same frame
     std::optional<FloorFit> near = c.pcl_stages ? m.PclPlane(m.near_idx, c) : m.Ransac(m.near_idx, c);
+    for (std::size_t i = 0; i < m.pts.size(); ++i) {
+        const Eigen::Vector3f& q = m.pts[i];
+        if ((q.head<2>() - cam.head<2>()).squaredNorm() < split2) continue;
+        if (std::abs(near ? near->Height(q) : q.z()) < c.floor_search_m) m.far_idx.push_back(static_cast<int>(i));
+    }
     std::optional<FloorFit> far = c.pcl_stages ? m.PclPlane(m.far_idx, c) : m.Ransac(m.far_idx, c);
     r.near_floor = near.has_value(), r.far_floor = far.has_value();
     if (!near && !far) {
@@ -302,6 +319,24 @@ FallResult FallDetector::Segment(const PointCloud& cloud, const Isometry3d& T_fl
     }
     if (!near) near = far;
     if (!far) far = near;
+    // Each ROI point moves into the frame of the plane that covers it: rotated so that the
+    // plane's normal is z, about the plane's point under the camera, which stays where it is;
+    // its z is then its height above that plane. Heights, normal angles and boxes are so taken
+    // against the fitted floor, not the prior (2 degrees of robot pitch move the prior's
+    // heights 14 cm at 4 m), and horizontal positions move by millimetres.
+    struct PlaneFrame {
+        Eigen::Matrix3f R;
+        Eigen::Vector3f pivot, to;
+    };
+    auto frame_of = [&](const FloorFit& f) {
+        const Eigen::Vector3f n = Eigen::Vector3f(float(-f.a), float(-f.b), 1.f).normalized();
+        PlaneFrame pf;
+        pf.R = Eigen::Quaternionf::FromTwoVectors(n, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+        pf.pivot = Eigen::Vector3f(cam.x(), cam.y(), float(f.a * cam.x() + f.b * cam.y() + f.c));
+        pf.to = Eigen::Vector3f(cam.x(), cam.y(), 0.f);
+        return pf;
+    };
+    const PlaneFrame near_frame = frame_of(*near), far_frame = frame_of(*far);
     m.roi.clear();
     for (std::size_t i = 0; i < m.pts.size(); ++i) {
         const Eigen::Vector3f& q = m.pts[i];
@@ -312,6 +347,8 @@ FallResult FallDetector::Segment(const PointCloud& cloud, const Isometry3d& T_fl
             continue;
         }
         if (h > c.roi_height_m) continue;
+        const PlaneFrame& pf = is_near ? near_frame : far_frame;
+        m.pts[i] = pf.R * (q - pf.pivot) + pf.to;
         m.roi.push_back(static_cast<int>(i));
     }
     r.times.floor_ms = MsSince(t0);

@@ -34,6 +34,10 @@ struct FallDetectorConfig {
     double floor_split_m = 3.0;     ///< near / far half, horizontal distance from the camera
     double floor_threshold_m = 0.03;  ///< RANSAC inlier distance; nearer points are floor
     double floor_max_tilt_deg = 10;   ///< a plane tilted more than this from the prior is rejected
+    /// The pitch or roll of the camera against the prior floor the pre-filter band allows for
+    /// (points within max_range_m * tan(this) more below or above the prior are kept for the
+    /// plane fit and the ROI).
+    double max_pitch_deg = 5;
     int floor_iterations = 100;
     std::size_t floor_min_points = 200;  ///< fewer candidates in a half: that half uses the other plane
     /// Organized decimation before the outlier removal (1: every pixel). The supervoxels are
@@ -136,7 +140,7 @@ private:
 struct FallResult {
     FallStatus status = FallStatus::kOk;
     std::vector<Patch> patches;
-    std::vector<Eigen::Vector3f> points;  ///< patch points, floor frame, grouped by patch
+    std::vector<Eigen::Vector3f> points;  ///< patch points, floor frame with z the height above the fitted floor plane that covers each, grouped by patch
     std::vector<int> pixels;              ///< their pixel indices (with keep_pixels)
     std::vector<FallCandidate> candidates;
     /// Candidates dropped as dense in negatives (not classified), and where they were (floor frame).
