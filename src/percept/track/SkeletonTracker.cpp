@@ -12,26 +12,6 @@
 
 namespace percept::track {
 
-namespace {
-
-// The joints a skeleton's centroid is made of (Centroid() below): the chest, else the valid
-// shoulders and hips, else every valid joint.
-std::vector<int> CentroidJoints(const Skeleton3D& s) {
-    auto ok = [&](Joint j) { return s[j].valid && s[j].position.allFinite(); };
-    if (ok(Joint::kChest)) return {Index(Joint::kChest)};
-    std::vector<int> out;
-    for (Joint j : {Joint::kLeftShoulder, Joint::kRightShoulder, Joint::kLeftHip, Joint::kRightHip}) {
-        if (ok(j)) out.push_back(Index(j));
-    }
-    if (out.empty()) {
-        for (int j = 0; j < kNumJoints; ++j) {
-            if (ok(static_cast<Joint>(j))) out.push_back(j);
-        }
-    }
-    return out;
-}
-
-}  // namespace
 
 std::optional<Eigen::Vector3d> Centroid(const Skeleton3D& s) {
     if (s[Joint::kChest].valid && s[Joint::kChest].position.allFinite()) return s[Joint::kChest].position;
@@ -183,7 +163,6 @@ void SkeletonTracker::Process(const NodeOutput& out) {
     // Skeletons to the world frame, with their centroids; unusable joints dropped.
     std::vector<Skeleton3D> skeletons;
     std::vector<Eigen::Vector3d> centroids;
-    std::vector<std::vector<int>> subsets;
     for (const Skeleton3D& cam : out.skeletons) {
         ++stats_.skeletons;
         Skeleton3D w = cam.Transformed(out.T_world_cam);
@@ -198,7 +177,6 @@ void SkeletonTracker::Process(const NodeOutput& out) {
             ++stats_.empty_skeletons;
             continue;
         }
-        subsets.push_back(CentroidJoints(w));
         skeletons.push_back(std::move(w));
         centroids.push_back(*c);
     }

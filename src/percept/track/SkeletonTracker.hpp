@@ -3,10 +3,13 @@
 /// from any camera, at any time, are moved to the world frame; each skeleton is compared with
 /// every track by the squared Mahalanobis distance of their centroids under the covariance of
 /// the track's centroid (chest) filter. Where the seed takes the chest joint, or a mean of its
-/// neighbours when the chest is missing, percept takes the mean of the joints the skeleton and
-/// the track both have: cameras often see only part of a person, and a partial skeleton's
-/// fallback centroid lies far from the track's chest (that made duplicate tracks in the
-/// simulated office). The Hungarian algorithm assigns, a chi-square gate rejects; matched
+/// neighbours when the chest is missing, percept takes the residual over the joints the
+/// skeleton and the track both have (per axis, the median of measured − predicted, so one
+/// wrong joint cannot pull it): cameras often see only part of a person, and a partial
+/// skeleton's fallback centroid lies far from the track's chest (that made duplicate tracks in
+/// the simulated office). The Hungarian algorithm assigns, a chi-square gate rejects (the
+/// 3-dof quantile applied to that robust residual, whose distribution is only close to
+/// chi-square); matched
 /// tracks update one unscented Kalman filter per joint (missing joints only predict);
 /// unmatched skeletons start tentative tracks, confirmed after `confirm_hits`; tracks unseen
 /// for `timeout_s` are removed, so memory stays bounded.
@@ -74,7 +77,8 @@ struct SkeletonTrackerConfig {
     double reacquire_distance_m = 1.0;
     MotionModelConfig centroid_motion{2.0, 1.0};
     UkfConfig joint_filter{{8.0, 1.0}, 1.0, 2.0, 0.0};  ///< limbs accelerate more than the body
-    /// Baselines kept beside the UKF, with the very same association (for evaluation):
+    /// Baselines kept beside the UKF, with the very same association and the UKF's joint gate
+    /// (a measurement the UKF rejects does not reach them either; for evaluation):
     /// moving averages of the last k measurements of each joint (MAF_k, the seed's baselines),
     /// and the latest measurement of each joint from each camera (the per-frame average of
     /// single-view skeletons). Empty / false: not kept, no cost.
