@@ -221,6 +221,8 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     const Stamp write_period = options.track_rate_hz > 0 ? static_cast<Stamp>(1e9 / options.track_rate_hz) : 0;
     std::size_t lines = 0;
     const pipeline::Master* master_ptr = nullptr;
+    track::TrackOutputOptions track_options;
+    track_options.joints = config.joint_output;
     NodeOutput last_out;  // the newest output processed (its stamp and camera), for the final line
     auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
         if (!any) first_stamp = out.stamp_ns, any = true;
@@ -229,7 +231,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
         std::vector<Track> tracks;
         bool have = false;
         auto get = [&]() -> const std::vector<Track>& {
-            if (!have) tracks = tracker.Tracks(), have = true;
+            if (!have) tracks = tracker.Tracks(track_options), have = true;
             return tracks;
         };
         if (lines == 0 || out.stamp_ns - last_written >= write_period) {
@@ -275,7 +277,8 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     const pipeline::RunStats run = pipeline::RunPipeline(source, config, master, hooks);
     // The last state, when the rate limit skipped it: a short run still ends with its tracks.
     if (any && last_out.stamp_ns > last_written) {
-        tracks_file << TracksLine(last_out, master.Tracks(), master.PeopleTracks(last_out.stamp_ns)).dump() << '\n';
+        tracks_file << TracksLine(last_out, master.Tracks(track_options), master.PeopleTracks(last_out.stamp_ns)).dump()
+                    << '\n';
         ++lines;
     }
     tracks_file.close();

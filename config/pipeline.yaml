@@ -106,6 +106,9 @@ tracker:                           # the master's multi-view skeleton tracker
   reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts
   centroid_accel_variance: 2.0     # m^2/s^4, constant-velocity process noise of the centroid
   joint_accel_variance: 8.0        # m^2/s^4, of each joint's UKF (limbs accelerate more)
+  joint_output: ukf                # what tracks.jsonl reports per joint: ukf, or alpha_beta (seed Algorithm 2)
+  alpha: 0.5                       # the alpha-beta filter's gains
+  beta: 0.16666666666666666        # alpha^2 / (2 - alpha), the Benedict-Bordner pair
 
 master:
   reorder_window_s: 0.1            # inputs are held this long and released in stamp order

@@ -99,6 +99,10 @@ TEST(PipelineConfig, ValuesAreRead) {
     EXPECT_EQ(c.oracle.latency_ns, 50'000'000);
     EXPECT_EQ(c.oracle.latency_step_ns, 10'000'000);
     EXPECT_TRUE(c.deterministic);
+    const PipelineConfig ab = ParsePipelineConfig("tracker: {joint_output: alpha_beta, alpha: 0.4}\n", "ab.yaml");
+    EXPECT_EQ(ab.joint_output, track::JointOutput::kAlphaBeta);
+    EXPECT_TRUE(ab.tracker.keep_alpha_beta);
+    EXPECT_EQ(ab.tracker.alpha, 0.4);
 }
 
 // The shipped calibrated oracle (config/oracle-shelf.yaml) parses and holds its measured values.
@@ -128,6 +132,8 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("oracle: {person_miss_probability: -0.1}\n").find("person_miss_probability"), std::string::npos);
     EXPECT_NE(ErrorOf("triangulation: {association_gate_m: 0}\n").find("association_gate_m"), std::string::npos);
     EXPECT_NE(ErrorOf("posenet: {duplicate_oks: 2}\n").find("duplicate_oks"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {joint_output: kalman}\n").find("joint_output"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {alpha: 1.5}\n").find("alpha"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: [1, 2\n"), "");  // malformed YAML
     EXPECT_THROW(LoadPipelineConfig("/nonexistent/net.yaml"), Error);
 }

@@ -184,6 +184,39 @@ TEST(SkeletonTracker, AJointCoastingThroughRejectionsIsNotReportedAsFresh) {
     EXPECT_EQ(tracker.stats().failed_joint_filters, 0u);
 }
 
+// The alpha-beta joint output follows a person walking at constant velocity, like the UKF, and
+// is an error when not kept.
+TEST(SkeletonTracker, AlphaBetaJointOutputFollowsAWalker) {
+    SkeletonTrackerConfig cfg;
+    cfg.keep_alpha_beta = true;
+    SkeletonTracker tracker(cfg);
+    const double v = 1.2;  // m/s along x
+    Stamp t = 1'000'000'000;
+    for (int i = 0; i < 60; ++i, t += 33'333'333) {
+        NodeOutput out;
+        out.camera_id = "a";
+        out.stamp_ns = t;
+        Skeleton3D s;
+        for (int j = 0; j < kNumJoints; ++j) {
+            s.joints[static_cast<std::size_t>(j)].position = {1 + v * i / 30.0, 1, 0.2 + 0.08 * j};
+            s.joints[static_cast<std::size_t>(j)].covariance = 1e-4 * Eigen::Matrix3d::Identity();
+            s.joints[static_cast<std::size_t>(j)].valid = true;
+        }
+        out.skeletons = {s};
+        tracker.Process(out);
+    }
+    TrackOutputOptions ab;
+    ab.joints = JointOutput::kAlphaBeta;
+    const auto a = tracker.Tracks(ab), u = tracker.Tracks();
+    ASSERT_EQ(a.size(), 1u);
+    ASSERT_EQ(u.size(), 1u);
+    const double truth_x = 1 + v * 59 / 30.0;
+    EXPECT_NEAR((*a[0].skeleton)[Joint::kNose].position.x(), truth_x, 0.03);  // converged, no lag
+    EXPECT_NEAR((*u[0].skeleton)[Joint::kNose].position.x(), truth_x, 0.03);
+    SkeletonTracker plain;
+    EXPECT_ERROR_CONTAINS(plain.Tracks(ab), "keep_alpha_beta");
+}
+
 // A person who leaves every view and comes back where they left keeps their id.
 TEST(SkeletonTracker, ATrackLostAndFoundAgainNearbyKeepsItsId) {
     auto person = [](double x) {

@@ -32,6 +32,11 @@ std::vector<Method> Methods(const ExperimentConfig& c) {
         o.joints = track::JointOutput::kViewAverage;
         m.push_back({"single-view average", o});
     }
+    if (c.alpha_beta) {
+        track::TrackOutputOptions o;
+        o.joints = track::JointOutput::kAlphaBeta;
+        m.push_back({"alpha-beta", o});
+    }
     return m;
 }
 
@@ -93,6 +98,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
         pipeline::PipelineConfig mc = pc;
         mc.tracker.maf_windows = config.maf_windows;
         mc.tracker.keep_view_samples = config.view_average;
+        mc.tracker.keep_alpha_beta = config.alpha_beta;
         std::vector<PoseEvaluator> evaluators(methods.size(), PoseEvaluator(config.eval));
         const CameraInfo* ref_cam = network.Find(ref_id);
         auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {

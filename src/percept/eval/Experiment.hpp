@@ -19,6 +19,7 @@ struct ExperimentConfig {
     std::vector<int> camera_counts = {1, 2, 4};  ///< the first n cameras of the scenario
     std::vector<std::size_t> maf_windows = {30, 40};
     bool view_average = true;
+    bool alpha_beta = true;  ///< the seed's alpha-beta filter per joint as another baseline
     pipeline::PipelineConfig pipeline;       ///< nodes and tracker (deterministic is forced on)
     EvalConfig eval;
     std::size_t reference_camera = 0;        ///< scored on this camera's frames and image

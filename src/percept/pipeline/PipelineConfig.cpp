@@ -180,7 +180,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
                      "association_sigma_m", "min_joints_to_start", "new_track_min_distance_m", "merge_distance_m",
                      "joint_report_timeout_s", "min_reported_joints", "min_measurement_sigma_m", "joint_gate_chi2",
                      "reinit_after_rejections", "reacquire_timeout_s", "reacquire_distance_m",
-                     "centroid_accel_variance", "joint_accel_variance"});
+                     "centroid_accel_variance", "joint_accel_variance", "joint_output", "alpha", "beta"});
         auto& q = c.tracker;
         auto count = [&](const char* key, int fallback, int min) {
             const auto v = t.GetInt(key, fallback);
@@ -205,6 +205,16 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.reacquire_distance_m = NonNegative(t, "reacquire_distance_m", q.reacquire_distance_m);
         q.centroid_motion.accel_variance = Positive(t, "centroid_accel_variance", q.centroid_motion.accel_variance);
         q.joint_filter.motion.accel_variance = Positive(t, "joint_accel_variance", q.joint_filter.motion.accel_variance);
+        const std::string output = t.GetString("joint_output", "ukf");
+        if (output == "alpha_beta") {
+            c.joint_output = track::JointOutput::kAlphaBeta;
+            q.keep_alpha_beta = true;
+        } else if (output != "ukf") {
+            t.Fail("joint_output", "must be 'ukf' or 'alpha_beta'");
+        }
+        q.alpha = Positive(t, "alpha", q.alpha);
+        q.beta = NonNegative(t, "beta", q.beta);
+        if (q.alpha > 1 || q.beta >= 2) t.Fail(q.alpha > 1 ? "alpha" : "beta", "need 0 < alpha <= 1 and 0 <= beta < 2");
     }
     if (root.Has("master")) {
         const YamlMap m = root.GetMap("master");

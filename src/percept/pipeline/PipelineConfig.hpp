@@ -37,6 +37,8 @@ struct PipelineConfig {
     track::PeopleTrackerConfig people_tracker;
 
     track::SkeletonTrackerConfig tracker;
+    /// What the outputs (tracks.jsonl) report of each joint: the UKF, or the alpha-beta filter.
+    track::JointOutput joint_output = track::JointOutput::kUkf;
     double reorder_window_s = 0.1;   ///< the master holds inputs this long to sort them by stamp
     double camera_timeout_s = 1.0;   ///< a camera silent this long counts as stopped
     double max_stamp_jump_s = 5.0;   ///< a forward jump larger than this is counted and logged

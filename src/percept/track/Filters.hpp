@@ -96,7 +96,7 @@ private:
 class AlphaBetaFilter {
 public:
     /// Defaults: alpha 0.5 and beta = alpha^2 / (2 - alpha), the steady-state optimal pair of
-    /// the alpha-beta tracker (Kalata 1984).
+    /// the alpha-beta tracker (the Benedict-Bordner relation, 1962).
     AlphaBetaFilter(const Eigen::Vector3d& position, double alpha = 0.5, double beta = 0.25 / 1.5);
     /// One step with a measurement dt seconds after the previous one (dt > 0).
     void Update(const Eigen::Vector3d& z, double dt);

@@ -61,6 +61,11 @@ void SkeletonTracker::Measure(JointState& js, const Eigen::Vector3d& z, Stamp t,
     if (js.mafs.empty() && !config_.maf_windows.empty())
         for (std::size_t k : config_.maf_windows) js.mafs.emplace_back(k);
     for (auto& m : js.mafs) m.Update(z);
+    if (config_.keep_alpha_beta) {
+        if (!js.alpha_beta) js.alpha_beta.emplace(z, config_.alpha, config_.beta);
+        else js.alpha_beta->Update(z, ToSeconds(t - js.alpha_beta_ns));
+        js.alpha_beta_ns = t;
+    }
     if (!config_.keep_view_samples) return;
     for (auto& v : js.views)
         if (v.camera == camera) {
@@ -101,6 +106,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
             js.filter.emplace(z, R, config_.joint_filter);
             js.mafs.clear();
             js.views.clear();
+            js.alpha_beta.reset();
         };
         if (!js.filter) {
             js.filter.emplace(z, R, config_.joint_filter);
@@ -336,6 +342,8 @@ std::vector<Track> SkeletonTracker::Tracks(const TrackOutputOptions& options) co
     }
     PERCEPT_ENSURE(options.joints != JointOutput::kViewAverage || config_.keep_view_samples,
                    "view averages are not kept by this tracker (keep_view_samples)");
+    PERCEPT_ENSURE(options.joints != JointOutput::kAlphaBeta || config_.keep_alpha_beta,
+                   "alpha-beta filters are not kept by this tracker (keep_alpha_beta)");
     const Stamp view_from = newest_ns_ - static_cast<Stamp>(options.view_window_s * 1e9);
     std::vector<Track> out;
     for (const TrackState& tr : tracks_) {
@@ -358,6 +366,11 @@ std::vector<Track> SkeletonTracker::Tracks(const TrackOutputOptions& options) co
             } else if (options.joints == JointOutput::kMovingAverage) {
                 if (js.mafs.size() <= maf || js.mafs[maf].size() == 0) continue;
                 o.position = js.mafs[maf].position();
+                o.covariance = js.filter->covariance().topLeftCorner<3, 3>();
+            } else if (options.joints == JointOutput::kAlphaBeta) {
+                if (!js.alpha_beta) continue;
+                const double dt = std::min(ToSeconds(newest_ns_ - js.alpha_beta_ns), config_.joint_report_timeout_s);
+                o.position = js.alpha_beta->position() + js.alpha_beta->velocity() * dt;
                 o.covariance = js.filter->covariance().topLeftCorner<3, 3>();
             } else {
                 Eigen::Vector3d sum = Eigen::Vector3d::Zero();

@@ -84,6 +84,10 @@ struct SkeletonTrackerConfig {
     /// single-view skeletons). Empty / false: not kept, no cost.
     std::vector<std::size_t> maf_windows;
     bool keep_view_samples = false;
+    /// An alpha-beta filter per joint beside the UKF (seed thesis Algorithm 2, the depth-only
+    /// skeleton's smoother), fed the same gated measurements; reported by JointOutput::kAlphaBeta.
+    bool keep_alpha_beta = false;
+    double alpha = 0.5, beta = 0.25 / 1.5;  ///< its gains (steady-state optimal pair for alpha 0.5)
 };
 
 /// Which estimate of the joints Tracks() reports.
@@ -91,6 +95,7 @@ enum class JointOutput {
     kUkf,            ///< the unscented Kalman filter of each joint, predicted to the newest stamp
     kMovingAverage,  ///< MAF_k (k must be one of SkeletonTrackerConfig::maf_windows)
     kViewAverage,    ///< mean over cameras of each camera's latest measurement within a window
+    kAlphaBeta,      ///< the alpha-beta filter of each joint (keep_alpha_beta), extrapolated to the newest stamp
 };
 
 struct TrackOutputOptions {
@@ -143,6 +148,8 @@ private:
         Stamp measured_ns = 0;  // the last measurement taken: what "fresh" means in reports and merges
         std::vector<MovingAverageFilter> mafs;  // one per config.maf_windows
         std::vector<ViewSample> views;          // latest per camera
+        std::optional<AlphaBetaFilter> alpha_beta;
+        Stamp alpha_beta_ns = 0;
         int rejected = 0;                        // consecutive gated-out measurements
     };
     struct TrackState {
