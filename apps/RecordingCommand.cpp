@@ -3,6 +3,7 @@
 
 #include "percept/core/Error.hpp"
 #include "percept/io/Calibration.hpp"
+#include "percept/io/CalibrationFormats.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/io/Recording.hpp"
 
@@ -122,6 +123,22 @@ int Import(const ImportOptions& o) {
     return kOk;
 }
 
+struct CalibrationOptions {
+    std::string in, format, out;
+    std::vector<std::string> types;
+};
+
+int ConvertCalibration(const CalibrationOptions& o) {
+    const NetworkInfo net = o.format == "shelf" ? io::ReadShelfCalibration(o.in) : io::ReadPanopticCalibration(o.in, o.types);
+    io::WriteNetworkYaml(o.out, net);
+    std::cout << fmt::format("wrote {}: {} cameras from {} ({})\n", o.out, net.cameras.size(), o.in, o.format);
+    for (const CameraInfo& c : net.cameras) {
+        const Eigen::Vector3d p = c.T_world_cam.translation();
+        std::cout << fmt::format("  {} {} at ({:.3f}, {:.3f}, {:.3f}) m\n", c.id, c.color->ToString(), p.x(), p.y(), p.z());
+    }
+    return kOk;
+}
+
 }  // namespace
 
 void AddRecordingCommand(CLI::App& app, Runner& run) {
@@ -161,6 +178,17 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
         ->capture_default_str()->check(CLI::PositiveNumber);
     import->add_flag("--overwrite", im->overwrite, "replace a recording already in --out");
     import->callback([&run, im] { run = [im] { return Import(*im); }; });
+
+    auto co = std::make_shared<CalibrationOptions>();
+    CLI::App* calib = cmd->add_subcommand(
+        "calibration", "Convert another tool's multi-camera calibration to a percept network.yaml (RGB cameras, "
+                       "world z up, metres): the Shelf / 4D Association calibration.json, or CMU Panoptic's "
+                       "calibration_<sequence>.json (cm, y down; turned and scaled). docs/recording.md.");
+    calib->add_option("file", co->in, "the calibration file")->required()->check(CLI::ExistingFile);
+    calib->add_option("--format", co->format, "shelf or panoptic")->required()->check(CLI::IsMember({"shelf", "panoptic"}));
+    calib->add_option("--types", co->types, "panoptic: camera types to keep (hd, vga, kinect-color; default all)");
+    calib->add_option("--out", co->out, "network.yaml to write")->required();
+    calib->callback([&run, co] { run = [co] { return ConvertCalibration(*co); }; });
 }
 
 }  // namespace percept::apps

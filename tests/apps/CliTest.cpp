@@ -299,6 +299,26 @@ TEST(Cli, RunTracksARecordingAndScoresItAgainstItsTruth) {
     EXPECT_EQ(Percept("run --recording " + (tmp / "nowhere").string()).code, 2);
 }
 
+TEST(Cli, RecordingCalibrationConvertsPanopticAndShelf) {
+    test::TempDir tmp;
+    test::WriteText(tmp / "calib.json", R"({"cameras": [{"name": "00_00", "type": "hd", "resolution": [1920, 1080],
+        "K": [[1400, 0, 950], [0, 1400, 540], [0, 0, 1]], "distCoef": [0, 0, 0, 0, 0],
+        "R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "t": [[0], [100], [300]]}]})");
+    const std::string out = (tmp / "network.yaml").string();
+    const Result r = Percept("recording calibration " + (tmp / "calib.json").string() + " --format panoptic --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("1 cameras"), std::string::npos) << r.out;
+    EXPECT_NE(test::ReadText(out).find("00_00"), std::string::npos);
+    EXPECT_EQ(Percept("recording calibration " + (tmp / "calib.json").string() + " --format kinect --out " + out).code, 2);
+    const Result bad = Percept("recording calibration " + (tmp / "calib.json").string() + " --format shelf --out " + out);
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("calib.json"), std::string::npos) << bad.err;
+    PERCEPT_REQUIRE_DATA(dir, "shelf_4dassoc");
+    const Result shelf = Percept("recording calibration " + (dir / "calibration.json").string() + " --format shelf --out " + out);
+    ASSERT_EQ(shelf.code, 0) << shelf.err;
+    EXPECT_NE(shelf.out.find("5 cameras"), std::string::npos) << shelf.out;
+}
+
 TEST(Cli, EvalShelfWritesPcpPerActorAndRefusesAMissingFolder) {
     EXPECT_EQ(Percept("eval shelf --data /nonexistent/shelf").code, 2);  // a usage error
     test::TempDir tmp;

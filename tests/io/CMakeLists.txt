@@ -1,6 +1,7 @@
 percept_add_test(test_io
   SOURCES
     CalibrationTest.cpp
+    CalibrationFormatsTest.cpp
     ImageIoTest.cpp
     LiveSourceTest.cpp
     OccupancyMapIoTest.cpp

@@ -1,13 +1,13 @@
 #include "percept/eval/Shelf.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/io/CalibrationFormats.hpp"
 #include "percept/pipeline/Master.hpp"
 #include "percept/track/Hungarian.hpp"
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -115,51 +115,6 @@ std::vector<std::vector<ShelfPerson>> ReadTruth(const fs::path& file) {
     return out;
 }
 
-NetworkInfo ReadCalibration(const fs::path& file) {
-    std::ifstream in(file);
-    if (!in) PERCEPT_THROW("cannot open {}", file.string());
-    NetworkInfo net;
-    net.name = "shelf";
-    try {
-        const nlohmann::json j = nlohmann::json::parse(in);
-        for (const auto& [id, c] : j.items()) {
-            const auto K = c.at("K").get<std::vector<double>>();
-            const auto RT = c.at("RT").get<std::vector<double>>();
-            const auto size = c.at("imgSize").get<std::vector<int>>();
-            if (K.size() != 9 || RT.size() != 12 || size.size() != 2 || size[0] <= 0 || size[1] <= 0)
-                PERCEPT_THROW("camera {}: K needs 9 values, RT 12 and imgSize 2 positive ones", id);
-            Eigen::Matrix3d R;
-            Eigen::Vector3d t;
-            for (int r = 0; r < 3; ++r) {
-                for (int col = 0; col < 3; ++col) R(r, col) = RT[static_cast<std::size_t>(4 * r + col)];
-                t[r] = RT[static_cast<std::size_t>(4 * r + 3)];
-            }
-            if (!R.allFinite() || !t.allFinite() || std::abs(R.determinant() - 1.0) > 1e-3 ||
-                !(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-3))
-                PERCEPT_THROW("camera {}: RT's rotation is not a rotation", id);
-            CameraInfo cam;
-            cam.id = id;
-            cam.sensor = "shelf";
-            cam.rate_hz = 25.0;
-            cam.has_depth = false;
-            cam.has_color = true;
-            cam.color = Intrinsics(size[0], size[1], K[0], K[4], K[2], K[5]);
-            Isometry3d T_cam_world = Isometry3d::Identity();
-            T_cam_world.linear() = R;
-            T_cam_world.translation() = t;
-            cam.T_world_cam = T_cam_world.inverse();
-            net.cameras.push_back(std::move(cam));
-        }
-    } catch (const nlohmann::json::exception& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    } catch (const Error& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    }
-    if (net.cameras.empty()) PERCEPT_THROW("{}: no cameras", file.string());
-    net.Validate();
-    return net;
-}
-
 // Mean distance over the joints both have; infinity with fewer than 3.
 double MeanJointDistance(const ShelfPerson& p, const std::array<std::optional<Eigen::Vector3d>, kShelfJoints>& e) {
     double sum = 0;
@@ -176,7 +131,7 @@ ShelfData LoadShelf(const std::filesystem::path& dir) {
         PERCEPT_THROW("{} is not a folder (give the Shelf data folder with calibration.json, detection/ and gt.txt)",
                       dir.string());
     ShelfData d;
-    d.network = ReadCalibration(dir / "calibration.json");
+    d.network = io::ReadShelfCalibration(dir / "calibration.json");
     std::size_t frames = std::numeric_limits<std::size_t>::max();
     std::vector<std::vector<pose::PartCandidates>> per_camera;
     for (const CameraInfo& cam : d.network.cameras) {

@@ -1,6 +1,7 @@
 percept_add_module(io
   SOURCES
     Calibration.cpp
+    CalibrationFormats.cpp
     GroundTruthIo.cpp
     ImageIo.cpp
     OpenNI2Source.cpp
