@@ -62,9 +62,23 @@ void SkeletonTracker::Measure(JointState& js, const Eigen::Vector3d& z, Stamp t,
         for (std::size_t k : config_.maf_windows) js.mafs.emplace_back(k);
     for (auto& m : js.mafs) m.Update(z);
     if (config_.keep_alpha_beta) {
-        if (!js.alpha_beta) js.alpha_beta.emplace(z, config_.alpha, config_.beta);
-        else js.alpha_beta->Update(z, ToSeconds(t - js.alpha_beta_ns));
-        js.alpha_beta_ns = t;
+        // Algorithm 2 assumes one measurement per period: its velocity step beta r / dt blows
+        // up the noise when asynchronous cameras deliver a joint a few milliseconds apart. The
+        // measurements within alpha_beta_period_s are averaged into one step.
+        if (!js.alpha_beta) {
+            js.alpha_beta.emplace(z, config_.alpha, config_.beta);
+            js.alpha_beta_ns = t;
+        } else {
+            js.alpha_beta_sum += z;
+            ++js.alpha_beta_n;
+            const double dt = ToSeconds(t - js.alpha_beta_ns);
+            if (dt >= config_.alpha_beta_period_s) {
+                js.alpha_beta->Update(js.alpha_beta_sum / js.alpha_beta_n, dt);
+                js.alpha_beta_ns = t;
+                js.alpha_beta_sum.setZero();
+                js.alpha_beta_n = 0;
+            }
+        }
     }
     if (!config_.keep_view_samples) return;
     for (auto& v : js.views)
@@ -107,6 +121,8 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
             js.mafs.clear();
             js.views.clear();
             js.alpha_beta.reset();
+            js.alpha_beta_sum.setZero();
+            js.alpha_beta_n = 0;
         };
         if (!js.filter) {
             js.filter.emplace(z, R, config_.joint_filter);

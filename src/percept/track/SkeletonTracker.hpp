@@ -88,6 +88,7 @@ struct SkeletonTrackerConfig {
     /// skeleton's smoother), fed the same gated measurements; reported by JointOutput::kAlphaBeta.
     bool keep_alpha_beta = false;
     double alpha = 0.5, beta = 0.25 / 1.5;  ///< its gains (steady-state optimal pair for alpha 0.5)
+    double alpha_beta_period_s = 1.0 / 30;  ///< one step per period at most, with the mean of the measurements in it
 };
 
 /// Which estimate of the joints Tracks() reports.
@@ -150,6 +151,8 @@ private:
         std::vector<ViewSample> views;          // latest per camera
         std::optional<AlphaBetaFilter> alpha_beta;
         Stamp alpha_beta_ns = 0;
+        Eigen::Vector3d alpha_beta_sum = Eigen::Vector3d::Zero();  // measurements since its last step
+        int alpha_beta_n = 0;
         int rejected = 0;                        // consecutive gated-out measurements
     };
     struct TrackState {
