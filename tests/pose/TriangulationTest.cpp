@@ -106,5 +106,36 @@ TEST(Triangulation, SkeletonJointsNeedTwoViews) {
     EXPECT_ERROR_CONTAINS(pose::TriangulateSkeleton(views, {sk[0]}), "3 views but 1 skeletons");
 }
 
+// The covariance is calibrated: with pixel noise of the sigma it assumes, the normalized
+// estimation error squared (NEES, e^T Sigma^-1 e) averages 3, the chi-square mean for 3 dof.
+// Over 600 trials the mean of chi-square(3) samples lies within 3 +- 1.96 sqrt(6 / 600) = 3 +- 0.2
+// (95 %); the bounds allow a little more for the robust weights and the lens model.
+TEST(Triangulation, CovarianceIsCalibratedNees) {
+    for (int n_views : {2, 4}) {
+        const auto views = Ring(n_views);
+        pose::TriangulationConfig c;
+        std::mt19937 rng(7 + n_views);
+        std::uniform_real_distribution<double> u(-1, 1);
+        std::normal_distribution<double> noise(0, c.pixel_sigma_px);  // score 1: the assumed sigma
+        double nees = 0;
+        int n = 0;
+        for (int i = 0; i < 600; ++i) {
+            const Eigen::Vector3d p(u(rng), u(rng), 1 + 0.8 * u(rng));
+            std::vector<pose::Observation> obs;
+            for (int v = 0; v < n_views; ++v)
+                obs.push_back({v, ProjectWorld(views[v], p) + Eigen::Vector2d(noise(rng), noise(rng)), 1.0});
+            const auto r = pose::TriangulatePoint(views, obs, c);
+            if (!r || r->views_used != n_views) continue;
+            const Eigen::Vector3d e = r->position - p;
+            nees += e.dot(r->covariance.ldlt().solve(e));
+            ++n;
+        }
+        ASSERT_GT(n, 550) << n_views << " views";
+        std::cout << n_views << " views: mean NEES " << nees / n << " over " << n << " points\n";
+        EXPECT_NEAR(nees / n, 3.0, 0.35) << n_views << " views: the covariance is " << (nees / n > 3 ? "over" : "under")
+                                         << "confident";
+    }
+}
+
 }  // namespace
 }  // namespace percept::test

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 
 namespace percept::pose {
@@ -28,6 +29,49 @@ Eigen::Vector3d SolveDlt(const std::vector<Prepared>& obs, const std::vector<dou
     const Eigen::Vector4d X = svd.matrixV().col(3);
     if (std::abs(X(3)) < 1e-12) return Eigen::Vector3d::Constant(std::nan(""));
     return X.head<3>() / X(3);
+}
+
+// The pixel residual of an observation on the undistorted image plane, (f x/z - f n), and its
+// Jacobian with respect to the world point.
+bool Residual(const Prepared& o, const Eigen::Vector3d& X, Eigen::Vector2d& r, Eigen::Matrix<double, 2, 3>& J) {
+    const Eigen::Vector3d pc = o.P.leftCols<3>() * X + o.P.col(3);
+    const double z = pc.z();
+    if (z <= 1e-6) return false;
+    const double fx = o.K->fx(), fy = o.K->fy();
+    r = {fx * (pc.x() / z - o.n.x()), fy * (pc.y() / z - o.n.y())};
+    Eigen::Matrix<double, 2, 3> Jp;  // d(pixel)/d(p_cam), pinhole part
+    Jp << fx / z, 0, -fx * pc.x() / (z * z), 0, fy / z, -fy * pc.y() / (z * z);
+    J = Jp * o.P.leftCols<3>();
+    return true;
+}
+
+double Sigma(const Prepared& o, const TriangulationConfig& c) {
+    return c.pixel_sigma_px / std::clamp(o.score, 0.05, 1.0);
+}
+
+// Gauss-Newton on the reprojection error (in pixels of the undistorted image plane), each
+// observation weighted by 1 / sigma^2 and the Cauchy weight 1 / (1 + (|r| / c)^2) of its
+// residual (iteratively reweighted): the maximum-likelihood point for Gaussian pixel noise, with
+// a mismatched view's influence bounded. The DLT only starts it.
+Eigen::Vector3d RefineGaussNewton(const std::vector<Prepared>& obs, Eigen::Vector3d X, const TriangulationConfig& c) {
+    for (int it = 0; it < std::max(1, c.iterations); ++it) {
+        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d g = Eigen::Vector3d::Zero();
+        for (const auto& o : obs) {
+            Eigen::Vector2d r;
+            Eigen::Matrix<double, 2, 3> J;
+            if (!Residual(o, X, r, J)) return X;  // behind a camera: the caller rejects it
+            const double e = r.norm() / c.cauchy_scale_px;
+            const double w = 1.0 / (1.0 + e * e) / (Sigma(o, c) * Sigma(o, c));
+            H += w * J.transpose() * J;
+            g += w * J.transpose() * r;
+        }
+        const Eigen::Vector3d step = H.ldlt().solve(-g);
+        if (!step.allFinite()) return X;
+        X += step;
+        if (step.norm() < 1e-7) break;
+    }
+    return X;
 }
 
 }  // namespace
@@ -82,6 +126,8 @@ std::optional<TriangulatedPoint> TriangulatePoint(const std::vector<CalibratedVi
         X = SolveDlt(obs, w);
     }
     if (!X.allFinite()) return std::nullopt;
+    X = RefineGaussNewton(obs, X, c);
+    if (!X.allFinite()) return std::nullopt;
     reproject(X);
     std::vector<Prepared> kept;
     for (std::size_t i = 0; i < obs.size(); ++i)
@@ -92,6 +138,7 @@ std::optional<TriangulatedPoint> TriangulatePoint(const std::vector<CalibratedVi
         w.assign(obs.size(), 0);
         for (std::size_t i = 0; i < obs.size(); ++i) w[i] = obs[i].score;
         X = SolveDlt(obs, w);
+        if (X.allFinite()) X = RefineGaussNewton(obs, X, c);
         err.resize(obs.size());
         if (!X.allFinite()) return std::nullopt;
     }
@@ -100,18 +147,17 @@ std::optional<TriangulatedPoint> TriangulatePoint(const std::vector<CalibratedVi
     TriangulatedPoint out;
     out.position = X;
     Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
-    double sq = 0;
+    double sq = 0, score = 0;
     for (std::size_t i = 0; i < obs.size(); ++i) {
-        const Eigen::Vector3d pc = obs[i].P.leftCols<3>() * X + obs[i].P.col(3);
-        const double z = pc.z();
-        Eigen::Matrix<double, 2, 3> Jp;  // d(pixel)/d(p_cam), pinhole part
-        Jp << obs[i].K->fx() / z, 0, -obs[i].K->fx() * pc.x() / (z * z),  //
-            0, obs[i].K->fy() / z, -obs[i].K->fy() * pc.y() / (z * z);
-        const Eigen::Matrix<double, 2, 3> J = Jp * obs[i].P.leftCols<3>();
-        const double sigma = c.pixel_sigma_px / std::clamp(obs[i].score, 0.05, 1.0);
+        Eigen::Vector2d r;
+        Eigen::Matrix<double, 2, 3> J;
+        if (!Residual(obs[i], X, r, J)) return std::nullopt;
+        const double sigma = Sigma(obs[i], c);
         info += J.transpose() * J / (sigma * sigma);
         sq += err[i] * err[i];
+        score += obs[i].score;
     }
+    out.mean_score = score / double(obs.size());
     out.covariance = info.inverse();
     if (!out.covariance.allFinite()) return std::nullopt;
     out.rms_error_px = std::sqrt(sq / obs.size());
@@ -132,19 +178,17 @@ Skeleton3D TriangulateSkeleton(const std::vector<CalibratedView>& views,
     out.score = seen ? score / seen : 0.f;
     for (int j = 0; j < kNumCocoJoints; ++j) {
         std::vector<Observation> obs;
-        double score_sum = 0;
         for (std::size_t v = 0; v < skeletons.size(); ++v) {
             const Joint2D& jt = skeletons[v].joints[j];
             if (!jt.valid) continue;
             obs.push_back({static_cast<int>(v), jt.pixel, jt.score});
-            score_sum += jt.score;
         }
         const auto p = TriangulatePoint(views, obs, c);
         if (!p) continue;
         Joint3D& o = out.joints[j];
         o.position = p->position;
         o.covariance = p->covariance;
-        o.confidence = static_cast<float>(score_sum / obs.size());
+        o.confidence = static_cast<float>(p->mean_score);  // of the views kept, not the dropped ones
         o.valid = true;
     }
     out.DeriveChest();

@@ -1,8 +1,11 @@
 #pragma once
-/// Triangulation of joints seen by calibrated RGB-only cameras (no depth): weighted DLT on
-/// undistorted normalized coordinates (Hartley & Zisserman, Multiple View Geometry, Sec. 12.2),
-/// refined by iteratively reweighted least squares with a Cauchy weight on the reprojection
-/// error, so one wrong view (a mismatched joint) does not pull the point away.
+/// Triangulation of joints seen by calibrated RGB-only cameras (no depth): a weighted DLT on
+/// undistorted normalized coordinates (Hartley & Zisserman, Multiple View Geometry, Sec. 12.2)
+/// starts Gauss-Newton on the reprojection error in pixels, each view weighted by 1 / sigma^2
+/// (sigma from the joint's score) and by the Cauchy weight 1 / (1 + (e / c)^2) of its residual
+/// e (iteratively reweighted), so one wrong view (a mismatched joint) does not pull the point
+/// away; views still reprojecting farther than max_error_px are dropped and the point solved
+/// again. The covariance is the inverse of the Gauss-Newton information (calibrated: NEES ~ 3).
 
 #include "percept/core/Intrinsics.hpp"
 #include "percept/core/Skeleton.hpp"
@@ -37,6 +40,7 @@ struct TriangulatedPoint {
     Eigen::Vector3d position;     ///< world frame, metres
     Eigen::Matrix3d covariance;   ///< from the reprojection Jacobians (Gauss-Newton)
     double rms_error_px = 0;      ///< over the views kept
+    double mean_score = 0;        ///< of the views kept
     int views_used = 0;
 };
 
