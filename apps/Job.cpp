@@ -289,6 +289,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
                         {"deterministic", config.deterministic},
                         {"frames", run.frames},
                         {"failed_frames", run.failed_frames},
+                        {"skipped_frames", run.skipped_frames},
                         {"seconds", run.seconds},
                         {"frames_per_second", run.seconds > 0 ? static_cast<double>(run.frames) / run.seconds : 0.0},
                         {"tracks_lines", lines},
@@ -330,9 +331,11 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
         WriteRgb(options.out_dir / "snapshots.png", all);
     }
 
-    std::cout << fmt::format("{}: {} frames in {:.1f} s ({:.1f} frames/s), {} track(s) seen, {} failed frame(s)\n",
+    std::cout << fmt::format("{}: {} frames in {:.1f} s ({:.1f} frames/s), {} track(s) seen, {} failed frame(s){}\n",
                              options.name, run.frames, run.seconds, m["frames_per_second"].get<double>(), paths.size(),
-                             run.failed_frames);
+                             run.failed_frames,
+                             run.skipped_frames ? fmt::format(", {} unreadable frame(s) skipped", run.skipped_frames)
+                                                : std::string());
     if (scored) {
         const auto& mot = evaluator.mot();
         std::cout << fmt::format("accuracy on {}: MPJPE {:.1f} mm, reprojection {:.2f} px, MOTA {:.3f}, MOTP {:.1f} mm, "

@@ -95,7 +95,10 @@ struct RunFlags {
 };
 
 int Run(const RunFlags& r) {
-    io::RecordingReader reader(r.recording);
+    // A missing or corrupt image skips its frame (counted in metrics.json), as docs/recording.md says.
+    io::RecordingReaderOptions ro;
+    ro.skip_unreadable = true;
+    io::RecordingReader reader(r.recording, ro);
     const pipeline::PipelineConfig config = Config(r.job);
     if (config.estimator == "oracle") {
         bool any = false;

@@ -41,7 +41,7 @@ inline nlohmann::json ToJson(const pipeline::MasterStats& s) {
             {"camera_stops", s.camera_stops}, {"camera_restarts", s.camera_restarts},
             {"empty_outputs", s.empty_outputs}, {"nan_joints", s.nan_joints},
             {"empty_skeletons", s.empty_skeletons}, {"triangulated", s.triangulated},
-            {"instants_triangulated", s.instants_triangulated},
+            {"instants_triangulated", s.instants_triangulated}, {"tracker_errors", s.tracker_errors},
             {"people_detections", s.people_detections}};
 }
 

@@ -291,6 +291,23 @@ TEST(Cli, RunTracksARecordingAndScoresItAgainstItsTruth) {
     EXPECT_EQ(Lines(lines), 3) << lines;  // t = 0, t = 1 s, and the end
     const std::string last = lines.substr(lines.rfind('{', lines.rfind("\"stamp_ns\"")));
     EXPECT_NE(last.find("\"left_wrist\""), std::string::npos) << last;
+    // A deleted and a truncated image: their frames are skipped and counted, the run finishes
+    // with its outputs, threaded and deterministic.
+    std::filesystem::remove(tmp / "rec/cam0/color/000005.jpg");
+    const std::string depth7 = (tmp / "rec/cam1/depth/000007.png").string();
+    test::WriteText(depth7, test::ReadText(depth7).substr(0, 100));
+    for (const char* mode : {"", " --deterministic"}) {
+        const Result broken = Percept("run --quiet" + std::string(mode) + " --recording " + rec + " --out " +
+                                      (tmp / "broken").string());
+        ASSERT_EQ(broken.code, 0) << mode << broken.err;
+        EXPECT_NE(broken.out.find("2 unreadable frame(s) skipped"), std::string::npos) << broken.out;
+        EXPECT_NE(test::ReadText(tmp / "broken/metrics.json").find("\"skipped_frames\": 2"), std::string::npos);
+        EXPECT_GT(std::filesystem::file_size(tmp / "broken/tracks.jsonl"), 1000u);
+    }
+    test::WriteText(tmp / "huge.yaml", "tracker:\n  default_joint_sigma_m: 1.0e+300\n");
+    const Result huge = Percept("run --quiet --recording " + rec + " --config " + (tmp / "huge.yaml").string());
+    EXPECT_EQ(huge.code, 1);
+    EXPECT_NE(huge.err.find("default_joint_sigma_m"), std::string::npos) << huge.err;
     // Without ground truth the oracle cannot run: a clear error, not an empty result.
     std::filesystem::remove_all(tmp / "rec/groundtruth");
     const Result no_truth = Percept("run --recording " + rec + " --out " + (tmp / "run2").string());

@@ -3,6 +3,8 @@
 #include "percept/pipeline/Pipeline.hpp"
 #include "percept/sim/Simulator.hpp"
 
+#include "TestSupport.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -115,6 +117,43 @@ public:
 private:
     SimSource inner_;
 };
+
+// A source that fails for good after some frames (an index it cannot read on), and a sink that
+// throws: in both modes the error comes back to the caller once every thread has been joined
+// (it used to meet joinable threads and abort the process).
+class Breaks final : public FrameSource {
+public:
+    explicit Breaks(sim::Simulator& sim) : inner_(sim) {}
+    const NetworkInfo& network() const override { return inner_.network(); }
+    std::optional<Ticket> Next() override {
+        if (++n_ > 40) PERCEPT_THROW("the recording's index is unreadable after line {}", n_);
+        return inner_.Next();
+    }
+    void Load(Ticket& t, SourceFrame& out) const override { inner_.Load(t, out); }
+    std::size_t FrameCount() const override { return inner_.FrameCount(); }
+
+private:
+    SimSource inner_;
+    int n_ = 0;
+};
+
+TEST(Pipeline, ErrorsOfTheSourceAndTheSinkReachTheCallerAfterTheThreadsJoin) {
+    for (bool deterministic : {true, false}) {
+        PipelineConfig config;
+        config.deterministic = deterministic;
+        sim::Simulator a = Office(1.0);
+        Breaks source(a);
+        EXPECT_ERROR_CONTAINS(RunNodes(source, config, [](NodeOutput) {}), "unreadable after line 41");
+        sim::Simulator b = Office(1.0);
+        SimSource fine(b);
+        int seen = 0;
+        EXPECT_ERROR_CONTAINS(RunNodes(fine, config,
+                                       [&](NodeOutput) {
+                                           if (++seen == 5) PERCEPT_THROW("the sink is full");
+                                       }),
+                              "the sink is full");
+    }
+}
 
 TEST(Pipeline, FramesThatFailAreCountedAndTheRunGoesOn) {
     for (bool deterministic : {true, false}) {

@@ -108,6 +108,18 @@ void Master::Finish() {
     FlushInstant();
 }
 
+// The tracker on one input; an input it cannot take (e.g. a configured covariance that
+// overflows) is counted and logged, and the run goes on.
+void Master::FeedTracker(const NodeOutput& out) {
+    try {
+        tracker_.Process(out);
+    } catch (const Error& e) {
+        ++stats_.tracker_errors;
+        log::WarnLimited("master-tracker-error", kLogPeriodS, "master: the tracker rejected an input of camera '{}': {}",
+                         out.camera_id, e.what());
+    }
+}
+
 void Master::CheckStopped(Stamp now) {
     for (auto& [id, st] : cameras_) {
         if (st.seen && !st.stopped && ToSeconds(now - st.last_ns) > config_.camera_timeout_s) {
@@ -183,7 +195,7 @@ void Master::Process(NodeOutput out) {
         return;
     }
     FlushInstant();  // the tracker takes inputs in stamp order
-    tracker_.Process(out);
+    FeedTracker(out);
     ++stats_.processed;
     if (on_processed_) on_processed_(out, tracker_);
 }
@@ -274,7 +286,7 @@ void Master::FlushInstant() {
         ++stats_.triangulated;
     }
     ++stats_.instants_triangulated;
-    tracker_.Process(world);  // also when empty: time moves on for the tracker
+    FeedTracker(world);  // also when empty: time moves on for the tracker
     // The instant's outputs, in arrival order, now that the tracker holds their result.
     std::vector<NodeOutput> done;
     done.swap(instant_);

@@ -37,6 +37,7 @@ struct MasterStats {
     std::size_t empty_skeletons = 0;   ///< skeletons without any valid joint: ignored
     std::size_t triangulated = 0;      ///< skeletons made from 2D views of cameras without depth
     std::size_t instants_triangulated = 0;  ///< instants of 2D views grouped and triangulated (once each)
+    std::size_t tracker_errors = 0;    ///< inputs the tracker threw on (logged): skipped, the run goes on
     std::size_t people_detections = 0; ///< person detections given to the people tracker
 };
 
@@ -75,6 +76,7 @@ private:
     void CheckStopped(Stamp now);
     void AddToInstant(NodeOutput out);
     void FlushInstant();
+    void FeedTracker(const NodeOutput& out);
 
     NetworkInfo network_;
     PipelineConfig config_;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <limits>
 #include <tuple>
 #include <map>
@@ -183,30 +184,48 @@ RunStats RunNodes(FrameSource& source, const PipelineConfig& config, const std::
                     outputs.Push({seq, i, process(*ticket, nodes[i])});
                 }
             });
+        // One exception barrier per thread: an exception in the sink (the master) is kept, the
+        // remaining outputs are drained so the workers can finish, and it is rethrown after
+        // every thread has been joined; so is one from the source on this thread.
+        std::exception_ptr master_error;
         std::thread master_thread([&] {
             std::map<std::size_t, std::pair<std::size_t, std::optional<NodeOutput>>> pending;
             std::size_t next = 0;
             while (auto out = outputs.Pop()) {
-                auto& [seq, cam, output] = *out;
-                pending.emplace(seq, std::make_pair(cam, std::move(output)));
-                for (auto it = pending.begin(); it != pending.end() && it->first == next; it = pending.erase(it), ++next)
-                    if (it->second.second) delay.Push(std::move(*it->second.second), it->second.first);
+                if (master_error) continue;  // draining
+                try {
+                    auto& [seq, cam, output] = *out;
+                    pending.emplace(seq, std::make_pair(cam, std::move(output)));
+                    for (auto it = pending.begin(); it != pending.end() && it->first == next;
+                         it = pending.erase(it), ++next)
+                        if (it->second.second) delay.Push(std::move(*it->second.second), it->second.first);
+                } catch (...) {
+                    master_error = std::current_exception();
+                }
             }
         });
-        std::size_t seq = 0;
-        while (auto ticket = source.Next()) {
-            const std::size_t cam = ticket->camera;
-            ticket->seq = seq++;
-            inputs[cam]->Push(std::move(*ticket));
-            if (++stats.frames % 64 == 0 && progress) progress(stats.frames, total);
+        std::exception_ptr source_error;
+        try {
+            std::size_t seq = 0;
+            while (auto ticket = source.Next()) {
+                const std::size_t cam = ticket->camera;
+                ticket->seq = seq++;
+                inputs[cam]->Push(std::move(*ticket));
+                if (++stats.frames % 64 == 0 && progress) progress(stats.frames, total);
+            }
+        } catch (...) {
+            source_error = std::current_exception();
         }
         for (auto& q : inputs) q->Close();
         for (auto& w : workers) w.join();
         outputs.Close();
         master_thread.join();
+        if (source_error) std::rethrow_exception(source_error);
+        if (master_error) std::rethrow_exception(master_error);
     }
     delay.Flush();
     stats.failed_frames = failed;
+    stats.skipped_frames = source.SkippedFrames();
     if (progress) progress(stats.frames, total);  // frames the source delivered (total is its estimate)
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& n : nodes) stats.nodes.push_back(n.stats());

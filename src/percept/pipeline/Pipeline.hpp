@@ -39,6 +39,8 @@ public:
     virtual std::optional<Ticket> Next() = 0;
     virtual void Load(Ticket& ticket, SourceFrame& out) const = 0;
     virtual std::size_t FrameCount() const = 0;
+    /// Frames the source could not read and skipped (a missing or corrupt image).
+    virtual std::size_t SkippedFrames() const { return 0; }
 };
 
 /// The simulator as a source: frames rendered on the camera workers (with ground truth).
@@ -62,6 +64,7 @@ public:
     std::optional<Ticket> Next() override;
     void Load(Ticket& ticket, SourceFrame& out) const override;
     std::size_t FrameCount() const override { return reader_.FrameCount(); }
+    std::size_t SkippedFrames() const override { return reader_.skipped_frames(); }
 
 private:
     io::RecordingReader& reader_;
@@ -71,6 +74,7 @@ private:
 struct RunStats {
     std::size_t frames = 0;         ///< frames the source delivered to the nodes
     std::size_t failed_frames = 0;  ///< frames whose node threw (logged, rate-limited)
+    std::size_t skipped_frames = 0; ///< frames the source could not read (a missing or corrupt image)
     double seconds = 0;
     std::vector<NodeStats> nodes;  ///< per camera, network order
     MasterStats master;

@@ -212,6 +212,11 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         } else if (output != "ukf") {
             t.Fail("joint_output", "must be 'ukf' or 'alpha_beta'");
         }
+        // Distances a tracker can use: a sigma of kilometres overflows the covariances.
+        for (const auto& [key, v] : {std::pair{"default_joint_sigma_m", q.default_joint_sigma_m},
+                                     std::pair{"association_sigma_m", q.association_sigma_m},
+                                     std::pair{"min_measurement_sigma_m", q.min_measurement_sigma_m}})
+            if (!(v <= 10.0)) t.Fail(key, "must be at most 10 m");
         q.alpha = Positive(t, "alpha", q.alpha);
         q.beta = NonNegative(t, "beta", q.beta);
         if (q.alpha > 1 || q.beta >= 2) t.Fail(q.alpha > 1 ? "alpha" : "beta", "need 0 < alpha <= 1 and 0 <= beta < 2");
