@@ -172,7 +172,7 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     import->add_option("--sensor", im->sensor, "sensor model name")->capture_default_str();
     import->add_option("--xml-section", im->section,
                        "section of a PCL grabber XML to read (depth or rgb)")
-        ->capture_default_str();
+        ->capture_default_str()->check(CLI::IsMember({"depth", "rgb"}));
     import->add_option("--stamp-ns", im->stamp_ns, "stamp of the frame")->capture_default_str();
     import->add_option("--depth-unit-m", im->depth_unit_m, "metres per depth count")
         ->capture_default_str()->check(CLI::PositiveNumber);

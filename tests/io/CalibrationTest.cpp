@@ -129,7 +129,19 @@ distortion_coefficients: {rows: 1, cols: 5, data: [0.1, 0, 0, 0, 0]}
                                      "<principal_point_y>240</principal_point_y></depth>");
     EXPECT_DOUBLE_EQ(ReadIntrinsics(dir / "pcl.xml", {640, 480}).cx(), 320);
     EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "pcl.xml"), "has no image size");
-    EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "pcl.xml", {640, 480}, "rgb"), "no <rgb> section");
+    EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "pcl.xml", {640, 480}, "rgb"), "no closed <rgb> section");
+    // A section of 200 KB, and an unclosed one (std::regex overflowed the stack on both), and a
+    // section name that is not depth or rgb (it was pasted into a regex).
+    test::WriteText(dir / "big.xml", "<depth>" + std::string(200000, ' ') +
+                                         "<focal_length_x>525</focal_length_x><focal_length_y>525</focal_length_y>"
+                                         "<principal_point_x>320</principal_point_x><principal_point_y>240"
+                                         "</principal_point_y></depth>");
+    EXPECT_DOUBLE_EQ(ReadIntrinsics(dir / "big.xml", {640, 480}).fx(), 525);
+    test::WriteText(dir / "open.xml", "<depth>" + std::string(200000, 'x'));
+    EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "open.xml", {640, 480}), "no closed <depth> section");
+    EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "pcl.xml", {640, 480}, "("), "must be 'depth' or 'rgb'");
+    test::WriteText(dir / "nan.xml", "<depth><focal_length_x>525 x</focal_length_x></depth>");
+    EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "nan.xml", {640, 480}), "no numeric <focal_length_x>");
     test::WriteText(dir / "bad.yaml", "{width: 640, height: 480, fx: 1, fy: 1, cx: 1, cy: 1, skew: 0}");
     EXPECT_ERROR_CONTAINS(ReadIntrinsics(dir / "bad.yaml"), "unknown key 'skew'");
 }

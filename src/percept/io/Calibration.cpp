@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace percept::io {
@@ -168,32 +167,43 @@ void EmitTransform(YAML::Emitter& out, const Isometry3d& T) {
     out << YAML::EndMap;
 }
 
-// Extracts <tag>number</tag> inside `text`.
+// The text between <tag> and the next </tag> (plain search, linear time: std::regex recursed
+// once per character and overflowed the stack on a large or unclosed section).
+std::optional<std::string> XmlElement(const std::string& text, const std::string& tag) {
+    const std::string open = "<" + tag + ">", close = "</" + tag + ">";
+    const auto begin = text.find(open);
+    if (begin == std::string::npos) return std::nullopt;
+    const auto end = text.find(close, begin + open.size());
+    if (end == std::string::npos) return std::nullopt;
+    return text.substr(begin + open.size(), end - begin - open.size());
+}
+
+// Extracts <tag>number</tag> inside `text`: the whole element must be one number.
 std::optional<double> XmlNumber(const std::string& text, const std::string& tag) {
-    const std::regex re("<" + tag + ">\\s*([-+0-9.eE]+)\\s*</" + tag + ">");
-    std::smatch m;
-    if (!std::regex_search(text, m, re)) return std::nullopt;
-    try {
-        return std::stod(m[1].str());
-    } catch (const std::exception&) {
-        return std::nullopt;
-    }
+    const auto e = XmlElement(text, tag);
+    if (!e) return std::nullopt;
+    std::istringstream in(*e);
+    double v;
+    std::string rest;
+    if (!(in >> v) || (in >> rest)) return std::nullopt;
+    return v;
 }
 
 Intrinsics ReadPclGrabberXml(const std::filesystem::path& file, ExpectedSize size,
                              const std::string& section) {
+    if (section != "depth" && section != "rgb")
+        PERCEPT_THROW("the PCL grabber XML section must be 'depth' or 'rgb', not '{}'", section.substr(0, 40));
     std::ifstream in(file);
     if (!in) PERCEPT_THROW("{}: cannot open the file", file.string());
     std::ostringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
-    const std::regex sec_re("<" + section + ">([\\s\\S]*?)</" + section + ">");
-    std::smatch sm;
-    if (!std::regex_search(text, sm, sec_re)) {
-        PERCEPT_THROW("{}: no <{}> section (expected a PCL grabber intrinsics XML)", file.string(),
+    const auto sm = XmlElement(text, section);
+    if (!sm) {
+        PERCEPT_THROW("{}: no closed <{}> section (expected a PCL grabber intrinsics XML)", file.string(),
                       section);
     }
-    const std::string body = sm[1].str();
+    const std::string& body = *sm;
     const char* tags[] = {"focal_length_x", "focal_length_y", "principal_point_x",
                           "principal_point_y"};
     double v[4];
