@@ -111,6 +111,38 @@ TEST(FallModel, BadFilesAndKindsGiveClearErrors) {
               std::string::npos);
     std::ofstream(dir / "junk.yaml") << "\x01\x02 not yaml at all {{{";
     EXPECT_NE(message([&] { FallModel::Load(dir / "junk.yaml", ModelKind::kCluster); }), "no error");
+    // Hostile files that crashed or were accepted: an out-of-range support vector index, a
+    // negative or short sv_count, NaN in the scaling, absurd nesting, an absurd size.
+    auto edited = [&](const std::string& from, const std::string& to, const char* out) {
+        std::string t = text;
+        const auto at = t.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) t.replace(at, from.size(), to);
+        std::ofstream(dir / out) << t;
+        return dir / out;
+    };
+    const auto index_at = text.find("index: [ ");
+    ASSERT_NE(index_at, std::string::npos);
+    const auto first_index = text.substr(index_at, text.find(',', index_at) - index_at);  // "index: [ 12"
+    EXPECT_NE(message([&] { FallModel::Load(edited(first_index, "index: [ 99999", "idx.yaml"), ModelKind::kCluster); })
+                  .find("outside"),
+              std::string::npos);
+    const auto count_at = text.find("sv_count: ");
+    const auto count = text.substr(count_at, text.find('\n', count_at) - count_at);
+    for (const char* bad : {"sv_count: -5", "sv_count: 3"}) {
+        const std::string msg = message([&] { FallModel::Load(edited(count, bad, "count.yaml"), ModelKind::kCluster); });
+        EXPECT_NE(msg.find("count.yaml"), std::string::npos) << bad << ": " << msg;
+        EXPECT_EQ(msg.find("internal"), std::string::npos) << msg;
+    }
+    const auto mean_at = text.find("mean: [ ");
+    ASSERT_NE(mean_at, std::string::npos);
+    const std::string first_mean = text.substr(mean_at, text.find(',', mean_at) - mean_at);  // "mean: [ 1.2e+00"
+    EXPECT_NE(message([&] { FallModel::Load(edited(first_mean, "mean: [ .Nan", "nan.yaml"), ModelKind::kCluster); })
+                  .find("not finite"),
+              std::string::npos);
+    std::ofstream(dir / "deep.yaml") << "%YAML:1.0\n---\npercept_fall_model: 1\nx: " << std::string(100000, '[');
+    EXPECT_NE(message([&] { FallModel::Load(dir / "deep.yaml", ModelKind::kCluster); }).find("nested deeper"),
+              std::string::npos);
     // One class only, wrong feature count.
     TrainingSet one;
     one.features = 9;

@@ -54,19 +54,30 @@ struct FallModel::Impl {
     Eigen::MatrixXf sv;  // support vectors, one per row
     Eigen::VectorXf alpha, sv_norm2;
     float rho = 0, gamma = 0;
+    // Throws percept::Error (the caller names the file) for a decision function whose indices,
+    // sizes or values a file could have made inconsistent.
     void PrepareDecision() {
         const cv::Mat svs = svm->getSupportVectors();
         cv::Mat a, idx;
         rho = static_cast<float>(svm->getDecisionFunction(0, a, idx));
         gamma = static_cast<float>(svm->getGamma());
+        PERCEPT_ENSURE(svs.type() == CV_32F && svs.rows > 0, "the SVM has no support vectors");
+        PERCEPT_ENSURE(idx.type() == CV_32S && (a.depth() == CV_64F || a.depth() == CV_32F),
+                       "the SVM's decision function has the wrong types");
         const int n = idx.rows * idx.cols;
+        PERCEPT_ENSURE(n > 0 && n == static_cast<int>(a.total()) && n <= svs.rows,
+                       "the SVM's decision function has {} indices and {} weights for {} support vectors", n,
+                       a.total(), svs.rows);
+        PERCEPT_ENSURE(std::isfinite(rho) && std::isfinite(gamma) && gamma > 0, "the SVM's rho or gamma is not finite");
         sv.resize(n, svs.cols);
         alpha.resize(n);
         for (int i = 0; i < n; ++i) {
             const int k = idx.at<int>(i);
+            PERCEPT_ENSURE(k >= 0 && k < svs.rows, "the SVM's support vector index {} is outside 0..{}", k, svs.rows - 1);
             for (int j = 0; j < svs.cols; ++j) sv(i, j) = svs.at<float>(k, j);
             alpha[i] = static_cast<float>(a.depth() == CV_64F ? a.at<double>(i) : a.at<float>(i));
         }
+        PERCEPT_ENSURE(sv.allFinite() && alpha.allFinite(), "the SVM's support vectors or weights are not finite");
         sv_norm2 = sv.rowwise().squaredNorm();
     }
 };
@@ -245,9 +256,40 @@ void FallModel::Save(const std::filesystem::path& file) const {
     fs.release();
 }
 
+namespace {
+
+constexpr std::uintmax_t kMaxModelBytes = 256ull << 20;  // the shipped forest is ~2 MB
+constexpr int kMaxNesting = 32;                            // the files nest 4-6 deep
+
+// Rejects what OpenCV's YAML parser cannot take safely, before it sees it: an absurd size, or
+// nesting deep enough to exhaust its recursion (a 100 KB file of '[' crashed it).
+void CheckModelText(const std::filesystem::path& file) {
+    const std::string name = file.string();
+    const auto bytes = std::filesystem::file_size(file);
+    PERCEPT_ENSURE(bytes <= kMaxModelBytes, "{}: {} bytes, more than a model file can be ({} MB)", name, bytes,
+                   kMaxModelBytes >> 20);
+    std::ifstream in(file, std::ios::binary);
+    int depth = 0;
+    bool quoted = false;
+    char ch;
+    while (in.get(ch)) {
+        if (ch == '"') quoted = !quoted;
+        if (quoted) continue;
+        if (ch == '[' || ch == '{') {
+            PERCEPT_ENSURE(++depth <= kMaxNesting, "{}: nested deeper than {} levels: not a model file", name,
+                           kMaxNesting);
+        } else if (ch == ']' || ch == '}') {
+            depth = std::max(0, depth - 1);
+        }
+    }
+}
+
+}  // namespace
+
 FallModel FallModel::Load(const std::filesystem::path& file, ModelKind expected) {
     const std::string name = file.string();
     PERCEPT_ENSURE(std::filesystem::is_regular_file(file), "{}: no such model file", name);
+    CheckModelText(file);
     cv::FileStorage fs;
     try {
         fs.open(name, cv::FileStorage::READ);
@@ -270,12 +312,29 @@ FallModel FallModel::Load(const std::filesystem::path& file, ModelKind expected)
     if (static_cast<int>(impl->mean.size()) != d || static_cast<int>(impl->scale.size()) != d ||
         static_cast<int>(fs["features"]) != d)
         PERCEPT_THROW("{}: the model's scaling has {} features, a {} model needs {}", name, impl->mean.size(), kind, d);
+    for (std::size_t j = 0; j < impl->mean.size(); ++j)
+        if (!std::isfinite(impl->mean[j]) || !std::isfinite(impl->scale[j]))
+            PERCEPT_THROW("{}: the model's scaling of feature {} is not finite", name, j);
+    if (!std::isfinite(impl->sign) || (impl->sign != 1.f && impl->sign != -1.f))
+        PERCEPT_THROW("{}: the model's sign must be 1 or -1", name);
     try {
         if (expected == ModelKind::kBaseline) {
             impl->forest = cv::ml::RTrees::create();
             impl->forest->read(fs["model"]);
             PERCEPT_ENSURE(impl->forest->isTrained(), "{}: the forest in the file is empty", name);
         } else {
+            // OpenCV reads sv_count weights and indices and ignores the rest: a file whose
+            // counts disagree is not the model it claims to be.
+            const cv::FileNode df = fs["model"]["decision_functions"];
+            PERCEPT_ENSURE(df.isSeq() && df.size() == 1, "{}: the SVM needs one decision function", name);
+            const cv::FileNode f0 = df[0];
+            const int count = static_cast<int>(f0["sv_count"]);
+            const cv::FileNode svs = fs["model"]["support_vectors"];
+            PERCEPT_ENSURE(count > 0 && f0["alpha"].isSeq() && static_cast<int>(f0["alpha"].size()) == count &&
+                               (f0["index"].empty() || static_cast<int>(f0["index"].size()) == count) &&
+                               svs.isSeq() && static_cast<int>(svs.size()) >= count,
+                           "{}: malformed model: sv_count {} disagrees with its weights, indices or support vectors", name,
+                           count);
             impl->svm = cv::ml::SVM::create();
             impl->svm->read(fs["model"]);
             PERCEPT_ENSURE(impl->svm->isTrained() && impl->svm->getVarCount() == d &&
@@ -284,6 +343,10 @@ FallModel FallModel::Load(const std::filesystem::path& file, ModelKind expected)
             impl->PrepareDecision();
         }
     } catch (const cv::Exception& e) {
+        PERCEPT_THROW("{}: malformed model ({})", name, e.what());
+    } catch (const Error& e) {
+        PERCEPT_THROW("{}: malformed model: {}", name, e.what());
+    } catch (const std::exception& e) {  // e.g. bad_alloc from a huge sv_count
         PERCEPT_THROW("{}: malformed model ({})", name, e.what());
     }
     FallModel m(expected, std::move(impl));
