@@ -134,8 +134,14 @@ void WriteTopView(const fs::path& file, const NetworkInfo& network, const std::m
     auto px = [&](const Eigen::Vector2d& p) {
         return cv::Point(static_cast<int>((p.x() - lo.x()) * scale), static_cast<int>((hi.y() - p.y()) * scale));
     };
-    for (double x = std::ceil(lo.x()); x <= hi.x(); x += 1) cv::line(img, px({x, lo.y()}), px({x, hi.y()}), {230, 230, 230});
-    for (double y = std::ceil(lo.y()); y <= hi.y(); y += 1) cv::line(img, px({lo.x(), y}), px({hi.x(), y}), {230, 230, 230});
+    // A 1 m grid, coarser by powers of ten over large extents (at most ~100 lines a side; a
+    // camera placed kilometres away made the 1 m loop run for ever).
+    const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+    const double grid = std::pow(10.0, std::max(0.0, std::ceil(std::log10(std::max(1.0, extent) / 100.0))));
+    for (double x = std::ceil(lo.x() / grid) * grid; x <= hi.x(); x += grid)
+        cv::line(img, px({x, lo.y()}), px({x, hi.y()}), {230, 230, 230});
+    for (double y = std::ceil(lo.y() / grid) * grid; y <= hi.y(); y += grid)
+        cv::line(img, px({lo.x(), y}), px({hi.x(), y}), {230, 230, 230});
     for (const auto& [id, pts] : truth)
         for (std::size_t i = 1; i < pts.size(); ++i) cv::line(img, px(pts[i - 1]), px(pts[i]), {170, 170, 170}, 5, cv::LINE_AA);
     for (const auto& [id, pts] : tracks) {
@@ -154,7 +160,7 @@ void WriteTopView(const fs::path& file, const NetworkInfo& network, const std::m
         cv::arrowedLine(img, p, px(c.T_world_cam.translation().head<2>() + 0.6 * dir), {0, 0, 0}, 2, cv::LINE_AA);
         cv::putText(img, c.id, p + cv::Point(6, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
     }
-    cv::putText(img, "tracks (colour, #id at the start), ground truth (grey), grid 1 m", {8, h + 20},
+    cv::putText(img, fmt::format("tracks (colour, #id at the start), ground truth (grey), grid {:g} m", grid), {8, h + 20},
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
     WriteRgb(file, img);
 }

@@ -145,6 +145,16 @@ TEST(Ply, BadInputIsAClearError) {
     test::TempDir dir;
     test::WriteText(dir / "a.ply", "plx\n");
     EXPECT_ERROR_CONTAINS(ReadPly(dir / "a.ply"), "not a PLY file");
+    // An element of 1e18 items without properties (it looped for ever), and one that claims
+    // more items than there are bytes, before the vertices.
+    test::WriteText(dir / "e.ply", "ply\nformat binary_little_endian 1.0\nelement junk 1000000000000000000\n"
+                                   "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n" +
+                                       std::string(12, '\0'));
+    EXPECT_ERROR_CONTAINS(ReadPly(dir / "e.ply"), "no properties");
+    test::WriteText(dir / "f.ply", "ply\nformat binary_little_endian 1.0\nelement junk 1000000000000000000\n"
+                                   "property uchar a\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                   "property float z\nend_header\n" + std::string(12, '\0'));
+    EXPECT_ERROR_CONTAINS(ReadPly(dir / "f.ply"), "truncated: element 'junk'");
     test::WriteText(dir / "b.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n");
     EXPECT_ERROR_CONTAINS(ReadPly(dir / "b.ply"), "truncated");
     test::WriteText(dir / "c.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n" + std::string(13, '\0'));

@@ -134,6 +134,8 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("posenet: {duplicate_oks: 2}\n").find("duplicate_oks"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {joint_output: kalman}\n").find("joint_output"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {alpha: 1.5}\n").find("alpha"), std::string::npos);
+    EXPECT_NE(ErrorOf("master: {max_stamp_jump_s: .inf}\n").find("finite"), std::string::npos);  // dropped 559 of 573
+    EXPECT_NE(ErrorOf("tracker: {timeout_s: .nan}\n").find("timeout_s"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: [1, 2\n"), "");  // malformed YAML
     EXPECT_THROW(LoadPipelineConfig("/nonexistent/net.yaml"), Error);
 }

@@ -24,6 +24,13 @@ void CameraInfo::Validate() const {
                    id, rate_hz);
     PERCEPT_ENSURE(std::isfinite(depth_unit_m) && depth_unit_m > 0,
                    "camera '{}': depth_unit_m must be > 0, got {}", id, depth_unit_m);
+    // A camera network spans a building, a robot's a map: 100 km is far beyond either.
+    for (const auto* T : {&T_world_cam, &T_cam_color}) {
+        const Eigen::Vector3d t = T->translation();
+        PERCEPT_ENSURE(t.allFinite() && t.cwiseAbs().maxCoeff() <= kMaxTranslationM,
+                       "camera '{}': a translation of ({}, {}, {}) m is outside +-{} m", id, t.x(), t.y(), t.z(),
+                       kMaxTranslationM);
+    }
 }
 
 const CameraInfo* NetworkInfo::Find(const std::string& camera_id) const {

@@ -33,8 +33,10 @@ struct CameraInfo {
     Isometry3d T_world_cam = Isometry3d::Identity();
     double depth_unit_m = 0.001;  ///< metres per depth count (0.001: millimetres)
 
-    /// Throws percept::Error naming the camera and the problem when the invariant fails.
+    /// Throws percept::Error naming the camera and the problem when the invariant fails (also
+    /// for a pose translation outside +-kMaxTranslationM).
     void Validate() const;
+    static constexpr double kMaxTranslationM = 1e5;
 };
 
 /// The cameras of one network or recording.

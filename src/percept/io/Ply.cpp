@@ -139,6 +139,13 @@ PointCloud ReadPly(const fs::path& file) {
     bool found_vertex = false;
     for (const Element& e : elements) {
         const bool is_vertex = e.name == "vertex";
+        // Every item of an element with properties takes at least a byte (or a token): a count
+        // beyond what is left is a truncated or lying header, not a loop of 1e18 empty items.
+        if (e.count > 0 && e.properties.empty())
+            PERCEPT_THROW("{}: element '{}' declares {} items but no properties", file.string(), e.name, e.count);
+        if (e.count > static_cast<std::size_t>(end - p))
+            PERCEPT_THROW("{}: truncated: element '{}' declares {} items, {} bytes of data are left", file.string(),
+                          e.name, e.count, end - p);
         int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, ii = -1;
         for (std::size_t k = 0; k < e.properties.size(); ++k) {
             const std::string& n = e.properties[k].name;

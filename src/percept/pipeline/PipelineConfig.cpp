@@ -1,5 +1,7 @@
 #include "percept/pipeline/PipelineConfig.hpp"
 
+#include <cmath>
+
 #include "percept/io/internal/Yaml.hpp"
 
 #include <fmt/format.h>
@@ -14,13 +16,13 @@ using io::internal::YamlMap;
 
 double Positive(const YamlMap& m, const std::string& key, double fallback) {
     const double v = m.GetDouble(key, fallback);
-    if (!(v > 0)) m.Fail(key, "must be > 0");
+    if (!(v > 0) || !std::isfinite(v)) m.Fail(key, "must be a finite number > 0");
     return v;
 }
 
 double NonNegative(const YamlMap& m, const std::string& key, double fallback) {
     const double v = m.GetDouble(key, fallback);
-    if (!(v >= 0)) m.Fail(key, "must be >= 0");
+    if (!(v >= 0) || !std::isfinite(v)) m.Fail(key, "must be a finite number >= 0");
     return v;
 }
 
