@@ -60,7 +60,7 @@ TEST(CalibrationFormats, BrokenFilesNameTheCameraAndField) {
     EXPECT_ERROR_CONTAINS(io::ReadShelfCalibration(dir / "c.json"), "c.json");
     WriteText(dir / "d.json", "[1, 2");
     EXPECT_ERROR_CONTAINS(io::ReadShelfCalibration(dir / "d.json"), "not valid JSON");
-    EXPECT_ERROR_CONTAINS(io::ReadShelfCalibration(dir / "none.json"), "cannot open");
+    EXPECT_ERROR_CONTAINS(io::ReadShelfCalibration(dir / "none.json"), "no such calibration file");
 }
 
 TEST(CalibrationFormats, RealShelfCalibrationHasFiveCamerasAroundTheShelf) {

@@ -102,7 +102,7 @@ TEST(NetworkYaml, BadInputNamesTheLineAndField) {
                           "has a color stream but no color intrinsics");
     EXPECT_ERROR_CONTAINS(ParseNetworkYaml(Replace(kGood, "distortion: [0.09, -0.27, 0, 0, 0.09]", "distortion: [0.09, -0.27, 0]"), "f.yaml"),
                           "expected 0, 4, 5 or 8 coefficients");
-    EXPECT_ERROR_CONTAINS(ReadNetworkYaml("/nonexistent/network.yaml"), "/nonexistent/network.yaml: cannot open");
+    EXPECT_ERROR_CONTAINS(ReadNetworkYaml("/nonexistent/network.yaml"), "/nonexistent/network.yaml: no such YAML file");
     // A camera 1e10 m away (the top view's 1 m grid then looped for ever).
     EXPECT_ERROR_CONTAINS(ParseNetworkYaml(Replace(kGood, "translation: [1, 2, 2.5]", "translation: [1e10, 2, 2.5]"), "f.yaml"),
                           "outside +-100000 m");

@@ -2,6 +2,11 @@
 
 #include "TestSupport.hpp"
 
+#include "percept/io/Calibration.hpp"
+#include "percept/io/ImageIo.hpp"
+
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,7 +122,14 @@ TEST(Pcd, ReadsTheRealKinect2Clusters) {
 
 TEST(Pcd, BadInputIsAClearError) {
     test::TempDir dir;
-    EXPECT_ERROR_CONTAINS(ReadPcd(dir / "none.pcd"), "cannot open");
+    EXPECT_ERROR_CONTAINS(ReadPcd(dir / "none.pcd"), "no such cloud file");
+    // A FIFO (a reader would block on it for ever) and a folder are refused before opening.
+    ASSERT_EQ(::mkfifo((dir / "fifo.pcd").c_str(), 0600), 0);
+    EXPECT_ERROR_CONTAINS(ReadPcd(dir / "fifo.pcd"), "not a regular file");
+    EXPECT_ERROR_CONTAINS(ReadPly(dir / "fifo.pcd"), "not a regular file");
+    EXPECT_ERROR_CONTAINS(ReadColor(dir / "fifo.pcd"), "not a regular file");
+    EXPECT_ERROR_CONTAINS(ReadNetworkYaml(dir / "fifo.pcd"), "not a regular file");
+    EXPECT_ERROR_CONTAINS(ReadPcd(dir.path()), "not a regular file");
     test::WriteText(dir / "a.pcd", "hello world\n");
     EXPECT_ERROR_CONTAINS(ReadPcd(dir / "a.pcd"), "unexpected PCD header line 'hello world'");
     const std::string header =

@@ -86,7 +86,7 @@ TEST(Keypoints2D, CrowdPoseMapsItsBodyKeypointsAndBrokenFilesAreErrors) {
     EXPECT_ERROR_CONTAINS(eval::LoadKeypointAnnotations(dir / "bad.json"), "3 keypoint values, not 51");
     WriteText(dir / "bad.json", "{\"images\": [");
     EXPECT_ERROR_CONTAINS(eval::LoadKeypointAnnotations(dir / "bad.json"), "bad.json");
-    EXPECT_ERROR_CONTAINS(eval::LoadKeypointAnnotations(dir / "none.json"), "cannot open");
+    EXPECT_ERROR_CONTAINS(eval::LoadKeypointAnnotations(dir / "none.json"), "no such annotation file");
     WriteText(dir / "a.json", CocoJson({PersonAt(100)}));
     EXPECT_ERROR_CONTAINS(eval::ScoreEstimator(dir / "a.json", [](const ColorImage&) { return std::vector<Skeleton2D>{}; }),
                           "a.jpg");  // the image is missing

@@ -27,6 +27,7 @@ percept_add_module(core
     Camera.cpp
     Depth.cpp
     Error.cpp
+    Files.cpp
     Intrinsics.cpp
     JointModel.cpp
     Log.cpp

@@ -1,6 +1,7 @@
 #include "percept/eval/Keypoints2D.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 #include "percept/io/ImageIo.hpp"
 
 #include <nlohmann/json.hpp>
@@ -39,6 +40,7 @@ KeypointScore& KeypointScore::operator+=(const KeypointScore& o) {
 }
 
 std::vector<AnnotatedImage> LoadKeypointAnnotations(const std::filesystem::path& json) {
+    RequireRegularFile(json, "annotation file");
     std::ifstream in(json);
     if (!in) PERCEPT_THROW("cannot open {}", json.string());
     std::vector<AnnotatedImage> images;

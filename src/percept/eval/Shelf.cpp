@@ -1,6 +1,7 @@
 #include "percept/eval/Shelf.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/pipeline/Master.hpp"
 #include "percept/track/Hungarian.hpp"
@@ -23,7 +24,9 @@ namespace fs = std::filesystem;
 // Whitespace-separated numbers with the file and the item being read in every error.
 class Numbers {
 public:
-    explicit Numbers(const fs::path& file) : file_(file.string()), in_(file) {
+    explicit Numbers(const fs::path& file) : file_(file.string()) {
+        RequireRegularFile(file, "Shelf data file");
+        in_.open(file);
         if (!in_) PERCEPT_THROW("cannot open {}", file_);
     }
     double Next(const std::string& what) {

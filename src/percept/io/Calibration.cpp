@@ -1,6 +1,7 @@
 #include "percept/io/Calibration.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 #include "percept/io/internal/Yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -193,6 +194,7 @@ Intrinsics ReadPclGrabberXml(const std::filesystem::path& file, ExpectedSize siz
                              const std::string& section) {
     if (section != "depth" && section != "rgb")
         PERCEPT_THROW("the PCL grabber XML section must be 'depth' or 'rgb', not '{}'", section.substr(0, 40));
+    RequireRegularFile(file, "intrinsics file");
     std::ifstream in(file);
     if (!in) PERCEPT_THROW("{}: cannot open the file", file.string());
     std::ostringstream ss;

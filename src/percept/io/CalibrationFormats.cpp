@@ -1,6 +1,7 @@
 #include "percept/io/CalibrationFormats.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@ namespace percept::io {
 namespace {
 
 nlohmann::json ParseFile(const std::filesystem::path& file) {
+    RequireRegularFile(file, "calibration file");
     std::ifstream in(file);
     if (!in) PERCEPT_THROW("cannot open {}", file.string());
     try {

@@ -1,5 +1,7 @@
 #include "percept/io/ImageIo.hpp"
 
+#include "percept/core/Files.hpp"
+
 #include "percept/io/internal/Png.hpp"
 
 #include <opencv2/core.hpp>
@@ -25,7 +27,7 @@ std::string DepthName(int depth) {
 }
 
 cv::Mat Load(const std::filesystem::path& file, int flags) {
-    if (!std::filesystem::exists(file)) PERCEPT_THROW("{}: no such image file", file.string());
+    RequireRegularFile(file, "image file");
     cv::Mat m;
     try {
         m = cv::imread(file.string(), flags);

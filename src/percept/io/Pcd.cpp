@@ -1,5 +1,6 @@
 // PCD reading and writing (the Point Cloud Library's format, v0.7).
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 #include "percept/io/PointCloudIo.hpp"
 
 #include <cmath>
@@ -31,6 +32,7 @@ struct PcdHeader {
 };
 
 std::string ReadAll(const fs::path& file) {
+    RequireRegularFile(file, "cloud file");
     std::ifstream in(file, std::ios::binary);
     if (!in) PERCEPT_THROW("{}: cannot open the file", file.string());
     std::ostringstream ss;

@@ -1,5 +1,6 @@
 // PLY reading and writing (vertex clouds).
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 #include "percept/io/PointCloudIo.hpp"
 
 #include <bit>
@@ -66,6 +67,7 @@ double Decode(const char* p, const Property& prop, int size, bool big_endian) {
 }  // namespace
 
 PointCloud ReadPly(const fs::path& file) {
+    RequireRegularFile(file, "cloud file");
     std::ifstream in(file, std::ios::binary);
     if (!in) PERCEPT_THROW("{}: cannot open the file", file.string());
     std::ostringstream ss;

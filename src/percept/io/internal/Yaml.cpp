@@ -1,5 +1,7 @@
 #include "percept/io/internal/Yaml.hpp"
 
+#include "percept/core/Files.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -27,6 +29,7 @@ YAML::Node LoadYamlString(const std::string& text, const std::string& source) {
 }
 
 YAML::Node LoadYamlFile(const std::filesystem::path& file) {
+    RequireRegularFile(file, "YAML file");
     std::ifstream in(file, std::ios::binary);
     if (!in) PERCEPT_THROW("{}: cannot open the file", file.string());
     std::ostringstream text;
