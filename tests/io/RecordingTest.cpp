@@ -151,6 +151,20 @@ TEST(Recording, WriterProtectsExistingData) {
     RecordingWriterOptions o;
     o.overwrite = true;
     EXPECT_NO_THROW(RecordingWriter(rec.path(), TwoCameras(), o));
+    // Overwriting deletes only what the format owns: the user's notes beside and inside the
+    // recording stay.
+    test::WriteText(rec / "notes.txt", "precious");
+    test::WriteText(rec / "a" / "calibration-photo.txt", "precious too");
+    EXPECT_NO_THROW(RecordingWriter(rec.path(), TwoCameras(), o));
+    EXPECT_EQ(test::ReadText(rec / "notes.txt"), "precious");
+    EXPECT_EQ(test::ReadText(rec / "a" / "calibration-photo.txt"), "precious too");
+    // A folder with a network.yaml that is not a recording's (empty, or no camera indexes) is
+    // not a recording: overwrite refuses to touch it.
+    test::TempDir other;
+    test::WriteText(other / "network.yaml", "");
+    test::WriteText(other / "thesis.tex", "years of work");
+    EXPECT_ERROR_CONTAINS(RecordingWriter(other.path(), TwoCameras(), o), "holds no recording");
+    EXPECT_EQ(test::ReadText(other / "thesis.tex"), "years of work");
 }
 
 TEST(Recording, MissingOrCorruptImagesThrowOrAreSkippedAndCounted) {

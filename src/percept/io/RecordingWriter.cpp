@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 
 #include <mutex>
+#include <optional>
+#include <vector>
 
 namespace percept::io {
 
@@ -50,21 +52,39 @@ RecordingWriter::RecordingWriter(const fs::path& dir, NetworkInfo network,
                    "color_extension must be .png or .jpg, got '{}'", options_.color_extension);
     if (fs::exists(dir_)) {
         PERCEPT_ENSURE(fs::is_directory(dir_), "{}: exists and is not a folder", dir_.string());
-        const bool is_recording = fs::exists(dir_ / "network.yaml");
+        // A recording is a folder whose network.yaml parses and whose cameras have indexes; a
+        // network.yaml alone (even an empty one) does not make a folder one.
+        std::optional<NetworkInfo> old;
+        if (fs::is_regular_file(dir_ / "network.yaml")) {
+            try {
+                old = ReadNetworkYaml(dir_ / "network.yaml");
+                for (const CameraInfo& cam : old->cameras)
+                    if (!fs::is_regular_file(dir_ / cam.id / "index.csv")) old.reset();
+            } catch (const Error&) {
+                old.reset();
+            }
+        }
         const bool empty = fs::is_empty(dir_);
-        if (!empty && !is_recording) {
+        if (!empty && !old) {
             PERCEPT_THROW("{}: the folder is not empty and holds no recording; choose another",
                           dir_.string());
         }
-        if (is_recording && !options_.overwrite) {
+        if (old && !options_.overwrite) {
             PERCEPT_THROW("{}: already holds a recording (use overwrite to replace it)",
                           dir_.string());
         }
-        if (is_recording) {
+        if (old) {
+            // Only what the format owns goes; anything else the user keeps there stays.
+            std::vector<fs::path> owned = {dir_ / "network.yaml", dir_ / "groundtruth", dir_ / "robot", dir_ / "map"};
+            for (const CameraInfo& cam : old->cameras)
+                for (const char* part : {"index.csv", "depth", "color", "ir"}) owned.push_back(dir_ / cam.id / part);
             std::error_code ec;
-            for (const auto& entry : fs::directory_iterator(dir_)) fs::remove_all(entry.path(), ec);
-            if (ec) PERCEPT_THROW("{}: cannot clear the old recording: {}", dir_.string(),
-                                  ec.message());
+            for (const fs::path& p : owned) {
+                fs::remove_all(p, ec);
+                if (ec) PERCEPT_THROW("{}: cannot clear the old recording: {}", p.string(), ec.message());
+            }
+            for (const CameraInfo& cam : old->cameras)
+                if (fs::is_directory(dir_ / cam.id) && fs::is_empty(dir_ / cam.id)) fs::remove(dir_ / cam.id, ec);
         }
     }
     MakeDir(dir_);
