@@ -24,6 +24,21 @@ nlohmann::json ParseFile(const std::filesystem::path& file) {
     }
 }
 
+// Runs `read` and prefixes any JSON or percept error with the file's name; the network is
+// validated before it is returned.
+template <typename Read>
+NetworkInfo NamingTheFile(const std::filesystem::path& file, Read&& read) {
+    try {
+        NetworkInfo net = read();
+        net.Validate();
+        return net;
+    } catch (const nlohmann::json::exception& e) {
+        PERCEPT_THROW("{}: {}", file.string(), e.what());
+    } catch (const Error& e) {
+        PERCEPT_THROW("{}: {}", file.string(), e.what());
+    }
+}
+
 void CheckRotation(const Eigen::Matrix3d& R, const std::string& camera) {
     if (!R.allFinite() || std::abs(R.determinant() - 1.0) > 1e-3 ||
         !(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-3))
@@ -71,9 +86,9 @@ Eigen::Matrix3d Matrix3(const nlohmann::json& j, const std::string& camera, cons
 
 NetworkInfo ReadShelfCalibration(const std::filesystem::path& file) {
     const nlohmann::json j = ParseFile(file);
-    NetworkInfo net;
-    net.name = file.parent_path().filename().string();
-    try {
+    return NamingTheFile(file, [&] {
+        NetworkInfo net;
+        net.name = file.parent_path().filename().string();
         if (!j.is_object() || j.empty()) PERCEPT_THROW("no cameras (an object of camera ids)");
         for (const auto& [id, c] : j.items()) {
             const auto K = c.at("K").get<std::vector<double>>();
@@ -94,23 +109,18 @@ NetworkInfo ReadShelfCalibration(const std::filesystem::path& file) {
             cam.rate_hz = 25.0;
             net.cameras.push_back(std::move(cam));
         }
-        net.Validate();
-    } catch (const nlohmann::json::exception& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    } catch (const Error& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    }
-    return net;
+        return net;
+    });
 }
 
 NetworkInfo ReadPanopticCalibration(const std::filesystem::path& file, const std::vector<std::string>& types) {
     const nlohmann::json j = ParseFile(file);
-    NetworkInfo net;
-    net.name = file.stem().string();
     // Panoptic's world (y down, centimetres) -> percept's (z up, metres): p = A q / 100.
     Eigen::Matrix3d A;
     A << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-    try {
+    return NamingTheFile(file, [&] {
+        NetworkInfo net;
+        net.name = file.stem().string();
         for (const auto& c : j.at("cameras")) {
             const std::string name = c.at("name").get<std::string>();
             const std::string type = c.value("type", std::string());
@@ -134,18 +144,15 @@ NetworkInfo ReadPanopticCalibration(const std::filesystem::path& file, const std
             }
             // X_cam = R X_pan + t (cm), X_pan = 100 Aᵀ X_world: X_cam_m = (R Aᵀ) X_world + t / 100.
             std::string id = name;
-            std::replace_if(id.begin(), id.end(), [](char ch) { return !std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_'; }, '_');
+            std::replace_if(
+                id.begin(), id.end(),
+                [](char ch) { return !std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_'; }, '_');
             net.cameras.push_back(RgbCamera(id, "panoptic-" + (type.empty() ? std::string("camera") : type), res[0],
                                             res[1], K, d, R * A.transpose(), t / 100.0));
         }
         if (net.cameras.empty()) PERCEPT_THROW("no cameras{}", types.empty() ? "" : " of the types asked for");
-        net.Validate();
-    } catch (const nlohmann::json::exception& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    } catch (const Error& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    }
-    return net;
+        return net;
+    });
 }
 
 }  // namespace percept::io
