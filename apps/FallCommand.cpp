@@ -6,6 +6,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/io/PointCloudIo.hpp"
 #include "percept/eval/FallExperiment.hpp"
 #include "percept/fall/FallPipeline.hpp"
 #include "percept/io/Recording.hpp"
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 namespace percept::apps {
@@ -32,6 +34,8 @@ constexpr const char* kBaselineFile = "fall_baseline_forest.yaml";
 
 struct Options {
     std::string scenario = "home-patrol", recording, models, out, out_dir;
+    std::vector<std::string> clusters;  // fall classify
+    bool floor_frame = false, json = false;
     int patrols = 1, eval_patrols = 4, frame_step = 2, scenes = 60, test_scenes = 30, views = 5;
     unsigned long long first_seed = 1, test_seed = 1001;
     double duration_s = 0;
@@ -184,6 +188,46 @@ void SaveModels(const pipeline::FallModels& m, const fs::path& dir, const std::s
     m.patch->Save(dir / kPatchFile);
     m.cluster->Save(dir / kClusterFile);
     m.baseline->Save(dir / kBaselineFile);
+}
+
+// The classification stages (supervoxels, classifier 1, clusters, classifier 2) on clouds that
+// are already one segmented object each, as a user's own segmentation gives them.
+int Classify(const Options& o) {
+    const pipeline::FallModels models = LoadModels(o.models);
+    fall::FallDetector det(o.detector, models.patch, models.cluster);
+    nlohmann::json all = nlohmann::json::array();
+    for (const std::string& file : o.clusters) {
+        const PointCloud cloud = io::ReadCloud(file);
+        std::vector<Eigen::Vector3f> pts;
+        pts.reserve(cloud.size());
+        for (std::size_t i = 0; i < cloud.size(); ++i) pts.push_back(cloud.Point(i));
+        const std::vector<Eigen::Vector3f> body = fall::ClusterToFloorFrame(pts, o.floor_frame);
+        fall::FallResult r = det.SegmentPoints(body);
+        det.Classify(r);
+        std::size_t positive = 0;
+        for (const auto& p : r.patches) positive += p.positive;
+        float best = -std::numeric_limits<float>::infinity();
+        nlohmann::json cands = nlohmann::json::array();
+        for (const auto& c : r.candidates) {
+            if (c.accepted) best = std::max(best, c.score);
+            cands.push_back({{"accepted", c.accepted}, {"score", c.score}, {"x", c.position.x()}, {"y", c.position.y()},
+                             {"size", {c.obb.size.x(), c.obb.size.y(), c.obb.size.z()}}});
+        }
+        const bool fallen = r.Detections() > 0;
+        nlohmann::json j = {{"file", file},          {"fallen", fallen},       {"points", body.size()},
+                            {"patches", r.patches.size()}, {"positive_patches", positive}, {"candidates", cands}};
+        if (fallen) j["best_score"] = best;
+        if (o.json) {
+            all.push_back(j);
+        } else {
+            std::cout << fmt::format("{}: {}; {} points, {} patches ({} positive), {} candidate(s), {} accepted{}\n", file,
+                                     fallen ? "FALLEN" : "not fallen", body.size(), r.patches.size(), positive,
+                                     r.candidates.size(), r.Detections(),
+                                     fallen ? fmt::format(" (best score {:.3f})", best) : std::string());
+        }
+    }
+    if (o.json) std::cout << all.dump(2) << "\n";
+    return kOk;
 }
 
 int Train(const Options& o) {
@@ -366,6 +410,19 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     cmd->callback([&run, o, cmd] {
         if (cmd->get_subcommands().empty()) run = [o] { return Patrol(*o); };
     });
+
+    CLI::App* cls = cmd->add_subcommand(
+        "classify",
+        "The detector's classification stages (supervoxels, classifier 1, clusters, classifier 2) on clouds that are "
+        "already segmented, one object each: prints per file whether it is a fallen person, with the scores. The "
+        "clouds are in a camera optical frame (y down, the camera roughly level), or in a floor frame (z up) with "
+        "--floor-frame; the floor is put under the lowest points.");
+    cls->add_option("clusters", o->clusters, "PCD or PLY files, one object each")->required()->check(CLI::ExistingFile);
+    cls->add_flag("--floor-frame", o->floor_frame, "the clouds are in a floor frame (z up), not a camera's");
+    cls->add_flag("--json", o->json, "print the results as JSON");
+    cls->add_option("--models", o->models, "folder with the model files (default: the shipped ones)");
+    AddDetectorOptions(cls, o->detector);
+    cls->callback([&run, o] { run = [o] { return Classify(*o); }; });
 
     CLI::App* train = cmd->add_subcommand(
         "train",

@@ -463,6 +463,31 @@ TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
 namespace percept {
 namespace {
 
+// A user's own segmented clusters: the four real lying bodies are fallen, and a bad file is one
+// clear error.
+TEST(Cli, FallClassifyScoresSegmentedClusters) {
+    if (nn::TryFindModelFile("percept/fall_patch_svm.yaml").empty()) GTEST_SKIP() << "shipped fall models not found";
+    test::TempDir tmp;
+    test::WriteText(tmp / "bad.pcd", "not a cloud\n");
+    const Result bad = Percept("fall classify " + (tmp / "bad.pcd").string());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("bad.pcd"), std::string::npos) << bad.err;
+    EXPECT_EQ(Percept("fall classify").code, 2);
+    PERCEPT_REQUIRE_DATA(dir, "fallen_person_pcd");
+    std::string files;
+    for (const char* f : {"fallen_person_0000.pcd", "fallen_person_0003.pcd", "fallen_person_0113.pcd", "fallen_person_0216.pcd"})
+        files += " " + (dir / f).string();
+    const Result r = Percept("fall classify" + files);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(Lines(r.out), 4) << r.out;
+    std::size_t fallen = 0;
+    for (std::size_t at = r.out.find(": FALLEN;"); at != std::string::npos; at = r.out.find(": FALLEN;", at + 1)) ++fallen;
+    EXPECT_EQ(fallen, 4u) << r.out;
+    const Result j = Percept("fall classify --json" + files);
+    ASSERT_EQ(j.code, 0) << j.err;
+    EXPECT_NE(j.out.find("\"best_score\""), std::string::npos);
+}
+
 // --frame-step counts each camera's own frames: in a recording of four interleaved cameras,
 // every camera is processed (the step once counted across cameras and skipped two of them).
 TEST(Cli, FallRecordingFrameStepProcessesEveryCamera) {

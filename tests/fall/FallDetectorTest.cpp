@@ -168,16 +168,12 @@ std::optional<Shipped> LoadShipped() {
                    std::make_shared<FallModel>(FallModel::Load(c, ModelKind::kCluster))};
 }
 
-// A real cluster (IR optical frame, floor at y ~ 1.2 m) in a floor frame: x forward, y left,
-// z up, the floor at its lowest points.
+// A real cluster (IR optical frame, floor at y ~ 1.2 m) in the floor frame, as `percept fall
+// classify` takes it.
 std::vector<Eigen::Vector3f> ToFloorFrame(const PointCloud& c) {
-    std::vector<float> ys;
-    for (std::size_t i = 0; i < c.size(); ++i) ys.push_back(c.y()[i]);
-    std::sort(ys.begin(), ys.end());
-    const float floor_y = ys[ys.size() * 995 / 1000] + 0.01f;
-    std::vector<Eigen::Vector3f> out;
-    for (std::size_t i = 0; i < c.size(); ++i) out.emplace_back(c.z()[i], -c.x()[i], floor_y - c.y()[i]);
-    return out;
+    std::vector<Eigen::Vector3f> pts;
+    for (std::size_t i = 0; i < c.size(); ++i) pts.push_back(c.Point(i));
+    return ClusterToFloorFrame(pts, false);
 }
 
 // With the shipped models, the 5-degree pitch changes no decision: the same people are found

@@ -62,6 +62,26 @@ bool Plausible(const FloorFit& f, const FallDetectorConfig& c, const Eigen::Vect
 
 }  // namespace
 
+std::vector<Eigen::Vector3f> ClusterToFloorFrame(std::span<const Eigen::Vector3f> points, bool already_floor_frame) {
+    std::vector<Eigen::Vector3f> in;
+    for (const auto& p : points)
+        if (p.allFinite()) in.push_back(p);
+    if (in.empty()) return in;
+    // The floor: just below the lowest points, robust to a few strays (0.5 %).
+    std::vector<float> down;
+    down.reserve(in.size());
+    for (const auto& p : in) down.push_back(already_floor_frame ? -p.z() : p.y());
+    const std::size_t k = down.size() * 995 / 1000;
+    std::nth_element(down.begin(), down.begin() + static_cast<std::ptrdiff_t>(k), down.end());
+    const float floor_down = down[k] + 0.01f;
+    std::vector<Eigen::Vector3f> out;
+    out.reserve(in.size());
+    for (const auto& p : in)
+        out.push_back(already_floor_frame ? Eigen::Vector3f(p.x(), p.y(), p.z() + floor_down)
+                                          : Eigen::Vector3f(p.z(), -p.x(), floor_down - p.y()));
+    return out;
+}
+
 std::string_view ToString(FallStatus s) {
     switch (s) {
         case FallStatus::kOk: return "ok";

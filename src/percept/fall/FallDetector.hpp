@@ -154,6 +154,13 @@ struct FallResult {
     std::size_t Detections() const;
 };
 
+/// A segmented cluster of one object (PCD points, finite ones only) in the floor frame the
+/// detector's classification stages expect: from a camera optical frame (x right, y down, z
+/// forward; the camera roughly level) to x forward, y left, z up, with the floor 1 cm below
+/// the lowest points (the 99.5th percentile of y, so a few stray points do not decide); or, with
+/// `already_floor_frame`, only the floor moved to z = 0 under the lowest points.
+std::vector<Eigen::Vector3f> ClusterToFloorFrame(std::span<const Eigen::Vector3f> points, bool already_floor_frame);
+
 class FallDetector {
 public:
     /// Either model may be null: without classifier 1 no patch is positive; without
