@@ -149,7 +149,7 @@ void AddPoseCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--out", o->out, "folder for the drawings")->capture_default_str();
     cmd->add_flag("--no-draw", o->no_draw, "do not write drawings");
     cmd->add_flag("--json", o->json, "print JSON instead of text");
-    cmd->add_option("--threads", o->threads, "inference threads (0: all cores)")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "OpenCV threads for the whole process (0: all cores)")->capture_default_str();
     cmd->callback([&run, o] {
         if (!o->depths.empty() && o->intrinsics.empty()) throw CLI::ValidationError("--depth needs --intrinsics");
         if (o->estimator == "openpose" && o->model.empty())

@@ -28,7 +28,7 @@ posenet:
   pose_score_threshold: 0.25       # poses below are dropped
   keypoint_score_threshold: 0.3    # joints below are kept but marked invalid
   max_poses: 10
-  threads: 0                       # OpenCV threads per node; 0: OpenCV's default
+  threads: 0                       # OpenCV threads, for the whole process (not per node); 0: OpenCV's default
   letterbox: true                  # keep the aspect (pad); false squashes the frame to the square input
   duplicate_oks: 0.5               # a pose this similar (OKS) to a stronger one, or its mirror, is dropped
 

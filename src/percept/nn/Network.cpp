@@ -5,6 +5,7 @@
 #include "percept/nn/Network.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Log.hpp"
 #include "percept/nn/TfjsGraph.hpp"
 
 #include <opencv2/core.hpp>
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <map>
+#include <mutex>
 #include <set>
 
 namespace percept::nn {
@@ -361,7 +363,16 @@ Network Network::FromTfjs(const fs::path& model_json, const NetworkConfig& confi
     Builder(graph, impl->what).Build(impl->net, impl->input_shape, impl->outputs, impl->nodes, impl->layer_of);
     impl->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
     impl->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
-    if (config.threads > 0) cv::setNumThreads(config.threads);
+    if (config.threads > 0) {
+        static std::mutex m;
+        static int requested = 0;  // the last non-zero count a network asked for
+        std::lock_guard lock(m);
+        if (requested > 0 && requested != config.threads)
+            log::Warn("{}: OpenCV's thread count is process-wide: {} threads replace the {} another network asked for",
+                      model_json.string(), config.threads, requested);
+        requested = config.threads;
+        cv::setNumThreads(config.threads);
+    }
     return Network(std::move(impl));
 }
 

@@ -14,7 +14,11 @@
 namespace percept::nn {
 
 struct NetworkConfig {
-    int threads = 0;  ///< OpenCV DNN threads; 0 keeps OpenCV's default (all cores)
+    /// OpenCV's thread count (cv::setNumThreads), which is process-wide: it applies to every
+    /// network and every OpenCV call of the process, not to this network alone. 0 keeps the
+    /// current setting (OpenCV's default: all cores). Networks loaded with different non-zero
+    /// counts leave the last one in force, with a warning.
+    int threads = 0;
 };
 
 class Network {

@@ -26,7 +26,7 @@ struct PoseNetConfig {
     /// photos, with one value for all.
     float pose_score_threshold = 0.25f;
     float keypoint_score_threshold = 0.3f;  ///< joints below are kept but marked invalid
-    int threads = 0;                         ///< OpenCV threads; 0: OpenCV's default
+    int threads = 0;                         ///< OpenCV threads, process-wide (nn::NetworkConfig); 0: unchanged
     /// Keep the aspect ratio: the image is scaled to fit the square input and padded (black,
     /// as TF.js PoseNet's padAndResizeTo). Off: squashed to the square (distorts 16:9 frames).
     bool letterbox = true;
