@@ -4,7 +4,6 @@
 #include "percept/core/Files.hpp"
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/pipeline/Master.hpp"
-#include "percept/track/Hungarian.hpp"
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
@@ -14,7 +13,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 namespace percept::eval {
 namespace {
@@ -206,7 +204,6 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
     pc.people_detection = false;
     pipeline::Master master(data.network, pc);
     MotAccumulator mot(EvalConfig{});
-    const std::string& last_camera = data.network.cameras.back().id;
     auto stamp_of = [&](std::size_t f) { return static_cast<Stamp>(std::llround(double(f) * 1e9 / config.rate_hz)); };
 
     auto score = [&](std::size_t f, const std::vector<Skeleton3D>& estimates, const std::vector<std::int64_t>& ids) {
@@ -261,24 +258,8 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
         ++r.frames;
     };
 
-    // Each frame's views are pushed in camera order; the frame is scored once its last camera
-    // has gone through the master (by then the instant is complete and triangulated).
-    std::size_t pending_frame = 0;
-    bool pending = false;
-    auto score_pending = [&] {
-        if (!pending) return;
-        pending = false;
-        std::vector<Skeleton3D> est;
-        std::vector<std::int64_t> ids;
-        if (config.scored == "triangulated") {
-            est = master.last_triangulated();
-            for (std::size_t i = 0; i < est.size(); ++i) ids.push_back(static_cast<std::int64_t>(1000000 + i));
-        } else {
-            for (const Track& t : master.Tracks())
-                if (t.skeleton) est.push_back(*t.skeleton), ids.push_back(t.id);
-        }
-        score(pending_frame, est, ids);
-    };
+    // Each frame's five views go through the master, which is then flushed (the reorder buffer
+    // would hold the frame back); by then its instant is triangulated and tracked.
     for (std::size_t f = first; f < end; ++f) {
         if (progress && (f - first) % 50 == 0) progress(fmt::format("frame {} of {}", f - first, end - first));
         std::vector<NodeOutput> outs;
@@ -293,18 +274,19 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
             outs.push_back(std::move(o));
         }
         const auto t1 = Clock::now();
-        for (auto& o : outs) {
-            const bool last = o.camera_id == last_camera;
-            master.Push(std::move(o));
-            if (last) {
-                // Score right away: the reorder buffer would otherwise hold the frame back.
-                master.Finish();
-                pending_frame = f;
-                pending = true;
-            }
-        }
+        for (auto& o : outs) master.Push(std::move(o));
+        master.Finish();
         const auto t2 = Clock::now();
-        score_pending();
+        std::vector<Skeleton3D> est;
+        std::vector<std::int64_t> ids;
+        if (config.scored == "triangulated") {
+            est = master.last_triangulated();
+            for (std::size_t i = 0; i < est.size(); ++i) ids.push_back(static_cast<std::int64_t>(1000000 + i));
+        } else {
+            for (const Track& t : master.Tracks())
+                if (t.skeleton) est.push_back(*t.skeleton), ids.push_back(t.id);
+        }
+        score(f, est, ids);
         r.seconds_grouping += std::chrono::duration<double>(t1 - t0).count();
         r.seconds_master += std::chrono::duration<double>(t2 - t1).count();
     }

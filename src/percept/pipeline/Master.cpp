@@ -239,7 +239,6 @@ void Master::FlushInstant() {
     world.camera_id = "triangulated";
     world.stamp_ns = instant_.back().stamp_ns;
     world.frame_index = instant_.back().frame_index;
-    last_triangulated_.clear();
     // groups[g][v] = index of the skeleton in view v (-1: none); rays[g] its members' rays.
     std::vector<std::vector<int>> groups;
     std::vector<std::vector<Rays>> rays;
@@ -281,11 +280,11 @@ void Master::FlushInstant() {
         if (vs.size() < 2) continue;
         Skeleton3D s = pose::TriangulateSkeleton(vs, sk, config_.triangulation);
         if (s.CountValid() < config_.min_joints) continue;
-        world.skeletons.push_back(s);
-        last_triangulated_.push_back(std::move(s));
+        world.skeletons.push_back(std::move(s));
         ++stats_.triangulated;
     }
     ++stats_.instants_triangulated;
+    last_triangulated_ = world.skeletons;
     FeedTracker(world);  // also when empty: time moves on for the tracker
     // The instant's outputs, in arrival order, now that the tracker holds their result.
     std::vector<NodeOutput> done;
