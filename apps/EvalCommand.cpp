@@ -37,7 +37,7 @@ struct Options {
     bool people = false;
     std::vector<std::string> people_scenarios = {"office-4cam", "crowd-8cam", "dark-2cam"};
     // eval shelf
-    std::string shelf_data, scored = "tracks";
+    std::string shelf_data, scored = "tracks", estimates;
     double shelf_rate_hz = 25.0;
     bool detector_stats = false;
     std::size_t first_frame = 0, frame_count = 0;
@@ -132,6 +132,34 @@ int RunShelfEval(const Options& o) {
     c.frame_count = o.frame_count;
     c.scored = o.scored;
     const eval::ShelfData data = eval::LoadShelf(o.shelf_data);
+    std::ofstream estimates;
+    if (!o.estimates.empty()) {
+        estimates.open(o.estimates);
+        if (!estimates) PERCEPT_THROW("cannot write {}", o.estimates);
+        // One line per frame: the truth's actors and every estimate scored, world frame, metres.
+        c.on_frame = [&](std::size_t f, const std::vector<Skeleton3D>& est, const std::vector<std::int64_t>& ids) {
+            nlohmann::json line = {{"frame", f}, {"truth", nlohmann::json::array()}, {"estimates", nlohmann::json::array()}};
+            for (const eval::ShelfPerson& p : data.truth[f]) {
+                nlohmann::json joints = nlohmann::json::array();
+                for (int k = 0; k < eval::kShelfJoints; ++k) {
+                    const auto& q = p.joints[static_cast<std::size_t>(k)];
+                    joints.push_back(p.valid[static_cast<std::size_t>(k)] ? nlohmann::json{q.x(), q.y(), q.z()}
+                                                                          : nlohmann::json());
+                }
+                line["truth"].push_back({{"id", p.id}, {"joints", joints}});
+            }
+            for (std::size_t i = 0; i < est.size(); ++i) {
+                nlohmann::json joints = nlohmann::json::object();
+                for (int j = 0; j < kNumJoints; ++j)
+                    if (est[i].joints[static_cast<std::size_t>(j)].valid) {
+                        const Eigen::Vector3d& q = est[i].joints[static_cast<std::size_t>(j)].position;
+                        joints[std::string(JointName(static_cast<Joint>(j)))] = {q.x(), q.y(), q.z()};
+                    }
+                line["estimates"].push_back({{"id", ids[i]}, {"joints", joints}});
+            }
+            estimates << line.dump() << '\n';
+        };
+    }
     if (o.detector_stats) {
         const eval::DetectorBehaviour b = eval::MeasureShelfDetector(data);
         std::string md = "# The real detector on Shelf, against the projected truth\n\nMade by `percept eval shelf --data "
@@ -277,6 +305,8 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
     shelf->add_option("--config", o->config, "pipeline YAML (config/pipeline.yaml)")->check(CLI::ExistingFile);
     shelf->add_option("--out", o->out, "also write the Markdown report here");
     shelf->add_option("--json", o->json, "also write every number as JSON here (pcp.actor1 .. pcp.average in %)");
+    shelf->add_option("--estimates", o->estimates,
+                      "also write every frame's truth and scored estimates here, one JSON line per frame");
     shelf->add_option("--rate", o->shelf_rate_hz, "frame rate used for the stamps (Hz)")->capture_default_str()
         ->check(CLI::PositiveNumber);
     shelf->add_flag("--detector-behaviour", o->detector_stats,

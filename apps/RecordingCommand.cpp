@@ -5,10 +5,13 @@
 #include "percept/io/Calibration.hpp"
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/io/ImageIo.hpp"
+#include "percept/io/Import.hpp"
 #include "percept/io/Recording.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -124,18 +127,68 @@ int Import(const ImportOptions& o) {
 }
 
 struct CalibrationOptions {
-    std::string in, format, out;
-    std::vector<std::string> types;
+    std::vector<std::string> in, types;
+    std::string format, out;
+    double unit_m = 1.0;
 };
 
+NetworkInfo ReadCalibration(const CalibrationOptions& o) {
+    if (o.format == "opencv") return io::ReadOpenCvCalibration({o.in.begin(), o.in.end()}, o.unit_m);
+    if (o.in.size() != 1) PERCEPT_THROW("--format {} reads one file, not {}", o.format, o.in.size());
+    return o.format == "shelf" ? io::ReadShelfCalibration(o.in[0]) : io::ReadPanopticCalibration(o.in[0], o.types);
+}
+
 int ConvertCalibration(const CalibrationOptions& o) {
-    const NetworkInfo net = o.format == "shelf" ? io::ReadShelfCalibration(o.in) : io::ReadPanopticCalibration(o.in, o.types);
+    const NetworkInfo net = ReadCalibration(o);
     io::WriteNetworkYaml(o.out, net);
-    std::cout << fmt::format("wrote {}: {} cameras from {} ({})\n", o.out, net.cameras.size(), o.in, o.format);
+    std::cout << fmt::format("wrote {}: {} cameras from {} ({})\n", o.out, net.cameras.size(), fmt::join(o.in, ", "),
+                             o.format);
     for (const CameraInfo& c : net.cameras) {
         const Eigen::Vector3d p = c.T_world_cam.translation();
         std::cout << fmt::format("  {} {} at ({:.3f}, {:.3f}, {:.3f}) m\n", c.id, c.color->ToString(), p.x(), p.y(), p.z());
     }
+    return kOk;
+}
+
+struct ImportCamerasOptions {
+    CalibrationOptions calibration;
+    std::string network, out;
+    std::vector<std::string> color, depth;
+    io::CameraImportOptions import;
+    bool jpeg = false;
+};
+
+// "ID=PATH" pairs into per-camera sources, in the order the cameras were first named.
+std::vector<io::CameraImages> CameraSources(const ImportCamerasOptions& o) {
+    std::vector<io::CameraImages> out;
+    auto add = [&](const std::string& arg, bool color) {
+        const auto eq = arg.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+            PERCEPT_THROW("'{}': expected CAMERA=PATH", arg);
+        const std::string id = arg.substr(0, eq);
+        auto it = std::find_if(out.begin(), out.end(), [&](const io::CameraImages& c) { return c.camera_id == id; });
+        if (it == out.end()) it = out.insert(out.end(), io::CameraImages{id, {}, {}});
+        fs::path& slot = color ? it->color : it->depth;
+        if (!slot.empty()) PERCEPT_THROW("camera '{}' is given {} twice", id, color ? "--color" : "--depth");
+        slot = arg.substr(eq + 1);
+    };
+    for (const auto& a : o.color) add(a, true);
+    for (const auto& a : o.depth) add(a, false);
+    return out;
+}
+
+int ImportCameras(const ImportCamerasOptions& o) {
+    const NetworkInfo calibration = !o.network.empty() ? io::ReadNetworkYaml(o.network) : ReadCalibration(o.calibration);
+    io::CameraImportOptions io_options = o.import;
+    if (o.jpeg) io_options.writer.color_extension = ".jpg";
+    const io::CameraImportSummary s = io::ImportCameras(calibration, CameraSources(o), o.out, io_options);
+    std::cout << fmt::format("wrote {}: {} camera(s)\n", o.out, s.network.cameras.size());
+    for (std::size_t i = 0; i < s.network.cameras.size(); ++i) {
+        const CameraInfo& c = s.network.cameras[i];
+        std::cout << fmt::format("  {} [{}] {} frames at {:.2f} Hz\n", c.id, Streams(c), s.frames[i], c.rate_hz);
+    }
+    if (!s.not_imported.empty())
+        std::cout << fmt::format("  not imported (no images given): {}\n", fmt::join(s.not_imported, ", "));
     return kOk;
 }
 
@@ -182,13 +235,51 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     auto co = std::make_shared<CalibrationOptions>();
     CLI::App* calib = cmd->add_subcommand(
         "calibration", "Convert another tool's multi-camera calibration to a percept network.yaml (RGB cameras, "
-                       "world z up, metres): the Shelf / 4D Association calibration.json, or CMU Panoptic's "
-                       "calibration_<sequence>.json (cm, y down; turned and scaled). docs/recording.md.");
-    calib->add_option("file", co->in, "the calibration file")->required()->check(CLI::ExistingFile);
-    calib->add_option("--format", co->format, "shelf or panoptic")->required()->check(CLI::IsMember({"shelf", "panoptic"}));
+                       "world z up, metres): the Shelf / 4D Association calibration.json, CMU Panoptic's "
+                       "calibration_<sequence>.json (cm, y down; turned and scaled), or OpenCV YAML/XML files, one "
+                       "per camera (X_cam = R X_world + t). docs/recording.md.");
+    calib->add_option("file", co->in, "the calibration file (opencv: one file per camera)")
+        ->required()->check(CLI::ExistingFile);
+    calib->add_option("--format", co->format, "shelf, panoptic or opencv")
+        ->required()->check(CLI::IsMember({"shelf", "panoptic", "opencv"}));
+    calib->add_option("--unit-m", co->unit_m, "opencv: metres per unit of the translation (0.001 for mm)")
+        ->capture_default_str()->check(CLI::PositiveNumber);
     calib->add_option("--types", co->types, "panoptic: camera types to keep (hd, vga, kinect-color; default all)");
     calib->add_option("--out", co->out, "network.yaml to write")->required();
     calib->callback([&run, co] { run = [co] { return ConvertCalibration(*co); }; });
+
+    auto mc = std::make_shared<ImportCamerasOptions>();
+    CLI::App* multi = cmd->add_subcommand(
+        "import-cameras",
+        "Make a recording from several cameras' images at once: per camera a folder of images or a video for color "
+        "and a folder of 16-bit images for depth, with one calibration (a percept network.yaml, or another tool's "
+        "format as `recording calibration` reads it). Frame i is stamped at i / rate. docs/recording.md.");
+    auto* network = multi->add_option("--network", mc->network, "percept network.yaml with every camera")
+                        ->check(CLI::ExistingFile);
+    multi->add_option("--calibration", mc->calibration.in, "instead of --network: other calibration file(s)")
+        ->check(CLI::ExistingFile)->excludes(network);
+    multi->add_option("--format", mc->calibration.format, "format of --calibration: shelf, panoptic or opencv")
+        ->check(CLI::IsMember({"shelf", "panoptic", "opencv"}));
+    multi->add_option("--unit-m", mc->calibration.unit_m, "opencv: metres per unit of the translation")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    multi->add_option("--types", mc->calibration.types, "panoptic: camera types to keep");
+    multi->add_option("--color", mc->color, "CAMERA=FOLDER or CAMERA=VIDEO (repeat per camera)");
+    multi->add_option("--depth", mc->depth, "CAMERA=FOLDER of 16-bit depth images (repeat per camera)");
+    multi->add_option("--rate", mc->import.rate_hz, "frame rate of every camera (Hz; 0: each camera's from the calibration)")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    multi->add_option("--first-stamp-ns", mc->import.first_stamp_ns, "stamp of the first frames")->capture_default_str();
+    multi->add_option("--frames", mc->import.max_frames, "at most this many frames per camera (0: all)")
+        ->capture_default_str();
+    multi->add_flag("--jpeg", mc->jpeg, "store color as JPEG (quality 95) instead of PNG");
+    multi->add_option("--out", mc->out, "recording folder to create")->required();
+    multi->add_flag("--overwrite", mc->import.writer.overwrite, "replace a recording already in --out");
+    multi->callback([&run, mc] {
+        if (mc->network.empty() && (mc->calibration.in.empty() || mc->calibration.format.empty()))
+            throw CLI::ValidationError("import-cameras", "give --network, or --calibration with --format");
+        if (mc->color.empty() && mc->depth.empty())
+            throw CLI::ValidationError("import-cameras", "give --color or --depth for at least one camera");
+        run = [mc] { return ImportCameras(*mc); };
+    });
 }
 
 }  // namespace percept::apps

@@ -2,13 +2,14 @@ percept_add_test(test_io
   SOURCES
     CalibrationTest.cpp
     CalibrationFormatsTest.cpp
+    ImportTest.cpp
     ImageIoTest.cpp
     LiveSourceTest.cpp
     OccupancyMapIoTest.cpp
     PointCloudIoTest.cpp
     RealDataTest.cpp
     RecordingTest.cpp
-  LIBS percept::io opencv_core opencv_imgcodecs)
+  LIBS percept::io opencv_core opencv_imgcodecs opencv_videoio)
 
 # Compatibility with the Point Cloud Library's own PCD reader and writer.
 find_package(PCL 1.10 QUIET COMPONENTS common io)

@@ -287,6 +287,7 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
                 if (t.skeleton) est.push_back(*t.skeleton), ids.push_back(t.id);
         }
         score(f, est, ids);
+        if (config.on_frame) config.on_frame(f, est, ids);
         r.seconds_grouping += std::chrono::duration<double>(t1 - t0).count();
         r.seconds_master += std::chrono::duration<double>(t2 - t1).count();
     }

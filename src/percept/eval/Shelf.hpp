@@ -69,6 +69,9 @@ struct ShelfConfig {
     /// The estimate scored: the skeleton tracker's tracks ("tracks"), or each frame's
     /// triangulated skeletons before tracking ("triangulated").
     std::string scored = "tracks";
+    /// Called after each frame is scored with the frame index, the estimates scored and their
+    /// ids (for dumping them; `percept eval shelf --estimates`).
+    std::function<void(std::size_t, const std::vector<Skeleton3D>&, const std::vector<std::int64_t>&)> on_frame;
 };
 
 struct ShelfResult {

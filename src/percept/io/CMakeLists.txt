@@ -2,8 +2,10 @@ percept_add_module(io
   SOURCES
     Calibration.cpp
     CalibrationFormats.cpp
+    CalibrationOpenCv.cpp
     GroundTruthIo.cpp
     ImageIo.cpp
+    Import.cpp
     OpenNI2Source.cpp
     OccupancyMapIo.cpp
     Pcd.cpp
@@ -16,7 +18,7 @@ percept_add_module(io
     internal/Png.cpp
     internal/Yaml.cpp
   PUBLIC_DEPS percept::core
-  PRIVATE_DEPS PNG::PNG opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS PNG::PNG opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio yaml-cpp nlohmann_json::nlohmann_json)
 set_source_files_properties(Versions.cpp PROPERTIES
   COMPILE_DEFINITIONS "PERCEPT_YAML_CPP_VERSION=\"${yaml-cpp_VERSION}\"")
 

@@ -2,6 +2,7 @@
 
 #include "percept/core/Error.hpp"
 #include "percept/core/Files.hpp"
+#include "percept/io/internal/CalibrationCommon.hpp"
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -24,20 +25,23 @@ nlohmann::json ParseFile(const std::filesystem::path& file) {
     }
 }
 
-// Runs `read` and prefixes any JSON or percept error with the file's name; the network is
-// validated before it is returned.
-template <typename Read>
-NetworkInfo NamingTheFile(const std::filesystem::path& file, Read&& read) {
-    try {
-        NetworkInfo net = read();
-        net.Validate();
-        return net;
-    } catch (const nlohmann::json::exception& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
-    } catch (const Error& e) {
-        PERCEPT_THROW("{}: {}", file.string(), e.what());
+Eigen::Matrix3d Matrix3(const nlohmann::json& j, const std::string& camera, const char* what) {
+    Eigen::Matrix3d m;
+    if (j.is_array() && j.size() == 9) {
+        for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = j.at(static_cast<std::size_t>(i)).get<double>();
+    } else if (j.is_array() && j.size() == 3) {
+        for (int r = 0; r < 3; ++r) {
+            const auto& row = j.at(static_cast<std::size_t>(r));
+            if (!row.is_array() || row.size() != 3) PERCEPT_THROW("camera {}: {} must be 3x3", camera, what);
+            for (int c = 0; c < 3; ++c) m(r, c) = row.at(static_cast<std::size_t>(c)).get<double>();
+        }
+    } else {
+        PERCEPT_THROW("camera {}: {} must be 3x3 (or 9 values)", camera, what);
     }
+    return m;
 }
+
+}  // namespace
 
 void CheckRotation(const Eigen::Matrix3d& R, const std::string& camera) {
     if (!R.allFinite() || std::abs(R.determinant() - 1.0) > 1e-3 ||
@@ -66,24 +70,6 @@ CameraInfo RgbCamera(const std::string& id, const std::string& sensor, int w, in
     return cam;
 }
 
-Eigen::Matrix3d Matrix3(const nlohmann::json& j, const std::string& camera, const char* what) {
-    Eigen::Matrix3d m;
-    if (j.is_array() && j.size() == 9) {
-        for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = j.at(static_cast<std::size_t>(i)).get<double>();
-    } else if (j.is_array() && j.size() == 3) {
-        for (int r = 0; r < 3; ++r) {
-            const auto& row = j.at(static_cast<std::size_t>(r));
-            if (!row.is_array() || row.size() != 3) PERCEPT_THROW("camera {}: {} must be 3x3", camera, what);
-            for (int c = 0; c < 3; ++c) m(r, c) = row.at(static_cast<std::size_t>(c)).get<double>();
-        }
-    } else {
-        PERCEPT_THROW("camera {}: {} must be 3x3 (or 9 values)", camera, what);
-    }
-    return m;
-}
-
-}  // namespace
-
 NetworkInfo ReadShelfCalibration(const std::filesystem::path& file) {
     const nlohmann::json j = ParseFile(file);
     return NamingTheFile(file, [&] {
@@ -109,6 +95,7 @@ NetworkInfo ReadShelfCalibration(const std::filesystem::path& file) {
             cam.rate_hz = 25.0;
             net.cameras.push_back(std::move(cam));
         }
+        net.Validate();
         return net;
     });
 }
@@ -151,6 +138,7 @@ NetworkInfo ReadPanopticCalibration(const std::filesystem::path& file, const std
                                             res[1], K, d, R * A.transpose(), t / 100.0));
         }
         if (net.cameras.empty()) PERCEPT_THROW("no cameras{}", types.empty() ? "" : " of the types asked for");
+        net.Validate();
         return net;
     });
 }

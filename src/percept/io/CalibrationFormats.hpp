@@ -22,4 +22,16 @@ NetworkInfo ReadShelfCalibration(const std::filesystem::path& file);
 /// of those types ("hd", "vga", "kinect-color"); empty: all.
 NetworkInfo ReadPanopticCalibration(const std::filesystem::path& file, const std::vector<std::string>& types = {});
 
+/// OpenCV FileStorage calibrations (YAML or XML, as cv::FileStorage writes them, e.g. the
+/// output of OpenCV's calibration sample with the camera's pose added), one file per camera:
+/// - intrinsics: `camera_matrix` (or `K`, `M`), `distortion_coefficients` (or
+///   `dist_coeffs`, `D`; OpenCV's order k1 k2 p1 p2 [k3 [k4 k5 k6]]), `image_width` and
+///   `image_height` (or `image_size` [w, h]);
+/// - pose, X_cam = R X_world + t (OpenCV's solvePnP / stereoCalibrate convention): `R` (3x3)
+///   or `rvec` (Rodrigues, 3 values), and `T`, `t` or `tvec` (3 values), in units of `unit_m`
+///   metres (0.001 for millimetres). The world must be z up (the floor z = 0);
+/// - the id: `camera_id` or `name` when present, else the file's stem.
+/// The files' cameras are returned in the order given; ids must differ.
+NetworkInfo ReadOpenCvCalibration(const std::vector<std::filesystem::path>& files, double unit_m = 1.0);
+
 }  // namespace percept::io

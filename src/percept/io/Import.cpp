@@ -1,0 +1,170 @@
+// Several cameras' image folders and videos into one recording.
+#include "percept/io/Import.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/io/ImageIo.hpp"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <optional>
+
+namespace percept::io {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+// Color frames from a folder of images or from a video, one at a time.
+class ColorSource {
+public:
+    explicit ColorSource(const fs::path& path) : path_(path) {
+        if (fs::is_directory(path)) {
+            files_ = ImageFilesIn(path);
+            if (files_.empty()) PERCEPT_THROW("{}: no images (png, jpg, bmp, tif, ppm) in the folder", path.string());
+        } else if (fs::is_regular_file(path)) {
+            if (!video_.open(path.string()) || !video_.isOpened())
+                PERCEPT_THROW("{}: OpenCV cannot open it as a video", path.string());
+        } else {
+            PERCEPT_THROW("{}: no such folder or video", path.string());
+        }
+    }
+    bool is_video() const { return files_.empty(); }
+    std::optional<ColorImage> Next(const ExpectedSize& size) {
+        if (!is_video()) {
+            if (next_ >= files_.size()) return std::nullopt;
+            return ReadColor(files_[next_++], size);
+        }
+        cv::Mat bgr;
+        if (!video_.read(bgr) || bgr.empty()) return std::nullopt;
+        ++next_;
+        if (bgr.depth() != CV_8U || (bgr.channels() != 3 && bgr.channels() != 1))
+            PERCEPT_THROW("{}: frame {} is not 8-bit color", path_.string(), next_ - 1);
+        if (bgr.cols != size.width || bgr.rows != size.height)
+            PERCEPT_THROW("{}: frame {} is {}x{}, the calibration says {}x{}", path_.string(), next_ - 1, bgr.cols,
+                          bgr.rows, size.width, size.height);
+        cv::Mat rgb;
+        cv::cvtColor(bgr, rgb, bgr.channels() == 1 ? cv::COLOR_GRAY2RGB : cv::COLOR_BGR2RGB);
+        ColorImage out(rgb.cols, rgb.rows, 3);
+        for (int y = 0; y < rgb.rows; ++y) std::memcpy(out.Row(y), rgb.ptr(y), static_cast<std::size_t>(rgb.cols) * 3);
+        return out;
+    }
+    std::size_t count_hint() const { return files_.size(); }
+
+private:
+    fs::path path_;
+    std::vector<fs::path> files_;
+    std::size_t next_ = 0;
+    cv::VideoCapture video_;
+};
+
+}  // namespace
+
+std::vector<fs::path> ImageFilesIn(const fs::path& dir) {
+    static const char* kExtensions[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm"};
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (!e.is_regular_file()) continue;
+        const std::string ext = Lower(e.path().extension().string());
+        if (std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* x) { return ext == x; }))
+            files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vector<CameraImages>& images,
+                                  const fs::path& out, const CameraImportOptions& options) {
+    PERCEPT_ENSURE(!images.empty(), "no camera images to import");
+    PERCEPT_ENSURE(std::isfinite(options.rate_hz) && options.rate_hz >= 0,
+                   "the frame rate must be positive (or 0: the network's), not {}", options.rate_hz);
+    calibration.Validate();
+    CameraImportSummary summary;
+    summary.network.name = calibration.name.empty() ? out.filename().string() : calibration.name;
+    std::map<std::string, const CameraImages*> by_id;
+    for (const CameraImages& ci : images) {
+        if (!by_id.emplace(ci.camera_id, &ci).second) PERCEPT_THROW("camera '{}' is given images twice", ci.camera_id);
+        if (ci.color.empty() && ci.depth.empty()) PERCEPT_THROW("camera '{}': neither color nor depth given", ci.camera_id);
+        const auto it = std::find_if(calibration.cameras.begin(), calibration.cameras.end(),
+                                     [&](const CameraInfo& c) { return c.id == ci.camera_id; });
+        if (it == calibration.cameras.end()) PERCEPT_THROW("camera '{}' is not in the calibration", ci.camera_id);
+    }
+    for (const CameraInfo& c : calibration.cameras) {
+        const auto it = by_id.find(c.id);
+        if (it == by_id.end()) {
+            summary.not_imported.push_back(c.id);
+            continue;
+        }
+        CameraInfo cam = c;
+        cam.has_color = !it->second->color.empty();
+        cam.has_depth = !it->second->depth.empty();
+        cam.has_ir = false;
+        if (cam.has_color && !cam.color) PERCEPT_THROW("camera '{}': color images but no color intrinsics", c.id);
+        if (cam.has_depth && !cam.depth) PERCEPT_THROW("camera '{}': depth images but no depth intrinsics", c.id);
+        if (!cam.has_depth) cam.depth.reset();
+        if (!cam.has_color) cam.color.reset();
+        if (options.rate_hz > 0) cam.rate_hz = options.rate_hz;
+        summary.network.cameras.push_back(std::move(cam));
+    }
+    summary.network.Validate();
+
+    RecordingWriter writer(out, summary.network, options.writer);
+    for (const CameraInfo& cam : summary.network.cameras) {
+        const CameraImages& ci = *by_id.at(cam.id);
+        std::optional<ColorSource> color;
+        if (cam.has_color) color.emplace(ci.color);
+        std::vector<fs::path> depth_files;
+        if (cam.has_depth) {
+            if (!fs::is_directory(ci.depth)) PERCEPT_THROW("camera '{}': {} is not a folder", cam.id, ci.depth.string());
+            depth_files = ImageFilesIn(ci.depth);
+            if (depth_files.empty()) PERCEPT_THROW("camera '{}': no depth images in {}", cam.id, ci.depth.string());
+            if (color && !color->is_video() && color->count_hint() != depth_files.size())
+                PERCEPT_THROW("camera '{}': {} color images but {} depth images", cam.id, color->count_hint(),
+                              depth_files.size());
+        }
+        std::size_t n = 0;
+        for (;; ++n) {
+            if (options.max_frames && n >= options.max_frames) break;
+            Frame f;
+            f.camera_id = cam.id;
+            f.index = static_cast<std::int64_t>(n);
+            f.stamp_ns = options.first_stamp_ns + static_cast<Stamp>(std::llround(double(n) * 1e9 / cam.rate_hz));
+            f.T_world_cam = cam.T_world_cam;
+            if (color) {
+                auto img = color->Next({cam.color->width(), cam.color->height()});
+                if (!img) {
+                    if (cam.has_depth && n < depth_files.size())
+                        PERCEPT_THROW("camera '{}': the video {} ends after {} frames, {} depth images", cam.id,
+                                      ci.color.string(), n, depth_files.size());
+                    break;
+                }
+                f.color = std::move(*img);
+            }
+            if (cam.has_depth) {
+                if (n >= depth_files.size()) {
+                    if (color && color->is_video())
+                        PERCEPT_THROW("camera '{}': the video {} has more frames than the {} depth images", cam.id,
+                                      ci.color.string(), depth_files.size());
+                    break;
+                }
+                f.depth = ReadImage16(depth_files[n], {cam.depth->width(), cam.depth->height()});
+            }
+            writer.Write(f);
+        }
+        if (n == 0) PERCEPT_THROW("camera '{}': no frames read from {}", cam.id, (cam.has_color ? ci.color : ci.depth).string());
+        summary.frames.push_back(n);
+    }
+    writer.Close();
+    return summary;
+}
+
+}  // namespace percept::io

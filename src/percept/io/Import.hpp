@@ -1,0 +1,49 @@
+#pragma once
+/// Recordings made from several cameras' image files at once: per camera a folder of images or
+/// a video for color and a folder of 16-bit images for depth, with one calibrated network
+/// (docs/recording.md, `percept recording import-cameras`).
+#include "percept/core/Camera.hpp"
+#include "percept/core/Time.hpp"
+#include "percept/io/Recording.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace percept::io {
+
+/// One camera's images. `color`: a folder of 8-bit images (PNG, JPEG, BMP, TIFF, PPM; taken in
+/// name order) or a video file (whatever OpenCV's video backends read). `depth`: a folder of
+/// 16-bit images in the camera's depth unit. At least one of the two.
+struct CameraImages {
+    std::string camera_id;
+    std::filesystem::path color, depth;
+};
+
+struct CameraImportOptions {
+    /// Frame i of a camera is stamped first_stamp_ns + i / rate_hz; 0: each camera's rate_hz
+    /// from the network.
+    double rate_hz = 0;
+    Stamp first_stamp_ns = 0;
+    std::size_t max_frames = 0;  ///< per camera; 0: all
+    RecordingWriterOptions writer;
+};
+
+struct CameraImportSummary {
+    NetworkInfo network;                      ///< what the recording holds
+    std::vector<std::size_t> frames;          ///< per camera of `network`
+    std::vector<std::string> not_imported;    ///< cameras of the calibration without images
+};
+
+/// Writes a recording to `out` with the cameras of `calibration` that have images. Every image
+/// must match its camera's calibrated size, a camera's color and depth must hold the same
+/// number of frames, and a camera with depth needs depth intrinsics. Throws percept::Error
+/// naming the camera and file; frames already written stay in `out`.
+CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vector<CameraImages>& images,
+                                  const std::filesystem::path& out, const CameraImportOptions& options = {});
+
+/// The image files of a folder that ImportCameras reads, in name order.
+std::vector<std::filesystem::path> ImageFilesIn(const std::filesystem::path& dir);
+
+}  // namespace percept::io
