@@ -61,7 +61,9 @@ inline nlohmann::json ToJson(const track::SkeletonTrackerStats& s) {
             {"tracks_removed", s.tracks_removed},
             {"tracks_merged", s.tracks_merged},
             {"tracks_reacquired", s.tracks_reacquired},
-            {"not_started", s.not_started}};
+            {"not_started", s.not_started},
+            {"bearing_updates", s.bearing_updates},
+            {"rejected_bearings", s.rejected_bearings}};
 }
 
 inline nlohmann::json ToJson(const pipeline::NodeStats& n) {

@@ -106,6 +106,9 @@ tracker:                           # the master's multi-view skeleton tracker
   reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts
   centroid_accel_variance: 2.0     # m^2/s^4, constant-velocity process noise of the centroid
   joint_accel_variance: 8.0        # m^2/s^4, of each joint's UKF (limbs accelerate more)
+  bearing_update: true             # RGB-only cameras: update joints with each view's pixel (bearing-only UKF) ...
+  bearing_pixel_sigma_px: 3.0      # ... of this noise at score 1 (grows as 1/score) ...
+  bearing_gate_chi2: 13.82         # ... gated per view (2 dof, p = 0.999); false: with the triangulated joint
   joint_output: ukf                # what tracks.jsonl reports per joint: ukf, or alpha_beta (seed Algorithm 2)
   alpha: 0.5                       # the alpha-beta filter's gains
   beta: 0.16666666666666666        # alpha^2 / (2 - alpha), the Benedict-Bordner pair

@@ -14,6 +14,13 @@
 namespace percept::track {
 namespace {
 
+struct RunningError {
+    double sum = 0;
+    int n = 0, missing = 0;
+    void Add(double e) { sum += e, ++n; }
+    double Mean() const { return n ? sum / n : 0; }
+};
+
 struct Capture {
     double t;
     std::size_t camera;
@@ -144,6 +151,67 @@ TEST(SkeletonTracker, BadInputIsCountedNotApplied) {
     tracker.Process(later);
     EXPECT_EQ(tracker.size(), 0u);
     EXPECT_EQ(tracker.stats().tracks_removed, 1u);
+}
+
+// Bearing-only: with exact pixels in two views and a triangulated skeleton 5 cm off, the
+// per-view updates track the joints much closer than updates with the triangulated joints;
+// a joint the triangulation lacks is still updated from the views.
+TEST(SkeletonTracker, BearingOnlyUpdatesUseEachViewsPixels) {
+    const Intrinsics k(640, 480, 500, 500, 319.5, 239.5);
+    const std::vector<Isometry3d> cams = {sim::LookAt({0, -4, 1.5}, {0, 0, 1}), sim::LookAt({4, 0.5, 1.5}, {0, 0, 1})};
+    auto run = [&](bool bearing) {
+        SkeletonTrackerConfig c;
+        c.bearing_update = bearing;
+        c.confirm_hits = 1;
+        SkeletonTracker tracker(c);
+        std::mt19937 rng(3);
+        std::normal_distribution<double> n(0, 0.05);
+        RunningError err;
+        for (int f = 0; f < 60; ++f) {
+            const double t = f / 25.0;
+            Skeleton3D truth;
+            for (int j = 0; j < kNumJoints; ++j) {
+                truth.joints[static_cast<std::size_t>(j)].position = {0.3 * t + 0.02 * j, 0.01 * j, 0.4 + 0.07 * j};
+                truth.joints[static_cast<std::size_t>(j)].valid = true;
+            }
+            Skeleton3D measured = truth;
+            for (Joint3D& j : measured.joints) {
+                j.position += Eigen::Vector3d(n(rng), n(rng), n(rng));
+                j.covariance = 0.05 * 0.05 * Eigen::Matrix3d::Identity();
+            }
+            if (f > 10) measured[Joint::kRightWrist].valid = false;  // triangulation lost it
+            std::vector<BearingView> views;
+            for (const Isometry3d& T : cams) {
+                BearingView v{k, T, {}};
+                for (int j = 0; j < kNumJoints; ++j) {
+                    auto& q = v.skeleton.joints[static_cast<std::size_t>(j)];
+                    q.pixel = k.Project(T.inverse() * truth.joints[static_cast<std::size_t>(j)].position);
+                    q.score = 1.0f;
+                    q.valid = true;
+                }
+                views.push_back(v);
+            }
+            NodeOutput out;
+            out.camera_id = "triangulated";
+            out.stamp_ns = static_cast<Stamp>(t * 1e9) + 1;
+            out.skeletons = {measured};
+            const std::vector<std::vector<BearingView>> all = {views};
+            tracker.Process(out, &all);
+            const auto tracks = tracker.Tracks();
+            if (f < 20 || tracks.size() != 1 || !tracks[0].skeleton) continue;
+            for (Joint j : {Joint::kLeftShoulder, Joint::kLeftHip, Joint::kRightWrist}) {
+                const Joint3D& e = (*tracks[0].skeleton)[j];
+                if (e.valid) err.Add((e.position - truth[j].position).norm());
+                else if (j == Joint::kRightWrist) err.missing++;
+            }
+        }
+        EXPECT_EQ(tracker.stats().bearing_updates > 0, bearing);
+        return err;
+    };
+    const RunningError tri = run(false), bearing = run(true);
+    EXPECT_GT(tri.missing, 0);   // without views the lost wrist stops being reported
+    EXPECT_EQ(bearing.missing, 0);
+    EXPECT_LT(bearing.Mean(), 0.5 * tri.Mean()) << bearing.Mean() << " vs " << tri.Mean();
 }
 
 // A joint whose measurements are all rejected coasts in its filter but is not fresh: after the

@@ -329,6 +329,51 @@ TEST(UnscentedKalmanFilter, BadSettingsAndBrokenCovariancesAreClearErrors) {
     EXPECT_ERROR_CONTAINS(UnscentedKalmanFilter::FromState(nan_state, Matrix6d::Identity(), UkfConfig{}), "finite");
 }
 
+TEST(UnscentedKalmanFilter, NonlinearUpdateEqualsTheLinearOneForAPositionAndGatesAPixel) {
+    Matrix6d P = 0.04 * Matrix6d::Identity();
+    P(0, 3) = P(3, 0) = 0.01;
+    Vector6d x0;
+    x0 << 0.2, -0.1, 4.0, 0.3, 0.0, 0.1;
+    const Eigen::Vector3d z(0.25, -0.05, 4.1);
+    const Eigen::Matrix3d R = 0.01 * Eigen::Matrix3d::Identity();
+    auto linear = UnscentedKalmanFilter::FromState(x0, P, UkfConfig{});
+    auto general = linear;
+    linear.Update(z, R);
+    const auto d2 = general.UpdateNonlinear([](const Vector6d& x) -> Eigen::VectorXd { return x.head<3>(); }, z, R);
+    ASSERT_TRUE(d2);
+    EXPECT_LT((linear.state() - general.state()).norm(), 1e-12);
+    EXPECT_LT((linear.covariance() - general.covariance()).norm(), 1e-12);
+
+    // A pixel through a pinhole camera at the origin looking along z (f = 500): the update
+    // shrinks the spread across the ray much more than along it, and moves the point onto the
+    // measured ray.
+    auto project = [](const Vector6d& x) -> Eigen::VectorXd {
+        if (x(2) < 0.05) return {};
+        return Eigen::Vector2d(500 * x(0) / x(2) + 320, 500 * x(1) / x(2) + 240);
+    };
+    auto bearing = UnscentedKalmanFilter::FromState(x0, P, UkfConfig{});
+    const Eigen::Vector2d pixel(500 * 0.15 / 4.0 + 320, 500 * -0.1 / 4.0 + 240);
+    const auto pd2 = bearing.UpdateNonlinear(project, pixel, 4.0 * Eigen::Matrix2d::Identity(), 13.82);
+    ASSERT_TRUE(pd2);
+    EXPECT_LT(*pd2, 13.82);
+    EXPECT_LT(bearing.covariance()(0, 0), 0.2 * P(0, 0));  // across the ray
+    EXPECT_GT(bearing.covariance()(2, 2), 0.8 * P(2, 2));  // along it: one view cannot tell
+    const Eigen::Vector3d p = bearing.position();
+    EXPECT_NEAR(500 * p.x() / p.z() + 320, pixel.x(), 0.5);
+    // A pixel far off is gated: the distance is returned, the state untouched.
+    const Vector6d before = bearing.state();
+    const auto far = bearing.UpdateNonlinear(project, Eigen::Vector2d(600, 240), 4.0 * Eigen::Matrix2d::Identity(), 13.82);
+    ASSERT_TRUE(far);
+    EXPECT_GT(*far, 13.82);
+    EXPECT_EQ(bearing.state(), before);
+    // Sigma points behind the camera: undefined, nothing updated.
+    Vector6d behind = x0;
+    behind(2) = 0.1;
+    auto near_camera = UnscentedKalmanFilter::FromState(behind, P, UkfConfig{});
+    EXPECT_FALSE(near_camera.UpdateNonlinear(project, pixel, Eigen::Matrix2d::Identity()));
+    EXPECT_ERROR_CONTAINS(near_camera.UpdateNonlinear(project, pixel, Eigen::Matrix3d::Identity()), "2x2");
+}
+
 TEST(AlphaBeta, ConvergesOnConstantVelocityAsAlgorithm2) {
     AlphaBetaFilter f({0, 0, 0});
     const Eigen::Vector3d v(0.8, 0.1, -0.2);

@@ -110,9 +110,9 @@ void Master::Finish() {
 
 // The tracker on one input; an input it cannot take (e.g. a configured covariance that
 // overflows) is counted and logged, and the run goes on.
-void Master::FeedTracker(const NodeOutput& out) {
+void Master::FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views) {
     try {
-        tracker_.Process(out);
+        tracker_.Process(out, views);
     } catch (const Error& e) {
         ++stats_.tracker_errors;
         log::WarnLimited("master-tracker-error", kLogPeriodS, "master: the tracker rejected an input of camera '{}': {}",
@@ -269,6 +269,7 @@ void Master::FlushInstant() {
             rays[static_cast<std::size_t>(group_of[b])].push_back(mine[b]);
         }
     }
+    std::vector<std::vector<track::BearingView>> bearings;  // per triangulated skeleton, its views
     for (const auto& group : groups) {
         std::vector<pose::CalibratedView> vs;
         std::vector<Skeleton2D> sk;
@@ -282,10 +283,13 @@ void Master::FlushInstant() {
         if (s.CountValid() < config_.min_joints) continue;
         world.skeletons.push_back(std::move(s));
         ++stats_.triangulated;
+        auto& b = bearings.emplace_back();
+        if (config_.tracker.bearing_update)
+            for (std::size_t k = 0; k < vs.size(); ++k) b.push_back({vs[k].intrinsics, vs[k].T_world_cam, sk[k]});
     }
     ++stats_.instants_triangulated;
     last_triangulated_ = world.skeletons;
-    FeedTracker(world);  // also when empty: time moves on for the tracker
+    FeedTracker(world, &bearings);  // also when empty: time moves on for the tracker
     // The instant's outputs, in arrival order, now that the tracker holds their result.
     std::vector<NodeOutput> done;
     done.swap(instant_);

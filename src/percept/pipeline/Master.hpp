@@ -76,7 +76,7 @@ private:
     void CheckStopped(Stamp now);
     void AddToInstant(NodeOutput out);
     void FlushInstant();
-    void FeedTracker(const NodeOutput& out);
+    void FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views = nullptr);
 
     NetworkInfo network_;
     PipelineConfig config_;

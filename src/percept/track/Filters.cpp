@@ -169,6 +169,38 @@ void UnscentedKalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix
     PERCEPT_ENSURE(x_.allFinite() && P_.allFinite(), "the UKF update is not finite");
 }
 
+std::optional<double> UnscentedKalmanFilter::UpdateNonlinear(const std::function<Eigen::VectorXd(const Vector6d&)>& h,
+                                                             const Eigen::VectorXd& z, const Eigen::MatrixXd& R,
+                                                             double gate) {
+    PERCEPT_ENSURE(R.rows() == z.size() && R.cols() == z.size(), "the measurement covariance must be {0}x{0}",
+                   z.size());
+    const Eigen::Matrix<double, 6, 13> X = SigmaPoints();
+    Eigen::MatrixXd Z(z.size(), 13);
+    for (int i = 0; i < 13; ++i) {
+        const Eigen::VectorXd zi = h(X.col(i));
+        if (zi.size() != z.size() || !zi.allFinite()) return std::nullopt;
+        Z.col(i) = zi;
+    }
+    const Eigen::VectorXd zm = Z * wm_;
+    const Eigen::MatrixXd DZ = Z.colwise() - zm;
+    const Eigen::MatrixXd DZW = DZ.array().rowwise() * wc_.transpose().array();
+    const Eigen::MatrixXd S = DZW * DZ.transpose() + R;
+    const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+    PERCEPT_ENSURE(S_ldlt.info() == Eigen::Success && S_ldlt.isPositive(),
+                   "the innovation covariance is not positive definite");
+    const Eigen::VectorXd innovation = z - zm;
+    const double d2 = innovation.dot(S_ldlt.solve(innovation));
+    if (!(d2 <= gate)) return d2;
+    const Eigen::Matrix<double, 6, 13> DX = X.colwise() - x_;
+    const Eigen::MatrixXd C = DX * DZW.transpose();               // 6 x m cross-covariance
+    const Eigen::MatrixXd K = S_ldlt.solve(C.transpose()).transpose();  // C S^-1
+    x_ += K * innovation;
+    P_ -= K * S * K.transpose();
+    Symmetrize(P_);
+    PERCEPT_ENSURE(x_.allFinite() && P_.allFinite(), "the UKF update is not finite");
+    return d2;
+}
+
 AlphaBetaFilter::AlphaBetaFilter(const Eigen::Vector3d& p, double alpha, double beta)
     : x_(p), alpha_(alpha), beta_(beta) {
     PERCEPT_ENSURE(alpha > 0 && alpha <= 1 && beta >= 0 && beta < 2, "need 0 < alpha <= 1 and 0 <= beta < 2");

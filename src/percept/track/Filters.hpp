@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <deque>
 #include <functional>
+#include <limits>
+#include <optional>
 
 namespace percept::track {
 
@@ -76,6 +78,14 @@ public:
     void Predict(double dt);
     /// Updates with a position measurement of covariance R. Throws as Predict.
     void Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
+    /// A non-linear measurement z = h(x) + noise of covariance R (e.g. a pixel through a camera
+    /// projection: the bearing-only update), through the unscented transform. h returns an
+    /// empty vector where it is undefined (behind the camera): then nothing is updated and
+    /// nullopt returned. Otherwise returns the squared Mahalanobis distance of the innovation,
+    /// and updates only when it is at most `gate`. Throws as Predict.
+    std::optional<double> UpdateNonlinear(const std::function<Eigen::VectorXd(const Vector6d&)>& h,
+                                          const Eigen::VectorXd& z, const Eigen::MatrixXd& R,
+                                          double gate = std::numeric_limits<double>::infinity());
     /// The unscented transform of the current state's distribution through f, with the
     /// filter's own sigma points and weights: the mean and covariance of f(x).
     struct Moments {

@@ -106,16 +106,51 @@ void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid
     ++stats_.tracks_created;
 }
 
+bool SkeletonTracker::UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views,
+                                      bool& all_rejected) {
+    int applied = 0, rejected = 0;
+    const double floor_m = config_.min_measurement_sigma_m;
+    for (const BearingView& v : views) {
+        const Joint2D& q = v.skeleton.joints[static_cast<std::size_t>(joint)];
+        if (!q.valid || !q.pixel.allFinite()) continue;
+        const Isometry3d T_cam_world = v.T_world_cam.inverse();
+        const Eigen::Vector3d pc = T_cam_world * js.filter->position();
+        if (pc.z() < 0.1) continue;
+        // Pixel noise from the 2D estimator, plus the 3D model floor seen at this range.
+        const double s_px = config_.bearing_pixel_sigma_px / std::max(0.05, static_cast<double>(q.score));
+        const double f_px = 0.5 * (v.intrinsics.fx() + v.intrinsics.fy()) * floor_m / pc.z();
+        const Eigen::Matrix2d R = (s_px * s_px + f_px * f_px) * Eigen::Matrix2d::Identity();
+        auto h = [&](const Vector6d& x) -> Eigen::VectorXd {
+            const Eigen::Vector3d p = T_cam_world * x.head<3>();
+            if (p.z() < 0.05) return {};
+            return v.intrinsics.Project(p);
+        };
+        const auto d2 = js.filter->UpdateNonlinear(h, q.pixel, R, config_.bearing_gate_chi2);
+        if (!d2) continue;
+        if (*d2 <= config_.bearing_gate_chi2) {
+            ++applied;
+            ++stats_.bearing_updates;
+        } else {
+            ++rejected;
+            ++stats_.rejected_bearings;
+        }
+    }
+    all_rejected = applied == 0 && rejected > 0;
+    return applied > 0;
+}
+
 void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t,
-                                  int camera) {
+                                  int camera, const std::vector<BearingView>* views) {
     const double cs = config_.default_joint_sigma_m;
     track.centroid.Update(centroid, cs * cs * Eigen::Matrix3d::Identity());
     track.last_seen = track.centroid.position();
+    const bool bearing = config_.bearing_update && views && !views->empty();
     for (int j = 0; j < kNumJoints; ++j) {
         JointState& js = track.joints[j];
-        if (!s.joints[j].valid) continue;  // missing joints keep their prediction
-        const Eigen::Matrix3d R = JointCovariance(s.joints[j]);
-        const Eigen::Vector3d& z = s.joints[j].position;
+        const bool measured3d = s.joints[j].valid;
+        if (!measured3d && !(bearing && js.filter)) continue;  // missing joints keep their prediction
+        const Eigen::Matrix3d R = measured3d ? JointCovariance(s.joints[j]) : Eigen::Matrix3d::Identity();
+        const Eigen::Vector3d z = measured3d ? s.joints[j].position : Eigen::Vector3d::Zero();
         auto restart = [&] {
             js.filter.emplace(z, R, config_.joint_filter);
             js.mafs.clear();
@@ -130,7 +165,16 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
             try {
                 js.filter->Predict(ToSeconds(t - js.last_ns));
                 js.last_ns = t;  // filter time; measured_ns stays until a measurement is taken
-                if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
+                if (bearing) {
+                    bool all_rejected = false;
+                    if (!UpdateFromViews(js, j, *views, all_rejected)) {
+                        if (!all_rejected) continue;  // no view had it: it only predicts
+                        ++stats_.rejected_joints;
+                        if (++js.rejected < config_.reinit_after_rejections || !measured3d) continue;
+                        restart();  // the filter lost the joint
+                        ++stats_.reinitialized_joints;
+                    }
+                } else if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
                     ++stats_.rejected_joints;
                     if (++js.rejected < config_.reinit_after_rejections) continue;
                     restart();  // the filter lost the joint
@@ -141,6 +185,11 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
             } catch (const Error&) {
                 // A covariance that lost positive definiteness (or went non-finite) even after
                 // jitter: the filter restarts from this measurement, counted apart.
+                if (!measured3d) {
+                    js.filter.reset();
+                    ++stats_.failed_joint_filters;
+                    continue;
+                }
                 restart();
                 ++stats_.failed_joint_filters;
             }
@@ -148,7 +197,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
         js.rejected = 0;
         js.last_ns = t;
         js.measured_ns = t;
-        Measure(js, z, t, camera);
+        if (measured3d) Measure(js, z, t, camera);
     }
     track.last_ns = t;
     track.filter_ns = t;
@@ -171,7 +220,9 @@ void SkeletonTracker::Confirm(TrackState& track, Stamp t) {
     ++stats_.tracks_reacquired;
 }
 
-void SkeletonTracker::Process(const NodeOutput& out) {
+void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vector<BearingView>>* views) {
+    PERCEPT_ENSURE(!views || views->size() == out.skeletons.size(), "{} view lists for {} skeletons",
+                   views ? views->size() : 0, out.skeletons.size());
     ++stats_.inputs;
     const Stamp t = out.stamp_ns;
     if (any_ && t < newest_ns_) {
@@ -185,7 +236,9 @@ void SkeletonTracker::Process(const NodeOutput& out) {
     // Skeletons to the world frame, with their centroids; unusable joints dropped.
     std::vector<Skeleton3D> skeletons;
     std::vector<Eigen::Vector3d> centroids;
-    for (const Skeleton3D& cam : out.skeletons) {
+    std::vector<const std::vector<BearingView>*> skeleton_views;
+    for (std::size_t input = 0; input < out.skeletons.size(); ++input) {
+        const Skeleton3D& cam = out.skeletons[input];
         ++stats_.skeletons;
         Skeleton3D w = cam.Transformed(out.T_world_cam);
         for (Joint3D& j : w.joints) {
@@ -201,6 +254,7 @@ void SkeletonTracker::Process(const NodeOutput& out) {
         }
         skeletons.push_back(std::move(w));
         centroids.push_back(*c);
+        skeleton_views.push_back(views ? &(*views)[input] : nullptr);
     }
 
     // Predict every track's centroid to this instant.
@@ -270,7 +324,7 @@ void SkeletonTracker::Process(const NodeOutput& out) {
     }
     std::vector<bool> matched(skeletons.size(), false);
     for (const auto& [i, k] : AssignWithGate(cost, config_.gate_chi2)) {
-        UpdateTrack(tracks_[k], skeletons[i], chest_of(i, k), t, camera);
+        UpdateTrack(tracks_[k], skeletons[i], chest_of(i, k), t, camera, skeleton_views[i]);
         matched[i] = true;
     }
     // Remove tracks unseen for too long (before starting new ones from this input).

@@ -17,6 +17,7 @@
 /// Inputs must come in stamp order (see ReorderBuffer); an input older than the newest
 /// processed one is dropped and counted, never applied backwards.
 
+#include "percept/core/Camera.hpp"
 #include "percept/core/Track.hpp"
 #include "percept/track/Filters.hpp"
 
@@ -89,6 +90,21 @@ struct SkeletonTrackerConfig {
     bool keep_alpha_beta = false;
     double alpha = 0.5, beta = 0.25 / 1.5;  ///< its gains (steady-state optimal pair for alpha 0.5)
     double alpha_beta_period_s = 1.0 / 30;  ///< one step per period at most, with the mean of the measurements in it
+    /// Skeletons that come with the 2D views they were triangulated from (the master's, from
+    /// cameras without depth): false, each joint's UKF is updated with the triangulated 3D
+    /// joint; true, with each view's pixel through that camera's projection (bearing-only, one
+    /// unscented update per view, so a joint one view sees still counts). Association and
+    /// track starts use the triangulated skeleton either way.
+    bool bearing_update = true;  // Shelf: average PCP 95.1 -> 95.9, better on both halves (docs/shelf.md)
+    double bearing_pixel_sigma_px = 3.0;  ///< a 2D joint of score 1 (grows as 1 / score)
+    double bearing_gate_chi2 = 13.82;     ///< per view, on the pixel innovation (2 dof, p = 0.999)
+};
+
+/// One view behind a triangulated skeleton, for the bearing-only update.
+struct BearingView {
+    Intrinsics intrinsics;
+    Isometry3d T_world_cam = Isometry3d::Identity();
+    Skeleton2D skeleton;  ///< pixels in that camera
 };
 
 /// Which estimate of the joints Tracks() reports.
@@ -117,6 +133,8 @@ struct SkeletonTrackerStats {
     std::size_t tracks_merged = 0;        ///< duplicates removed
     std::size_t not_started = 0;          ///< unmatched skeletons too partial or too close to start a track
     std::size_t tracks_reacquired = 0;    ///< new tracks that took back a lost track's id
+    std::size_t bearing_updates = 0;      ///< per-view pixel updates applied (bearing_update)
+    std::size_t rejected_bearings = 0;    ///< per-view pixels outside the bearing gate
 };
 
 class SkeletonTracker {
@@ -124,7 +142,9 @@ public:
     explicit SkeletonTracker(const SkeletonTrackerConfig& config = {});
 
     /// Processes one camera's skeletons (camera frame; `out.T_world_cam` moves them).
-    void Process(const NodeOutput& out);
+    /// `views`, when given, holds for each of out.skeletons the 2D views it was triangulated
+    /// from (used with bearing_update).
+    void Process(const NodeOutput& out, const std::vector<std::vector<BearingView>>* views = nullptr);
     /// The confirmed tracks as of the last input, skeletons in the world frame.
     std::vector<Track> Tracks() const { return Tracks(TrackOutputOptions{}); }
     /// The same with another estimate of the joints (baselines). Throws percept::Error for a
@@ -166,7 +186,11 @@ private:
     };
 
     void Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
-    void UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
+    void UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera,
+                     const std::vector<BearingView>* views);
+    /// The bearing-only update of one joint from every view that has it; false when no view
+    /// has it (or none could be applied), and whether all views were rejected by the gate.
+    bool UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views, bool& all_rejected);
     void Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const;
     Eigen::Vector3d Predicted(const JointState& js, Stamp t) const;  ///< js.filter must be set
     int CameraIndex(const std::string& id);
