@@ -169,7 +169,15 @@ int RunShelfEval(const Options& o) {
                          "config/oracle-shelf.yaml holds.\n\n" +
                          eval::DetectorBehaviourMarkdown(b) + "\n```yaml\n" + eval::DetectorBehaviourOracleYaml(b) + "```\n";
         std::cout << md;
-        WriteReports(o, md, {});
+        nlohmann::json j = {{"actor_views", b.actor_views},         {"actor_views_missed", b.actor_views_missed},
+                            {"whole_swaps", b.whole_swaps},         {"skeletons", b.skeletons},
+                            {"unmatched_skeletons", b.unmatched_skeletons}, {"size_px", apps::ToJson(b.size_px)},
+                            {"gross_rel", apps::ToJson(b.gross_rel)}, {"joints", nlohmann::json::object()}};
+        for (std::size_t k = 0; k < 12; ++k)
+            j["joints"][std::string(JointName(static_cast<Joint>(eval::DetectorBehaviourJoint(static_cast<int>(k)))))] = {
+                {"seen", b.joints[k]},          {"missed", b.missed[k]}, {"gross", b.gross[k]},
+                {"sigma_rel", b.sigma_rel[k]}, {"error_rel", apps::ToJson(b.error_rel[k])}};
+        WriteReports(o, md, j);
         return kOk;
     }
     const eval::ShelfResult r = eval::RunShelf(data, c, [](const std::string& s) { std::cerr << "eval shelf: " << s << "\n"; });

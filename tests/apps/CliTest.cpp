@@ -7,6 +7,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace percept {
@@ -336,6 +337,29 @@ TEST(Cli, RecordingCalibrationConvertsPanopticAndShelf) {
     EXPECT_NE(shelf.out.find("5 cameras"), std::string::npos) << shelf.out;
 }
 
+TEST(Cli, ImportCamerasFromAnOpenCvCalibrationAndImageFolders) {
+    test::TempDir tmp;
+    test::WriteText(tmp / "c0.yaml", "%YAML:1.0\n---\nimage_width: 8\nimage_height: 6\ncamera_matrix: [10., 0., 4., 0., 10., 3., 0., 0., 1.]\n"
+                                     "R: [1., 0., 0., 0., 1., 0., 0., 0., 1.]\nT: [0., 0., 2000.]\n");
+    std::filesystem::create_directories(tmp / "c0");
+    for (int i = 0; i < 3; ++i)
+        test::WriteText(tmp / "c0" / ("f" + std::to_string(i) + ".ppm"), "P6 8 6 255\n" + std::string(8 * 6 * 3, char(40 * i)));
+    const std::string rec = (tmp / "rec").string();
+    const Result r = Percept("recording import-cameras --calibration " + (tmp / "c0.yaml").string() +
+                             " --format opencv --unit-m 0.001 --color c0=" + (tmp / "c0").string() + " --rate 10 --out " + rec);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("c0 [color] 3 frames at 10.00 Hz"), std::string::npos) << r.out;
+    const Result inspect = Percept("recording inspect --check " + rec);
+    ASSERT_EQ(inspect.code, 0) << inspect.err;
+    EXPECT_NE(inspect.out.find("3 frames"), std::string::npos) << inspect.out;
+    // No calibration given, a camera the calibration lacks.
+    EXPECT_EQ(Percept("recording import-cameras --color c0=" + (tmp / "c0").string() + " --out " + rec + "2").code, 2);
+    const Result unknown = Percept("recording import-cameras --calibration " + (tmp / "c0.yaml").string() +
+                                   " --format opencv --color c9=" + (tmp / "c0").string() + " --out " + rec + "3");
+    EXPECT_EQ(unknown.code, 1);
+    EXPECT_NE(unknown.err.find("'c9' is not in the calibration"), std::string::npos) << unknown.err;
+}
+
 TEST(Cli, EvalShelfWritesPcpPerActorAndRefusesAMissingFolder) {
     EXPECT_EQ(Percept("eval shelf --data /nonexistent/shelf").code, 2);  // a usage error
     test::TempDir tmp;
@@ -345,8 +369,13 @@ TEST(Cli, EvalShelfWritesPcpPerActorAndRefusesAMissingFolder) {
     EXPECT_NE(bad.err.find("calibration.json"), std::string::npos) << bad.err;
     PERCEPT_REQUIRE_DATA(dir, "shelf_4dassoc");
     const std::string json = (tmp / "shelf.json").string(), md = (tmp / "shelf.md").string();
-    const Result r = Percept("eval shelf --data " + dir.string() + " --frames 30 --json " + json + " --out " + md);
+    const std::string estimates = (tmp / "estimates.jsonl").string();
+    const Result r = Percept("eval shelf --data " + dir.string() + " --frames 30 --json " + json + " --out " + md +
+                             " --estimates " + estimates);
     ASSERT_EQ(r.code, 0) << r.err;
+    const std::string lines = test::ReadText(estimates);
+    EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 30);
+    EXPECT_NE(lines.find("\"estimates\":[{\"id\""), std::string::npos);
     EXPECT_NE(r.out.find("4D Association (CVPR 2020), published | 99.0 | 96.2 | 97.6 | 97.6"), std::string::npos);
     const std::string j = test::ReadText(json);
     for (const char* key : {"\"actor1\"", "\"actor2\"", "\"actor3\"", "\"average\"", "\"frames_per_second\""})
