@@ -12,6 +12,7 @@
 #include "percept/eval/Shelf.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
 
 #include <fmt/format.h>
@@ -44,6 +45,9 @@ struct Options {
     // eval pose2d
     std::string pose_data;
     pose::PoseNetConfig posenet;
+    pose::MoveNetConfig movenet;
+    std::string estimator2d = "movenet";
+    float pose_threshold = -1, duplicate_oks = -1;  // < 0: the estimator's default
     bool squash = false;
 };
 
@@ -212,18 +216,35 @@ int RunShelfEval(const Options& o) {
 constexpr int kSamplePeople[6] = {3, 3, 3, 4, 5, 4};
 
 int RunPose2dEval(const Options& o) {
-    pose::PoseNetConfig c = o.posenet;
-    c.letterbox = !o.squash;
-    pose::PoseNetEstimator est(c);
+    std::unique_ptr<pose::PoseEstimator2D> estimator;
+    std::string described;
+    if (o.estimator2d == "movenet") {
+        pose::MoveNetConfig c = o.movenet;
+        if (o.pose_threshold >= 0) c.pose_score_threshold = o.pose_threshold;
+        if (o.duplicate_oks >= 0) c.duplicate_oks = o.duplicate_oks;
+        described = fmt::format("MoveNet MultiPose Lightning, input {} on the longer side, pose score >= {}, "
+                                "duplicate OKS {}.\n\n", c.input_size, c.pose_score_threshold, c.duplicate_oks);
+        estimator = std::make_unique<pose::MoveNetEstimator>(c);
+    } else {
+        pose::PoseNetConfig c = o.posenet;
+        c.letterbox = !o.squash;
+        if (o.pose_threshold >= 0) c.pose_score_threshold = o.pose_threshold;
+        if (o.duplicate_oks >= 0) c.duplicate_oks = o.duplicate_oks;
+        described = fmt::format("PoseNet MobileNetV1, input {}, {}, pose score >= {}, duplicate OKS {}.\n\n",
+                                fmt::join(c.input_sizes, "+"), c.letterbox ? "letterboxed" : "squashed to the square",
+                                c.pose_score_threshold, c.duplicate_oks);
+        estimator = std::make_unique<pose::PoseNetEstimator>(c);
+    }
+    pose::PoseEstimator2D& est = *estimator;
     auto estimate = [&](const ColorImage& rgb) { return est.Estimate(rgb); };
-    std::string md = "# Results: 2D pose on real photos\n\nMade by `percept eval pose2d --data ../shared/data/pose2d_mmpose "
-                     "--out docs/results-pose2d.md`. People matched at OKS >= 0.5 by COCO's greedy matching (COCO's "
+    std::string md = fmt::format("# Results: 2D pose on real photos ({})\n\nMade by `percept eval pose2d --data "
+                                 "../shared/data/pose2d_mmpose --estimator {} --out docs/results-pose2d{}.md`.",
+                                 est.Name(), est.Name(), est.Name() == "movenet" ? "" : "-" + est.Name()) +
+                     " People matched at OKS >= 0.5 by COCO's greedy matching (COCO's "
                      "keypoint constants; area from the annotation, else 0.53 x box); \"twice\": poses whose best "
                      "match was already taken (a person drawn twice); \"other\": poses near no annotated person "
                      "(unannotated people, or false). docs/pose.md.\n\n";
-    md += fmt::format("PoseNet MobileNetV1, input {}, {}, pose score >= {}, duplicate OKS {}.\n\n",
-                      fmt::join(c.input_sizes, "+"), c.letterbox ? "letterboxed" : "squashed to the square",
-                      c.pose_score_threshold, c.duplicate_oks);
+    md += described;
     md += "| set | image | size | annotated | matched | mean OKS | twice | other | ms |\n|---|---|---|---|---|---|---|---|---|\n";
     nlohmann::json j;
     eval::KeypointScore total;
@@ -330,9 +351,15 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
                   "with a .json and its images, e.g. ../shared/data/pose2d_mmpose): people matched at OKS >= 0.5, "
                   "mean OKS, people drawn twice; and people counted on the six face-api sample photos.");
     p2d->add_option("--data", o->pose_data, "folder of annotated sets")->required()->check(CLI::ExistingDirectory);
+    p2d->add_option("--estimator", o->estimator2d, "movenet (MoveNet MultiPose Lightning) or posenet")
+        ->capture_default_str()->check(CLI::IsMember({"posenet", "movenet"}));
     p2d->add_option("--input-size", o->posenet.input_sizes, "PoseNet input size(s), 16k+1")->capture_default_str();
-    p2d->add_option("--threshold", o->posenet.pose_score_threshold, "pose score threshold")->capture_default_str();
-    p2d->add_option("--duplicate-oks", o->posenet.duplicate_oks, "pose-to-pose OKS above which the weaker pose is "
+    p2d->add_option("--movenet-input-size", o->movenet.input_size, "MoveNet input's longer side, 32k")
+        ->capture_default_str();
+    p2d->add_option("--threshold", o->pose_threshold, "pose score threshold (default: the estimator's, "
+                                                       "PoseNet 0.25, MoveNet " +
+                                                           fmt::format("{}", pose::MoveNetConfig{}.pose_score_threshold) + ")");
+    p2d->add_option("--duplicate-oks", o->duplicate_oks, "pose-to-pose OKS above which the weaker pose is "
                                                                  "a duplicate (0: off)")->capture_default_str();
     p2d->add_flag("--squash", o->squash, "resize to the square input without keeping the aspect (the old behaviour)");
     p2d->add_option("--out", o->out, "also write the Markdown report here");

@@ -31,8 +31,8 @@ void AddJobFlags(CLI::App* cmd, JobFlags& f) {
     cmd->add_option("--config", f.config, "pipeline YAML (see config/pipeline.yaml; absent keys keep the defaults)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--out", f.out, "output folder")->capture_default_str();
-    cmd->add_option("--estimator", f.estimator, "2D pose estimator, overrides the config: oracle or posenet")
-        ->check(CLI::IsMember({"oracle", "posenet"}));
+    cmd->add_option("--estimator", f.estimator, "2D pose estimator, overrides the config: oracle, movenet or posenet")
+        ->check(CLI::IsMember({"oracle", "movenet", "posenet"}));
     cmd->add_option("--track-rate", f.track_rate_hz, "tracks.jsonl lines per second at most")->capture_default_str();
     cmd->add_option("--snapshots", f.snapshots, "moments drawn in snapshots.png (0: none)")->capture_default_str();
     cmd->add_option("--reference", f.reference, "index of the camera scored when there is ground truth")

@@ -1,4 +1,4 @@
-// percept pose: 2D body poses in photos (PoseNet or an OpenPose model), lifted to 3D when a
+// percept pose: 2D body poses in photos (MoveNet, PoseNet or an OpenPose model), lifted to 3D when a
 // registered depth image and its intrinsics are given; prints the people and draws them.
 #include "Commands.hpp"
 
@@ -7,6 +7,7 @@
 #include "percept/io/ImageIo.hpp"
 #include "percept/pose/Draw.hpp"
 #include "percept/pose/Lifting.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/pose/OpenPose.hpp"
 #include "percept/pose/PoseNet.hpp"
 
@@ -26,9 +27,10 @@ namespace fs = std::filesystem;
 struct Options {
     std::vector<std::string> images;
     std::vector<std::string> depths;
-    std::string intrinsics, out = "out/pose", estimator = "posenet", model, prototxt;
+    std::string intrinsics, out = "out/pose", estimator = "movenet", model, prototxt;
     std::vector<int> input_sizes = {385};
-    float threshold = 0.25f;
+    int movenet_input_size = pose::MoveNetConfig{}.input_size;
+    float threshold = -1;  // < 0: the estimator's default
     double depth_unit_m = 0.001, radius_px = 4.0;
     bool json = false, no_draw = false;
     int threads = 0;
@@ -41,10 +43,18 @@ std::unique_ptr<pose::PoseEstimator2D> MakeEstimator(const Options& o) {
         c.prototxt = o.prototxt;
         return std::make_unique<pose::OpenPoseEstimator>(c);
     }
+    if (o.estimator == "movenet") {
+        pose::MoveNetConfig c;
+        if (!o.model.empty()) c.model = o.model;
+        c.input_size = o.movenet_input_size;
+        if (o.threshold >= 0) c.pose_score_threshold = o.threshold;
+        c.threads = o.threads;
+        return std::make_unique<pose::MoveNetEstimator>(c);
+    }
     pose::PoseNetConfig c;
     if (!o.model.empty()) c.model = o.model;
     c.input_sizes = o.input_sizes;
-    c.pose_score_threshold = o.threshold;
+    if (o.threshold >= 0) c.pose_score_threshold = o.threshold;
     c.threads = o.threads;
     return std::make_unique<pose::PoseNetEstimator>(c);
 }
@@ -132,15 +142,21 @@ void AddPoseCommand(CLI::App& app, Runner& run) {
         "pose", "Find the people in photos (2D body pose, COCO-17 joints) and draw them; with "
                 "--depth and --intrinsics, lift each joint to 3D with the median depth around it.");
     cmd->add_option("images", o->images, "8-bit photos (JPEG, PNG)")->required()->check(CLI::ExistingFile);
-    cmd->add_option("--estimator", o->estimator, "posenet (fetched at setup) or openpose (--model)")
-        ->check(CLI::IsMember({"posenet", "openpose"}))->capture_default_str();
-    cmd->add_option("--model", o->model, "model file (default for posenet: human-models/posenet.json "
-                                         "in the model folders)");
+    cmd->add_option("--estimator", o->estimator,
+                    "movenet (MoveNet MultiPose, fetched at setup; the best on real photos, docs/results-pose2d.md), "
+                    "posenet (fetched at setup) or openpose (--model)")
+        ->check(CLI::IsMember({"movenet", "posenet", "openpose"}))->capture_default_str();
+    cmd->add_option("--model", o->model, "model file (default: human-models/movenet-multipose.json or "
+                                         "human-models/posenet.json in the model folders)");
     cmd->add_option("--prototxt", o->prototxt, "Caffe network description of an OpenPose .caffemodel")
         ->check(CLI::ExistingFile);
     cmd->add_option("--input-size", o->input_sizes, "PoseNet input size(s), 16k+1; several = multi-scale")
         ->capture_default_str();
-    cmd->add_option("--threshold", o->threshold, "PoseNet pose score threshold")->capture_default_str();
+    cmd->add_option("--movenet-input-size", o->movenet_input_size, "MoveNet input's longer side, 32k")
+        ->capture_default_str();
+    cmd->add_option("--threshold", o->threshold, "pose score threshold (default: the estimator's, MoveNet " +
+                                                     fmt::format("{}", pose::MoveNetConfig{}.pose_score_threshold) +
+                                                     ", PoseNet 0.25)");
     cmd->add_option("--depth", o->depths, "16-bit depth image registered to each photo")->check(CLI::ExistingFile);
     cmd->add_option("--intrinsics", o->intrinsics, "intrinsics of the depth images (percept YAML, ROS "
                                                    "camera_info or PCL XML)")->check(CLI::ExistingFile);

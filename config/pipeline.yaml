@@ -3,7 +3,8 @@
 # error that names the file, the line and the key. See docs/pipeline.md.
 
 # The 2D pose estimator of every camera node: oracle (the ground truth of a simulation or of a
-# recording that has it, with the error model below) or posenet (the real CNN, on color images).
+# recording that has it, with the error model below), or a real CNN on color images: movenet
+# (MoveNet MultiPose, the better on real photos: docs/results-pose2d.md) or posenet.
 estimator: oracle
 
 oracle:
@@ -30,6 +31,14 @@ posenet:
   max_poses: 10
   threads: 0                       # OpenCV threads, for the whole process (not per node); 0: OpenCV's default
   letterbox: true                  # keep the aspect (pad); false squashes the frame to the square input
+  duplicate_oks: 0.5               # a pose this similar (OKS) to a stronger one, or its mirror, is dropped
+
+movenet:
+  model: human-models/movenet-multipose.json  # found in models/ (scripts/fetch-models.sh)
+  input_size: 384                  # the input's longer side (32k); the aspect is kept
+  pose_score_threshold: 0.03       # people below are dropped (chosen on the face-api photos)
+  keypoint_score_threshold: 0.3    # joints below are kept but marked invalid
+  threads: 0                       # OpenCV threads, for the whole process; 0: OpenCV's default
   duplicate_oks: 0.5               # a pose this similar (OKS) to a stronger one, or its mirror, is dropped
 
 lift:                              # 2D joint -> 3D (seed thesis Eq. 4.2-4.4)

@@ -74,8 +74,9 @@ TEST(Cli, InfoIsHonestAboutTheBuild) {
     ASSERT_NE(at, std::string::npos);
     const std::string line = r.out.substr(at, r.out.find('\n', at) - at) + ",";
     for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(PERCEPT_SOURCE_DIR) / "src/percept"))
-        if (e.is_directory())
+        if (e.is_directory()) {
             EXPECT_NE(line.find(" " + e.path().filename().string() + ","), std::string::npos) << line;
+        }
 }
 
 TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {

@@ -7,6 +7,7 @@
 #include "percept/nn/Network.hpp"
 #include "percept/nn/TfjsGraph.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -20,8 +21,11 @@ const fs::path kFixtures = fs::path(PERCEPT_SOURCE_DIR) / "tests" / "nn" / "fixt
 
 // Agreement as the issue defines it: every sampled value within 1e-4 of the reference, relative
 // to the largest magnitude of that tensor; and the whole-tensor sum within the same bound.
-void ExpectAgrees(nn::Network& net, const Reference& ref, double rel_tol) {
-    const auto input = SyntheticInput(ref.input[1], ref.input[2], ref.input[3]);
+void ExpectAgrees(nn::Network& net, Reference ref, double rel_tol, bool image_input = false,
+                  const std::vector<std::string>& skip = {}) {
+    const auto input = image_input ? SyntheticImageInput(ref.input[1], ref.input[2], ref.input[3])
+                                   : SyntheticInput(ref.input[1], ref.input[2], ref.input[3]);
+    std::erase_if(ref.nodes, [&](const ReferenceNode& n) { return std::find(skip.begin(), skip.end(), n.name) != skip.end(); });
     std::vector<std::string> names;
     for (const auto& n : ref.nodes) names.push_back(n.name);
     const auto outs = net.Forward(input, names);
@@ -64,6 +68,27 @@ TEST(TfjsImport, PoseNetAgreesWithTfjsLayerByLayer) {
     const auto ref = LoadReference(kFixtures / "posenet-reference.json");
     ASSERT_EQ(net.Nodes().size(), ref.nodes.size());
     ExpectAgrees(net, ref, 1e-4);
+}
+
+// MoveNet MultiPose cut at its six heads (its decoding graph is percept's C++), on a 192 x 256
+// input of integers as the model takes them.
+TEST(TfjsImport, MoveNetHeadsAgreeWithTfjs) {
+    const fs::path model = nn::TryFindModelFile(nn::kMoveNetModel);
+    if (model.empty()) GTEST_SKIP() << "MoveNet not found: run scripts/fetch-models.sh";
+    const auto ref = LoadReference(kFixtures / "movenet-reference.json");
+    nn::NetworkConfig c;
+    for (const auto& n : ref.nodes)
+        if (n.name.find("_0/conv2d_") != std::string::npos) c.outputs.push_back(n.name);
+    ASSERT_EQ(c.outputs.size(), 6u);
+    auto net = nn::Network::FromTfjs(model, c);
+    EXPECT_EQ(net.Outputs().size(), 6u);
+    EXPECT_EQ(net.InputShape(), (std::vector<int>{1, -1, -1, 3}));
+    ExpectAgrees(net, ref, 1e-4, true, {"Identity"});
+    // A whole import stops at the first op of the decoding graph, by name.
+    EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(model), "is not supported");
+    nn::NetworkConfig wrong;
+    wrong.outputs = {"no/such/node"};
+    EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(model, wrong), "no node 'no/such/node'");
 }
 
 TEST(TfjsImport, OutputsByNameWithOrWithoutSuffix) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,14 @@ inline nn::Tensor SyntheticInput(int h, int w, int c) {
                 const int v = (x * x * 3 + y * y * 5 + x * y * 7 + k * 61 + ((x >> 4) ^ (y >> 3)) * 37) % 256;
                 t.data[i++] = static_cast<float>(v / 127.5 - 1.0);
             }
+    return t;
+}
+
+/// The same integers as SyntheticInput, unscaled (0..255): the input of models that take the
+/// image's integers (MoveNet). Must match syntheticInput(..., asInt) in reference.js.
+inline nn::Tensor SyntheticImageInput(int h, int w, int c) {
+    nn::Tensor t = SyntheticInput(h, w, c);
+    for (float& v : t.data) v = static_cast<float>(std::lround((v + 1.0) * 127.5));
     return t;
 }
 

@@ -5,6 +5,7 @@
 #include "percept/core/Error.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
 
 #include <gtest/gtest.h>
@@ -281,9 +282,9 @@ TEST(CameraNode, RegisteredColorMustMatchTheScaledDepthIntrinsics) {
 // A camera without depth whose frames were stored at half its calibrated size: the node's 2D
 // joints come out in the pixels of the color intrinsics the master triangulates with.
 TEST(CameraNode, DepthlessJointsAreInTheColorIntrinsicsPixels) {
-    if (nn::TryFindModelFile(nn::kPoseNetModel).empty() ||
+    if (nn::TryFindModelFile(nn::kPoseNetModel).empty() || nn::TryFindModelFile(nn::kMoveNetModel).empty() ||
         nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample1.jpg").empty())
-        GTEST_SKIP() << "PoseNet or the sample photos not found: run scripts/fetch-models.sh";
+        GTEST_SKIP() << "PoseNet, MoveNet or the sample photos not found: run scripts/fetch-models.sh";
     Frame frame;
     frame.color = io::ReadColor(nn::FindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample1.jpg"));
     const int w = frame.color.width(), h = frame.color.height();
@@ -291,17 +292,21 @@ TEST(CameraNode, DepthlessJointsAreInTheColorIntrinsicsPixels) {
     cam.id = "rgb";
     cam.has_depth = false;
     cam.color = Intrinsics(2 * w, 2 * h, 2000, 2000, w - 0.5, h - 0.5);
-    PipelineConfig config;
-    config.estimator = "posenet";
-    CameraNode node(cam, config, 0);
-    const NodeOutput out = node.Process(frame, nullptr);
-    pose::PoseNetEstimator est(config.posenet);
-    const auto direct = est.Estimate(frame.color);
-    ASSERT_EQ(out.skeletons_2d.size(), direct.size());
-    ASSERT_FALSE(direct.empty());
-    const Eigen::Vector2d a = out.skeletons_2d[0][Joint::kNose].pixel, b = direct[0][Joint::kNose].pixel;
-    EXPECT_NEAR(a.x(), 2 * (b.x() + 0.5) - 0.5, 1e-6);
-    EXPECT_NEAR(a.y(), 2 * (b.y() + 0.5) - 0.5, 1e-6);
+    for (const char* estimator : {"posenet", "movenet"}) {
+        PipelineConfig config;
+        config.estimator = estimator;
+        CameraNode node(cam, config, 0);
+        const NodeOutput out = node.Process(frame, nullptr);
+        std::unique_ptr<pose::PoseEstimator2D> est;
+        if (config.estimator == "posenet") est = std::make_unique<pose::PoseNetEstimator>(config.posenet);
+        else est = std::make_unique<pose::MoveNetEstimator>(config.movenet);
+        const auto direct = est->Estimate(frame.color);
+        ASSERT_EQ(out.skeletons_2d.size(), direct.size()) << estimator;
+        ASSERT_FALSE(direct.empty()) << estimator;
+        const Eigen::Vector2d a = out.skeletons_2d[0][Joint::kNose].pixel, b = direct[0][Joint::kNose].pixel;
+        EXPECT_NEAR(a.x(), 2 * (b.x() + 0.5) - 0.5, 1e-6) << estimator;
+        EXPECT_NEAR(a.y(), 2 * (b.y() + 0.5) - 0.5, 1e-6) << estimator;
+    }
 }
 
 }  // namespace

@@ -27,6 +27,10 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.oracle.false_detections_per_frame, d.oracle.false_detections_per_frame);
     EXPECT_EQ(shipped.oracle.seed, d.oracle.seed);
     EXPECT_EQ(shipped.posenet.input_sizes, d.posenet.input_sizes);
+    EXPECT_EQ(shipped.movenet.input_size, d.movenet.input_size);
+    EXPECT_EQ(shipped.movenet.pose_score_threshold, d.movenet.pose_score_threshold);
+    EXPECT_EQ(shipped.tracker.bearing_update, d.tracker.bearing_update);
+    EXPECT_EQ(shipped.tracker.bearing_pixel_sigma_px, d.tracker.bearing_pixel_sigma_px);
     EXPECT_EQ(shipped.lift.radius_px, d.lift.radius_px);
     EXPECT_EQ(shipped.lift.surface_offset_m, d.lift.surface_offset_m);
     EXPECT_EQ(shipped.lift.max_depth_from_median_m, d.lift.max_depth_from_median_m);
@@ -132,6 +136,9 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("oracle: {person_miss_probability: -0.1}\n").find("person_miss_probability"), std::string::npos);
     EXPECT_NE(ErrorOf("triangulation: {association_gate_m: 0}\n").find("association_gate_m"), std::string::npos);
     EXPECT_NE(ErrorOf("posenet: {duplicate_oks: 2}\n").find("duplicate_oks"), std::string::npos);
+    EXPECT_NE(ErrorOf("movenet: {input_size: 250}\n").find("multiple of 32"), std::string::npos);
+    EXPECT_NE(ErrorOf("estimator: openpose\n").find("'movenet'"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {bearing_gate_chi2: 0}\n").find("bearing_gate_chi2"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {joint_output: kalman}\n").find("joint_output"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {alpha: 1.5}\n").find("alpha"), std::string::npos);
     EXPECT_NE(ErrorOf("master: {max_stamp_jump_s: .inf}\n").find("finite"), std::string::npos);  // dropped 559 of 573

@@ -2,12 +2,14 @@
 // Reference runs of TF.js graph models on the pure-JS CPU backend of @tensorflow/tfjs, used to
 // make and check percept's nn test fixtures and to time the reference in the pose benchmark.
 //
-//   node reference.js fixture MODEL_JSON OUT_JSON [H W C]   per-node samples on the synthetic input
+//   node reference.js fixture MODEL_JSON OUT_JSON [H W C [NODE...]]   per-node samples on the synthetic
+//                                                   input (every node, or the nodes named)
 //   node reference.js run MODEL_JSON INPUT_BIN H W C OUT_DIR NAME...   raw float32 NHWC in/out
 //   node reference.js time MODEL_JSON RUNS                  median forward time, synthetic input
 //
 // The synthetic input is defined by integer arithmetic so that C++ builds the same floats
-// (tests/nn/TfjsFixture.hpp: SyntheticInput).
+// (tests/nn/TfjsFixture.hpp: SyntheticInput); a model whose input is int32 (MoveNet) gets the
+// integers 0..255 themselves (SyntheticImageInput), and `run` rounds its input to int32.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -39,15 +41,20 @@ function inputShape(model) {
   return ph.attr.shape.shape.dim.map((d) => parseInt(d.size, 10));
 }
 
-// Must match SyntheticInput() in tests/nn/TfjsFixture.hpp.
-function syntheticInput(h, w, c) {
-  const data = new Float32Array(h * w * c);
+function intInput(model) {
+  const ph = model.modelTopology.node.find((n) => n.op === 'Placeholder');
+  return ph.attr.dtype && ph.attr.dtype.type === 'DT_INT32';
+}
+
+// Must match SyntheticInput() and SyntheticImageInput() in tests/nn/TfjsFixture.hpp.
+function syntheticInput(h, w, c, asInt = false) {
+  const data = asInt ? new Int32Array(h * w * c) : new Float32Array(h * w * c);
   let i = 0;
   for (let y = 0; y < h; ++y) for (let x = 0; x < w; ++x) for (let k = 0; k < c; ++k) {
     const v = (x * x * 3 + y * y * 5 + x * y * 7 + k * 61 + ((x >> 4) ^ (y >> 3)) * 37) % 256;
-    data[i++] = v / 127.5 - 1;
+    data[i++] = asInt ? v : v / 127.5 - 1;
   }
-  return tf.tensor4d(data, [1, h, w, c]);
+  return tf.tensor4d(data, [1, h, w, c], asInt ? 'int32' : 'float32');
 }
 
 // Deterministic sample positions (LCG), the same in C++.
@@ -65,9 +72,11 @@ async function fixture(modelJson, outJson, dims) {
   await tf.setBackend('cpu');
   const { m, model } = await loadModel(modelJson);
   let shape = inputShape(model);
-  if (dims.length === 3) shape = [1, ...dims.map(Number)];
-  const x = syntheticInput(shape[1], shape[2], shape[3]);
-  const nodes = model.modelTopology.node.filter((n) => n.op !== 'Const' && n.op !== 'Placeholder').map((n) => n.name);
+  if (dims.length >= 3) shape = [1, ...dims.slice(0, 3).map(Number)];
+  const x = syntheticInput(shape[1], shape[2], shape[3], intInput(model));
+  const named = dims.slice(3);
+  const nodes = named.length ? named
+    : model.modelTopology.node.filter((n) => n.op !== 'Const' && n.op !== 'Placeholder').map((n) => n.name);
   const outs = m.execute(x, nodes);
   const result = { model: path.basename(modelJson), tfjs: tf.version.tfjs, backend: tf.getBackend(), input: shape, nodes: [] };
   for (let i = 0; i < nodes.length; ++i) {
@@ -75,7 +84,7 @@ async function fixture(modelJson, outJson, dims) {
     const v = t.dataSync();
     let sum = 0; let maxAbs = 0;
     for (const a of v) { sum += a; maxAbs = Math.max(maxAbs, Math.abs(a)); }
-    const idx = sampleIndices(v.length, 256);
+    const idx = v.length <= 1024 ? Array.from(v.keys()) : sampleIndices(v.length, 256);  // small tensors whole
     result.nodes.push({ name: nodes[i], shape: t.shape, sum, max_abs: maxAbs, samples: idx.map((k) => [k, v[k]]) });
   }
   fs.writeFileSync(outJson, JSON.stringify(result));
@@ -87,7 +96,9 @@ async function run(modelJson, inputBin, h, w, c, outDir, names) {
   const { m } = await loadModel(modelJson);
   const buf = fs.readFileSync(inputBin);
   const data = new Float32Array(buf.buffer, buf.byteOffset, buf.byteLength / 4);
-  const x = tf.tensor4d(data, [1, h, w, c]);
+  const { model } = await loadModel(modelJson);
+  const x = intInput(model) ? tf.tensor4d(Int32Array.from(data, (v) => Math.round(v)), [1, h, w, c], 'int32')
+    : tf.tensor4d(data, [1, h, w, c]);
   const outs = m.execute(x, names);
   fs.mkdirSync(outDir, { recursive: true });
   (Array.isArray(outs) ? outs : [outs]).forEach((t, i) => {
@@ -101,7 +112,8 @@ async function time(modelJson, runs) {
   await tf.setBackend('cpu');
   const { m, model } = await loadModel(modelJson);
   const shape = inputShape(model);
-  const x = syntheticInput(shape[1], shape[2], shape[3]);
+  if (shape[1] < 0 || shape[2] < 0) shape[1] = shape[2] = 256;  // a free input size: 256x256
+  const x = syntheticInput(shape[1], shape[2], shape[3], intInput(model));
   const times = [];
   for (let i = 0; i < runs; ++i) {
     const t0 = process.hrtime.bigint();

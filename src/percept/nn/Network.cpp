@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 constexpr const char* kSupported =
     "Placeholder, Const, Identity, Conv2D, _FusedConv2D, DepthwiseConv2dNative, "
     "FusedDepthwiseConv2dNative, BiasAdd, Add, AddV2, Sub, Mul, Maximum, Relu, Relu6, LeakyRelu, "
-    "Elu, Sigmoid, Tanh, Prelu, ConcatV2, ResizeBilinear, ResizeNearestNeighbor, MaxPool, AvgPool";
+    "Elu, Sigmoid, Tanh, Prelu, ConcatV2, ResizeBilinear, ResizeNearestNeighbor (constant size, or "
+    "Keras UpSampling2D's shape x factor), MaxPool, AvgPool, Cast (to float)";
 
 struct Ref {
     int layer = 0;
@@ -43,12 +44,16 @@ public:
     Builder(const TfjsGraph& g, const std::string& what) : g_(g), what_(what) {}
 
     void Build(cv::dnn::Net& net, std::vector<int>& input_shape, std::vector<std::string>& outputs,
-               std::vector<std::string>& nodes, std::map<std::string, std::string>& layer_of) {
+               std::vector<std::string>& nodes, std::map<std::string, std::string>& layer_of,
+               const std::vector<std::string>& wanted) {
         net_ = &net;
+        const std::set<std::string> needed = Needed(wanted);
         std::set<std::string> consumed;
         bool have_input = false;
         for (const TfjsNode& n : g_.nodes) {
-            for (const auto& in : n.inputs) consumed.insert(SplitTensorName(in).first);
+            if (!wanted.empty() && !needed.count(n.name)) continue;
+            for (std::size_t i = 0; i < n.inputs.size(); ++i)
+                if (!IsResize(n) || i == 0) consumed.insert(SplitTensorName(n.inputs[i]).first);
             if (n.op == "Const") continue;
             if (n.op == "Placeholder") {
                 if (have_input)
@@ -65,13 +70,69 @@ public:
             nodes.push_back(n.name);
         }
         if (!have_input) PERCEPT_THROW("{}: the model has no Placeholder input", what_);
-        for (const auto& name : nodes)
-            if (!consumed.count(name)) outputs.push_back(name);
+        if (!wanted.empty()) {
+            for (const auto& w : wanted) outputs.push_back(SplitTensorName(w).first);
+        } else {
+            for (const auto& name : nodes)
+                if (!consumed.count(name)) outputs.push_back(name);
+        }
         for (const auto& [node, ref] : refs_)
             if (ref.layer != 0) layer_of[node] = net.getLayerNames()[ref.layer - 1];
     }
 
 private:
+    static bool IsResize(const TfjsNode& n) { return n.op == "ResizeBilinear" || n.op == "ResizeNearestNeighbor"; }
+
+    // The nodes the wanted tensors depend on (a resize's size input excluded: it is read as a
+    // constant or a shape pattern, never computed). Empty when all are wanted.
+    std::set<std::string> Needed(const std::vector<std::string>& wanted) const {
+        std::set<std::string> needed;
+        std::vector<std::string> todo;
+        for (const auto& w : wanted) {
+            const std::string name = SplitTensorName(w).first;
+            if (!g_.FindNode(name)) PERCEPT_THROW("{}: the model has no node '{}' to import up to", what_, name);
+            todo.push_back(name);
+        }
+        while (!todo.empty()) {
+            const std::string name = todo.back();
+            todo.pop_back();
+            if (!needed.insert(name).second) continue;
+            const TfjsNode* n = g_.FindNode(name);
+            if (!n) continue;  // a weight without a node
+            for (std::size_t i = 0; i < n->inputs.size(); ++i)
+                if (!IsResize(*n) || i == 0) todo.push_back(SplitTensorName(n->inputs[i]).first);
+        }
+        return needed;
+    }
+
+    // A resize's output size: a constant [height, width], or Keras UpSampling2D's
+    // Mul(StridedSlice(Shape(x), [1], [3]), [fy, fx]) of its own input x: zoom factors.
+    bool ResizeSize(const TfjsNode& n, cv::dnn::LayerParams& lp) const {
+        if (n.inputs.size() < 2) return false;
+        if (const Tensor* size = Const(n.inputs[1])) {
+            if (size->size() != 2) return false;
+            lp.set("height", static_cast<int>(size->data[0]));
+            lp.set("width", static_cast<int>(size->data[1]));
+            return true;
+        }
+        const TfjsNode* mul = g_.FindNode(SplitTensorName(n.inputs[1]).first);
+        if (!mul || mul->op != "Mul" || mul->inputs.size() != 2) return false;
+        const Tensor* factor = Const(mul->inputs[1]);
+        const TfjsNode* slice = g_.FindNode(SplitTensorName(mul->inputs[0]).first);
+        if (!factor || factor->size() != 2 || !slice || slice->op != "StridedSlice" || slice->inputs.size() != 4)
+            return false;
+        const Tensor* begin = Const(slice->inputs[1]);
+        const Tensor* end = Const(slice->inputs[2]);
+        const TfjsNode* shape = g_.FindNode(SplitTensorName(slice->inputs[0]).first);
+        if (!begin || !end || begin->size() != 1 || end->size() != 1 || begin->data[0] != 1 || end->data[0] != 3 ||
+            !shape || shape->op != "Shape" || shape->inputs.size() != 1 ||
+            SplitTensorName(shape->inputs[0]).first != SplitTensorName(n.inputs[0]).first)
+            return false;
+        lp.set("zoom_factor_y", static_cast<int>(factor->data[0]));
+        lp.set("zoom_factor_x", static_cast<int>(factor->data[1]));
+        return true;
+    }
+
     [[noreturn]] void Fail(const TfjsNode& n, const std::string& why) const {
         PERCEPT_THROW("{}: node '{}' (op {}): {}", what_, n.name, n.op, why);
     }
@@ -256,6 +317,12 @@ private:
             refs_[n.name] = Input(n, 0);
             return;
         }
+        if (op == "Cast") {  // percept feeds floats; a cast to float (from the int32 image) is the identity
+            const TfjsAttr* dst = n.Find("DstT");
+            if (!dst || dst->type != "DT_FLOAT") Fail(n, "only casts to float are supported");
+            refs_[n.name] = Input(n, 0);
+            return;
+        }
         if (op == "_FusedConv2D" || op == "Conv2D") return Conv(n, false);
         if (op == "FusedDepthwiseConv2dNative" || op == "DepthwiseConv2dNative") return Conv(n, true);
         if (op == "BiasAdd" || op == "Add" || op == "AddV2" || op == "Sub" || op == "Mul" || op == "Maximum")
@@ -280,12 +347,10 @@ private:
             return;
         }
         if (op == "ResizeBilinear" || op == "ResizeNearestNeighbor") {
-            const Tensor* size = n.inputs.size() > 1 ? Const(n.inputs[1]) : nullptr;
-            if (!size || size->size() != 2) Fail(n, "the size must be a constant [height, width]");
             cv::dnn::LayerParams lp;
+            if (!ResizeSize(n, lp))
+                Fail(n, "the size must be a constant [height, width] or the input's shape times constant factors");
             lp.set("interpolation", op == "ResizeBilinear" ? "bilinear" : "nearest");
-            lp.set("height", static_cast<int>(size->data[0]));
-            lp.set("width", static_cast<int>(size->data[1]));
             const TfjsAttr* ac = n.Find("align_corners");
             const TfjsAttr* hp = n.Find("half_pixel_centers");
             lp.set("align_corners", ac && ac->b && *ac->b);
@@ -360,7 +425,8 @@ Network Network::FromTfjs(const fs::path& model_json, const NetworkConfig& confi
                       model_json.string(), graph.format);
     auto impl = std::make_unique<Impl>();
     impl->what = model_json.string();
-    Builder(graph, impl->what).Build(impl->net, impl->input_shape, impl->outputs, impl->nodes, impl->layer_of);
+    Builder(graph, impl->what)
+        .Build(impl->net, impl->input_shape, impl->outputs, impl->nodes, impl->layer_of, config.outputs);
     impl->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
     impl->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
     if (config.threads > 0) {

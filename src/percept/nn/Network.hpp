@@ -19,13 +19,17 @@ struct NetworkConfig {
     /// current setting (OpenCV's default: all cores). Networks loaded with different non-zero
     /// counts leave the last one in force, with a warning.
     int threads = 0;
+    /// Import only what these tensors need (node names, ":0" optional): a model whose
+    /// post-processing uses ops percept does not import (MoveNet's decoding) is cut at its
+    /// output heads, which percept decodes itself. Empty: the whole model.
+    std::vector<std::string> outputs;
 };
 
 class Network {
 public:
     /// Imports model.json and its weight shards. Throws percept::Error naming the file and the
     /// problem: malformed JSON, a missing or wrong-sized shard, an op percept does not support
-    /// (named, with the node).
+    /// (named, with the node), an output in config.outputs that the model does not have.
     static Network FromTfjs(const std::filesystem::path& model_json, const NetworkConfig& config = {});
 
     Network(Network&&) noexcept;

@@ -13,7 +13,7 @@ namespace percept::pipeline {
 
 struct CameraNode::Impl {
     std::unique_ptr<pose::OracleEstimator> oracle;
-    std::unique_ptr<pose::PoseNetEstimator> posenet;
+    std::unique_ptr<pose::PoseEstimator2D> cnn;  // posenet or movenet
     DepthImageF metres;  // reused when the depth unit is not millimetres
     // people detection (cameras with depth)
     std::unique_ptr<cloud::CloudGenerator> cloud;
@@ -49,12 +49,16 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
         pose::OracleConfig oc = config_.oracle;
         oc.seed = config_.oracle.seed * 1000003u + camera_index;  // independent errors per camera
         impl_->oracle = std::make_unique<pose::OracleEstimator>(oc);
-    } else if (config_.estimator == "posenet") {
+    } else if (config_.estimator == "posenet" || config_.estimator == "movenet") {
         if (!camera_.has_color)
-            PERCEPT_THROW("camera '{}' has no color stream: the posenet estimator needs color images", camera_.id);
-        impl_->posenet = std::make_unique<pose::PoseNetEstimator>(config_.posenet);
+            PERCEPT_THROW("camera '{}' has no color stream: the {} estimator needs color images", camera_.id,
+                          config_.estimator);
+        if (config_.estimator == "posenet")
+            impl_->cnn = std::make_unique<pose::PoseNetEstimator>(config_.posenet);
+        else
+            impl_->cnn = std::make_unique<pose::MoveNetEstimator>(config_.movenet);
     } else {
-        PERCEPT_THROW("unknown pose estimator '{}' (oracle or posenet)", config_.estimator);
+        PERCEPT_THROW("unknown pose estimator '{}' (oracle, posenet or movenet)", config_.estimator);
     }
     if (config_.people_detection && camera_.has_depth && camera_.depth) {
         cloud::CloudConfig cc;
@@ -101,7 +105,7 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             ++stats_.no_image;
             log::WarnLimited("node-no-color", 10.0, "camera '{}': frame {} has no color image", camera_.id, frame.index);
         } else {
-            people = impl_->posenet->Estimate(frame.color);
+            people = impl_->cnn->Estimate(frame.color);
             // Joints go out in the pixels of the intrinsics that use them: the depth image's
             // (lifting), or the color intrinsics' (triangulation) when the frame was stored at
             // another size.

@@ -37,11 +37,11 @@ double Probability(const YamlMap& m, const std::string& key, double fallback) {
 PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& source) {
     PipelineConfig c;
     const YamlMap root(io::internal::LoadYamlString(text, source), source, "");
-    root.AllowOnly({"estimator", "oracle", "posenet", "lift", "triangulation", "node", "detect", "people_tracker",
+    root.AllowOnly({"estimator", "oracle", "posenet", "movenet", "lift", "triangulation", "node", "detect", "people_tracker",
                     "tracker", "master"});
     c.estimator = root.GetString("estimator", c.estimator);
-    if (c.estimator != "oracle" && c.estimator != "posenet")
-        root.Fail("estimator", "must be 'oracle' or 'posenet'");
+    if (c.estimator != "oracle" && c.estimator != "posenet" && c.estimator != "movenet")
+        root.Fail("estimator", "must be 'oracle', 'movenet' or 'posenet'");
     if (root.Has("oracle")) {
         const YamlMap o = root.GetMap("oracle");
         o.AllowOnly({"pixel_sigma_px", "miss_probability", "occluded_report_probability", "occluded_sigma_px",
@@ -87,6 +87,18 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.threads = static_cast<int>(p.GetInt("threads", q.threads));
         q.letterbox = p.GetBool("letterbox", q.letterbox);
         q.duplicate_oks = static_cast<float>(Probability(p, "duplicate_oks", q.duplicate_oks));
+    }
+    if (root.Has("movenet")) {
+        const YamlMap m = root.GetMap("movenet");
+        m.AllowOnly({"model", "input_size", "pose_score_threshold", "keypoint_score_threshold", "threads", "duplicate_oks"});
+        auto& q = c.movenet;
+        q.model = m.GetString("model", q.model);
+        q.input_size = static_cast<int>(m.GetInt("input_size", q.input_size));
+        if (q.input_size < 32 || q.input_size % 32 != 0) m.Fail("input_size", "must be a positive multiple of 32");
+        q.pose_score_threshold = static_cast<float>(Probability(m, "pose_score_threshold", q.pose_score_threshold));
+        q.keypoint_score_threshold = static_cast<float>(Probability(m, "keypoint_score_threshold", q.keypoint_score_threshold));
+        q.threads = static_cast<int>(m.GetInt("threads", q.threads));
+        q.duplicate_oks = static_cast<float>(Probability(m, "duplicate_oks", q.duplicate_oks));
     }
     if (root.Has("lift")) {
         const YamlMap l = root.GetMap("lift");

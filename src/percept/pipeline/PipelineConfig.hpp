@@ -7,6 +7,7 @@
 #include "percept/track/PeopleTracker.hpp"
 #include "percept/pose/Lifting.hpp"
 #include "percept/pose/Oracle.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
 #include "percept/pose/Triangulation.hpp"
 #include "percept/track/SkeletonTracker.hpp"
@@ -18,10 +19,11 @@ namespace percept::pipeline {
 
 struct PipelineConfig {
     /// The 2D pose estimator of every node: "oracle" (ground truth with an error model; needs a
-    /// simulation or a recording with ground truth) or "posenet".
+    /// simulation or a recording with ground truth), "movenet" or "posenet" (CNNs on color images).
     std::string estimator = "oracle";
     pose::OracleConfig oracle;
     pose::PoseNetConfig posenet;
+    pose::MoveNetConfig movenet;
     pose::LiftConfig lift;
     pose::TriangulationConfig triangulation;
     int min_joints = 4;  ///< a node drops lifted skeletons with fewer 3D joints
