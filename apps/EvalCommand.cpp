@@ -34,6 +34,7 @@ struct Options {
     std::string scenario = "office-4cam", config, out, json;
     double duration_s = 30;
     std::vector<int> cameras = {1, 2, 4};
+    bool rgb_only = false;
     int reference = 0;
     bool people = false;
     std::vector<std::string> people_scenarios = {"office-4cam", "crowd-8cam", "dark-2cam"};
@@ -113,9 +114,11 @@ int Run(const Options& o) {
     c.duration_s = o.duration_s;
     c.camera_counts = o.cameras;
     c.reference_camera = static_cast<std::size_t>(o.reference);
+    c.rgb_only = o.rgb_only;
     if (!o.config.empty()) c.pipeline = pipeline::LoadPipelineConfig(o.config);
     c.command = "percept eval";
     if (o.scenario != "office-4cam") c.command += " --scenario " + o.scenario;
+    if (o.rgb_only) c.command += fmt::format(" --rgb-only --cameras {}", fmt::join(o.cameras, ","));
     if (!o.config.empty()) c.command += " --config " + o.config;
     c.command += o.duration_s > 0 ? fmt::format(" --duration {}", o.duration_s) : std::string(" --duration 0");
     if (!o.out.empty()) c.command += " --out " + o.out;
@@ -319,6 +322,8 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--cameras", o->cameras, "camera counts to compare (the first n cameras)")
         ->delimiter(',')->capture_default_str();
     cmd->add_option("--reference", o->reference, "index of the reference camera")->capture_default_str();
+    cmd->add_flag("--rgb-only", o->rgb_only, "run the cameras as RGB-only (2D skeletons triangulated by the master; "
+                                             "each setting needs 2 or more cameras)");
     cmd->add_option("--config", o->config, "pipeline YAML (config/pipeline.yaml)")->check(CLI::ExistingFile);
     cmd->add_option("--out", o->out, "also write the Markdown report here");
     cmd->add_option("--json", o->json, "also write every number as JSON here");

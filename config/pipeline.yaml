@@ -118,6 +118,7 @@ tracker:                           # the master's multi-view skeleton tracker
   bearing_update: true             # RGB-only cameras: update joints with each view's pixel (bearing-only UKF) ...
   bearing_pixel_sigma_px: 3.0      # ... of this noise at score 1 (grows as 1/score) ...
   bearing_gate_chi2: 13.82         # ... gated per view (2 dof, p = 0.999); false: with the triangulated joint
+  bearing_single_view_s: 0.3       # a joint one view sees takes its bearing this long after its last triangulation
   joint_output: ukf                # what tracks.jsonl reports per joint: ukf, or alpha_beta (seed Algorithm 2)
   alpha: 0.5                       # the alpha-beta filter's gains
   beta: 0.16666666666666666        # alpha^2 / (2 - alpha), the Benedict-Bordner pair

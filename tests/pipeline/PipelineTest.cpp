@@ -102,6 +102,38 @@ TEST(Pipeline, CamerasWithoutDepthJoinThroughTriangulation) {
     }
 }
 
+// ColorOnlySource: every camera RGB-only; with bearing-only joint updates and with the
+// triangulated joints, the three people are tracked.
+TEST(Pipeline, ColorOnlySourceRunsTheRgbPathOnRgbdCameras) {
+    for (const bool bearing : {true, false}) {
+        sim::Simulator sim = Office(3.0);
+        SimSource inner(sim);
+        ColorOnlySource source(inner);
+        for (const CameraInfo& c : source.network().cameras) {
+            EXPECT_FALSE(c.has_depth);
+            ASSERT_TRUE(c.color);
+            EXPECT_EQ(c.color->width(), sim.network().Find(c.id)->depth->width());
+        }
+        PipelineConfig config;
+        config.deterministic = true;
+        config.tracker.bearing_update = bearing;
+        Master master(source.network(), config);
+        const RunStats run = RunPipeline(source, config, master);
+        EXPECT_GT(run.master.triangulated, 100u);
+        for (const NodeStats& n : run.nodes) EXPECT_EQ(n.people_3d, 0u);
+        EXPECT_EQ(master.tracker().stats().bearing_updates > 0, bearing);
+        const auto tracks = master.Tracks();
+        const auto truth = sim.TruthAt(ToSeconds(master.tracker().newest_ns() - sim::kEpochNs));
+        EXPECT_EQ(tracks.size(), 3u) << (bearing ? "bearing-only" : "triangulated");
+        for (const PersonTruth& p : truth.people) {
+            double best = 1e9;
+            for (const Track& t : tracks)
+                best = std::min(best, ((*t.skeleton)[Joint::kChest].position - p.skeleton[Joint::kChest].position).norm());
+            EXPECT_LT(best, 0.15) << p.name << (bearing ? " bearing-only" : " triangulated");
+        }
+    }
+}
+
 // A source whose frames sometimes fail to load (a corrupt file): counted, the run goes on.
 class Flaky final : public FrameSource {
 public:

@@ -154,8 +154,8 @@ TEST(SkeletonTracker, BadInputIsCountedNotApplied) {
 }
 
 // Bearing-only: with exact pixels in two views and a triangulated skeleton 5 cm off, the
-// per-view updates track the joints much closer than updates with the triangulated joints;
-// a joint the triangulation lacks is still updated from the views.
+// per-view updates track the joints much closer than updates with the triangulated joints; a
+// joint the triangulation lacks (one view) is not updated from the views either.
 TEST(SkeletonTracker, BearingOnlyUpdatesUseEachViewsPixels) {
     const Intrinsics k(640, 480, 500, 500, 319.5, 239.5);
     const std::vector<Isometry3d> cams = {sim::LookAt({0, -4, 1.5}, {0, 0, 1}), sim::LookAt({4, 0.5, 1.5}, {0, 0, 1})};
@@ -209,8 +209,8 @@ TEST(SkeletonTracker, BearingOnlyUpdatesUseEachViewsPixels) {
         return err;
     };
     const RunningError tri = run(false), bearing = run(true);
-    EXPECT_GT(tri.missing, 0);   // without views the lost wrist stops being reported
-    EXPECT_EQ(bearing.missing, 0);
+    EXPECT_GT(tri.missing, 0);  // the lost wrist stops being reported ...
+    EXPECT_EQ(bearing.missing, tri.missing);  // ... with the views too
     EXPECT_LT(bearing.Mean(), 0.5 * tri.Mean()) << bearing.Mean() << " vs " << tri.Mean();
 }
 

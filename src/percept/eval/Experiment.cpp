@@ -1,6 +1,7 @@
 #include "percept/eval/Experiment.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/pipeline/Pipeline.hpp"
 #include "percept/sim/Scenario.hpp"
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <optional>
 
 namespace percept::eval {
 namespace {
@@ -54,12 +56,14 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
     sim::SimOptions so;
     so.labels = false;
     sim::Simulator simulator(std::move(scenario), so);
-    const NetworkInfo& network = simulator.network();
+    const NetworkInfo network = config.rgb_only ? pipeline::ColorOnly(simulator.network()) : simulator.network();
     PERCEPT_ENSURE(config.reference_camera < network.cameras.size(), "reference camera {} of {} cameras",
                    config.reference_camera, network.cameras.size());
-    for (int n : config.camera_counts)
+    for (int n : config.camera_counts) {
         PERCEPT_ENSURE(n >= 1 && n <= static_cast<int>(network.cameras.size()),
                        "the scenario has {} cameras; cannot evaluate with {}", network.cameras.size(), n);
+        PERCEPT_ENSURE(!config.rgb_only || n >= 2, "RGB-only cameras need 2 or more per setting to triangulate, not {}", n);
+    }
 
     // 1. Render once, run the nodes, keep their outputs and the truth.
     say(fmt::format("rendering {} frames of '{}' ({} cameras, {:.0f} s) and running the nodes", simulator.FrameCount(),
@@ -71,7 +75,10 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
     std::vector<NodeOutput> outputs;
     const std::string ref_id = network.cameras[config.reference_camera].id;
     TruthLog truth(ref_id, config.eval.min_visible_joints);
-    pipeline::SimSource source(simulator);
+    pipeline::SimSource sim_source(simulator);
+    std::optional<pipeline::ColorOnlySource> color_only;
+    if (config.rgb_only) color_only.emplace(sim_source);
+    pipeline::FrameSource& source = color_only ? static_cast<pipeline::FrameSource&>(*color_only) : sim_source;
     pipeline::RunHooks hooks;
     hooks.on_frame = [&](const pipeline::SourceFrame& f) {
         if (f.truth) truth.Add(f.frame.camera_id, *f.truth);
@@ -139,8 +146,12 @@ std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c)
     s += fmt::format("Made by `{}` (deterministic: the same numbers on every machine). Metrics: docs/pipeline.md.\n\n",
                      c.command);
     s += fmt::format("Scenario `{}`, {:.0f} s, estimator `{}`, scored at every frame of camera {} "
-                     "(reference), {} camera frames rendered.\n\n",
-                     r.scenario_name, r.duration_s, c.pipeline.estimator, c.reference_camera, r.frames);
+                     "(reference), {} camera frames rendered.{}\n\n",
+                     r.scenario_name, r.duration_s, c.pipeline.estimator, c.reference_camera, r.frames,
+                     c.rgb_only ? fmt::format(" **RGB-only cameras** (2D skeletons triangulated by the master; joint "
+                                              "updates {}).", c.pipeline.tracker.bearing_update ? "bearing-only, per view"
+                                                                                                 : "with the triangulated joints")
+                                : std::string());
     s += "| cameras | method | MPJPE (mm) | reprojection (px) | MOTA | MOTP (mm) | ID switches (after absence) | misses | false pos. |\n";
     s += "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& m : r.results)
@@ -182,7 +193,11 @@ std::string MarkdownReport(const ExperimentResult& r, const ExperimentConfig& c)
          "relative to the person's size, gross errors, missed people; config/oracle-shelf.yaml): "
          "[results-oracle-shelf.md](results-oracle-shelf.md).\n"
          "- The main job on real detections (Shelf, 5 RGB cameras, PCP): [results-shelf.md](results-shelf.md); 2D "
-         "pose on real photos: [results-pose2d.md](results-pose2d.md).\n"
+         "pose on real photos: [results-pose2d.md](results-pose2d.md) (MoveNet), "
+         "[results-pose2d-posenet.md](results-pose2d-posenet.md) (PoseNet).\n"
+         "- Every camera RGB-only (2D skeletons triangulated by the master, bearing-only joint updates): "
+         "[results-rgb.md](results-rgb.md) (`percept eval --rgb-only --cameras 2,4 --duration 0 --out "
+         "docs/results-rgb.md`).\n"
          "- People detection and the people tracker: [results-people.md](results-people.md) "
          "(`percept eval --people --duration 0 --out docs/results-people.md`).\n- Fallen-person detection from a "
          "patrolling robot, per stage and over whole patrols: [results-fall.md](results-fall.md) (`percept fall eval "

@@ -23,6 +23,9 @@ struct ExperimentConfig {
     pipeline::PipelineConfig pipeline;       ///< nodes and tracker (deterministic is forced on)
     EvalConfig eval;
     std::size_t reference_camera = 0;        ///< scored on this camera's frames and image
+    /// Run the cameras as RGB-only (pipeline::ColorOnlySource): 2D skeletons triangulated by
+    /// the master, the path of real RGB cameras; at least 2 cameras per setting.
+    bool rgb_only = false;
     /// The command that makes the report, quoted in its header.
     std::string command = "percept eval --duration 0 --out docs/results.md";
 };

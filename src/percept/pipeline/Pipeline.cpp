@@ -29,6 +29,28 @@ void SimSource::Load(Ticket& ticket, SourceFrame& out) const {
     out.truth = buffer.truth;
 }
 
+NetworkInfo ColorOnly(const NetworkInfo& network) {
+    NetworkInfo out = network;
+    for (CameraInfo& c : out.cameras) {
+        // A depth camera's color is registered to its depth (CameraNode requires it): the
+        // depth intrinsics describe the same view, and ground-truth pixels are in them.
+        if (c.depth) c.color = c.depth;
+        c.has_color = c.color.has_value();
+        c.has_depth = c.has_ir = false;
+        c.depth.reset();
+    }
+    out.Validate();
+    return out;
+}
+
+ColorOnlySource::ColorOnlySource(FrameSource& inner) : inner_(inner), network_(ColorOnly(inner.network())) {}
+
+void ColorOnlySource::Load(Ticket& ticket, SourceFrame& out) const {
+    inner_.Load(ticket, out);
+    out.frame.depth = DepthImage();
+    out.frame.ir = IrImage();
+}
+
 RecordingSource::RecordingSource(io::RecordingReader& reader) : reader_(reader) {
     for (const auto& cam : reader_.network().cameras)
         for (auto& t : reader_.ReadCameraTruth(cam.id)) truth_[cam.id][t.index] = std::move(t);

@@ -56,6 +56,27 @@ private:
     sim::Simulator& sim_;
 };
 
+/// Another source seen as RGB-only cameras: every camera's depth and IR are dropped, and a depth
+/// camera's color intrinsics become its depth intrinsics (its color is registered to the depth,
+/// as CameraNode requires; ground-truth pixels are the depth image's, and a CNN's joints are
+/// scaled to them). The nodes then send 2D skeletons and the master
+/// triangulates them: the RGB-only path run on RGB-D data (`percept eval --rgb-only`).
+class ColorOnlySource final : public FrameSource {
+public:
+    explicit ColorOnlySource(FrameSource& inner);
+    const NetworkInfo& network() const override { return network_; }
+    std::optional<Ticket> Next() override { return inner_.Next(); }
+    void Load(Ticket& ticket, SourceFrame& out) const override;
+    std::size_t FrameCount() const override { return inner_.FrameCount(); }
+    std::size_t SkippedFrames() const override { return inner_.SkippedFrames(); }
+
+private:
+    FrameSource& inner_;
+    NetworkInfo network_;
+};
+/// The network as ColorOnlySource presents it.
+NetworkInfo ColorOnly(const NetworkInfo& network);
+
 /// A recording as a source, with its per-camera ground truth when present.
 class RecordingSource final : public FrameSource {
 public:

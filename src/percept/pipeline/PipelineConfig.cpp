@@ -195,7 +195,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
                      "joint_report_timeout_s", "min_reported_joints", "min_measurement_sigma_m", "joint_gate_chi2",
                      "reinit_after_rejections", "reacquire_timeout_s", "reacquire_distance_m",
                      "centroid_accel_variance", "joint_accel_variance", "joint_output", "alpha", "beta",
-                     "bearing_update", "bearing_pixel_sigma_px", "bearing_gate_chi2"});
+                     "bearing_update", "bearing_pixel_sigma_px", "bearing_gate_chi2", "bearing_single_view_s"});
         auto& q = c.tracker;
         auto count = [&](const char* key, int fallback, int min) {
             const auto v = t.GetInt(key, fallback);
@@ -235,6 +235,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.bearing_update = t.GetBool("bearing_update", q.bearing_update);
         q.bearing_pixel_sigma_px = Positive(t, "bearing_pixel_sigma_px", q.bearing_pixel_sigma_px);
         q.bearing_gate_chi2 = Positive(t, "bearing_gate_chi2", q.bearing_gate_chi2);
+        q.bearing_single_view_s = NonNegative(t, "bearing_single_view_s", q.bearing_single_view_s);
         q.alpha = Positive(t, "alpha", q.alpha);
         q.beta = NonNegative(t, "beta", q.beta);
         if (q.alpha > 1 || q.beta >= 2) t.Fail(q.alpha > 1 ? "alpha" : "beta", "need 0 < alpha <= 1 and 0 <= beta < 2");

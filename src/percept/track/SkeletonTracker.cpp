@@ -107,13 +107,17 @@ void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid
 }
 
 bool SkeletonTracker::UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views,
-                                      bool& all_rejected) {
+                                      const Eigen::Vector3d* triangulated, bool& all_rejected) {
     int applied = 0, rejected = 0;
     const double floor_m = config_.min_measurement_sigma_m;
     for (const BearingView& v : views) {
         const Joint2D& q = v.skeleton.joints[static_cast<std::size_t>(joint)];
         if (!q.valid || !q.pixel.allFinite()) continue;
         const Isometry3d T_cam_world = v.T_world_cam.inverse();
+        if (triangulated) {  // a view the triangulation left out of this joint stays out
+            const Eigen::Vector3d tc = T_cam_world * *triangulated;
+            if (tc.z() < 0.1 || (v.intrinsics.Project(tc) - q.pixel).norm() > config_.bearing_max_error_px) continue;
+        }
         const Eigen::Vector3d pc = T_cam_world * js.filter->position();
         if (pc.z() < 0.1) continue;
         // Pixel noise from the 2D estimator, plus the 3D model floor seen at this range.
@@ -148,9 +152,25 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
     for (int j = 0; j < kNumJoints; ++j) {
         JointState& js = track.joints[j];
         const bool measured3d = s.joints[j].valid;
-        if (!measured3d && !(bearing && js.filter)) continue;  // missing joints keep their prediction
-        const Eigen::Matrix3d R = measured3d ? JointCovariance(s.joints[j]) : Eigen::Matrix3d::Identity();
-        const Eigen::Vector3d z = measured3d ? s.joints[j].position : Eigen::Vector3d::Zero();
+        if (!measured3d) {
+            // A joint the instant did not triangulate (one view sees it) takes that view's bearing
+            // only shortly after its last triangulation: along the ray nothing else holds it
+            // (unbounded, such updates let joints drift metres on the simulator's 2 cameras).
+            // It does not count as measured: its report still times out from the triangulation.
+            if (!bearing || !js.filter || ToSeconds(t - js.measured_ns) > config_.bearing_single_view_s) continue;
+            try {
+                js.filter->Predict(ToSeconds(t - js.last_ns));
+                js.last_ns = t;
+                bool all_rejected = false;
+                UpdateFromViews(js, j, *views, nullptr, all_rejected);
+            } catch (const Error&) {
+                js.filter.reset();  // broke down: the next triangulation restarts it
+                ++stats_.failed_joint_filters;
+            }
+            continue;
+        }
+        const Eigen::Matrix3d R = JointCovariance(s.joints[j]);
+        const Eigen::Vector3d& z = s.joints[j].position;
         auto restart = [&] {
             js.filter.emplace(z, R, config_.joint_filter);
             js.mafs.clear();
@@ -165,31 +185,22 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
             try {
                 js.filter->Predict(ToSeconds(t - js.last_ns));
                 js.last_ns = t;  // filter time; measured_ns stays until a measurement is taken
-                if (bearing) {
-                    bool all_rejected = false;
-                    if (!UpdateFromViews(js, j, *views, all_rejected)) {
-                        if (!all_rejected) continue;  // no view had it: it only predicts
-                        ++stats_.rejected_joints;
-                        if (++js.rejected < config_.reinit_after_rejections || !measured3d) continue;
-                        restart();  // the filter lost the joint
-                        ++stats_.reinitialized_joints;
-                    }
-                } else if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
+                // The joint gate on the triangulated joint either way (one outlier logic: a
+                // bearing gate alone took views one by one and let fast wrists lag).
+                if (js.filter->Mahalanobis2(z, R) > config_.joint_gate_chi2) {
                     ++stats_.rejected_joints;
                     if (++js.rejected < config_.reinit_after_rejections) continue;
                     restart();  // the filter lost the joint
                     ++stats_.reinitialized_joints;
+                } else if (bearing) {
+                    bool all_rejected = false;
+                    if (!UpdateFromViews(js, j, *views, &z, all_rejected)) js.filter->Update(z, R);
                 } else {
                     js.filter->Update(z, R);
                 }
             } catch (const Error&) {
                 // A covariance that lost positive definiteness (or went non-finite) even after
                 // jitter: the filter restarts from this measurement, counted apart.
-                if (!measured3d) {
-                    js.filter.reset();
-                    ++stats_.failed_joint_filters;
-                    continue;
-                }
                 restart();
                 ++stats_.failed_joint_filters;
             }
@@ -197,7 +208,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
         js.rejected = 0;
         js.last_ns = t;
         js.measured_ns = t;
-        if (measured3d) Measure(js, z, t, camera);
+        Measure(js, z, t, camera);
     }
     track.last_ns = t;
     track.filter_ns = t;

@@ -93,11 +93,18 @@ struct SkeletonTrackerConfig {
     /// Skeletons that come with the 2D views they were triangulated from (the master's, from
     /// cameras without depth): false, each joint's UKF is updated with the triangulated 3D
     /// joint; true, with each view's pixel through that camera's projection (bearing-only, one
-    /// unscented update per view, so a joint one view sees still counts). Association and
-    /// track starts use the triangulated skeleton either way.
+    /// unscented update per view), for the joints the instant triangulated, and for a short
+    /// while (bearing_single_view_s) for those only one view sees. Association and track starts
+    /// use the triangulated skeleton either way.
     bool bearing_update = true;  // Shelf: average PCP 95.1 -> 95.9, better on both halves (docs/shelf.md)
     double bearing_pixel_sigma_px = 3.0;  ///< a 2D joint of score 1 (grows as 1 / score)
     double bearing_gate_chi2 = 13.82;     ///< per view, on the pixel innovation (2 dof, p = 0.999)
+    /// A joint one view sees takes that view's bearing only this long after its last
+    /// triangulation (along the ray nothing else holds it); 0: never.
+    double bearing_single_view_s = 0.3;
+    /// A view whose pixel lies farther than this from the triangulated joint's projection is
+    /// not applied (the triangulation's own inlier bound, TriangulationConfig::max_error_px).
+    double bearing_max_error_px = 25.0;
 };
 
 /// One view behind a triangulated skeleton, for the bearing-only update.
@@ -190,7 +197,10 @@ private:
                      const std::vector<BearingView>* views);
     /// The bearing-only update of one joint from every view that has it; false when no view
     /// has it (or none could be applied), and whether all views were rejected by the gate.
-    bool UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views, bool& all_rejected);
+    /// With `triangulated`, views farther than bearing_max_error_px from its projection (those
+    /// the triangulation dropped) are skipped.
+    bool UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views,
+                         const Eigen::Vector3d* triangulated, bool& all_rejected);
     void Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const;
     Eigen::Vector3d Predicted(const JointState& js, Stamp t) const;  ///< js.filter must be set
     int CameraIndex(const std::string& id);
