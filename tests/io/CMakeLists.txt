@@ -3,6 +3,7 @@ percept_add_test(test_io
     CalibrationTest.cpp
     CalibrationFormatsTest.cpp
     ImportTest.cpp
+    LimitsTest.cpp
     ImageIoTest.cpp
     LiveSourceTest.cpp
     OccupancyMapIoTest.cpp

@@ -106,6 +106,9 @@ TEST(NetworkYaml, BadInputNamesTheLineAndField) {
     // A camera 1e10 m away (the top view's 1 m grid then looped for ever).
     EXPECT_ERROR_CONTAINS(ParseNetworkYaml(Replace(kGood, "translation: [1, 2, 2.5]", "translation: [1e10, 2, 2.5]"), "f.yaml"),
                           "outside +-100000 m");
+    // Image sizes past the limits (4-6 GB of buffers once a frame is read).
+    EXPECT_ERROR_CONTAINS(ParseNetworkYaml(Replace(kGood, "{width: 960, height: 540,", "{width: 40000, height: 40000,"), "f.yaml"),
+                          "larger than percept handles");
 }
 
 TEST(Intrinsics, ReadsPerceptRosAndPclFormats) {

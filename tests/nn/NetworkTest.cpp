@@ -169,6 +169,24 @@ TEST_F(BadModel, UnknownDtype) {
     EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "complex64");
 }
 
+TEST_F(BadModel, HugeWeightShapeIsRefusedBeforeAllocating) {
+    Edit([](nlohmann::json& j) { j["weightsManifest"][0]["weights"][0]["shape"] = {1000, 1000, 1000}; });
+    EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "more than 268435456 elements");
+    Edit([](nlohmann::json& j) { j["weightsManifest"][0]["weights"][0]["shape"] = {-3, 4}; });
+    EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "negative dimension");
+}
+
+TEST_F(BadModel, ShardPathsOutsideTheModelFolderAreRefused) {
+    for (const char* path : {"/dev/zero", "../../etc/passwd", "sub/../../model.bin"}) {
+        Edit([&](nlohmann::json& j) { j["weightsManifest"][0]["paths"] = {path}; });
+        SCOPED_TRACE(path);
+        EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "is not a file beside the model");
+    }
+    fs::create_directories(dir_ / "adir");
+    Edit([&](nlohmann::json& j) { j["weightsManifest"][0]["paths"] = {"adir"}; });
+    EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "adir");
+}
+
 TEST(TfjsWeights, DequantizesUint8Uint16AndFloat16) {
     const std::string manifest = R"({"paths": ["x"], "weights": [
         {"name": "a", "shape": [3], "dtype": "float32", "quantization": {"dtype": "uint8", "scale": 0.5, "min": -1.0}},

@@ -34,6 +34,15 @@ Scenario Office(double duration = 2.0) {
     return s;
 }
 
+// A duration set after parsing (sim --duration 1e300) is checked by the simulator itself.
+TEST(Simulator, RefusesAnAbsurdDurationSetAfterParsing) {
+    Scenario s = LoadScenario(kScenarios / "office-4cam.yaml");
+    for (double d : {1e300, -1.0, std::nan("")}) {
+        s.duration_s = d;
+        EXPECT_ERROR_CONTAINS(Simulator(s, SimOptions{}), "the duration must be in (0, 36000]");
+    }
+}
+
 TEST(Scenarios, EveryShippedScenarioLoadsAndItsCamerasSeeTheScene) {
     int n = 0;
     for (const auto& e : std::filesystem::directory_iterator(kScenarios)) {

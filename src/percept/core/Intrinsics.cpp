@@ -1,5 +1,7 @@
 #include "percept/core/Intrinsics.hpp"
 
+#include "percept/core/Limits.hpp"
+
 #include "percept/core/Error.hpp"
 
 #include <cmath>
@@ -12,6 +14,10 @@ Intrinsics::Intrinsics(int width, int height, double fx, double fy, double cx, d
       distortion_(distortion) {
     PERCEPT_ENSURE(width > 0 && height > 0, "image size must be positive, got {}x{}", width,
                    height);
+    PERCEPT_ENSURE(width <= limits::kMaxImageSide && height <= limits::kMaxImageSide &&
+                       std::int64_t{width} * height <= limits::kMaxImagePixels,
+                   "image size {}x{} is larger than percept handles ({} px a side, {} MP)", width, height,
+                   limits::kMaxImageSide, limits::kMaxImagePixels / 1'000'000);
     PERCEPT_ENSURE(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0,
                    "focal lengths must be positive and finite, got fx={} fy={}", fx, fy);
     PERCEPT_ENSURE(std::isfinite(cx) && std::isfinite(cy),

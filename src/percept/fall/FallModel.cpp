@@ -1,6 +1,7 @@
 #include "percept/fall/FallModel.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Limits.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
@@ -258,7 +259,9 @@ void FallModel::Save(const std::filesystem::path& file) const {
 
 namespace {
 
-constexpr std::uintmax_t kMaxModelBytes = 256ull << 20;  // the shipped forest is ~2 MB
+// Text (YAML) models: a quarter of limits::kMaxModelFileBytes, as OpenCV's parser holds several
+// times the text in memory. The shipped forest is ~2 MB.
+constexpr std::uintmax_t kMaxModelBytes = limits::kMaxModelFileBytes / 4;
 constexpr int kMaxNesting = 32;                            // the files nest 4-6 deep
 
 // Rejects what OpenCV's YAML parser cannot take safely, before it sees it: an absurd size, or

@@ -1,6 +1,7 @@
 #include "percept/io/ImageIo.hpp"
 
 #include "percept/core/Files.hpp"
+#include "percept/core/Limits.hpp"
 
 #include "percept/io/internal/Png.hpp"
 
@@ -8,7 +9,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <utility>
 
 namespace percept::io {
 namespace {
@@ -26,8 +32,46 @@ std::string DepthName(int depth) {
     }
 }
 
-cv::Mat Load(const std::filesystem::path& file, int flags) {
+// A PNG's size from its IHDR chunk (the first 24 bytes), without decoding; nullopt for other
+// formats.
+std::optional<std::pair<std::uint32_t, std::uint32_t>> PngSize(const std::filesystem::path& file) {
+    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char b[24];
+    std::ifstream in(file, std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(b), sizeof b) || std::memcmp(b, kSignature, 8) != 0 ||
+        std::memcmp(b + 12, "IHDR", 4) != 0)
+        return std::nullopt;
+    auto be32 = [&](int at) {
+        return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
+    };
+    return std::pair{be32(16), be32(20)};
+}
+
+// Before any decoding: OpenCV's own bound on decoded pixels (every format it reads) set to
+// percept's, unless the user set one; read by OpenCV once, at its first decode.
+void LimitDecodedPixels() {
+    static const bool once = [] {
+        ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", std::to_string(limits::kMaxImagePixels).c_str(), 0);
+        return true;
+    }();
+    (void)once;
+}
+
+cv::Mat Load(const std::filesystem::path& file, int flags, ExpectedSize expected = {}) {
     RequireRegularFile(file, "image file");
+    LimitDecodedPixels();
+    if (const auto size = PngSize(file)) {  // a PNG bomb is refused from its header
+        const auto [w, h] = *size;
+        if (w > std::uint32_t(limits::kMaxImageSide) || h > std::uint32_t(limits::kMaxImageSide) ||
+            std::int64_t{w} * h > limits::kMaxImagePixels)
+            PERCEPT_THROW("{}: the PNG is {}x{}, larger than percept reads ({} MP)", file.string(), w, h,
+                          limits::kMaxImagePixels / 1'000'000);
+        if ((expected.width > 0 && w != std::uint32_t(expected.width)) ||
+            (expected.height > 0 && h != std::uint32_t(expected.height)))
+            PERCEPT_THROW("{}: image is {}x{}, expected {}x{}", file.string(), w, h,
+                          expected.width > 0 ? std::to_string(expected.width) : "any",
+                          expected.height > 0 ? std::to_string(expected.height) : "any");
+    }
     cv::Mat m;
     try {
         m = cv::imread(file.string(), flags);
@@ -78,7 +122,7 @@ void Save(const std::filesystem::path& file, const cv::Mat& m, const std::vector
 }  // namespace
 
 Image<std::uint16_t> ReadImage16(const std::filesystem::path& file, ExpectedSize expected) {
-    const cv::Mat m = Load(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
+    const cv::Mat m = Load(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED, expected);
     if (m.depth() != CV_16U || m.channels() != 1) {
         PERCEPT_THROW("{}: expected a single-channel 16-bit image, got {} with {} channel(s)",
                       file.string(), DepthName(m.depth()), m.channels());
@@ -98,7 +142,7 @@ void WriteImage16(const std::filesystem::path& file, const Image<std::uint16_t>&
 }
 
 ColorImage ReadColor(const std::filesystem::path& file, ExpectedSize expected) {
-    const cv::Mat m = Load(file, cv::IMREAD_UNCHANGED);
+    const cv::Mat m = Load(file, cv::IMREAD_UNCHANGED, expected);
     if (m.depth() != CV_8U) {
         PERCEPT_THROW("{}: expected an 8-bit color image, got {}", file.string(),
                       DepthName(m.depth()));
@@ -129,7 +173,7 @@ void WriteColor(const std::filesystem::path& file, const ColorImage& image) {
 }
 
 Image<std::uint8_t> ReadImage8(const std::filesystem::path& file, ExpectedSize expected) {
-    const cv::Mat m = Load(file, cv::IMREAD_UNCHANGED);
+    const cv::Mat m = Load(file, cv::IMREAD_UNCHANGED, expected);
     if (m.depth() != CV_8U || m.channels() != 1) {
         PERCEPT_THROW("{}: expected a single-channel 8-bit image, got {} with {} channel(s)",
                       file.string(), DepthName(m.depth()), m.channels());

@@ -1,5 +1,6 @@
 // PCD reading and writing (the Point Cloud Library's format, v0.7).
 #include "percept/core/Error.hpp"
+#include "percept/core/Limits.hpp"
 #include "percept/core/Files.hpp"
 #include "percept/io/PointCloudIo.hpp"
 
@@ -225,16 +226,26 @@ PointCloud ReadPcd(const fs::path& file) {
     }
     const auto n = static_cast<std::size_t>(h.points);
     const std::size_t remaining = bytes.size() - h.data_offset;
-    if (n > (std::size_t{1} << 31) / h.point_size) {
-        PERCEPT_THROW("{}: the header declares an implausibly large cloud ({} x {})",
-                      file.string(), h.width, h.height);
+    if (n > static_cast<std::size_t>(limits::kMaxCloudPoints) || n > (std::size_t{1} << 31) / h.point_size) {
+        PERCEPT_THROW("{}: the header declares {} x {} points, more than percept reads ({} M points)", file.string(),
+                      h.width, h.height, limits::kMaxCloudPoints / 1'000'000);
+    }
+    if (h.data == "binary_compressed" && remaining >= 8) {
+        // Checked before anything is allocated: the sizes must be possible for LZF.
+        std::uint32_t csize, usize;
+        std::memcpy(&csize, bytes.data() + h.data_offset, 4);
+        std::memcpy(&usize, bytes.data() + h.data_offset + 4, 4);
+        if (std::uint64_t{usize} > std::uint64_t{csize} * limits::kMaxLzfExpansion + 64)
+            PERCEPT_THROW("{}: corrupt compressed data ({} bytes cannot expand to {})", file.string(), csize, usize);
     }
     if (h.data == "binary" && remaining < n * h.point_size) {
         PERCEPT_THROW("{}: truncated: {} points of {} bytes need {} bytes, the file has {}",
                       file.string(), n, h.point_size, n * h.point_size, remaining);
     }
-    if (h.data == "ascii" && remaining < n) {  // at least one byte per point
-        PERCEPT_THROW("{}: truncated: {} points declared, {} bytes of data", file.string(), n,
+    std::size_t tokens = 0;
+    for (const Field& f : h.fields) tokens += static_cast<std::size_t>(f.count);
+    if (h.data == "ascii" && remaining / tokens < n) {  // at least one byte per value
+        PERCEPT_THROW("{}: truncated: {} points of {} values declared, {} bytes of data", file.string(), n, tokens,
                       remaining);
     }
     const auto kind = r.rgb >= 0         ? PointCloud::ColorKind::kRgb

@@ -1,5 +1,6 @@
 // PLY reading and writing (vertex clouds).
 #include "percept/core/Error.hpp"
+#include "percept/core/Limits.hpp"
 #include "percept/core/Files.hpp"
 #include "percept/io/PointCloudIo.hpp"
 
@@ -166,6 +167,9 @@ PointCloud ReadPly(const fs::path& file) {
                 PERCEPT_THROW("{}: truncated: {} vertices declared, {} bytes of data", file.string(),
                               e.count, end - p);
             }
+            if (e.count > static_cast<std::size_t>(limits::kMaxCloudPoints))
+                PERCEPT_THROW("{}: {} vertices, more than percept reads ({} M points)", file.string(), e.count,
+                              limits::kMaxCloudPoints / 1'000'000);
             const auto kind = (ir >= 0 && ig >= 0 && ib >= 0) ? PointCloud::ColorKind::kRgb
                               : ii >= 0                      ? PointCloud::ColorKind::kIntensity
                                                              : PointCloud::ColorKind::kNone;

@@ -1,9 +1,12 @@
 #include "percept/nn/TfjsGraph.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
+#include "percept/core/Limits.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -73,6 +76,15 @@ float HalfToFloat(std::uint16_t h) {
     return sign ? -v : v;
 }
 
+std::string ShapeText(const std::vector<int>& shape) {
+    std::string s;
+    for (std::size_t i = 0; i < shape.size(); ++i) {
+        if (i) s += 'x';
+        s += std::to_string(shape[i]);
+    }
+    return s.empty() ? std::string("scalar") : s;
+}
+
 std::vector<std::uint8_t> ReadAll(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     if (!in) PERCEPT_THROW("cannot open {}", p.string());
@@ -81,11 +93,7 @@ std::vector<std::uint8_t> ReadAll(const fs::path& p) {
 
 }  // namespace
 
-std::string Tensor::ShapeString() const {
-    std::string s;
-    for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? "x" : "") + std::to_string(shape[i]);
-    return s.empty() ? "scalar" : s;
-}
+std::string Tensor::ShapeString() const { return ShapeText(shape); }
 
 const TfjsAttr* TfjsNode::Find(const std::string& key) const {
     const auto it = attr.find(key);
@@ -111,7 +119,7 @@ const TfjsNode* TfjsGraph::FindNode(const std::string& name) const {
 std::pair<std::string, int> SplitTensorName(const std::string& input) {
     const auto colon = input.rfind(':');
     if (colon != std::string::npos && colon + 1 < input.size() &&
-        input.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+        input.find_first_not_of("0123456789", colon + 1) == std::string::npos && input.size() - colon - 1 <= 9) {
         return {input.substr(0, colon), std::stoi(input.substr(colon + 1))};
     }
     return {input, 0};
@@ -126,10 +134,16 @@ std::map<std::string, Tensor> DecodeTfjsWeights(const std::string& manifest_grou
     for (const auto& w : group.at("weights")) {
         const std::string name = w.at("name").get<std::string>();
         std::vector<int> shape;
-        for (const auto& d : w.at("shape")) shape.push_back(d.get<int>());
+        std::int64_t elements = 1;
+        for (const auto& d : w.at("shape")) {
+            const auto v = d.get<std::int64_t>();
+            if (v < 0 || v > limits::kMaxTensorElements || (elements *= std::max<std::int64_t>(v, 1)) > limits::kMaxTensorElements)
+                PERCEPT_THROW("{}: weight '{}' has a shape of more than {} elements (or a negative dimension)", what,
+                              name, limits::kMaxTensorElements);
+            shape.push_back(static_cast<int>(v));
+        }
         const std::string dtype = w.at("dtype").get<std::string>();
-        Tensor t(shape);
-        const std::size_t n = t.size();
+        const std::size_t n = Tensor::NumElements(shape);
         std::string stored = dtype;
         double scale = 1.0, min = 0.0;
         if (w.contains("quantization")) {
@@ -150,7 +164,8 @@ std::map<std::string, Tensor> DecodeTfjsWeights(const std::string& manifest_grou
         if (offset + n * elem > bytes.size())
             PERCEPT_THROW("{}: the weight shards hold {} bytes, but weight '{}' ({} x {}) needs bytes "
                           "{}..{}: a shard is truncated or belongs to another model",
-                          what, bytes.size(), name, t.ShapeString(), stored, offset, offset + n * elem);
+                          what, bytes.size(), name, ShapeText(shape), stored, offset, offset + n * elem);
+        Tensor t(shape);  // allocated once the shards are known to hold it
         const std::uint8_t* p = bytes.data() + offset;
         for (std::size_t i = 0; i < n; ++i) {
             float v = 0.f;
@@ -231,9 +246,18 @@ TfjsGraph ReadTfjsGraph(const fs::path& model_json) {
         for (const auto& group : j["weightsManifest"]) {
             std::vector<std::uint8_t> bytes;
             for (const auto& p : group.at("paths")) {
-                const fs::path shard = dir / p.get<std::string>();
+                // Shards lie beside model.json: an absolute path or one climbing out with ".."
+                // (/dev/zero, ../../etc/passwd) is refused.
+                const fs::path rel(p.get<std::string>());
+                if (rel.empty() || rel.is_absolute() || rel.has_root_name() ||
+                    std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; }))
+                    PERCEPT_THROW("{}: weight shard path '{}' is not a file beside the model", what, rel.string());
+                const fs::path shard = dir / rel;
                 if (!fs::exists(shard))
                     PERCEPT_THROW("{}: weight shard {} is missing", what, shard.string());
+                RequireRegularFile(shard, "weight shard");
+                if (fs::file_size(shard) > limits::kMaxModelFileBytes)
+                    PERCEPT_THROW("{}: weight shard {} is over {} MB", what, shard.string(), limits::kMaxModelFileBytes >> 20);
                 const auto part = ReadAll(shard);
                 bytes.insert(bytes.end(), part.begin(), part.end());
             }

@@ -54,6 +54,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.occluded_sigma_px = NonNegative(o, "occluded_sigma_px", q.occluded_sigma_px);
         q.swap_probability = Probability(o, "swap_probability", q.swap_probability);
         q.false_detections_per_frame = NonNegative(o, "false_detections_per_frame", q.false_detections_per_frame);
+        if (q.false_detections_per_frame > 100) o.Fail("false_detections_per_frame", "must be at most 100 a frame");
         q.min_joints = static_cast<int>(o.GetInt("min_joints", q.min_joints));
         q.latency_ns = static_cast<Stamp>(NonNegative(o, "latency_s", 0.0) * 1e9);
         q.latency_step_ns = static_cast<Stamp>(NonNegative(o, "latency_step_s", 0.0) * 1e9);

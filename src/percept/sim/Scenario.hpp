@@ -48,6 +48,9 @@ struct RobotSpec {
     double drift_per_m = 0.0;             ///< odometry drift of the recorded pose, m per m driven
 };
 
+/// The longest scenario: 10 hours (the scripts and the frame schedule grow with it).
+inline constexpr double kMaxScenarioDurationS = 36000;
+
 struct Scenario {
     std::string name, description;
     std::uint64_t seed = 1;

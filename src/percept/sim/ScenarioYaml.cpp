@@ -441,7 +441,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     s.description = root.GetString("description", "");
     s.seed = static_cast<std::uint64_t>(root.GetInt("seed", 1));
     s.duration_s = root.GetDouble("duration_s");
-    if (!(s.duration_s > 0 && s.duration_s <= 36000)) root.Fail("duration_s", "must be in (0, 36000]");
+    if (!(s.duration_s > 0 && s.duration_s <= kMaxScenarioDurationS)) root.Fail("duration_s", "must be in (0, 36000]");
     s.truth_rate_hz = root.GetDouble("truth_rate_hz", 30);
     if (!(s.truth_rate_hz > 0 && s.truth_rate_hz <= 240)) root.Fail("truth_rate_hz", "must be in (0, 240]");
     s.lights = root.GetBool("lights", true);

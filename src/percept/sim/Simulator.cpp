@@ -42,6 +42,10 @@ Simulator::~Simulator() = default;
 
 Simulator::Simulator(Scenario scenario, SimOptions options)
     : scenario_(std::move(scenario)), options_(options) {
+    // Also for a duration set after parsing (a command's --duration).
+    PERCEPT_ENSURE(scenario_.duration_s > 0 && scenario_.duration_s <= kMaxScenarioDurationS,
+                   "scenario '{}': the duration must be in (0, {}] s, not {}", scenario_.name, kMaxScenarioDurationS,
+                   scenario_.duration_s);
     network_.name = scenario_.name;
     // Static scenery.
     const auto& objects = scenario_.scene.objects();
