@@ -138,6 +138,16 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("posenet: {duplicate_oks: 2}\n").find("duplicate_oks"), std::string::npos);
     EXPECT_NE(ErrorOf("movenet: {input_size: 250}\n").find("multiple of 32"), std::string::npos);
     EXPECT_NE(ErrorOf("oracle: {false_detections_per_frame: 1e9}\n").find("at most 100"), std::string::npos);
+    // Duplicate keys (the last silently won), absurd nesting, alias bombs.
+    EXPECT_NE(ErrorOf("tracker:\n  timeout_s: 1\n  timeout_s: 2\n").find("net.yaml:3: duplicate key 'timeout_s'"),
+              std::string::npos);
+    EXPECT_NE(ErrorOf("a: " + std::string(100, '[') + std::string(100, ']') + "\n").find("nested deeper"), std::string::npos);
+    std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+    for (char c = 'b'; c <= 'h'; ++c)
+        bomb += std::string(1, c) + ": &" + c + " [*" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" +
+                char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) +
+                ", *" + char(c - 1) + ", *" + char(c - 1) + "]\n";
+    EXPECT_NE(ErrorOf(bomb).find("YAML nodes"), std::string::npos);
     EXPECT_NE(ErrorOf("estimator: openpose\n").find("'movenet'"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {bearing_gate_chi2: 0}\n").find("bearing_gate_chi2"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {joint_output: kalman}\n").find("joint_output"), std::string::npos);

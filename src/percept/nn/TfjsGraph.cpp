@@ -91,6 +91,10 @@ std::vector<std::uint8_t> ReadAll(const fs::path& p) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The weights of one manifest group from its concatenated shards (json exceptions escape).
+std::map<std::string, Tensor> DecodeWeights(const json& group, const std::vector<std::uint8_t>& bytes,
+                                            const std::string& what);
+
 }  // namespace
 
 std::string Tensor::ShapeString() const { return ShapeText(shape); }
@@ -129,7 +133,25 @@ std::map<std::string, Tensor> DecodeTfjsWeights(const std::string& manifest_grou
                                                 const std::vector<std::uint8_t>& bytes,
                                                 const std::string& what) {
     std::map<std::string, Tensor> out;
-    const json group = json::parse(manifest_group_json);
+    json group;
+    try {
+        group = json::parse(manifest_group_json);
+        if (!group.is_object() || !group.contains("weights") || !group["weights"].is_array())
+            PERCEPT_THROW("{}: a weight manifest group needs a 'weights' list", what);
+    } catch (const json::exception& e) {
+        PERCEPT_THROW("{}: malformed weight manifest ({})", what, e.what());
+    }
+    try {
+        return DecodeWeights(group, bytes, what);
+    } catch (const json::exception& e) {
+        PERCEPT_THROW("{}: malformed weight manifest ({})", what, e.what());
+    }
+}
+
+namespace {
+std::map<std::string, Tensor> DecodeWeights(const json& group, const std::vector<std::uint8_t>& bytes,
+                                            const std::string& what) {
+    std::map<std::string, Tensor> out;
     std::size_t offset = 0;
     for (const auto& w : group.at("weights")) {
         const std::string name = w.at("name").get<std::string>();
@@ -199,6 +221,7 @@ std::map<std::string, Tensor> DecodeTfjsWeights(const std::string& manifest_grou
                       what, bytes.size(), offset);
     return out;
 }
+}  // namespace
 
 TfjsGraph ReadTfjsGraph(const fs::path& model_json) {
     const std::string what = model_json.string();

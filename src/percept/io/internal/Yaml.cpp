@@ -3,6 +3,7 @@
 #include "percept/core/Files.hpp"
 
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace percept::io::internal {
@@ -15,12 +16,38 @@ std::string Describe(const YAML::Node& n) {
     return "nothing";
 }
 
+// A key or value quoted in a message, cut to a readable length (a 50 MB key stays out).
+std::string Short(const std::string& s) { return s.size() <= 64 ? s : s.substr(0, 61) + "..."; }
+
+// Duplicate keys (the last one would win silently), nesting deeper than any percept file needs,
+// and documents that expand (aliases) to more nodes than any percept file has.
+void CheckTree(const YAML::Node& n, const std::string& source, int depth, std::size_t& nodes) {
+    constexpr int kMaxDepth = 64;
+    constexpr std::size_t kMaxNodes = 4'000'000;
+    if (depth > kMaxDepth)
+        PERCEPT_THROW("{}:{}: nested deeper than {} levels", source, n.Mark().line + 1, kMaxDepth);
+    if (++nodes > kMaxNodes)
+        PERCEPT_THROW("{}: more than {} YAML nodes (aliases expanding?): not a percept file", source, kMaxNodes);
+    if (n.IsMap()) {
+        std::set<std::string> seen;
+        for (const auto& kv : n) {
+            if (kv.first.IsScalar() && !seen.insert(kv.first.Scalar()).second)
+                PERCEPT_THROW("{}:{}: duplicate key '{}'", source, kv.first.Mark().line + 1, Short(kv.first.Scalar()));
+            CheckTree(kv.second, source, depth + 1, nodes);
+        }
+    } else if (n.IsSequence()) {
+        for (const auto& e : n) CheckTree(e, source, depth + 1, nodes);
+    }
+}
+
 }  // namespace
 
 YAML::Node LoadYamlString(const std::string& text, const std::string& source) {
     try {
         YAML::Node root = YAML::Load(text);
         if (!root || root.IsNull()) PERCEPT_THROW("{}: the file is empty", source);
+        std::size_t nodes = 0;
+        CheckTree(root, source, 0, nodes);
         return root;
     } catch (const YAML::Exception& e) {
         PERCEPT_THROW("{}:{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.mark.column + 1,
