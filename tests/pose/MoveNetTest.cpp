@@ -1,5 +1,6 @@
 // MoveNet MultiPose: the C++ decoding against the model's own post-processing graph run by
 // TF.js (tests/nn/fixtures/movenet-reference.json), and the people of six real photos.
+#include "SamplePhotos.hpp"
 #include "TestSupport.hpp"
 #include "../nn/TfjsFixture.hpp"
 
@@ -54,35 +55,12 @@ TEST(MoveNetDecoder, MatchesTheModelsOwnPostProcessingInTfjs) {
 namespace percept::test {
 namespace {
 
-fs::path MoveNetSample(int i) {
-    return nn::FindModelFile(fs::path(nn::kSamplePhotosDir) / ("sample" + std::to_string(i) + ".jpg"));
-}
-
-// The threshold (0.2) was chosen on these six photos (people counted by eye, as in the PoseNet
-// test) and checked on pose2d_mmpose (docs/results-pose2d.md).
+// The input size (384) and threshold (0.03) were chosen on these six photos and checked on
+// pose2d_mmpose (docs/pose.md, docs/results-pose2d.md).
 TEST(MoveNet, CountsThePeopleInSixRealPhotos) {
     PERCEPT_REQUIRE_MOVENET();
     pose::MoveNetEstimator est;
-    const int truth[6] = {3, 3, 3, 4, 5, 4};
-    for (int i = 1; i <= 6; ++i) {
-        const ColorImage img = io::ReadColor(MoveNetSample(i));
-        const auto people = est.Estimate(img);
-        std::cout << "sample" << i << ".jpg " << img.width() << "x" << img.height() << ": " << people.size()
-                  << " people (truth " << truth[i - 1] << "), scores";
-        for (const auto& p : people) std::cout << " " << p.score;
-        std::cout << "\n";
-        EXPECT_EQ(static_cast<int>(people.size()), truth[i - 1]) << "sample" << i;
-        for (const auto& p : people) {
-            EXPECT_GE(p.CountValid(), 3) << "sample" << i;  // sample4: one person mostly hidden
-            for (int j = 0; j < kNumCocoJoints; ++j)
-                if (p.joints[j].valid) {
-                    EXPECT_GE(p.joints[j].pixel.x(), -0.5);
-                    EXPECT_LE(p.joints[j].pixel.x(), img.width() - 0.5);
-                    EXPECT_GE(p.joints[j].pixel.y(), -0.5);
-                    EXPECT_LE(p.joints[j].pixel.y(), img.height() - 0.5);
-                }
-        }
-    }
+    ExpectSamplePeople(est, 3);  // 3: in sample4 one person is mostly hidden
 }
 
 TEST(MoveNet, BadSettingsAndModelsAreClearErrors) {

@@ -1,4 +1,5 @@
 // PoseNet on real photos (the six sample photos of @vladmandic/face-api) and its decoder.
+#include "SamplePhotos.hpp"
 #include "TestSupport.hpp"
 
 #include "percept/io/ImageIo.hpp"
@@ -17,43 +18,23 @@ namespace fs = std::filesystem;
         nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / "sample1.jpg").empty())    \
     GTEST_SKIP() << "PoseNet or the sample photos not found: run scripts/fetch-models.sh"
 
-fs::path Sample(int i) {
-    return nn::FindModelFile(fs::path(nn::kSamplePhotosDir) / ("sample" + std::to_string(i) + ".jpg"));
-}
+fs::path Sample(int i) { return SamplePhoto(i); }
 
 TEST(PoseNet, CountsThePeopleInSixRealPhotos) {
     PERCEPT_REQUIRE_POSENET();
     pose::PoseNetEstimator est;
-    const int truth[6] = {3, 3, 3, 4, 5, 4};
-    for (int i = 1; i <= 6; ++i) {
-        const ColorImage img = io::ReadColor(Sample(i));
-        const auto people = est.Estimate(img);
-        std::cout << "sample" << i << ".jpg " << img.width() << "x" << img.height() << ": "
-                  << people.size() << " people (truth " << truth[i - 1] << "), scores";
-        for (const auto& p : people) std::cout << " " << p.score;
-        std::cout << "\n";
-        EXPECT_EQ(static_cast<int>(people.size()), truth[i - 1]) << "sample" << i;
-        for (const auto& p : people) {
-            EXPECT_GE(p.CountValid(), 5) << "sample" << i;
-            for (int j = 0; j < kNumCocoJoints; ++j)
-                if (p.joints[j].valid) {
-                    EXPECT_GE(p.joints[j].pixel.x(), -0.5);
-                    EXPECT_LE(p.joints[j].pixel.x(), img.width() - 0.5);
-                    EXPECT_GE(p.joints[j].pixel.y(), -0.5);
-                    EXPECT_LE(p.joints[j].pixel.y(), img.height() - 0.5);
-                }
-            // Upright people in group photos: eyes above shoulders, shoulders above hips.
-            auto above = [&](Joint a, Joint b) {
-                if (p[a].valid && p[b].valid) {
-                    EXPECT_LT(p[a].pixel.y(), p[b].pixel.y()) << "sample" << i;
-                }
-            };
-            above(Joint::kLeftEye, Joint::kLeftShoulder);
-            above(Joint::kRightEye, Joint::kRightShoulder);
-            above(Joint::kLeftShoulder, Joint::kLeftHip);
-            above(Joint::kRightShoulder, Joint::kRightHip);
-        }
-    }
+    ExpectSamplePeople(est, 5, [](const Skeleton2D& p, int i) {
+        // Upright people in group photos: eyes above shoulders, shoulders above hips.
+        auto above = [&](Joint a, Joint b) {
+            if (p[a].valid && p[b].valid) {
+                EXPECT_LT(p[a].pixel.y(), p[b].pixel.y()) << "sample" << i;
+            }
+        };
+        above(Joint::kLeftEye, Joint::kLeftShoulder);
+        above(Joint::kRightEye, Joint::kRightShoulder);
+        above(Joint::kLeftShoulder, Joint::kLeftHip);
+        above(Joint::kRightShoulder, Joint::kRightHip);
+    });
 }
 
 // Synthetic heads: one person whose keypoints sit at known cells; the displacements point from
