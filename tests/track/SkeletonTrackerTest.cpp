@@ -252,6 +252,83 @@ TEST(SkeletonTracker, AJointCoastingThroughRejectionsIsNotReportedAsFresh) {
     EXPECT_EQ(tracker.stats().failed_joint_filters, 0u);
 }
 
+// A person at (x, y): joints stacked up a vertical line, as the tests above.
+Skeleton3D PersonAt(double x, double y) {
+    Skeleton3D s;
+    for (int j = 0; j < kNumJoints; ++j) {
+        s.joints[static_cast<std::size_t>(j)].position = {x, y, 0.2 + 0.08 * j};
+        s.joints[static_cast<std::size_t>(j)].covariance = 1e-4 * Eigen::Matrix3d::Identity();
+        s.joints[static_cast<std::size_t>(j)].valid = true;
+    }
+    return s;
+}
+
+NodeOutput Input(Stamp t, std::vector<Skeleton3D> skeletons) {
+    NodeOutput out;
+    out.camera_id = "a";
+    out.stamp_ns = t;
+    out.skeletons = std::move(skeletons);
+    return out;
+}
+
+// The same joint measured far off, again and again: rejected reinit_after_rejections - 1 times,
+// then the joint's filter restarts there (the wrist was lost, not the measurements wrong).
+TEST(SkeletonTracker, RepeatedRejectionsRestartTheJointFilter) {
+    SkeletonTrackerConfig cfg;
+    cfg.reinit_after_rejections = 4;
+    SkeletonTracker tracker(cfg);
+    Stamp t = 1'000'000'000;
+    for (int i = 0; i < 10; ++i, t += 33'000'000) tracker.Process(Input(t, {PersonAt(1, 1)}));
+    Skeleton3D moved = PersonAt(1, 1);
+    moved[Joint::kLeftWrist].position.x() += 0.6;
+    for (int i = 0; i < 3; ++i, t += 33'000'000) tracker.Process(Input(t, {moved}));
+    EXPECT_EQ(tracker.stats().rejected_joints, 3u);
+    EXPECT_EQ(tracker.stats().reinitialized_joints, 0u);
+    tracker.Process(Input(t, {moved}));  // the fourth in a row
+    EXPECT_EQ(tracker.stats().reinitialized_joints, 1u);
+    ASSERT_EQ(tracker.Tracks().size(), 1u);
+    EXPECT_NEAR((*tracker.Tracks()[0].skeleton)[Joint::kLeftWrist].position.x(), 1.6, 1e-6);
+    EXPECT_EQ(tracker.stats().rejected_joints, 4u);  // the fourth counts as rejected too
+    // Accepted again from then on; a single outlier is rejected without a restart.
+    t += 33'000'000;
+    tracker.Process(Input(t, {moved}));
+    EXPECT_EQ(tracker.stats().rejected_joints, 4u);
+    t += 33'000'000;
+    tracker.Process(Input(t, {PersonAt(1, 1)}));  // the wrist back where it was: an outlier now
+    t += 33'000'000;
+    tracker.Process(Input(t, {moved}));
+    EXPECT_EQ(tracker.stats().rejected_joints, 5u);
+    EXPECT_EQ(tracker.stats().reinitialized_joints, 1u);
+}
+
+// A second track that comes onto the first (one person, a second track started while the first
+// was out of the gate) is merged into the older one once their joints lie within merge_distance.
+TEST(SkeletonTracker, ATrackOnTopOfAnotherIsMergedIntoTheOlder) {
+    SkeletonTrackerConfig cfg;
+    cfg.confirm_hits = 1;
+    SkeletonTracker tracker(cfg);
+    Stamp t = 1'000'000'000;
+    tracker.Process(Input(t, {PersonAt(0, 0)}));
+    t += 33'000'000;
+    tracker.Process(Input(t, {PersonAt(0, 0), PersonAt(1.0, 0)}));  // far enough to start a track
+    ASSERT_EQ(tracker.Tracks().size(), 2u);
+    const std::int64_t older = tracker.Tracks()[0].id < tracker.Tracks()[1].id ? tracker.Tracks()[0].id
+                                                                               : tracker.Tracks()[1].id;
+    for (double x = 0.92; x > 0.05; x -= 0.08) {  // the second walks onto the first
+        t += 33'000'000;
+        tracker.Process(Input(t, {PersonAt(0, 0), PersonAt(x, 0)}));
+        if (tracker.stats().tracks_merged > 0) break;
+    }
+    EXPECT_EQ(tracker.stats().tracks_merged, 1u);
+    ASSERT_EQ(tracker.Tracks().size(), 1u);
+    EXPECT_EQ(tracker.Tracks()[0].id, older);
+    // Two people side by side (0.5 m) are never merged.
+    SkeletonTracker two(cfg);
+    for (int i = 0; i < 30; ++i) two.Process(Input(1'000'000'000 + i * 33'000'000, {PersonAt(0, 0), PersonAt(0.5, 0)}));
+    EXPECT_EQ(two.stats().tracks_merged, 0u);
+    EXPECT_EQ(two.Tracks().size(), 2u);
+}
+
 // The alpha-beta joint output follows a person walking at constant velocity, like the UKF, and
 // is an error when not kept.
 TEST(SkeletonTracker, AlphaBetaJointOutputFollowsAWalker) {
