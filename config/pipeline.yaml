@@ -99,6 +99,7 @@ people_tracker:                    # the master's people tracker (GNN + constant
 tracker:                           # the master's multi-view skeleton tracker
   gate_chi2: 25.9                  # association gate, chi-square 3 dof (p = 0.99999)
   confirm_hits: 3                  # detections before a track is reported
+  confirm_views: 3                 # ... or at once when first triangulated from this many views (0: off)
   timeout_s: 1.0                   # a confirmed track unseen this long is removed ...
   tentative_timeout_s: 0.3         # ... a tentative one this long
   reacquire_timeout_s: 10.0        # a removed track's id is remembered this long ...

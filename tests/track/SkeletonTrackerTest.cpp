@@ -301,6 +301,24 @@ TEST(SkeletonTracker, RepeatedRejectionsRestartTheJointFilter) {
     EXPECT_EQ(tracker.stats().reinitialized_joints, 1u);
 }
 
+// A skeleton triangulated from 3 views is confirmed at once; from 2 views, or from a camera
+// with depth, it waits for confirm_hits detections.
+TEST(SkeletonTracker, ThreeAgreeingViewsConfirmATrackAtOnce) {
+    for (std::size_t views : {1u, 2u, 3u}) {
+        SkeletonTracker tracker;  // confirm_hits 3, confirm_views 3
+        std::vector<std::vector<BearingView>> all(1, std::vector<BearingView>(views));
+        NodeOutput out = Input(1'000'000'000, {PersonAt(0, 0)});
+        tracker.Process(out, views > 1 ? &all : nullptr);
+        EXPECT_EQ(tracker.Tracks().size(), views >= 3 ? 1u : 0u) << views << " views";
+    }
+    SkeletonTrackerConfig off;
+    off.confirm_views = 0;
+    SkeletonTracker tracker(off);
+    std::vector<std::vector<BearingView>> all(1, std::vector<BearingView>(5));
+    tracker.Process(Input(1'000'000'000, {PersonAt(0, 0)}), &all);
+    EXPECT_TRUE(tracker.Tracks().empty());
+}
+
 // A second track that comes onto the first (one person, a second track started while the first
 // was out of the gate) is merged into the older one once their joints lie within merge_distance.
 TEST(SkeletonTracker, ATrackOnTopOfAnotherIsMergedIntoTheOlder) {

@@ -283,9 +283,8 @@ void Master::FlushInstant() {
         if (s.CountValid() < config_.min_joints) continue;
         world.skeletons.push_back(std::move(s));
         ++stats_.triangulated;
-        auto& b = bearings.emplace_back();
-        if (config_.tracker.bearing_update)
-            for (std::size_t k = 0; k < vs.size(); ++k) b.push_back({vs[k].intrinsics, vs[k].T_world_cam, sk[k]});
+        auto& b = bearings.emplace_back();  // the views (bearing updates, confirmation by views)
+        for (std::size_t k = 0; k < vs.size(); ++k) b.push_back({vs[k].intrinsics, vs[k].T_world_cam, sk[k]});
     }
     ++stats_.instants_triangulated;
     last_triangulated_ = world.skeletons;

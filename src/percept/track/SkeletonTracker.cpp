@@ -90,7 +90,8 @@ void SkeletonTracker::Measure(JointState& js, const Eigen::Vector3d& z, Stamp t,
     js.views.push_back({camera, t, z});
 }
 
-void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera) {
+void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera,
+                            std::size_t views) {
     const double cs = config_.default_joint_sigma_m;
     TrackState track{next_id_++, KalmanFilter(centroid, cs * cs * Eigen::Matrix3d::Identity(), config_.centroid_motion),
                      {}, t, t, t, 1, false, centroid};
@@ -101,7 +102,9 @@ void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid
         track.joints[j].measured_ns = t;
         Measure(track.joints[j], s.joints[j].position, t, camera);
     }
-    if (config_.confirm_hits <= 1) Confirm(track, t);
+    // Several views agreeing on one skeleton is the evidence several frames give one view.
+    if (config_.confirm_hits <= 1 || (config_.confirm_views > 0 && views >= static_cast<std::size_t>(config_.confirm_views)))
+        Confirm(track, t);
     tracks_.push_back(std::move(track));
     ++stats_.tracks_created;
 }
@@ -366,7 +369,7 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
                 ++stats_.not_started;
                 continue;
             }
-            Start(skeletons[i], centroids[i], t, camera);
+            Start(skeletons[i], centroids[i], t, camera, skeleton_views[i] ? skeleton_views[i]->size() : 1);
         }
     }
 }

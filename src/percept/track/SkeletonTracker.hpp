@@ -37,7 +37,10 @@ struct SkeletonTrackerConfig {
     /// this (plus the gate's radius) of the track horizontally: a partial skeleton's centroid
     /// (legs only, one arm) can lie this far from the chest of its own track.
     double pre_gate_m = 1.0;
-    int confirm_hits = 3;            ///< detections before a track is reported
+    int confirm_hits = 3;            ///< detections before a track is reported ...
+    /// ... or at once when its first skeleton was triangulated from this many views (their
+    /// agreement is the evidence repeated detections give); 0: off.
+    int confirm_views = 3;
     double timeout_s = 1.0;          ///< a confirmed track unseen this long is removed
     double tentative_timeout_s = 0.3;  ///< likewise for a tentative one
     double default_joint_sigma_m = 0.03;  ///< when a joint comes without a usable covariance
@@ -192,7 +195,7 @@ private:
         Eigen::Vector3d last_seen = Eigen::Vector3d::Zero();  ///< centroid after the last update
     };
 
-    void Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera);
+    void Start(const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera, std::size_t views);
     void UpdateTrack(TrackState& track, const Skeleton3D& s, const Eigen::Vector3d& centroid, Stamp t, int camera,
                      const std::vector<BearingView>* views);
     /// The bearing-only update of one joint from every view that has it; false when no view
