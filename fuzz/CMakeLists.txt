@@ -10,15 +10,17 @@ set(seeds_pipeline_yaml ${PROJECT_SOURCE_DIR}/config/pipeline.yaml ${PROJECT_SOU
 file(GLOB seeds_scenario_yaml ${PROJECT_SOURCE_DIR}/config/scenarios/*.yaml)
 set(seeds_tfjs_model ${PROJECT_SOURCE_DIR}/tests/nn/fixtures/ops/model.json)
 set(seeds_fall_model ${PROJECT_SOURCE_DIR}/models/percept/fall_cluster_svm.yaml)
+set(seeds_person_classifier ${PROJECT_SOURCE_DIR}/models/percept/person_hog_ir.yaml)
 
 set(targets network_yaml pipeline_yaml scenario_yaml pcd ply intrinsics calibration_formats tfjs_weights tfjs_model
-    fall_model occupancy_map)
+    fall_model person_classifier occupancy_map)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/crashes)
 foreach(t IN LISTS targets)
   add_executable(fuzz_${t} FuzzReaders.cpp)
   target_compile_definitions(fuzz_${t} PRIVATE PERCEPT_FUZZ_TARGET="${t}")
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${t} PRIVATE percept::io percept::nn percept::pipeline percept::sim percept::fall)
+  target_link_libraries(fuzz_${t} PRIVATE percept::io percept::nn percept::pipeline percept::sim percept::fall
+                        percept::detect)
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/${t})
   file(MAKE_DIRECTORY ${corpus})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})

@@ -2,6 +2,7 @@
 // the same file compiled once per target keeps every harness in one place.
 #include "FuzzSupport.hpp"
 
+#include "percept/detect/PersonClassifier.hpp"
 #include "percept/fall/FallModel.hpp"
 #include "percept/io/Calibration.hpp"
 #include "percept/io/CalibrationFormats.hpp"
@@ -45,6 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (target == "tfjs_model") return fuzz::Expect([&] { nn::ReadTfjsGraph(fuzz::AsFile(data, size, "model.json")); });
     if (target == "fall_model")
         return fuzz::Expect([&] { fall::FallModel::Load(fuzz::AsFile(data, size, "model.yaml"), fall::ModelKind::kPatch); });
+    if (target == "person_classifier")
+        return fuzz::Expect([&] { detect::HogSvmClassifier::Load(fuzz::AsFile(data, size, "classifier.yaml")); });
     if (target == "occupancy_map") return fuzz::Expect([&] { io::ReadOccupancyMap(fuzz::AsFile(data, size, "map.yaml")); });
     throw std::logic_error("unknown fuzz target " + target);
 }

@@ -1,9 +1,10 @@
-// PoseNet 385x385 on OpenCV DNN: forward pass, decoding, and end to end (resize, normalize,
-// forward, decode) on a real photo; lifting. The TF.js reference (pure-JS CPU backend) runs in
+// PoseNet 385x385 and MoveNet MultiPose (384 on the longer side) on OpenCV DNN: forward pass,
+// decoding, and end to end (resize, normalize, forward, decode) on a real photo; lifting. The TF.js reference (pure-JS CPU backend) runs in
 // the same job from bench/pose/run.sh, which prints both.
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/pose/Lifting.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
 
 #include <benchmark/benchmark.h>
@@ -74,6 +75,53 @@ void BM_PoseNetEndToEnd(benchmark::State& state) {
     state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PoseNetEndToEnd)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+bool MoveNetAvailable() {
+    return !nn::TryFindModelFile(nn::kMoveNetModel).empty() &&
+           !nn::TryFindModelFile(std::string(nn::kSamplePhotosDir) + "/sample1.jpg").empty();
+}
+
+pose::MoveNetEstimator& MoveNet(int threads) {
+    static std::unique_ptr<pose::MoveNetEstimator> est;
+    static int current = -1;
+    if (!est || current != threads) {
+        pose::MoveNetConfig c;
+        c.threads = threads;
+        est = std::make_unique<pose::MoveNetEstimator>(c);
+        current = threads;
+    }
+    return *est;
+}
+
+void BM_MoveNetForward(benchmark::State& state) {
+    if (!MoveNetAvailable()) return state.SkipWithError("MoveNet not found: run scripts/fetch-models.sh");
+    auto& est = MoveNet(static_cast<int>(state.range(0)));
+    est.Forward(Photo());  // warm up
+    for (auto _ : state) benchmark::DoNotOptimize(est.Forward(Photo()));
+}
+BENCHMARK(BM_MoveNetForward)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_MoveNetDecode(benchmark::State& state) {
+    if (!MoveNetAvailable()) return state.SkipWithError("MoveNet not found: run scripts/fetch-models.sh");
+    const auto heads = MoveNet(2).Forward(Photo());
+    for (auto _ : state) benchmark::DoNotOptimize(pose::DecodeMoveNet(heads));
+}
+BENCHMARK(BM_MoveNetDecode)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_MoveNetEndToEnd(benchmark::State& state) {
+    if (!MoveNetAvailable()) return state.SkipWithError("MoveNet not found: run scripts/fetch-models.sh");
+    auto& est = MoveNet(static_cast<int>(state.range(0)));
+    est.Estimate(Photo());
+    std::size_t people = 0;
+    for (auto _ : state) {
+        auto p = est.Estimate(Photo());
+        people = p.size();
+        benchmark::DoNotOptimize(p);
+    }
+    state.counters["people"] = static_cast<double>(people);
+    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MoveNetEndToEnd)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Five people of 17 joints lifted from a noisy 512x424 depth image (the per-frame cost of
 // Eqs. 4.2-4.4 with epsilon = 4 px).

@@ -10,3 +10,5 @@ echo
 echo "TF.js reference (tools/tfjs-reference, pure-JS CPU backend), PoseNet 385x385:"
 (cd tools/tfjs-reference && { [ -d node_modules/@tensorflow/tfjs ] || npm ci --silent --no-audit --no-fund; })
 node tools/tfjs-reference/reference.js time models/human-models/posenet.json 5 2>/dev/null | grep '^{'
+echo "TF.js reference, MoveNet MultiPose 256x256 with its own decoding graph:"
+node tools/tfjs-reference/reference.js time models/human-models/movenet-multipose.json 5 2>/dev/null | grep '^{'

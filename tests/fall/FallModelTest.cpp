@@ -109,6 +109,10 @@ TEST(FallModel, BadFilesAndKindsGiveClearErrors) {
     std::ofstream(dir / "other.yaml") << "%YAML:1.0\n---\nfoo: 1\n";
     EXPECT_NE(message([&] { FallModel::Load(dir / "other.yaml", ModelKind::kCluster); }).find("not a percept fall model"),
               std::string::npos);
+    // A top level that is a list: OpenCV asserted (a cv::Exception escaped; found by fuzz_fall_model).
+    std::ofstream(dir / "list.yaml") << "%YAML:1.0\n--- [1, 2, 3]\n";
+    const std::string list_msg = message([&] { FallModel::Load(dir / "list.yaml", ModelKind::kCluster); });
+    EXPECT_NE(list_msg.find("list.yaml"), std::string::npos) << list_msg;
     std::ofstream(dir / "junk.yaml") << "\x01\x02 not yaml at all {{{";
     EXPECT_NE(message([&] { FallModel::Load(dir / "junk.yaml", ModelKind::kCluster); }), "no error");
     // Hostile files that crashed or were accepted: an out-of-range support vector index, a

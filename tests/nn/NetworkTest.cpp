@@ -169,6 +169,16 @@ TEST_F(BadModel, UnknownDtype) {
     EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "complex64");
 }
 
+// An integer attribute that is a string but not a number (std::stoll threw std::invalid_argument
+// out of the reader; found by fuzz_tfjs_model).
+TEST_F(BadModel, NonNumericIntegerAttributeIsNamed) {
+    Edit([](nlohmann::json& j) {
+        for (auto& n : j["modelTopology"]["node"])
+            if (n["op"] == "Placeholder") n["attr"]["shape"]["shape"]["dim"][0]["size"] = "1x";
+    });
+    EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "attribute 'shape': the integer attribute '1x'");
+}
+
 TEST_F(BadModel, HugeWeightShapeIsRefusedBeforeAllocating) {
     Edit([](nlohmann::json& j) { j["weightsManifest"][0]["weights"][0]["shape"] = {1000, 1000, 1000}; });
     EXPECT_ERROR_CONTAINS(nn::Network::FromTfjs(dir_ / "model.json"), "more than 268435456 elements");

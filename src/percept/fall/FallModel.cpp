@@ -289,17 +289,7 @@ void CheckModelText(const std::filesystem::path& file) {
 
 }  // namespace
 
-FallModel FallModel::Load(const std::filesystem::path& file, ModelKind expected) {
-    const std::string name = file.string();
-    PERCEPT_ENSURE(std::filesystem::is_regular_file(file), "{}: no such model file", name);
-    CheckModelText(file);
-    cv::FileStorage fs;
-    try {
-        fs.open(name, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-        PERCEPT_THROW("{}: not a readable model file ({})", name, e.what());
-    }
-    PERCEPT_ENSURE(fs.isOpened(), "{}: not a readable model file", name);
+FallModel FallModel::ReadOpened(const cv::FileStorage& fs, const std::string& name, ModelKind expected) {
     if (fs["percept_fall_model"].empty())
         PERCEPT_THROW("{}: not a percept fall model (no 'percept_fall_model' key)", name);
     const std::string kind = static_cast<std::string>(fs["kind"]);
@@ -357,6 +347,30 @@ FallModel FallModel::Load(const std::filesystem::path& file, ModelKind expected)
     m.gamma_ = static_cast<double>(fs["gamma"]);
     m.provenance_ = static_cast<std::string>(fs["provenance"]);
     return m;
+}
+
+FallModel FallModel::Load(const std::filesystem::path& file, ModelKind expected) {
+    const std::string name = file.string();
+    PERCEPT_ENSURE(std::filesystem::is_regular_file(file), "{}: no such model file", name);
+    CheckModelText(file);
+    cv::FileStorage fs;
+    try {
+        fs.open(name, cv::FileStorage::READ);
+    } catch (const std::exception& e) {  // cv::Exception, and std::length_error from its parser
+        PERCEPT_THROW("{}: not a readable model file ({})", name, e.what());
+    }
+    PERCEPT_ENSURE(fs.isOpened(), "{}: not a readable model file", name);
+    // OpenCV asserts (throws cv::Exception) on nodes of the wrong kind, e.g. a top level that is
+    // a list: every such case is this file's error.
+    try {
+        return ReadOpened(fs, name, expected);
+    } catch (const Error&) {
+        throw;
+    } catch (const cv::Exception& e) {
+        PERCEPT_THROW("{}: malformed model ({})", name, e.what());
+    } catch (const std::exception& e) {
+        PERCEPT_THROW("{}: malformed model ({})", name, e.what());
+    }
 }
 
 }  // namespace percept::fall

@@ -14,6 +14,10 @@
 #include <string>
 #include <vector>
 
+namespace cv {
+class FileStorage;  // OpenCV's, used only in FallModel.cpp
+}
+
 namespace percept::fall {
 
 enum class ModelKind { kPatch, kCluster, kBaseline };
@@ -88,6 +92,8 @@ public:
 
 private:
     FallModel(ModelKind kind, std::unique_ptr<Impl> impl);
+    /// The model in an opened file (Load catches what OpenCV throws on malformed nodes).
+    static FallModel ReadOpened(const cv::FileStorage& fs, const std::string& name, ModelKind expected);
     ModelKind kind_;
     std::unique_ptr<Impl> impl_;
     double c_ = 0, gamma_ = 0;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -37,9 +38,15 @@ std::string Base64Decode(const std::string& in) {
     return out;
 }
 
+// TF.js writes 64-bit integers as strings ("-1"); anything else there is malformed.
 std::int64_t ToInt(const json& v) {
-    if (v.is_string()) return std::stoll(v.get<std::string>());
-    return v.get<std::int64_t>();
+    if (!v.is_string()) return v.get<std::int64_t>();
+    const std::string s = v.get<std::string>();
+    std::int64_t out = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty())
+        PERCEPT_THROW("the integer attribute '{}' is not a 64-bit integer", s.size() <= 32 ? s : s.substr(0, 29) + "...");
+    return out;
 }
 
 TfjsAttr ParseAttr(const json& a) {
@@ -253,7 +260,13 @@ TfjsGraph ReadTfjsGraph(const fs::path& model_json) {
                     if (!s.empty() && s[0] != '^') node.inputs.push_back(s);
                 }
             if (n.contains("attr"))
-                for (const auto& [k, v] : n["attr"].items()) node.attr.emplace(k, ParseAttr(v));
+                for (const auto& [k, v] : n["attr"].items()) {
+                    try {
+                        node.attr.emplace(k, ParseAttr(v));
+                    } catch (const Error& e) {
+                        PERCEPT_THROW("{}: node '{}', attribute '{}': {}", what, node.name, k, e.what());
+                    }
+                }
             g.nodes.push_back(std::move(node));
         }
         if (j.contains("signature")) {
