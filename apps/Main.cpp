@@ -6,8 +6,33 @@
 #include "percept/core/Error.hpp"
 #include "percept/core/Log.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <string>
+
+namespace {
+
+// CLI11's number checks let "nan" and "inf" through (a --duration nan ran the default): every
+// floating-point option given must be finite. Returns "--option value" of the first that is not.
+std::string NonFiniteOption(const CLI::App& app) {
+    for (const CLI::Option* opt : app.get_options()) {
+        if (opt->count() == 0 || opt->get_type_name().find("FLOAT") == std::string::npos) continue;
+        for (const std::string& r : opt->results()) {
+            char* end = nullptr;
+            const double v = std::strtod(r.c_str(), &end);
+            if (end != r.c_str() && !std::isfinite(v)) return opt->get_name() + " " + r;
+        }
+    }
+    for (const CLI::App* sub : app.get_subcommands()) {
+        const std::string s = NonFiniteOption(*sub);
+        if (!s.empty()) return s;
+    }
+    return {};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace percept;
@@ -55,6 +80,10 @@ int main(int argc, char** argv) {
             }
         }
         std::cerr << "percept: usage error: " << e.what() << " (see percept --help)\n";
+        return apps::kUsage;
+    }
+    if (const std::string bad = NonFiniteOption(app); !bad.empty()) {
+        std::cerr << "percept: usage error: " << bad << ": must be a finite number (see percept --help)\n";
         return apps::kUsage;
     }
     const auto parsed = log::ParseLevel(level);

@@ -79,6 +79,19 @@ TEST(Cli, InfoIsHonestAboutTheBuild) {
         }
 }
 
+// Non-finite numbers are usage errors for every floating-point option (CLI11's checks let
+// "nan" through: `sim --duration nan` ran the scenario's whole length).
+TEST(Cli, NonFiniteNumbersAreUsageErrors) {
+    const std::string existing = std::string(PERCEPT_SOURCE_DIR) + "/README.md";
+    for (const std::string args : {std::string("sim --scenario office-4cam --duration nan --out /tmp/percept-nan"),
+                                   std::string("eval --duration inf"), "pose --radius -inf " + existing,
+                                   std::string("eval pose2d --data . --threshold nan")}) {
+        const Result r = Percept(args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_NE(r.err.find("must be a finite number"), std::string::npos) << args << ": " << r.err;
+    }
+}
+
 TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {
     test::TempDir dir;
     const Result r = Percept("recording inspect " + (dir / "none").string());
