@@ -132,9 +132,11 @@ void BM_HungarianAlone(benchmark::State& state) {
 BENCHMARK(BM_HungarianAlone)->Arg(5)->Arg(20)->Arg(40)->ArgName("n")->Unit(benchmark::kMicrosecond);
 
 // The camera node on a rendered Kinect v2 frame of the office (3 people).
-void RunNode(benchmark::State& state, const std::string& estimator) {
+void RunNode(benchmark::State& state, const std::string& estimator, bool people_detection = false) {
     if (estimator == "posenet" && nn::TryFindModelFile(nn::kPoseNetModel).empty())
         return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
+    if (estimator == "movenet" && nn::TryFindModelFile(nn::kMoveNetModel).empty())
+        return state.SkipWithError("MoveNet not found: run scripts/fetch-models.sh");
     sim::Scenario s = sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/office-4cam.yaml");
     s.duration_s = 3;
     sim::SimOptions so;
@@ -144,16 +146,24 @@ void RunNode(benchmark::State& state, const std::string& estimator) {
     pipeline::PipelineConfig cfg;
     cfg.estimator = estimator;
     cfg.posenet.threads = 1;
+    cfg.movenet.threads = 1;
+    cfg.people_detection = people_detection;
     pipeline::CameraNode node(sim.network().cameras[0], cfg, 0);
     std::size_t people = node.Process(f.frame, &f.truth).skeletons.size();  // warm up (first forward allocates)
     for (auto _ : state) people = node.Process(f.frame, &f.truth).skeletons.size();
     state.counters["people"] = static_cast<double>(people);
     state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+// Skeletons only (2D estimate + lifting), and with the node's people detection as `percept run`
+// does by default (cloud, ground, clusters, HOG + SVM).
 void BM_NodeOracle(benchmark::State& state) { RunNode(state, "oracle"); }
+void BM_NodeOracleWithPeople(benchmark::State& state) { RunNode(state, "oracle", true); }
 void BM_NodePoseNet(benchmark::State& state) { RunNode(state, "posenet"); }
+void BM_NodeMoveNet(benchmark::State& state) { RunNode(state, "movenet"); }
 BENCHMARK(BM_NodeOracle)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_NodeOracleWithPeople)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_NodePoseNet)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NodeMoveNet)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
