@@ -1,4 +1,5 @@
 #include "percept/io/Recording.hpp"
+#include "percept/sim/Motion.hpp"
 #include "percept/sim/Simulator.hpp"
 
 #include "TestSupport.hpp"
@@ -32,6 +33,18 @@ Scenario Office(double duration = 2.0) {
     Scenario s = LoadScenario(kScenarios / "office-4cam.yaml");
     s.duration_s = duration;
     return s;
+}
+
+// Random walkers for long scenarios: planned in linear time per walker (a 10 h walk took 35 s,
+// quadratic), and a crowd too large for the planner is refused at once, not parsed for hours.
+TEST(Scenario, LongRandomWalksParseAndHugeCrowdsAreRefused) {
+    const std::string room = "scenario: long\nseed: 3\nroom: {size: [8, 6], height: 3}\n"
+                             "cameras:\n  - {id: c0, position: [0.3, 0.3, 2.5], look_at: [4, 3, 1]}\n";
+    const Scenario one = ParseScenario(room + "duration_s: 36000\npeople:\n  - random: 1\n", "long.yaml");
+    ASSERT_EQ(one.people.size(), 1u);
+    EXPECT_GE(Motion(one.people[0].script).EndTime(), 36000.0);
+    EXPECT_ERROR_CONTAINS(ParseScenario(room + "duration_s: 36000\npeople:\n  - random: 100\n", "crowd.yaml"),
+                          "random-walk planner");
 }
 
 // A duration set after parsing (sim --duration 1e300) is checked by the simulator itself.

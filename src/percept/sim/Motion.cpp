@@ -135,71 +135,115 @@ BodyPose LyingBodyPose(const Vector2d& position, double heading, LyingPose kind)
     return p;
 }
 
-Motion::Motion(Script script) : script_(std::move(script)) {
-    double t = 0;
-    Vector2d pos = script_.start;
-    double heading = script_.heading_rad;
-    LyingPose lying = LyingPose::kBack;
-    bool down = false;
-    for (std::size_t i = 0; i < script_.actions.size(); ++i) {
-        const Action& a = script_.actions[i];
-        Segment seg;
-        seg.action = a;
-        seg.t0 = t;
-        seg.from = pos;
-        seg.heading = heading;
-        switch (a.kind) {
-            case Action::Kind::kWalk: {
-                PERCEPT_ENSURE(!a.waypoints.empty(), "action {}: a walk needs waypoints", i + 1);
-                PERCEPT_ENSURE(!down, "action {}: a person lying after a fall cannot walk", i + 1);
-                seg.path.push_back(pos);
-                for (const Vector2d& w : a.waypoints) {
-                    if ((w - seg.path.back()).norm() > 1e-6) seg.path.push_back(w);
-                }
-                if (seg.path.size() == 1) seg.path.push_back(pos + Vector2d(1e-3, 0));
-                PERCEPT_ENSURE(a.speeds_mps.size() == 1 || a.speeds_mps.size() == seg.path.size() - 1,
-                               "action {}: give one speed, or one per path segment ({})", i + 1,
-                               seg.path.size() - 1);
-                seg.cum_time.push_back(t);
-                for (std::size_t k = 0; k + 1 < seg.path.size(); ++k) {
-                    const double v = a.speeds_mps.size() == 1 ? a.speeds_mps[0] : a.speeds_mps[k];
-                    PERCEPT_ENSURE(v > 0.05 && v < 3.0,
-                                   "action {}: walking speed {} m/s is outside (0.05, 3)", i + 1, v);
-                    seg.cum_time.push_back(seg.cum_time.back() +
-                                           (seg.path[k + 1] - seg.path[k]).norm() / v);
-                }
-                t = seg.cum_time.back();
-                pos = seg.path.back();
-                const Vector2d last = seg.path.back() - seg.path[seg.path.size() - 2];
-                heading = std::atan2(last.y(), last.x());
-                break;
+Motion::Motion(Script script) {
+    std::vector<Action> actions = std::move(script.actions);
+    script.actions.clear();
+    script_ = std::move(script);
+    pos_ = script_.start;
+    heading_ = script_.heading_rad;
+    for (const Action& a : actions) Append(a);
+}
+
+void Motion::Append(const Action& a) {
+    const std::size_t i = script_.actions.size();  // for the messages: action i + 1
+    Segment seg;
+    seg.action = a;
+    seg.t0 = t_;
+    seg.from = pos_;
+    seg.heading = heading_;
+    seg.lying_before = lying_;
+    seg.down_before = down_;
+    switch (a.kind) {
+        case Action::Kind::kWalk: {
+            PERCEPT_ENSURE(!a.waypoints.empty(), "action {}: a walk needs waypoints", i + 1);
+            PERCEPT_ENSURE(!down_, "action {}: a person lying after a fall cannot walk", i + 1);
+            seg.path.push_back(pos_);
+            for (const Vector2d& w : a.waypoints) {
+                if ((w - seg.path.back()).norm() > 1e-6) seg.path.push_back(w);
             }
-            case Action::Kind::kFall:
-                PERCEPT_ENSURE(!down, "action {}: the person is already lying", i + 1);
-                seg.lying = lying = a.lying;
-                t += kFallDurationS;
-                // The body comes to rest about 0.6 m from the feet, forward or backward.
-                pos += (lying == LyingPose::kFront ? 0.6 : -0.6) *
-                       Vector2d(std::cos(heading), std::sin(heading));
-                down = true;
-                break;
-            case Action::Kind::kLie:
-                PERCEPT_ENSURE(down, "action {}: 'lie' must follow a fall", i + 1);
-                PERCEPT_ENSURE(a.duration_s > 0, "action {}: duration must be > 0", i + 1);
-                seg.lying = lying;
-                t += a.duration_s;
-                break;
-            default:
-                PERCEPT_ENSURE(a.duration_s > 0, "action {}: duration must be > 0, got {}", i + 1,
-                               a.duration_s);
-                PERCEPT_ENSURE(!down, "action {}: a person lying after a fall stays down", i + 1);
-                t += a.duration_s;
-                break;
+            if (seg.path.size() == 1) seg.path.push_back(pos_ + Vector2d(1e-3, 0));
+            PERCEPT_ENSURE(a.speeds_mps.size() == 1 || a.speeds_mps.size() == seg.path.size() - 1,
+                           "action {}: give one speed, or one per path segment ({})", i + 1,
+                           seg.path.size() - 1);
+            seg.cum_time.push_back(t_);
+            for (std::size_t k = 0; k + 1 < seg.path.size(); ++k) {
+                const double v = a.speeds_mps.size() == 1 ? a.speeds_mps[0] : a.speeds_mps[k];
+                PERCEPT_ENSURE(v > 0.05 && v < 3.0,
+                               "action {}: walking speed {} m/s is outside (0.05, 3)", i + 1, v);
+                seg.cum_time.push_back(seg.cum_time.back() +
+                                       (seg.path[k + 1] - seg.path[k]).norm() / v);
+            }
+            t_ = seg.cum_time.back();
+            pos_ = seg.path.back();
+            const Vector2d last = seg.path.back() - seg.path[seg.path.size() - 2];
+            heading_ = std::atan2(last.y(), last.x());
+            break;
         }
-        seg.t1 = t;
-        segments_.push_back(std::move(seg));
+        case Action::Kind::kFall:
+            PERCEPT_ENSURE(!down_, "action {}: the person is already lying", i + 1);
+            seg.lying = lying_ = a.lying;
+            t_ += kFallDurationS;
+            // The body comes to rest about 0.6 m from the feet, forward or backward.
+            pos_ += (lying_ == LyingPose::kFront ? 0.6 : -0.6) *
+                   Vector2d(std::cos(heading_), std::sin(heading_));
+            down_ = true;
+            break;
+        case Action::Kind::kLie:
+            PERCEPT_ENSURE(down_, "action {}: 'lie' must follow a fall", i + 1);
+            PERCEPT_ENSURE(a.duration_s > 0, "action {}: duration must be > 0", i + 1);
+            seg.lying = lying_;
+            t_ += a.duration_s;
+            break;
+        default:
+            PERCEPT_ENSURE(a.duration_s > 0, "action {}: duration must be > 0, got {}", i + 1,
+                           a.duration_s);
+            PERCEPT_ENSURE(!down_, "action {}: a person lying after a fall stays down", i + 1);
+            t_ += a.duration_s;
+            break;
     }
-    end_time_ = t;
+    seg.t1 = t_;
+    segments_.push_back(std::move(seg));
+    script_.actions.push_back(a);
+    end_time_ = t_;
+}
+
+void Motion::PopBack() {
+    if (segments_.empty()) return;
+    const Segment& s = segments_.back();
+    t_ = s.t0;
+    pos_ = s.from;
+    heading_ = s.heading;
+    lying_ = s.lying_before;
+    down_ = s.down_before;
+    segments_.pop_back();
+    script_.actions.pop_back();
+    end_time_ = t_;
+}
+
+bool Motion::PositionAt(double t, Eigen::Vector2d& position) const {
+    position = script_.start;
+    if (segments_.empty()) return true;
+    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
+                               [](double x, const Segment& s) { return x < s.t1; });
+    if (it == segments_.end()) it = segments_.end() - 1;
+    const Segment& s = *it;
+    const double local = std::clamp(t, s.t0, s.t1) - s.t0;
+    position = s.from;
+    switch (s.action.kind) {
+        case Action::Kind::kWalk: {
+            double heading = s.heading, dist = 0;
+            AlongPath(s.path, s.cum_time, s.t0 + local, position, heading, dist);
+            return true;
+        }
+        case Action::Kind::kLeave: return false;
+        case Action::Kind::kFall: {
+            const Vector2d rest = s.from + (s.lying == LyingPose::kFront ? 0.6 : -0.6) *
+                                               Vector2d(std::cos(s.heading), std::sin(s.heading));
+            position = s.from + Smooth(local / (s.t1 - s.t0)) * (rest - s.from);
+            return true;
+        }
+        default: return true;
+    }
 }
 
 PersonState Motion::At(double t) const {

@@ -51,7 +51,14 @@ public:
     /// Throws percept::Error for an impossible script (negative durations, speeds <= 0, a walk
     /// with no waypoints).
     explicit Motion(Script script);
+    /// Extends the motion by one action (as if the script had it last); throws as the
+    /// constructor. PopBack() takes the last one back: together they let a planner try actions
+    /// without rebuilding the motion (a 10 h random walk was quadratic).
+    void Append(const Action& action);
+    void PopBack();
     PersonState At(double t_s) const;
+    /// At(t_s).position and .present without the body pose (cheap; the planners' clearance).
+    bool PositionAt(double t_s, Eigen::Vector2d& position) const;
     double EndTime() const { return end_time_; }
     const Script& script() const { return script_; }
 
@@ -64,10 +71,18 @@ private:
         std::vector<Eigen::Vector2d> path;  // kWalk: from + waypoints
         std::vector<double> cum_time;       // kWalk: time at each path vertex
         LyingPose lying = LyingPose::kBack;  // kFall / kLie
+        LyingPose lying_before = LyingPose::kBack;  // the builder's state before this segment
+        bool down_before = false;
     };
     Script script_;
     std::vector<Segment> segments_;
     double end_time_ = 0;
+    // Where the next appended action starts.
+    double t_ = 0;
+    Eigen::Vector2d pos_ = Eigen::Vector2d::Zero();
+    double heading_ = 0;
+    LyingPose lying_ = LyingPose::kBack;
+    bool down_ = false;
 };
 
 /// The poses the motions are built from (exposed for tests and the renderer's checks).

@@ -265,13 +265,11 @@ bool SegmentFree(const Scene& scene, const Vector2d& a, const Vector2d& b) {
 // Closest approach (m) of `mine` to any of `others` over [t0, t1] (present people only).
 double Clearance(const Motion& mine, const std::vector<Motion>& others, double t0, double t1) {
     double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d a, b;
     for (double t = t0; t <= t1 + 1e-9; t += 0.1) {
-        const PersonState a = mine.At(t);
-        if (!a.present) continue;
-        for (const Motion& o : others) {
-            const PersonState b = o.At(t);
-            if (b.present) best = std::min(best, (a.position - b.position).norm());
-        }
+        if (!mine.PositionAt(t, a)) continue;
+        for (const Motion& o : others)
+            if (o.PositionAt(t, b)) best = std::min(best, (a - b).norm());
     }
     return best;
 }
@@ -302,14 +300,15 @@ Script RandomScript(const Scene& scene, std::uint64_t seed, double duration, con
     s.heading_rad = rng.Uniform(-3.14, 3.14);
     double t = 0;
     Vector2d at = s.start;
+    Motion motion(s);  // grown one action at a time
     // Appends `a` when it keeps clear of the others; returns whether it did.
     auto try_add = [&](const Action& a, bool force) {
-        Script trial = s;
-        trial.actions.push_back(a);
-        const Motion m(trial);
-        if (!force && Clearance(m, others, t, m.EndTime()) < kClearanceM) return false;
-        s = std::move(trial);
-        t = m.EndTime();
+        motion.Append(a);
+        if (!force && Clearance(motion, others, t, motion.EndTime()) < kClearanceM) {
+            motion.PopBack();
+            return false;
+        }
+        t = motion.EndTime();
         return true;
     };
     auto try_walk = [&](const Vector2d& goal, double speed) {
@@ -353,7 +352,7 @@ Script RandomScript(const Scene& scene, std::uint64_t seed, double duration, con
         a.duration_s = 1.0;
         try_add(a, true);
     }
-    return s;
+    return motion.script();
 }
 
 void ReadPeople(const YamlMap& root, Scenario& s) {
@@ -363,6 +362,16 @@ void ReadPeople(const YamlMap& root, Scenario& s) {
             p.AllowOnly({"random"});
             const long long n = p.GetInt("random");
             if (n < 0 || n > 100) p.Fail("random", "must be in 0..100");
+            // Planning keeps each walker clear of everyone before it: its cost grows with
+            // people² x duration (20 walkers for an hour: ~10 s on one core). Beyond this bound
+            // the file is refused rather than parsed for hours.
+            constexpr double kMaxPlanning = 2e6;  // people² x seconds
+            const double people = static_cast<double>(s.people.size()) + static_cast<double>(n);
+            if (people * people * s.duration_s > kMaxPlanning)
+                p.Fail("random", fmt::format("{:.0f} people for {:.0f} s is more than the random-walk planner takes "
+                                             "(people² x duration_s at most {:.0e}, e.g. 20 people for 5000 s, "
+                                             "100 for 200 s)",
+                                             people, s.duration_s, kMaxPlanning));
             for (long long i = 0; i < n; ++i) {
                 const std::uint64_t seed = SubSeed(s.seed, 1000, static_cast<std::uint64_t>(next_id));
                 PersonSpec person = RandomLook(seed, next_id++);
