@@ -18,3 +18,12 @@ std::string ReadText(const std::filesystem::path& file) {
 }
 
 }  // namespace percept::test
+
+#if defined(__SANITIZE_THREAD__)
+// ThreadSanitizer builds (PERCEPT_TSAN): reports from inside third-party libraries percept does
+// not build are suppressed: OpenNI2 (pulled in by PCL's io) unlocks a mutex twice at load time,
+// and GDAL (tried by OpenCV's imread) takes two of its own locks in both orders.
+extern "C" const char* __tsan_default_suppressions() {
+    return "called_from_lib:libOpenNI2.so\ndeadlock:libgdal.so\ncalled_from_lib:libgdal.so\n";
+}
+#endif
