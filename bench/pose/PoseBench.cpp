@@ -61,10 +61,9 @@ void BM_PoseNetDecode(benchmark::State& state) {
 }
 BENCHMARK(BM_PoseNetDecode)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-void BM_PoseNetEndToEnd(benchmark::State& state) {
-    if (!Available()) return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
-    auto& est = Estimator(static_cast<int>(state.range(0)));
-    est.Estimate(Photo());
+// Estimate() on the photo, again and again: people found and frames/s.
+void EndToEnd(benchmark::State& state, pose::PoseEstimator2D& est) {
+    est.Estimate(Photo());  // warm up
     std::size_t people = 0;
     for (auto _ : state) {
         auto p = est.Estimate(Photo());
@@ -73,6 +72,11 @@ void BM_PoseNetEndToEnd(benchmark::State& state) {
     }
     state.counters["people"] = static_cast<double>(people);
     state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_PoseNetEndToEnd(benchmark::State& state) {
+    if (!Available()) return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
+    EndToEnd(state, Estimator(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_PoseNetEndToEnd)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -110,16 +114,7 @@ BENCHMARK(BM_MoveNetDecode)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_MoveNetEndToEnd(benchmark::State& state) {
     if (!MoveNetAvailable()) return state.SkipWithError("MoveNet not found: run scripts/fetch-models.sh");
-    auto& est = MoveNet(static_cast<int>(state.range(0)));
-    est.Estimate(Photo());
-    std::size_t people = 0;
-    for (auto _ : state) {
-        auto p = est.Estimate(Photo());
-        people = p.size();
-        benchmark::DoNotOptimize(p);
-    }
-    state.counters["people"] = static_cast<double>(people);
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    EndToEnd(state, MoveNet(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MoveNetEndToEnd)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
