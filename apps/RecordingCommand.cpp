@@ -12,6 +12,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -49,19 +50,23 @@ int Inspect(const InspectOptions& o) {
     ro.skip_unreadable = o.check;
     io::RecordingReader reader(o.dir, ro);
     const NetworkInfo& net = reader.network();
-    const double span = ToSeconds(reader.LastStamp() - reader.FirstStamp());
+    // In double: the difference of stamps at the int64 extremes would overflow.
+    const double span = (static_cast<double>(reader.LastStamp()) - static_cast<double>(reader.FirstStamp())) * 1e-9;
     std::cout << fmt::format("recording {} '{}': {} camera(s), {} frames, {:.3f} s\n", o.dir,
                              net.name, net.cameras.size(), reader.FrameCount(), span);
     for (const CameraInfo& c : net.cameras) {
         const auto& idx = reader.Index(c.id);
+        // The measured rate, when the stamps allow one (a single frame, equal stamps or stamps
+        // at the int64 extremes give none: no "inf Hz" or negative rates).
         double measured = 0;
-        if (idx.size() > 1) {
-            measured = (idx.size() - 1) / ToSeconds(idx.back().stamp_ns - idx.front().stamp_ns);
+        if (idx.size() > 1 && idx.back().stamp_ns > idx.front().stamp_ns) {
+            const double span_s = (static_cast<double>(idx.back().stamp_ns) - static_cast<double>(idx.front().stamp_ns)) * 1e-9;
+            measured = std::isfinite(span_s) && span_s > 0 ? double(idx.size() - 1) / span_s : 0;
         }
         std::cout << fmt::format("  {}: {} [{}], {}, nominal {:.1f} Hz, {} frames", c.id, c.sensor,
                                  Streams(c), c.mount == Mount::kFixed ? "fixed" : "on the robot",
                                  c.rate_hz, idx.size());
-        if (idx.size() > 1) std::cout << fmt::format(" ({:.2f} Hz measured)", measured);
+        if (measured > 0 && std::isfinite(measured)) std::cout << fmt::format(" ({:.2f} Hz measured)", measured);
         std::cout << '\n';
         if (c.depth) std::cout << "      depth " << c.depth->ToString() << '\n';
         if (c.color) std::cout << "      color " << c.color->ToString() << '\n';

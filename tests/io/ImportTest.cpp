@@ -123,6 +123,12 @@ TEST(Import, BadInputNamesTheCameraAndFile) {
     test::WriteText(s.dir / "fake.mp4", "nothing");
     EXPECT_ERROR_CONTAINS(ImportCameras(net, {{"rgb", s.dir / "fake.mp4", {}}}, s.dir / "r7"), "fake.mp4");
     EXPECT_ERROR_CONTAINS(ImportCameras(net, {{"rgb", s.dir / "missing", {}}}, s.dir / "r8"), "no such folder or video");
+    // Stamps that leave the int64 nanosecond range are refused (they wrapped around before).
+    CameraImportOptions late;
+    late.first_stamp_ns = 9'223'372'036'000'000'000;
+    late.rate_hz = 1;
+    EXPECT_ERROR_CONTAINS(ImportCameras(net, {{"rgbd", s.video, s.depth_dir}}, s.dir / "r10", late),
+                          "outside the 64-bit nanosecond range");
     CameraImportOptions bad;
     bad.rate_hz = -1;
     EXPECT_ERROR_CONTAINS(ImportCameras(net, {{"rgb", s.color_dir, {}}}, s.dir / "r9", bad), "frame rate");

@@ -137,7 +137,7 @@ CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vec
             Frame f;
             f.camera_id = cam.id;
             f.index = static_cast<std::int64_t>(n);
-            f.stamp_ns = options.first_stamp_ns + static_cast<Stamp>(std::llround(double(n) * 1e9 / cam.rate_hz));
+            const double offset_ns = double(n) * 1e9 / cam.rate_hz;
             f.T_world_cam = cam.T_world_cam;
             if (color) {
                 auto img = color->Next({cam.color->width(), cam.color->height()});
@@ -158,6 +158,10 @@ CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vec
                 }
                 f.depth = ReadImage16(depth_files[n], {cam.depth->width(), cam.depth->height()});
             }
+            // first + i / rate, exact in integers, or an error where it leaves the int64 range.
+            if (!(std::abs(offset_ns) < 9.2e18) ||
+                __builtin_add_overflow(options.first_stamp_ns, static_cast<Stamp>(std::llround(offset_ns)), &f.stamp_ns))
+                PERCEPT_THROW("camera '{}': frame {} would be stamped outside the 64-bit nanosecond range", cam.id, n);
             writer.Write(f);
         }
         if (n == 0) PERCEPT_THROW("camera '{}': no frames read from {}", cam.id, (cam.has_color ? ci.color : ci.depth).string());
