@@ -35,6 +35,13 @@ TEST(Limits, PcdHeadersDeclaringHugeCloudsAreRefused) {
     // COUNT 100000000 per point in ASCII: 3 GB of tokens before; now "truncated".
     WriteText(dir / "count.pcd", PcdHeader("1 1 100000000", 1, 1, "ascii") + "1 2 3\n");
     EXPECT_ERROR_CONTAINS(io::ReadCloud(dir / "count.pcd"), "truncated");
+    // An ascii payload under DATA binary (it was read as floats), and a binary file with a
+    // trailing newline (tolerated).
+    WriteText(dir / "mixed.pcd", PcdHeader("1 1 1", 1, 1, "binary") + "1.0 2.0 3.0\n4.0 5.0 6.0\n");
+    EXPECT_ERROR_CONTAINS(io::ReadCloud(dir / "mixed.pcd"), "an ascii payload?");
+    const float xyz[3] = {1, 2, 3};
+    WriteText(dir / "nl.pcd", PcdHeader("1 1 1", 1, 1, "binary") + std::string(reinterpret_cast<const char*>(xyz), 12) + "\n");
+    EXPECT_EQ(io::ReadCloud(dir / "nl.pcd").x()[0], 1.0f);
 }
 
 // A 1 KB PNG whose header says 23170 x 23170 x 16 bit (1 GB decoded): refused from its IHDR.

@@ -5,6 +5,7 @@
 #include "percept/io/PointCloudIo.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -241,6 +242,16 @@ PointCloud ReadPcd(const fs::path& file) {
     if (h.data == "binary" && remaining < n * h.point_size) {
         PERCEPT_THROW("{}: truncated: {} points of {} bytes need {} bytes, the file has {}",
                       file.string(), n, h.point_size, n * h.point_size, remaining);
+    }
+    if (h.data == "binary" && remaining > n * h.point_size) {
+        // Trailing whitespace is tolerated; anything else means the header does not describe
+        // the data (an ascii payload under DATA binary was read as floats).
+        const char* tail = bytes.data() + h.data_offset + n * h.point_size;
+        const char* end = bytes.data() + bytes.size();
+        if (std::any_of(tail, end, [](char c) { return !std::isspace(static_cast<unsigned char>(c)); }))
+            PERCEPT_THROW("{}: DATA binary, but {} bytes follow the {} points of {} bytes: the data is not what the "
+                          "header says (an ascii payload?)",
+                          file.string(), end - tail, n, h.point_size);
     }
     std::size_t tokens = 0;
     for (const Field& f : h.fields) tokens += static_cast<std::size_t>(f.count);
