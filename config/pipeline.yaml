@@ -116,6 +116,7 @@ tracker:                           # the master's multi-view skeleton tracker
   reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts
   centroid_accel_variance: 2.0     # m^2/s^4, constant-velocity process noise of the centroid
   joint_accel_variance: 8.0        # m^2/s^4, of each joint's UKF (limbs accelerate more)
+  extremity_accel_scale: 2.0       # wrists and ankles: that times 2 (chosen on the RGB-only simulator, checked on Shelf)
   bearing_update: true             # RGB-only cameras: update joints with each view's pixel (bearing-only UKF) ...
   bearing_pixel_sigma_px: 3.0      # ... of this noise at score 1 (grows as 1/score) ...
   bearing_gate_chi2: 13.82         # ... gated per view (2 dof, p = 0.999); false: with the triangulated joint

@@ -30,6 +30,8 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.movenet.input_size, d.movenet.input_size);
     EXPECT_EQ(shipped.movenet.pose_score_threshold, d.movenet.pose_score_threshold);
     EXPECT_EQ(shipped.tracker.bearing_update, d.tracker.bearing_update);
+    EXPECT_EQ(shipped.tracker.extremity_accel_scale, d.tracker.extremity_accel_scale);
+    EXPECT_EQ(shipped.tracker.confirm_views, d.tracker.confirm_views);
     EXPECT_EQ(shipped.tracker.bearing_pixel_sigma_px, d.tracker.bearing_pixel_sigma_px);
     EXPECT_EQ(shipped.lift.radius_px, d.lift.radius_px);
     EXPECT_EQ(shipped.lift.surface_offset_m, d.lift.surface_offset_m);
@@ -150,6 +152,7 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf(bomb).find("YAML nodes"), std::string::npos);
     EXPECT_NE(ErrorOf("estimator: openpose\n").find("'movenet'"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {bearing_gate_chi2: 0}\n").find("bearing_gate_chi2"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {extremity_accel_scale: -1}\n").find("extremity_accel_scale"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {joint_output: kalman}\n").find("joint_output"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {alpha: 1.5}\n").find("alpha"), std::string::npos);
     EXPECT_NE(ErrorOf("master: {max_stamp_jump_s: .inf}\n").find("finite"), std::string::npos);  // dropped 559 of 573

@@ -197,7 +197,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
                      "reinit_after_rejections", "reacquire_timeout_s", "reacquire_distance_m",
                      "centroid_accel_variance", "joint_accel_variance", "joint_output", "alpha", "beta",
                      "bearing_update", "bearing_pixel_sigma_px", "bearing_gate_chi2", "bearing_single_view_s",
-                     "confirm_views"});
+                     "confirm_views", "extremity_accel_scale"});
         auto& q = c.tracker;
         auto count = [&](const char* key, int fallback, int min) {
             const auto v = t.GetInt(key, fallback);
@@ -207,6 +207,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.gate_chi2 = Positive(t, "gate_chi2", q.gate_chi2);
         q.confirm_hits = count("confirm_hits", q.confirm_hits, 1);
         q.confirm_views = count("confirm_views", q.confirm_views, 0);
+        q.extremity_accel_scale = Positive(t, "extremity_accel_scale", q.extremity_accel_scale);
         q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
         q.tentative_timeout_s = Positive(t, "tentative_timeout_s", q.tentative_timeout_s);
         q.default_joint_sigma_m = Positive(t, "default_joint_sigma_m", q.default_joint_sigma_m);

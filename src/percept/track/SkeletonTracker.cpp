@@ -37,6 +37,14 @@ std::optional<Eigen::Vector3d> Centroid(const Skeleton3D& s) {
 
 SkeletonTracker::SkeletonTracker(const SkeletonTrackerConfig& config) : config_(config) {}
 
+UkfConfig SkeletonTracker::JointFilterConfig(int joint) const {
+    UkfConfig c = config_.joint_filter;
+    const Joint j = static_cast<Joint>(joint);
+    if (j == Joint::kLeftWrist || j == Joint::kRightWrist || j == Joint::kLeftAnkle || j == Joint::kRightAnkle)
+        c.motion.accel_variance *= config_.extremity_accel_scale;
+    return c;
+}
+
 Eigen::Matrix3d SkeletonTracker::JointCovariance(const Joint3D& j) const {
     const Eigen::Matrix3d& c = j.covariance;
     const bool usable = c.allFinite() && c.diagonal().minCoeff() > 1e-8;
@@ -97,7 +105,7 @@ void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid
                      {}, t, t, t, 1, false, centroid};
     for (int j = 0; j < kNumJoints; ++j) {
         if (!s.joints[j].valid) continue;
-        track.joints[j].filter.emplace(s.joints[j].position, JointCovariance(s.joints[j]), config_.joint_filter);
+        track.joints[j].filter.emplace(s.joints[j].position, JointCovariance(s.joints[j]), JointFilterConfig(j));
         track.joints[j].last_ns = t;
         track.joints[j].measured_ns = t;
         Measure(track.joints[j], s.joints[j].position, t, camera);
@@ -175,7 +183,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
         const Eigen::Matrix3d R = JointCovariance(s.joints[j]);
         const Eigen::Vector3d& z = s.joints[j].position;
         auto restart = [&] {
-            js.filter.emplace(z, R, config_.joint_filter);
+            js.filter.emplace(z, R, JointFilterConfig(j));
             js.mafs.clear();
             js.views.clear();
             js.alpha_beta.reset();
@@ -183,7 +191,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
             js.alpha_beta_n = 0;
         };
         if (!js.filter) {
-            js.filter.emplace(z, R, config_.joint_filter);
+            js.filter.emplace(z, R, JointFilterConfig(j));
         } else {
             try {
                 js.filter->Predict(ToSeconds(t - js.last_ns));

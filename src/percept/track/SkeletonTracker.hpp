@@ -81,6 +81,9 @@ struct SkeletonTrackerConfig {
     double reacquire_distance_m = 1.0;
     MotionModelConfig centroid_motion{2.0, 1.0};
     UkfConfig joint_filter{{8.0, 1.0}, 1.0, 2.0, 0.0};  ///< limbs accelerate more than the body
+    /// The wrists' and ankles' acceleration variance is joint_filter's times this (hands and
+    /// feet accelerate more than the rest of a limb).
+    double extremity_accel_scale = 2.0;  // chosen on the simulator (RGB-only), checked on Shelf and RGB-D
     /// Baselines kept beside the UKF, with the very same association and the UKF's joint gate
     /// (a measurement the UKF rejects does not reach them either; for evaluation):
     /// moving averages of the last k measurements of each joint (MAF_k, the seed's baselines),
@@ -210,6 +213,7 @@ private:
     void MergeDuplicates(Stamp t);
     void Confirm(TrackState& track, Stamp t);
     Eigen::Matrix3d JointCovariance(const Joint3D& j) const;
+    UkfConfig JointFilterConfig(int joint) const;
 
     SkeletonTrackerConfig config_;
     struct LostTrack {
