@@ -248,60 +248,23 @@ int RunPose2dEval(const Options& o) {
                      "match was already taken (a person drawn twice); \"other\": poses near no annotated person "
                      "(unannotated people, or false). docs/pose.md.\n\n";
     md += described;
-    md += "| set | image | size | annotated | matched | mean OKS | twice | other | ms |\n|---|---|---|---|---|---|---|---|---|\n";
-    nlohmann::json j;
-    eval::KeypointScore total;
-    double seconds = 0;
-    std::size_t images = 0;
-    std::vector<fs::path> sets;
-    for (const auto& e : fs::directory_iterator(o.pose_data))
-        if (e.is_directory()) sets.push_back(e.path());
-    std::sort(sets.begin(), sets.end());
-    for (const fs::path& dir : sets) {
-        std::vector<fs::path> files;
-        for (const auto& e : fs::directory_iterator(dir))
-            if (e.path().extension() == ".json") files.push_back(e.path());
-        std::sort(files.begin(), files.end());
-        eval::KeypointScore set_score;
-        for (const auto& file : files)
-            for (const auto& r : eval::ScoreEstimator(file, estimate)) {
-                md += fmt::format("| {} | {} | {}x{} | {} | {} | {:.2f} | {} | {} | {:.0f} |\n", dir.filename().string(),
-                                  r.file.filename().string(), r.width, r.height, r.score.annotated, r.score.matched,
-                                  r.score.MeanOks(), r.score.duplicates, r.score.unmatched, 1000 * r.seconds);
-                set_score += r.score;
-                seconds += r.seconds;
-                ++images;
-            }
-        if (files.empty()) continue;
-        j["sets"][dir.filename().string()] = {{"annotated", set_score.annotated}, {"matched", set_score.matched},
-                                              {"mean_oks", set_score.MeanOks()}, {"duplicates", set_score.duplicates},
-                                              {"unmatched", set_score.unmatched}};
-        md += fmt::format("| **{}** | | | **{}** | **{}** | **{:.2f}** | **{}** | **{}** | |\n", dir.filename().string(),
-                          set_score.annotated, set_score.matched, set_score.MeanOks(), set_score.duplicates,
-                          set_score.unmatched);
-        total += set_score;
-    }
-    if (images == 0) PERCEPT_THROW("{} holds no folder with a COCO-style .json annotation file", o.pose_data);
-    md += fmt::format("| **all** | | | **{}** | **{}** | **{:.2f}** | **{}** | **{}** | **{:.0f}** |\n\n", total.annotated,
-                      total.matched, total.MeanOks(), total.duplicates, total.unmatched, 1000 * seconds / double(images));
-    j["all"] = {{"annotated", total.annotated}, {"matched", total.matched}, {"mean_oks", total.MeanOks()},
-                {"duplicates", total.duplicates}, {"unmatched", total.unmatched},
-                {"ms_per_image", 1000 * seconds / double(images)}};
-    // The six face-api sample photos: people counted.
-    int counted_right = 0, photos = 0;
-    std::string counts;
+    std::vector<std::pair<fs::path, int>> counted;  // the six face-api sample photos, when fetched
     for (int i = 1; i <= 6; ++i) {
         const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / fmt::format("sample{}.jpg", i));
-        if (photo.empty()) continue;
-        const auto found = est.Estimate(io::ReadColor(photo)).size();
-        counts += fmt::format("{}{} of {}", photos ? ", " : "", found, kSamplePeople[i - 1]);
-        counted_right += static_cast<int>(found) == kSamplePeople[i - 1];
-        ++photos;
-        j["samples"].push_back({{"photo", photo.filename().string()}, {"found", found}, {"people", kSamplePeople[i - 1]}});
+        if (!photo.empty()) counted.emplace_back(photo, kSamplePeople[i - 1]);
     }
-    if (photos)
-        md += fmt::format("The six face-api sample photos (group photos, people counted): {} — {} of {} counted right.\n",
-                          counts, counted_right, photos);
+    const eval::Pose2dReport r = eval::RunPose2d(o.pose_data, estimate, counted);
+    md += eval::Pose2dMarkdown(r);
+    auto score_json = [](const eval::KeypointScore& s) {
+        return nlohmann::json{{"annotated", s.annotated}, {"matched", s.matched}, {"mean_oks", s.MeanOks()},
+                              {"duplicates", s.duplicates}, {"unmatched", s.unmatched}};
+    };
+    nlohmann::json j;
+    for (const eval::Pose2dSet& set : r.sets) j["sets"][set.name] = score_json(set.total);
+    j["all"] = score_json(r.total);
+    j["all"]["ms_per_image"] = r.MsPerImage();
+    for (const eval::CountedPhoto& c : r.counted)
+        j["samples"].push_back({{"photo", c.photo.filename().string()}, {"found", c.found}, {"people", c.people}});
     md += fmt::format("Machine: {} hardware threads, percept {} ({} build).\n", std::thread::hardware_concurrency(),
                       build::kVersion, build::kBuildType);
     std::cout << md;

@@ -4,6 +4,7 @@
 
 #include "percept/eval/Keypoints2D.hpp"
 #include "percept/nn/ModelPath.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
 
 #include <fmt/format.h>
@@ -107,6 +108,25 @@ TEST(Keypoints2D, PoseNetOnRealAnnotatedPhotos) {
     EXPECT_GE(all.matched, 16u);
     EXPECT_EQ(all.duplicates, 0u);
     EXPECT_GT(all.MeanOks(), 0.65);
+}
+
+// MoveNet, the default, through the same runner as `percept eval pose2d`: 18 of 21 measured
+// (docs/results-pose2d.md); the floor is a regression alarm set under it.
+TEST(Keypoints2D, MoveNetOnRealAnnotatedPhotosThroughTheEvalRunner) {
+    TempDir empty;
+    EXPECT_ERROR_CONTAINS(eval::RunPose2d(empty.path(), [](const ColorImage&) { return std::vector<Skeleton2D>{}; }),
+                          "holds no folder");
+    PERCEPT_REQUIRE_DATA(dir, "pose2d_mmpose");
+    if (nn::TryFindModelFile(nn::kMoveNetModel).empty()) GTEST_SKIP() << "MoveNet not found: run scripts/fetch-models.sh";
+    pose::MoveNetEstimator est;
+    const auto r = eval::RunPose2d(dir, [&](const ColorImage& rgb) { return est.Estimate(rgb); });
+    ASSERT_EQ(r.sets.size(), 3u);
+    EXPECT_EQ(r.total.annotated, 21u);
+    EXPECT_GE(r.total.matched, 17u);
+    EXPECT_EQ(r.total.duplicates, 0u);
+    EXPECT_GT(r.total.MeanOks(), 0.65);
+    const std::string md = eval::Pose2dMarkdown(r);
+    EXPECT_NE(md.find("| **all** | | | **21** |"), std::string::npos) << md;
 }
 
 }  // namespace

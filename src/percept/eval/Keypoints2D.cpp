@@ -4,6 +4,7 @@
 #include "percept/core/Files.hpp"
 #include "percept/io/ImageIo.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -152,6 +153,66 @@ std::vector<ImageScore> ScoreEstimator(const std::filesystem::path& annotations,
         out.push_back({im.file, im.width, im.height, ScoreImage(im, poses, min_oks), s});
     }
     return out;
+}
+
+Pose2dReport RunPose2d(const std::filesystem::path& data, const Estimate2D& estimate,
+                       const std::vector<std::pair<std::filesystem::path, int>>& counted, double min_oks) {
+    namespace fs = std::filesystem;
+    Pose2dReport r;
+    std::vector<fs::path> dirs;
+    for (const auto& e : fs::directory_iterator(data))
+        if (e.is_directory()) dirs.push_back(e.path());
+    std::sort(dirs.begin(), dirs.end());
+    for (const fs::path& dir : dirs) {
+        std::vector<fs::path> files;
+        for (const auto& e : fs::directory_iterator(dir))
+            if (e.path().extension() == ".json") files.push_back(e.path());
+        if (files.empty()) continue;
+        std::sort(files.begin(), files.end());
+        Pose2dSet set;
+        set.name = dir.filename().string();
+        for (const auto& file : files)
+            for (auto& image : ScoreEstimator(file, estimate, min_oks)) {
+                set.total += image.score;
+                r.seconds += image.seconds;
+                ++r.images;
+                set.images.push_back(std::move(image));
+            }
+        r.total += set.total;
+        r.sets.push_back(std::move(set));
+    }
+    if (r.images == 0) PERCEPT_THROW("{} holds no folder with a COCO-style .json annotation file", data.string());
+    for (const auto& [photo, people] : counted)
+        r.counted.push_back({photo, people, estimate(io::ReadColor(photo)).size()});
+    return r;
+}
+
+std::string Pose2dMarkdown(const Pose2dReport& r) {
+    std::string md = "| set | image | size | annotated | matched | mean OKS | twice | other | ms |\n"
+                     "|---|---|---|---|---|---|---|---|---|\n";
+    auto totals = [](const std::string& name, const KeypointScore& s, const std::string& ms) {
+        return fmt::format("| **{}** | | | **{}** | **{}** | **{:.2f}** | **{}** | **{}** |{}|\n", name, s.annotated,
+                           s.matched, s.MeanOks(), s.duplicates, s.unmatched, ms);
+    };
+    for (const Pose2dSet& set : r.sets) {
+        for (const ImageScore& i : set.images)
+            md += fmt::format("| {} | {} | {}x{} | {} | {} | {:.2f} | {} | {} | {:.0f} |\n", set.name,
+                              i.file.filename().string(), i.width, i.height, i.score.annotated, i.score.matched,
+                              i.score.MeanOks(), i.score.duplicates, i.score.unmatched, 1000 * i.seconds);
+        md += totals(set.name, set.total, " ");
+    }
+    md += totals("all", r.total, fmt::format(" **{:.0f}** ", r.MsPerImage())) + "\n";
+    if (!r.counted.empty()) {
+        std::string counts;
+        int right = 0;
+        for (const CountedPhoto& c : r.counted) {
+            counts += fmt::format("{}{} of {}", counts.empty() ? "" : ", ", c.found, c.people);
+            right += static_cast<int>(c.found) == c.people;
+        }
+        md += fmt::format("The six face-api sample photos (group photos, people counted): {} — {} of {} counted right.\n",
+                          counts, right, r.counted.size());
+    }
+    return md;
 }
 
 }  // namespace percept::eval

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace percept::eval {
@@ -65,5 +66,34 @@ struct ImageScore {
 std::vector<ImageScore> ScoreEstimator(const std::filesystem::path& annotations,
                                        const std::function<std::vector<Skeleton2D>(const ColorImage&)>& estimate,
                                        double min_oks = 0.5);
+
+/// One annotated set: a folder holding COCO-style .json files and their images.
+struct Pose2dSet {
+    std::string name;  ///< the folder's name
+    std::vector<ImageScore> images;
+    KeypointScore total;
+};
+/// A photo whose people were counted by eye, and how many the estimator found.
+struct CountedPhoto {
+    std::filesystem::path photo;
+    int people = 0;
+    std::size_t found = 0;
+};
+struct Pose2dReport {
+    std::vector<Pose2dSet> sets;  ///< in name order; folders without a .json are left out
+    KeypointScore total;
+    std::size_t images = 0;
+    double seconds = 0;  ///< the estimator's wall time over all images
+    std::vector<CountedPhoto> counted;
+    double MsPerImage() const { return images ? 1000 * seconds / double(images) : 0.0; }
+};
+using Estimate2D = std::function<std::vector<Skeleton2D>(const ColorImage&)>;
+/// Scores `estimate` on every set under `data` (`percept eval pose2d`) and counts the people it
+/// finds in `counted` (photo, people counted by eye). Throws percept::Error when `data` holds
+/// no set, or for an unreadable file.
+Pose2dReport RunPose2d(const std::filesystem::path& data, const Estimate2D& estimate,
+                       const std::vector<std::pair<std::filesystem::path, int>>& counted = {}, double min_oks = 0.5);
+/// The report's table (per image, per set, all) and the counted photos, as Markdown.
+std::string Pose2dMarkdown(const Pose2dReport& report);
 
 }  // namespace percept::eval
