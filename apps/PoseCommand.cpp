@@ -43,19 +43,21 @@ std::unique_ptr<pose::PoseEstimator2D> MakeEstimator(const Options& o) {
         c.prototxt = o.prototxt;
         return std::make_unique<pose::OpenPoseEstimator>(c);
     }
-    if (o.estimator == "movenet") {
-        pose::MoveNetConfig c;
+    // The options both CNNs share.
+    auto common = [&](auto& c) {
         if (!o.model.empty()) c.model = o.model;
-        c.input_size = o.movenet_input_size;
         if (o.threshold >= 0) c.pose_score_threshold = o.threshold;
         c.threads = o.threads;
+    };
+    if (o.estimator == "movenet") {
+        pose::MoveNetConfig c;
+        common(c);
+        c.input_size = o.movenet_input_size;
         return std::make_unique<pose::MoveNetEstimator>(c);
     }
     pose::PoseNetConfig c;
-    if (!o.model.empty()) c.model = o.model;
+    common(c);
     c.input_sizes = o.input_sizes;
-    if (o.threshold >= 0) c.pose_score_threshold = o.threshold;
-    c.threads = o.threads;
     return std::make_unique<pose::PoseNetEstimator>(c);
 }
 

@@ -135,6 +135,13 @@ BodyPose LyingBodyPose(const Vector2d& position, double heading, LyingPose kind)
     return p;
 }
 
+namespace {
+// Where a fall comes to rest: the body about 0.6 m from the feet, forward or backward.
+Vector2d FallRest(const Vector2d& feet, double heading, LyingPose lying) {
+    return feet + (lying == LyingPose::kFront ? 0.6 : -0.6) * Vector2d(std::cos(heading), std::sin(heading));
+}
+}  // namespace
+
 Motion::Motion(Script script) {
     std::vector<Action> actions = std::move(script.actions);
     script.actions.clear();
@@ -183,9 +190,7 @@ void Motion::Append(const Action& a) {
             PERCEPT_ENSURE(!down_, "action {}: the person is already lying", i + 1);
             seg.lying = lying_ = a.lying;
             t_ += kFallDurationS;
-            // The body comes to rest about 0.6 m from the feet, forward or backward.
-            pos_ += (lying_ == LyingPose::kFront ? 0.6 : -0.6) *
-                   Vector2d(std::cos(heading_), std::sin(heading_));
+            pos_ = FallRest(pos_, heading_, lying_);
             down_ = true;
             break;
         case Action::Kind::kLie:
@@ -236,12 +241,9 @@ bool Motion::PositionAt(double t, Eigen::Vector2d& position) const {
             return true;
         }
         case Action::Kind::kLeave: return false;
-        case Action::Kind::kFall: {
-            const Vector2d rest = s.from + (s.lying == LyingPose::kFront ? 0.6 : -0.6) *
-                                               Vector2d(std::cos(s.heading), std::sin(s.heading));
-            position = s.from + Smooth(local / (s.t1 - s.t0)) * (rest - s.from);
+        case Action::Kind::kFall:
+            position = s.from + Smooth(local / (s.t1 - s.t0)) * (FallRest(s.from, s.heading, s.lying) - s.from);
             return true;
-        }
         default: return true;
     }
 }
@@ -321,8 +323,7 @@ PersonState Motion::At(double t) const {
             break;
         }
         case Action::Kind::kFall: {
-            const Vector2d rest = s.from + (s.lying == LyingPose::kFront ? 0.6 : -0.6) *
-                                               Vector2d(std::cos(s.heading), std::sin(s.heading));
+            const Vector2d rest = FallRest(s.from, s.heading, s.lying);
             const double w = Smooth(local / span);
             st.pose = BodyPose::Blend(StandingPose(s.from, s.heading),
                                       LyingBodyPose(rest, s.heading, s.lying), w);

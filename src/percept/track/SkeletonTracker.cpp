@@ -118,13 +118,15 @@ void SkeletonTracker::Start(const Skeleton3D& s, const Eigen::Vector3d& centroid
 }
 
 bool SkeletonTracker::UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views,
+                                      const std::vector<Isometry3d>& cams_from_world,
                                       const Eigen::Vector3d* triangulated, bool& all_rejected) {
     int applied = 0, rejected = 0;
     const double floor_m = config_.min_measurement_sigma_m;
-    for (const BearingView& v : views) {
+    for (std::size_t k = 0; k < views.size(); ++k) {
+        const BearingView& v = views[k];
         const Joint2D& q = v.skeleton.joints[static_cast<std::size_t>(joint)];
         if (!q.valid || !q.pixel.allFinite()) continue;
-        const Isometry3d T_cam_world = v.T_world_cam.inverse();
+        const Isometry3d& T_cam_world = cams_from_world[k];
         if (triangulated) {  // a view the triangulation left out of this joint stays out
             const Eigen::Vector3d tc = T_cam_world * *triangulated;
             if (tc.z() < 0.1 || (v.intrinsics.Project(tc) - q.pixel).norm() > config_.bearing_max_error_px) continue;
@@ -160,6 +162,9 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
     track.centroid.Update(centroid, cs * cs * Eigen::Matrix3d::Identity());
     track.last_seen = track.centroid.position();
     const bool bearing = config_.bearing_update && views && !views->empty();
+    std::vector<Isometry3d> cams_from_world;  // each view's inverse pose, once for all joints
+    if (bearing)
+        for (const BearingView& v : *views) cams_from_world.push_back(v.T_world_cam.inverse());
     for (int j = 0; j < kNumJoints; ++j) {
         JointState& js = track.joints[j];
         const bool measured3d = s.joints[j].valid;
@@ -173,7 +178,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
                 js.filter->Predict(ToSeconds(t - js.last_ns));
                 js.last_ns = t;
                 bool all_rejected = false;
-                UpdateFromViews(js, j, *views, nullptr, all_rejected);
+                UpdateFromViews(js, j, *views, cams_from_world, nullptr, all_rejected);
             } catch (const Error&) {
                 js.filter.reset();  // broke down: the next triangulation restarts it
                 ++stats_.failed_joint_filters;
@@ -205,7 +210,7 @@ void SkeletonTracker::UpdateTrack(TrackState& track, const Skeleton3D& s, const 
                     ++stats_.reinitialized_joints;
                 } else if (bearing) {
                     bool all_rejected = false;
-                    if (!UpdateFromViews(js, j, *views, &z, all_rejected)) js.filter->Update(z, R);
+                    if (!UpdateFromViews(js, j, *views, cams_from_world, &z, all_rejected)) js.filter->Update(z, R);
                 } else {
                     js.filter->Update(z, R);
                 }

@@ -206,7 +206,8 @@ private:
     /// With `triangulated`, views farther than bearing_max_error_px from its projection (those
     /// the triangulation dropped) are skipped.
     bool UpdateFromViews(JointState& js, int joint, const std::vector<BearingView>& views,
-                         const Eigen::Vector3d* triangulated, bool& all_rejected);
+                         const std::vector<Isometry3d>& cams_from_world, const Eigen::Vector3d* triangulated,
+                         bool& all_rejected);
     void Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const;
     Eigen::Vector3d Predicted(const JointState& js, Stamp t) const;  ///< js.filter must be set
     int CameraIndex(const std::string& id);
