@@ -419,12 +419,15 @@ Network& Network::operator=(Network&&) noexcept = default;
 Network::~Network() = default;
 
 Network Network::FromTfjs(const fs::path& model_json, const NetworkConfig& config) {
-    const TfjsGraph graph = ReadTfjsGraph(model_json);
+    return FromTfjsGraph(ReadTfjsGraph(model_json), model_json.string(), config);
+}
+
+Network Network::FromTfjsGraph(const TfjsGraph& graph, const std::string& what, const NetworkConfig& config) {
     if (graph.format != "graph-model")
         PERCEPT_THROW("{} is a TF.js '{}' model; percept imports graph models (format 'graph-model')",
-                      model_json.string(), graph.format);
+                      what, graph.format);
     auto impl = std::make_unique<Impl>();
-    impl->what = model_json.string();
+    impl->what = what;
     Builder(graph, impl->what)
         .Build(impl->net, impl->input_shape, impl->outputs, impl->nodes, impl->layer_of, config.outputs);
     impl->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
@@ -435,7 +438,7 @@ Network Network::FromTfjs(const fs::path& model_json, const NetworkConfig& confi
         std::lock_guard lock(m);
         if (requested > 0 && requested != config.threads)
             log::Warn("{}: OpenCV's thread count is process-wide: {} threads replace the {} another network asked for",
-                      model_json.string(), config.threads, requested);
+                      what, config.threads, requested);
         requested = config.threads;
         cv::setNumThreads(config.threads);
     }

@@ -13,6 +13,8 @@
 
 namespace percept::nn {
 
+struct TfjsGraph;
+
 struct NetworkConfig {
     /// OpenCV's thread count (cv::setNumThreads), which is process-wide: it applies to every
     /// network and every OpenCV call of the process, not to this network alone. 0 keeps the
@@ -31,6 +33,9 @@ public:
     /// problem: malformed JSON, a missing or wrong-sized shard, an op percept does not support
     /// (named, with the node), an output in config.outputs that the model does not have.
     static Network FromTfjs(const std::filesystem::path& model_json, const NetworkConfig& config = {});
+    /// The same from a graph already read (`what` names it in errors): a caller that looks
+    /// into the graph first (MoveNet finds its heads by name) reads the file once.
+    static Network FromTfjsGraph(const TfjsGraph& graph, const std::string& what, const NetworkConfig& config = {});
 
     Network(Network&&) noexcept;
     Network& operator=(Network&&) noexcept;

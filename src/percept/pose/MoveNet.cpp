@@ -185,7 +185,7 @@ MoveNetEstimator::MoveNetEstimator(MoveNetConfig config) : config_(std::move(con
     nn::NetworkConfig nc;
     nc.threads = config_.threads;
     nc.outputs = heads;
-    impl_ = std::make_unique<Impl>(Impl{nn::Network::FromTfjs(path, nc), heads, {}, {}});
+    impl_ = std::make_unique<Impl>(Impl{nn::Network::FromTfjsGraph(graph, path.string(), nc), heads, {}, {}});
 }
 
 MoveNetEstimator::~MoveNetEstimator() = default;
