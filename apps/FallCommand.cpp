@@ -44,11 +44,11 @@ struct Options {
     fall::FallDetectorConfig detector;  ///< --stride, --max-cluster-length
 };
 
-pipeline::FallModels LoadModels(const std::string& dir) {
+train::FallModels LoadModels(const std::string& dir) {
     auto find = [&](const char* name) {
         return dir.empty() ? nn::FindModelFile(fs::path("percept") / name) : fs::path(dir) / name;
     };
-    pipeline::FallModels m;
+    train::FallModels m;
     m.patch = std::make_shared<fall::FallModel>(fall::FallModel::Load(find(kPatchFile), fall::ModelKind::kPatch));
     m.cluster = std::make_shared<fall::FallModel>(fall::FallModel::Load(find(kClusterFile), fall::ModelKind::kCluster));
     const fs::path b = find(kBaselineFile);
@@ -62,24 +62,24 @@ nlohmann::json ToJson(const fall::ConfirmedFall& f) {
             {"detections", f.detections}, {"rate_hz", f.rate_hz}};
 }
 
-std::vector<pipeline::SceneFamily> Families(const std::vector<std::string>& names) {
-    std::vector<pipeline::SceneFamily> out;
+std::vector<train::SceneFamily> Families(const std::vector<std::string>& names) {
+    std::vector<train::SceneFamily> out;
     for (const auto& n : names) {
-        pipeline::SceneFamily f;
-        if (!pipeline::ParseSceneFamily(n, f)) PERCEPT_THROW("unknown scene family '{}' (open, cluttered, negatives)", n);
+        train::SceneFamily f;
+        if (!train::ParseSceneFamily(n, f)) PERCEPT_THROW("unknown scene family '{}' (open, cluttered, negatives)", n);
         out.push_back(f);
     }
     return out;
 }
 
-std::vector<pipeline::FallFrame> Frames(const std::vector<pipeline::SceneFamily>& fams, std::uint64_t seed, int n,
+std::vector<train::FallFrame> Frames(const std::vector<train::SceneFamily>& fams, std::uint64_t seed, int n,
                                         const Options& o, bool verbose) {
-    pipeline::FallDataConfig dc;
+    train::FallDataConfig dc;
     dc.views = o.views;
     dc.detector = o.detector;
-    std::vector<pipeline::FallFrame> all;
+    std::vector<train::FallFrame> all;
     for (auto f : fams) {
-        auto part = pipeline::MakeFallFrames(f, seed, n, dc, [&](const std::string& s) {
+        auto part = train::MakeFallFrames(f, seed, n, dc, [&](const std::string& s) {
             if (verbose) std::cout << s << '\r' << std::flush;
         });
         if (verbose) std::cout << '\n';
@@ -88,8 +88,8 @@ std::vector<pipeline::FallFrame> Frames(const std::vector<pipeline::SceneFamily>
     return all;
 }
 
-pipeline::FallTrainingConfig TrainingConfig(const Options& o) {
-    pipeline::FallTrainingConfig cfg;
+train::FallTrainingConfig TrainingConfig(const Options& o) {
+    train::FallTrainingConfig cfg;
     cfg.patch_svm.grid_search = cfg.cluster_svm.grid_search = !o.no_grid_search;
     cfg.detector = o.detector;
     return cfg;
@@ -105,7 +105,7 @@ eval::PatrolConfig PatrolSettings(const Options& o) {
 }
 
 int Patrol(const Options& o) {
-    const pipeline::FallModels models = LoadModels(o.models);
+    const train::FallModels models = LoadModels(o.models);
     nlohmann::json out = nlohmann::json::array();
     if (!o.recording.empty()) {
         // A recording: frames in the world frame (floor z = 0), its map when it has one.
@@ -182,7 +182,7 @@ int Patrol(const Options& o) {
     return kOk;
 }
 
-void SaveModels(const pipeline::FallModels& m, const fs::path& dir, const std::string& provenance) {
+void SaveModels(const train::FallModels& m, const fs::path& dir, const std::string& provenance) {
     fs::create_directories(dir);
     for (auto* p : {m.patch.get(), m.cluster.get(), m.baseline.get()}) p->set_provenance(provenance);
     m.patch->Save(dir / kPatchFile);
@@ -193,7 +193,7 @@ void SaveModels(const pipeline::FallModels& m, const fs::path& dir, const std::s
 // The classification stages (supervoxels, classifier 1, clusters, classifier 2) on clouds that
 // are already one segmented object each, as a user's own segmentation gives them.
 int Classify(const Options& o) {
-    const pipeline::FallModels models = LoadModels(o.models);
+    const train::FallModels models = LoadModels(o.models);
     fall::FallDetector det(o.detector, models.patch, models.cluster);
     nlohmann::json all = nlohmann::json::array();
     for (const std::string& file : o.clusters) {
@@ -233,8 +233,8 @@ int Classify(const Options& o) {
 int Train(const Options& o) {
     const auto fams = Families(o.families);
     const auto frames = Frames(fams, o.first_seed, o.scenes, o, true);
-    pipeline::FallTrainingStats st;
-    const auto models = pipeline::TrainFallModels(frames, TrainingConfig(o), &st, [](const std::string& s) { std::cout << s << '\n'; });
+    train::FallTrainingStats st;
+    const auto models = train::TrainFallModels(frames, TrainingConfig(o), &st, [](const std::string& s) { std::cout << s << '\n'; });
     std::string fam;
     for (const auto& f : o.families) fam += (fam.empty() ? "" : ",") + f;
     SaveModels(models, o.out_dir,
@@ -287,30 +287,30 @@ int Eval(const Options& o) {
           "clutter; the seed's Lab A) and `cluttered` (small furnished rooms, bags, pets, clothes, glass; Lab B), "
           "five robot-like Kinect v2 views each. A detection within 1 m of a lying person's centre is a hit "
           "(Sec. 6.3).\n\n";
-    const pipeline::SceneFamily open = pipeline::SceneFamily::kOpen, clut = pipeline::SceneFamily::kCluttered;
+    const train::SceneFamily open = train::SceneFamily::kOpen, clut = train::SceneFamily::kCluttered;
     const auto cfg = TrainingConfig(o);
     std::vector<eval::FallStageScores> split_scores;
     for (int split = 0; split < 2; ++split) {
         const auto train_f = split == 0 ? open : clut, test_f = split == 0 ? clut : open;
-        std::cout << fmt::format("split {}: train on {}, test on {}\n", split + 1, pipeline::ToString(train_f),
-                                 pipeline::ToString(test_f));
+        std::cout << fmt::format("split {}: train on {}, test on {}\n", split + 1, train::ToString(train_f),
+                                 train::ToString(test_f));
         auto train = Frames({train_f}, o.first_seed, o.scenes, o, true);
         // Extra negatives from rooms with nobody in them (the seed's NYU Depth v2 frames).
-        auto neg = Frames({pipeline::SceneFamily::kNegatives}, o.first_seed, o.scenes / 2, o, true);
+        auto neg = Frames({train::SceneFamily::kNegatives}, o.first_seed, o.scenes / 2, o, true);
         std::move(neg.begin(), neg.end(), std::back_inserter(train));
-        pipeline::FallTrainingStats st;
-        const auto models = pipeline::TrainFallModels(train, cfg, &st, [](const std::string& s) { std::cout << s << '\n'; });
+        train::FallTrainingStats st;
+        const auto models = train::TrainFallModels(train, cfg, &st, [](const std::string& s) { std::cout << s << '\n'; });
         const auto test = Frames({test_f}, o.test_seed, o.test_scenes, o, true);
         // The test rooms' own maps.
         eval::FallStageScores s = eval::EvaluateFall(test, models, cfg.detector, nullptr, cfg);
         // Map verification needs each frame's room map: evaluate per scene.
         eval::FallStageScores with_map;
         for (int k = 0; k < o.test_scenes; ++k) {
-            std::vector<pipeline::FallFrame> scene;
-            const std::string prefix = fmt::format("{}-{}/", pipeline::ToString(test_f), o.test_seed + k);
+            std::vector<train::FallFrame> scene;
+            const std::string prefix = fmt::format("{}-{}/", train::ToString(test_f), o.test_seed + k);
             for (const auto& f : test)
                 if (f.scene.rfind(prefix, 0) == 0) scene.push_back(f);
-            const fall::MapVerifier map(pipeline::LyingScene(test_f, o.test_seed + k, o.views).scene.Map());
+            const fall::MapVerifier map(train::LyingScene(test_f, o.test_seed + k, o.views).scene.Map());
             const auto sm = eval::EvaluateFall(scene, models, cfg.detector, &map, cfg);
             with_map.single_view_map.tp += sm.single_view_map.tp, with_map.single_view_map.fp += sm.single_view_map.fp;
             with_map.single_view_map.tn += sm.single_view_map.tn, with_map.single_view_map.fn += sm.single_view_map.fn;
@@ -318,9 +318,9 @@ int Eval(const Options& o) {
         s.single_view_map = with_map.single_view_map;
         md += fmt::format("## Split {}: trained on `{}` (seeds {}..{}) and `negatives` (seeds {}..{}), tested on `{}` "
                           "(seeds {}..{})\n\n",
-                          split + 1, pipeline::ToString(train_f), o.first_seed, o.first_seed + o.scenes - 1,
+                          split + 1, train::ToString(train_f), o.first_seed, o.first_seed + o.scenes - 1,
                           o.first_seed, o.first_seed + o.scenes / 2 - 1,
-                          pipeline::ToString(test_f), o.test_seed, o.test_seed + o.test_scenes - 1);
+                          train::ToString(test_f), o.test_seed, o.test_seed + o.test_scenes - 1);
         md += fmt::format("Training: {} frames, {} / {} patches (positive / negative), {} / {} clusters, baseline {} / {}; "
                           "grid search chose C = {}, gamma = {} (classifier 1) and C = {}, gamma = {} (classifier 2). "
                           "Test: {} frames, {} lying people seen.\n\n",
@@ -343,7 +343,7 @@ int Eval(const Options& o) {
     mean_row("SV + map", [](const eval::FallStageScores& s) { return s.single_view_map; });
     md += "\n";
     if (!o.skip_patrols) {
-        const pipeline::FallModels shipped = LoadModels(o.models);
+        const train::FallModels shipped = LoadModels(o.models);
         md += fmt::format("## Patrols of `{}` with the shipped models (single view + map + multi-view)\n\n", o.scenario);
         md += "Every second frame of the robot's camera (7.5 Hz); map verification on the scene's map through the "
               "robot's localized pose (exact in the simulator; `--odometry` uses its 1 % drift instead); "

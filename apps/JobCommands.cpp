@@ -5,6 +5,7 @@
 #include "Paths.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/eval/SimSource.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/sim/Simulator.hpp"
 
@@ -82,7 +83,7 @@ int Demo(const DemoFlags& d) {
     sim::SimOptions so;
     so.labels = false;
     sim::Simulator simulator(std::move(scenario), so);
-    pipeline::SimSource source(simulator);
+    eval::SimSource source(simulator);
     const WorldTruth truth = [&](Stamp true_ns) -> std::optional<GroundTruthFrame> {
         return simulator.TruthAt(ToSeconds(true_ns - sim::kEpochNs));
     };

@@ -4,7 +4,7 @@
 #include "Paths.hpp"
 
 #include "percept/core/Error.hpp"
-#include "percept/pipeline/PersonTraining.hpp"
+#include "percept/train/PersonTraining.hpp"
 
 #include <fmt/format.h>
 
@@ -22,14 +22,14 @@ struct Options {
 };
 
 int Train(const Options& o) {
-    pipeline::PersonTrainingConfig cfg;
+    train::PersonTrainingConfig cfg;
     for (const auto& s : o.scenarios) cfg.scenarios.push_back(FindScenario(s));
     cfg.image = o.image == "ir" ? detect::ImageKind::kIr : detect::ImageKind::kColor;
     cfg.duration_s = o.duration_s;
     cfg.step_s = o.step_s;
     cfg.c = o.c;
     cfg.seed_offset = o.seed_offset;
-    const auto r = pipeline::TrainPersonClassifier(cfg, [](const std::string& s) { std::cout << s << '\n'; });
+    const auto r = train::TrainPersonClassifier(cfg, [](const std::string& s) { std::cout << s << '\n'; });
     r.classifier->Save(o.out);
     std::cout << fmt::format(
         "{} frames, {} positives, {} negatives; held-out samples: accuracy {:.4f}, precision {:.4f}, recall "

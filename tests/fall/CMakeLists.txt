@@ -1,6 +1,6 @@
 percept_add_test(test_fall
   SOURCES FallModelTest.cpp FallDetectorTest.cpp ValidatorTest.cpp
-  LIBS percept::eval percept::pipeline percept::fall percept::io percept::sim percept::cloud)
+  LIBS percept::eval percept::train percept::pipeline percept::fall percept::io percept::sim percept::cloud)
 
 # Four 300 s patrols of home-patrol: ctest -L long.
 add_executable(test_fall_long PatrolLongTest.cpp)

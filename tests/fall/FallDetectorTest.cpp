@@ -4,8 +4,8 @@
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/io/PointCloudIo.hpp"
 #include "percept/nn/ModelPath.hpp"
-#include "percept/pipeline/FallData.hpp"
-#include "percept/pipeline/FallTraining.hpp"
+#include "percept/train/FallData.hpp"
+#include "percept/train/FallTraining.hpp"
 #include "percept/sim/Simulator.hpp"
 
 #include "TestSupport.hpp"
@@ -24,8 +24,8 @@ struct Rendered {
     Intrinsics K;
 };
 
-Rendered Render(pipeline::SceneFamily family, std::uint64_t seed, std::size_t view) {
-    sim::Simulator sim(pipeline::LyingScene(family, seed, 3));
+Rendered Render(train::SceneFamily family, std::uint64_t seed, std::size_t view) {
+    sim::Simulator sim(train::LyingScene(family, seed, 3));
     const CameraInfo& cam = sim.network().cameras.at(view);
     const sim::SimFrame sf = sim.Render(view, 0, 4.0);
     Rendered r;
@@ -38,7 +38,7 @@ Rendered Render(pipeline::SceneFamily family, std::uint64_t seed, std::size_t vi
 }
 
 TEST(FallDetector, SegmentsALyingSceneIntoPatchesWithFiniteFeatures) {
-    const Rendered in = Render(pipeline::SceneFamily::kOpen, 3, 0);
+    const Rendered in = Render(train::SceneFamily::kOpen, 3, 0);
     FallDetector det;
     const FallResult r = det.Segment(in.cloud, in.T_world_cam);
     ASSERT_EQ(r.status, FallStatus::kOk);
@@ -72,7 +72,7 @@ TEST(FallDetector, BadFramesGiveAStatusAndNoDetections) {
     EXPECT_EQ(r.Detections(), 0u);
     EXPECT_TRUE(r.patches.empty());
     // NaN and infinite points mixed into a real frame change nothing about the status.
-    Rendered in = Render(pipeline::SceneFamily::kCluttered, 2, 0);
+    Rendered in = Render(train::SceneFamily::kCluttered, 2, 0);
     for (std::size_t i = 0; i < in.cloud.size(); i += 7) in.cloud.SetPoint(i, Eigen::Vector3f(NAN, 1, INFINITY));
     EXPECT_EQ(det.Detect(in.cloud, in.T_world_cam).status, FallStatus::kOk);
 }
@@ -98,7 +98,7 @@ TEST(FallDetector, InvalidSettingsAndModelsOfTheWrongKindThrow) {
 }
 
 TEST(FallDetector, PclDefaultStagesFindTheSameFloorAndSimilarPatches) {
-    const Rendered in = Render(pipeline::SceneFamily::kOpen, 5, 1);
+    const Rendered in = Render(train::SceneFamily::kOpen, 5, 1);
     FallDetector fast;
     FallDetectorConfig pc;
     pc.pcl_stages = true;
@@ -116,7 +116,7 @@ TEST(FallDetector, PclDefaultStagesFindTheSameFloorAndSimilarPatches) {
 // same normal angles, as without the tilt; the supervoxel grid is not rotation invariant, so
 // patches are compared as distributions.
 TEST(FallDetector, ATiltedPriorGivesTheSameHeightsAndPatches) {
-    const Rendered in = Render(pipeline::SceneFamily::kOpen, 3, 0);
+    const Rendered in = Render(train::SceneFamily::kOpen, 3, 0);
     const Eigen::Vector3d cam = in.T_world_cam.translation();
     const Eigen::Vector3d axis = in.T_world_cam.linear() * Eigen::Vector3d::UnitX();  // image x
     Isometry3d pitch = Isometry3d::Identity();
@@ -184,7 +184,7 @@ TEST(FallDetector, ATiltedPriorFindsTheSameFallenPeople) {
     FallDetector det({}, models->patch, models->cluster);
     std::size_t found = 0;
     for (std::uint64_t seed : {3u, 4u}) {
-        const Rendered in = Render(pipeline::SceneFamily::kOpen, seed, 0);
+        const Rendered in = Render(train::SceneFamily::kOpen, seed, 0);
         const Eigen::Vector3d cam = in.T_world_cam.translation();
         const Eigen::Vector3d axis = in.T_world_cam.linear() * Eigen::Vector3d::UnitX();
         Isometry3d pitch = Isometry3d::Identity();
@@ -227,7 +227,7 @@ TEST(FallDetector, RealLyingPeopleAreFallenAndTheSameBodyStandingIsNot) {
         // The same body standing (either end down), the ROI (0.7 m) cut.
         for (bool other_end : {false, true}) {
             SCOPED_TRACE(other_end ? "other end down" : "one end down");
-            FallResult s = det.SegmentPoints(pipeline::StandUp(body, other_end));
+            FallResult s = det.SegmentPoints(train::StandUp(body, other_end));
             det.Classify(s);
             EXPECT_EQ(s.Detections(), 0u);
         }
@@ -312,7 +312,7 @@ TEST(FallDetector, CandidatesLieWhereTheirMostPersonLikePatchesAre) {
 TEST(FallPipeline, ConfirmsAPersonSeenAtTwoHertzOnceAndLateOrRepeatedFramesChangeNothingElse) {
     const auto models = LoadShipped();
     if (!models) GTEST_SKIP() << "shipped fall models not found";
-    const Rendered in = Render(pipeline::SceneFamily::kOpen, 3, 0);
+    const Rendered in = Render(train::SceneFamily::kOpen, 3, 0);
     const FallResult single = FallDetector({}, models->patch, models->cluster).Detect(in.cloud, in.T_world_cam);
     ASSERT_GE(single.Detections(), 1u) << "the view shows a lying person";
 

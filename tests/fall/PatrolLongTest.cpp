@@ -13,7 +13,7 @@ TEST(FallPatrol, FourPatrolsReportEveryLyingPersonOnceWithAtMostOneFalsePositive
     const auto p = nn::TryFindModelFile("percept/fall_patch_svm.yaml");
     const auto c = nn::TryFindModelFile("percept/fall_cluster_svm.yaml");
     if (p.empty() || c.empty()) GTEST_SKIP() << "shipped fall models not found";
-    pipeline::FallModels m;
+    train::FallModels m;
     m.patch = std::make_shared<fall::FallModel>(fall::FallModel::Load(p, fall::ModelKind::kPatch));
     m.cluster = std::make_shared<fall::FallModel>(fall::FallModel::Load(c, fall::ModelKind::kCluster));
     const sim::Scenario base = sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/home-patrol.yaml");

@@ -1,5 +1,6 @@
 // The main job end to end on the simulated office: camera nodes, master, tracker.
 #include "percept/core/Error.hpp"
+#include "percept/eval/SimSource.hpp"
 #include "percept/pipeline/Pipeline.hpp"
 #include "percept/sim/Simulator.hpp"
 
@@ -11,6 +12,7 @@
 
 namespace percept::pipeline {
 namespace {
+using eval::SimSource;
 
 sim::Simulator Office(double seconds) {
     sim::Scenario s = sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/office-4cam.yaml");

@@ -1,4 +1,4 @@
 percept_add_module(eval
-  SOURCES Metrics.cpp Experiment.cpp PeopleExperiment.cpp FallExperiment.cpp Shelf.cpp Keypoints2D.cpp
-  PUBLIC_DEPS percept::core percept::track percept::pipeline percept::sim
+  SOURCES Metrics.cpp SimSource.cpp Experiment.cpp PeopleExperiment.cpp FallExperiment.cpp Shelf.cpp Keypoints2D.cpp
+  PUBLIC_DEPS percept::core percept::track percept::pipeline percept::sim percept::train
   PRIVATE_DEPS percept::io nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
 #include "percept/eval/Experiment.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/eval/SimSource.hpp"
 #include "percept/pipeline/Pipeline.hpp"
 #include "percept/sim/Scenario.hpp"
 
@@ -75,7 +76,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
     std::vector<NodeOutput> outputs;
     const std::string ref_id = network.cameras[config.reference_camera].id;
     TruthLog truth(ref_id, config.eval.min_visible_joints);
-    pipeline::SimSource sim_source(simulator);
+    eval::SimSource sim_source(simulator);
     std::optional<pipeline::ColorOnlySource> color_only;
     if (config.rgb_only) color_only.emplace(sim_source);
     pipeline::FrameSource& source = color_only ? static_cast<pipeline::FrameSource&>(*color_only) : sim_source;

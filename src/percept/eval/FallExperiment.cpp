@@ -18,7 +18,7 @@ namespace {
 
 // Scores one frame's candidates by location (Sec. 6.3: a detection within match_m of a lying
 // person's centre is a hit). `accepted[i]`, `position[i]` per candidate.
-void ScoreByLocation(const pipeline::FallFrame& f, const std::vector<bool>& accepted,
+void ScoreByLocation(const train::FallFrame& f, const std::vector<bool>& accepted,
                      const std::vector<Eigen::Vector3d>& position, const std::vector<float>& score, double match_m,
                      BinaryCounts& counts) {
     std::vector<std::size_t> order(accepted.size());
@@ -58,12 +58,12 @@ void ScoreByLocation(const pipeline::FallFrame& f, const std::vector<bool>& acce
 
 }  // namespace
 
-FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, const pipeline::FallModels& models,
+FallStageScores EvaluateFall(const std::vector<train::FallFrame>& frames, const train::FallModels& models,
                              const fall::FallDetectorConfig& detector_config, const fall::MapVerifier* map,
-                             const pipeline::FallTrainingConfig& config) {
+                             const train::FallTrainingConfig& config) {
     FallStageScores s;
     fall::FallDetector detector(detector_config, models.patch, models.cluster);
-    for (const pipeline::FallFrame& f : frames) {
+    for (const train::FallFrame& f : frames) {
         ++s.frames;
         s.lying_seen += f.lying.size();
         fall::FallResult r = f.segmented;
@@ -74,7 +74,7 @@ FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, con
         std::vector<Eigen::Vector3d> pos;
         std::vector<float> score;
         for (const auto& c : r.candidates) {
-            const auto [person, frac] = pipeline::MajorityPerson(f, pipeline::CandidatePoints(r, c));
+            const auto [person, frac] = train::MajorityPerson(f, train::CandidatePoints(r, c));
             if (person >= 0 && frac >= 0.5) s.classifier2.Add(c.accepted, true);
             else if (frac <= 0.2) s.classifier2.Add(c.accepted, false);
             acc.push_back(c.accepted);
@@ -119,7 +119,7 @@ sim::Scenario PatrolVariant(sim::Scenario s, int k) {
     return s;
 }
 
-PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& models, const PatrolConfig& config,
+PatrolResult RunFallPatrol(sim::Scenario scenario, const train::FallModels& models, const PatrolConfig& config,
                            const std::function<void(const std::string&)>& progress) {
     PERCEPT_ENSURE(scenario.robot.has_value(), "scenario '{}' has no robot: a patrol needs one", scenario.name);
     PERCEPT_ENSURE(config.frame_step >= 1, "frame_step must be >= 1");

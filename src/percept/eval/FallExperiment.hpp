@@ -4,7 +4,7 @@
 #include "percept/eval/Metrics.hpp"
 #include "percept/fall/MapVerifier.hpp"
 #include "percept/fall/MultiViewValidator.hpp"
-#include "percept/pipeline/FallTraining.hpp"
+#include "percept/train/FallTraining.hpp"
 
 namespace percept::eval {
 
@@ -22,9 +22,9 @@ struct FallStageScores {
 /// accepted elsewhere or a second time: FP; rejected near nobody: TN) and every seen lying
 /// person without an accepted cluster is a FN; +map: accepted clusters the map rejects become
 /// negatives; the baseline is scored like the single view on its own candidates.
-FallStageScores EvaluateFall(const std::vector<pipeline::FallFrame>& frames, const pipeline::FallModels& models,
+FallStageScores EvaluateFall(const std::vector<train::FallFrame>& frames, const train::FallModels& models,
                              const fall::FallDetectorConfig& detector, const fall::MapVerifier* map,
-                             const pipeline::FallTrainingConfig& config);
+                             const train::FallTrainingConfig& config);
 
 /// A whole patrol of a robot scenario (Table 6.7).
 struct PatrolResult {
@@ -59,7 +59,7 @@ sim::Scenario PatrolVariant(sim::Scenario s, int k);
 
 /// Runs the robot camera of `scenario` through detector, map verification (the scene's map, the
 /// robot's odometry pose) and the multi-view validator (every period_s of simulated time).
-PatrolResult RunFallPatrol(sim::Scenario scenario, const pipeline::FallModels& models, const PatrolConfig& config,
+PatrolResult RunFallPatrol(sim::Scenario scenario, const train::FallModels& models, const PatrolConfig& config,
                            const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace percept::eval

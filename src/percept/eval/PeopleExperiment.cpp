@@ -1,6 +1,7 @@
 #include "percept/eval/PeopleExperiment.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/eval/SimSource.hpp"
 #include "percept/sim/Simulator.hpp"
 #include "percept/track/Hungarian.hpp"
 
@@ -153,7 +154,7 @@ PeopleExperimentResult RunPeopleExperiment(const PeopleExperimentConfig& config,
     };
     pipeline::Master master(network, pc, on_processed);
     master_ptr = &master;
-    pipeline::SimSource source(simulator);
+    eval::SimSource source(simulator);
     std::size_t reported = 0;
     hooks.progress = [&](std::size_t done, std::size_t total) {
         if (!progress || !total || done * 5 / total == reported) return;

@@ -1,4 +1,4 @@
 percept_add_module(pipeline
-  SOURCES PipelineConfig.cpp CameraNode.cpp Master.cpp Pipeline.cpp PersonTraining.cpp FallData.cpp FallTraining.cpp
-  PUBLIC_DEPS percept::core percept::pose percept::track percept::io percept::sim percept::detect percept::fall
+  SOURCES PipelineConfig.cpp CameraNode.cpp Master.cpp Pipeline.cpp
+  PUBLIC_DEPS percept::core percept::pose percept::track percept::io percept::detect percept::fall
   PRIVATE_DEPS yaml-cpp Threads::Threads)

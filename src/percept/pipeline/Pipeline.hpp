@@ -1,14 +1,13 @@
 #pragma once
-/// The main job in one process: a frame source (the simulator, or a recording), one thread per
-/// camera node with a bounded queue, and the master on its own thread; or, in deterministic
-/// mode, everything in order on the calling thread.
+/// The main job in one process: a frame source (a recording, or the simulator through
+/// eval::SimSource), one thread per camera node with a bounded queue, and the master on its own
+/// thread; or, in deterministic mode, everything in order on the calling thread.
 
 #include "percept/core/Frame.hpp"
 #include "percept/core/GroundTruth.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/pipeline/CameraNode.hpp"
 #include "percept/pipeline/Master.hpp"
-#include "percept/sim/Simulator.hpp"
 
 #include <functional>
 #include <map>
@@ -41,19 +40,6 @@ public:
     virtual std::size_t FrameCount() const = 0;
     /// Frames the source could not read and skipped (a missing or corrupt image).
     virtual std::size_t SkippedFrames() const { return 0; }
-};
-
-/// The simulator as a source: frames rendered on the camera workers (with ground truth).
-class SimSource final : public FrameSource {
-public:
-    explicit SimSource(sim::Simulator& sim) : sim_(sim) {}
-    const NetworkInfo& network() const override { return sim_.network(); }
-    std::optional<Ticket> Next() override;
-    void Load(Ticket& ticket, SourceFrame& out) const override;
-    std::size_t FrameCount() const override { return sim_.FrameCount(); }
-
-private:
-    sim::Simulator& sim_;
 };
 
 /// Another source seen as RGB-only cameras: every camera's depth and IR are dropped, and a depth

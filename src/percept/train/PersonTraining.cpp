@@ -1,4 +1,4 @@
-#include "percept/pipeline/PersonTraining.hpp"
+#include "percept/train/PersonTraining.hpp"
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-namespace percept::pipeline {
+namespace percept::train {
 namespace {
 
 struct Sample {
@@ -147,4 +147,4 @@ PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
     return result;
 }
 
-}  // namespace percept::pipeline
+}  // namespace percept::train

@@ -1,4 +1,4 @@
-#include "percept/pipeline/FallTraining.hpp"
+#include "percept/train/FallTraining.hpp"
 
 #include "percept/core/Error.hpp"
 
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <random>
 
-namespace percept::pipeline {
+namespace percept::train {
 namespace {
 
 // 1 person, 0 not, -1 ambiguous: by the share of the points that belong to one lying person.
@@ -177,4 +177,4 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
     return models;
 }
 
-}  // namespace percept::pipeline
+}  // namespace percept::train

@@ -3,12 +3,12 @@
 /// classifier 2 on the clusters classifier 1 makes
 /// on the same frames, the random forest of baseline B on Euclidean clusters (seed thesis
 /// Sec. 6.3). Scores: eval/FallExperiment.hpp.
-#include "percept/pipeline/FallData.hpp"
+#include "percept/train/FallData.hpp"
 
 #include <filesystem>
 #include <memory>
 
-namespace percept::pipeline {
+namespace percept::train {
 
 struct FallModels {
     std::shared_ptr<fall::FallModel> patch, cluster, baseline;
@@ -55,4 +55,4 @@ FallModels TrainFallModels(const std::vector<FallFrame>& frames, const FallTrain
                            FallTrainingStats* stats = nullptr,
                            const std::function<void(const std::string&)>& progress = {});
 
-}  // namespace percept::pipeline
+}  // namespace percept::train

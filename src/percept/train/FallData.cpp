@@ -1,4 +1,4 @@
-#include "percept/pipeline/FallData.hpp"
+#include "percept/train/FallData.hpp"
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <map>
 
-namespace percept::pipeline {
+namespace percept::train {
 namespace {
 
 using Eigen::Vector2d;
@@ -270,4 +270,4 @@ std::vector<FallFrame> MakeFallFrames(SceneFamily family, std::uint64_t first_se
     return frames;
 }
 
-}  // namespace percept::pipeline
+}  // namespace percept::train

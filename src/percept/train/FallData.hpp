@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace percept::pipeline {
+namespace percept::train {
 
 /// kOpen: large rooms (7-11 x 6-9 m) with a few pieces of furniture and little clutter
 /// (the seed's Lab A); kCluttered: small furnished rooms (4.5-7 x 4-6 m) with a sofa, glass, and
@@ -64,4 +64,4 @@ std::vector<FallFrame> MakeFallFrames(SceneFamily family, std::uint64_t first_se
 /// frame.lying and the fraction of points that are theirs (0 and -1 when none).
 std::pair<int, double> MajorityPerson(const FallFrame& frame, const std::vector<std::size_t>& points);
 
-}  // namespace percept::pipeline
+}  // namespace percept::train

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace percept::pipeline {
+namespace percept::train {
 
 struct PersonTrainingConfig {
     std::vector<std::filesystem::path> scenarios;
@@ -47,4 +47,4 @@ struct PersonTrainingResult {
 PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
                                            const std::function<void(const std::string&)>& progress = {});
 
-}  // namespace percept::pipeline
+}  // namespace percept::train
