@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace percept::eval {
 namespace {
 
@@ -78,6 +80,55 @@ TEST(ClearMot, ASwitchAfterALongAbsenceIsCountedApart) {
     ev.Add({TrackAt(2, 0, 0)}, b.instant);
     EXPECT_EQ(ev.mot().id_switches, 1u);
     EXPECT_EQ(ev.mot().id_switches_after_absence, 1u);
+}
+
+// The worked example of py-motmetrics (cheind/py-motmetrics, Readme "Usage"), a reference
+// CLEAR MOT implementation: three frames of two objects, hypotheses 1, 2, 3, given distances
+// (NaN there: never the same, here infinity). Its published result: over the three frames
+// MOTA 0.5, MOTP 0.34, 1 false positive, 1 miss, 1 switch; over the first two MOTA 0.5, MOTP
+// 0.166667, no switch. In frame 3 object 1 keeps hypothesis 1 (0.6 is inside the threshold)
+// although the pair (1, 3) costs less: CLEAR MOT continues last frame's correspondences.
+TEST(ClearMot, ReproducesTheReferenceImplementationsWorkedExample) {
+    const double never = std::numeric_limits<double>::infinity();
+    const std::vector<std::vector<std::vector<double>>> distances = {
+        {{0.1, never, 0.3}, {0.5, 0.2, 0.3}},
+        {{0.2}, {0.4}},
+        {{0.6, 0.2}, {0.1, 0.6}},
+    };
+    const std::vector<std::vector<std::int64_t>> hypotheses = {{1, 2, 3}, {1}, {1, 3}};
+    EvalConfig config;
+    config.match_threshold_m = 1.0;  // py-motmetrics pairs any finite distance
+    MotAccumulator acc(config);
+    const std::vector<std::int64_t> objects = {1, 2};
+    std::vector<std::vector<int>> matched;
+    ClearMot after_two;
+    for (std::size_t f = 0; f < distances.size(); ++f) {
+        const auto& d = distances[f];
+        matched.push_back(acc.Add(static_cast<Stamp>(f) * kSecond, objects, {true, true}, hypotheses[f],
+                                  [&](std::size_t i, std::size_t k) { return d[i][k]; }));
+        if (f == 1) after_two = acc.mot();
+    }
+    EXPECT_EQ(after_two.frames, 2u);
+    EXPECT_EQ(after_two.false_positives, 1u);
+    EXPECT_EQ(after_two.misses, 1u);
+    EXPECT_EQ(after_two.id_switches, 0u);
+    EXPECT_DOUBLE_EQ(after_two.Mota(), 0.5);
+    EXPECT_NEAR(after_two.MotpM(), 0.166667, 1e-6);
+
+    const ClearMot& mot = acc.mot();
+    EXPECT_EQ(mot.frames, 3u);
+    EXPECT_EQ(mot.ground_truth, 6u);
+    EXPECT_EQ(mot.matches, 5u);
+    EXPECT_EQ(mot.false_positives, 1u);
+    EXPECT_EQ(mot.misses, 1u);
+    EXPECT_EQ(mot.id_switches, 1u);
+    EXPECT_DOUBLE_EQ(mot.Mota(), 0.5);
+    EXPECT_NEAR(mot.MotpM(), 0.34, 1e-12);
+    // The events: frame 1 matches 1-1, 2-2 (3 is the false positive); frame 2 matches 1-1 and
+    // misses 2; frame 3 keeps 1-1 and switches 2 to 3.
+    EXPECT_EQ(matched[0], (std::vector<int>{0, 1}));
+    EXPECT_EQ(matched[1], (std::vector<int>{0, -1}));
+    EXPECT_EQ(matched[2], (std::vector<int>{0, 1}));
 }
 
 TEST(ReprojectionError, IsThePixelDistanceOnTheReferenceCamera) {
