@@ -8,7 +8,10 @@
 #include "percept/core/Error.hpp"
 #include "percept/eval/Experiment.hpp"
 #include "percept/eval/PeopleExperiment.hpp"
+#include "percept/detect/PclPeople.hpp"
+#include "percept/detect/PersonClassifier.hpp"
 #include "percept/eval/Keypoints2D.hpp"
+#include "percept/eval/PersonWindows.hpp"
 #include "percept/eval/Shelf.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
@@ -50,6 +53,9 @@ struct Options {
     std::string estimator2d = "movenet";
     float pose_threshold = -1, duplicate_oks = -1;  // < 0: the estimator's default
     bool squash = false;
+    // eval person-classifier
+    std::vector<std::string> classifiers, people_free;
+    std::string pcl_classifier;
 };
 
 // The Markdown report into --out and the numbers into --json, when asked for.
@@ -272,6 +278,40 @@ int RunPose2dEval(const Options& o) {
     return kOk;
 }
 
+int RunPersonClassifierEval(const Options& o) {
+    std::vector<eval::NamedClassifier> named;
+    std::vector<std::string> files = o.classifiers;
+    if (files.empty()) files = {nn::FindModelFile("percept/person_hog_color.yaml").string()};
+    for (const auto& f : files)
+        named.push_back({fs::path(f).filename().string(), detect::HogSvmClassifier::Load(f), 0.f});
+    if (!o.pcl_classifier.empty())  // OpenPTrack's threshold for PCL's SVM
+        named.push_back({fs::path(o.pcl_classifier).filename().string() + " (PCL)",
+                         detect::LoadPclPersonClassifier(o.pcl_classifier), -1.5f});
+    std::vector<fs::path> people_free(o.people_free.begin(), o.people_free.end());
+    const auto windows = eval::RealPersonWindows(o.pose_data, people_free);
+    const auto r = eval::ScorePersonWindows(windows, named);
+    std::string md = "# Results: the person classifier on real photos\n\nMade by `percept eval person-classifier "
+                     "--data ../shared/data/pose2d_mmpose --people-free ../shared/data/pcl_people/derived/grabber_"
+                     "frame_20121214T142255.814212_rgb.png --pcl-classifier ../shared/data/pcl_people/"
+                     "trainedLinearSVMForPeopleDetectionWithHOG.yaml [--classifier FILE ...] --out "
+                     "docs/results-person-classifier.md` "
+                     "(docs/detect.md). Each window is placed from the annotated box with the detector's geometry "
+                     "(the person's height fills 75 % of a 64x128 window); thresholds are each classifier's "
+                     "operating point in `percept detect` (percept's 0, PCL's -1.5 as in OpenPTrack).\n\n";
+    md += eval::PersonWindowMarkdown(r);
+    for (const auto& c : r.classifiers) md += fmt::format("\n- {}: {}", c.name, c.describe);
+    md += "\n";
+    nlohmann::json j;
+    for (const auto& c : r.classifiers)
+        j["classifiers"].push_back({{"name", c.name}, {"threshold", c.threshold}, {"people", c.people.size()},
+                                    {"people_accepted", c.Accepted(c.people)}, {"desk", c.desk.size()},
+                                    {"desk_accepted", c.Accepted(c.desk)}, {"background", c.background.size()},
+                                    {"background_accepted", c.Accepted(c.background)}, {"auc", c.Auc()}});
+    std::cout << md;
+    WriteReports(o, md, j);
+    return kOk;
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& app, Runner& run) {
@@ -332,8 +372,24 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
     p2d->add_flag("--squash", o->squash, "resize to the square input without keeping the aspect (the old behaviour)");
     p2d->add_option("--out", o->out, "also write the Markdown report here");
     p2d->add_option("--json", o->json, "also write the numbers as JSON here");
-    cmd->callback([&run, o, shelf, p2d] {
-        if (p2d->parsed()) run = [o] { return RunPose2dEval(*o); };
+    CLI::App* pc = cmd->add_subcommand(
+        "person-classifier",
+        "Score the people detector's person classifier on real photos: windows of annotated whole, upright people "
+        "(COCO-style sets, e.g. ../shared/data/pose2d_mmpose) against windows of scenes without people and of the "
+        "photos' backgrounds; acceptance at each classifier's threshold and ROC AUC (docs/detect.md).");
+    pc->add_option("--data", o->pose_data, "folder of annotated sets")->required()->check(CLI::ExistingDirectory);
+    pc->add_option("--people-free", o->people_free, "real images known to hold no person (repeatable)")
+        ->check(CLI::ExistingFile);
+    pc->add_option("--classifier", o->classifiers,
+                   "percept classifier file(s) (default: models/percept/person_hog_color.yaml)")
+        ->check(CLI::ExistingFile);
+    pc->add_option("--pcl-classifier", o->pcl_classifier, "also score PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml")
+        ->check(CLI::ExistingFile);
+    pc->add_option("--out", o->out, "also write the Markdown report here");
+    pc->add_option("--json", o->json, "also write the numbers as JSON here");
+    cmd->callback([&run, o, shelf, p2d, pc] {
+        if (pc->parsed()) run = [o] { return RunPersonClassifierEval(*o); };
+        else if (p2d->parsed()) run = [o] { return RunPose2dEval(*o); };
         else if (shelf->parsed()) run = [o] { return RunShelfEval(*o); };
         else run = [o] { return o->people ? RunPeople(*o) : Run(*o); };
     });

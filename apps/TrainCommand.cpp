@@ -19,6 +19,8 @@ struct Options {
     std::string image = "color", out;
     double duration_s = 0, step_s = 0.5, c = 0.01;
     unsigned long long seed_offset = 1000;
+    std::vector<std::string> real_negatives;
+    double hard_negative_score = -0.5;
 };
 
 int Train(const Options& o) {
@@ -29,12 +31,14 @@ int Train(const Options& o) {
     cfg.step_s = o.step_s;
     cfg.c = o.c;
     cfg.seed_offset = o.seed_offset;
+    cfg.real_negatives.assign(o.real_negatives.begin(), o.real_negatives.end());
+    cfg.hard_negative_score = o.hard_negative_score;
     const auto r = train::TrainPersonClassifier(cfg, [](const std::string& s) { std::cout << s << '\n'; });
     r.classifier->Save(o.out);
     std::cout << fmt::format(
-        "{} frames, {} positives, {} negatives; held-out samples: accuracy {:.4f}, precision {:.4f}, recall "
+        "{} frames, {} positives, {} negatives ({} from real images, {} mined); held-out samples: accuracy {:.4f}, precision {:.4f}, recall "
         "{:.4f} (tp {}, fp {}, tn {}, fn {})\nwrote {}\n",
-        r.frames, r.positives, r.negatives, r.TestAccuracy(), r.TestPrecision(), r.TestRecall(), r.test_tp, r.test_fp,
+        r.frames, r.positives, r.negatives, r.real_negatives, r.hard_negatives, r.TestAccuracy(), r.TestPrecision(), r.TestRecall(), r.test_tp, r.test_fp,
         r.test_tn, r.test_fn, o.out);
     return kOk;
 }
@@ -57,6 +61,13 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--step", o->step_s, "one frame per camera every this many seconds")->capture_default_str();
     cmd->add_option("--c", o->c, "SVM C")->capture_default_str();
     cmd->add_option("--seed-offset", o->seed_offset, "added to every scenario's seed")->capture_default_str();
+    cmd->add_option("--real-negatives", o->real_negatives,
+                    "real images that hold nobody (repeatable): their sliding person boxes are negatives, with one "
+                    "round of hard-negative mining (docs/detect.md lists the shipped classifier's)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--hard-negative-score", o->hard_negative_score,
+                    "real boxes scoring above this after the first training are added and the SVM trained again")
+        ->capture_default_str();
     cmd->add_option("--out", o->out, "classifier file to write (.yaml)")->required();
     cmd->callback([&run, o] { run = [o] { return Train(*o); }; });
 }

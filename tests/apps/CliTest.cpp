@@ -496,8 +496,24 @@ TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
     const Result d = Percept("detect --recording " + (tmp / "rec").string() + " --classifier " + out);
     ASSERT_EQ(d.code, 0) << d.err;
     EXPECT_NE(d.out.find("office-4cam"), std::string::npos) << d.out;  // its provenance
+    // Real people-free images as negatives: a rendered frame stands in for one here (the
+    // mechanics: its sliding boxes are added, hard negatives mined, the provenance says so).
+    const std::string photo = (tmp / "rec" / "cam1" / "color" / "000000.jpg").string();
+    const Result real = Percept("train person-classifier --scenario office-4cam --duration 2 --step 1 --real-negatives " +
+                                photo + " --hard-negative-score -1e9 --out " + (tmp / "r.yaml").string());
+    ASSERT_EQ(real.code, 0) << real.err;
+    EXPECT_NE(real.out.find("negatives from 1 real images"), std::string::npos) << real.out;
+    EXPECT_NE(real.out.find("hard-negative mining: "), std::string::npos) << real.out;
+    const Result bad = Percept("train person-classifier --scenario office-4cam --duration 2 --real-negatives " + out +
+                               " --out " + (tmp / "x.yaml").string());
+    EXPECT_EQ(bad.code, 1);  // a classifier file is not an image
+    EXPECT_NE(bad.err.find("c.yaml"), std::string::npos) << bad.err;
     EXPECT_EQ(Percept("train person-classifier --scenario dark-2cam --duration 2 --out " + out).code, 1);  // no color
     EXPECT_EQ(Percept("train").code, 2);
+    // eval person-classifier: a folder without annotated sets is an error naming it.
+    const Result none = Percept("eval person-classifier --data " + tmp.path().string());
+    EXPECT_EQ(none.code, 1);
+    EXPECT_NE(none.err.find("holds no folder with a COCO-style .json"), std::string::npos) << none.err;
 }
 
 }  // namespace

@@ -81,6 +81,7 @@ TEST(Keypoints2D, CrowdPoseMapsItsBodyKeypointsAndBrokenFilesAreErrors) {
     ASSERT_EQ(c[0].people.size(), 1u);
     EXPECT_EQ(c[0].people[0].labelled, 12);  // head and neck left out
     EXPECT_NEAR(c[0].people[0].area, 0.53 * 50 * 100, 1e-9);
+    EXPECT_EQ(c[0].people[0].box, Eigen::Vector4d(0, 0, 50, 100));
     EXPECT_EQ(c[0].people[0].keypoints[5], Eigen::Vector2d(0, 0));    // left shoulder first
     EXPECT_EQ(c[0].people[0].keypoints[16], Eigen::Vector2d(110, 55)); // right ankle 12th
     WriteText(dir / "bad.json", CocoJson({{1, 2, 3}}));

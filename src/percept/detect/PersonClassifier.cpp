@@ -136,4 +136,25 @@ void HogSvmClassifier::Save(const std::filesystem::path& file) const {
     if (!out) PERCEPT_THROW("writing person classifier '{}' failed", file.string());
 }
 
+std::vector<Eigen::Vector4d> SlidingPersonBoxes(int width, int height, const std::vector<double>& height_fractions,
+                                                double aspect, double min_height_px) {
+    std::vector<Eigen::Vector4d> out;
+    for (double frac : height_fractions) {
+        const double h = frac * height, w = aspect * h;
+        if (!(h >= min_height_px) || !(w > 0) || w > width || h > height) continue;
+        for (double y = 0; y + h <= height; y += h / 4)
+            for (double x = 0; x + w <= width; x += w / 2) out.emplace_back(x, y, w, h);
+    }
+    return out;
+}
+
+PersonWindow WindowOfBox(const Eigen::Vector4d& box) {
+    PersonWindow w;
+    const double cx = box[0] + box[2] / 2;
+    w.top = {cx, box[1]};
+    w.bottom = {cx, box[1] + box[3]};
+    w.centre = {cx, box[1] + box[3] / 2};
+    return w;
+}
+
 }  // namespace percept::detect

@@ -65,6 +65,16 @@ private:
     std::string image_kind_, provenance_;
 };
 
+/// Person-shaped boxes (x, y, width, height; width = aspect x height) sliding over a width x
+/// height image: for each height (a fraction of the image height, boxes under min_height_px
+/// left out) a grid of half a box width and a quarter of its height. Negatives for training
+/// and evaluation on images known to hold nobody.
+std::vector<Eigen::Vector4d> SlidingPersonBoxes(int width, int height, const std::vector<double>& height_fractions,
+                                                double aspect = 0.4, double min_height_px = 64);
+/// The classifier window of a person's box: head top at the top edge's middle, feet at the
+/// bottom edge's, centroid at the box centre.
+PersonWindow WindowOfBox(const Eigen::Vector4d& box);
+
 /// The window's pixels, 64x128 gray (row-major), with PCL's geometry: false when the window has
 /// no height. Exposed for PCL's HOG and for pictures.
 bool ExtractWindow(const ByteImage& image, const PersonWindow& window, std::vector<std::uint8_t>& out);

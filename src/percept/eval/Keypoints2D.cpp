@@ -81,6 +81,9 @@ std::vector<AnnotatedImage> LoadKeypointAnnotations(const std::filesystem::path&
             }
             const auto box = an.at("bbox").get<std::vector<double>>();
             if (box.size() != 4) PERCEPT_THROW("annotation {}: bbox needs 4 values", an.value("id", -1));
+            p.box = {box[0], box[1], box[2], box[3]};
+            if (!p.box.allFinite() || box[2] < 0 || box[3] < 0)
+                PERCEPT_THROW("annotation {}: bbox must be finite with a non-negative size", an.value("id", -1));
             p.area = an.contains("area") && an["area"].is_number() ? an["area"].get<double>() : 0.53 * box[2] * box[3];
             if (p.labelled > 0 && !(p.area > 0)) PERCEPT_THROW("annotation {} has no area", an.value("id", -1));
             if (p.labelled > 0) images[it->second].people.push_back(p);
@@ -155,22 +158,30 @@ std::vector<ImageScore> ScoreEstimator(const std::filesystem::path& annotations,
     return out;
 }
 
-Pose2dReport RunPose2d(const std::filesystem::path& data, const Estimate2D& estimate,
-                       const std::vector<std::pair<std::filesystem::path, int>>& counted, double min_oks) {
+std::vector<std::pair<std::string, std::vector<std::filesystem::path>>> Pose2dSets(const std::filesystem::path& data) {
     namespace fs = std::filesystem;
-    Pose2dReport r;
     std::vector<fs::path> dirs;
     for (const auto& e : fs::directory_iterator(data))
         if (e.is_directory()) dirs.push_back(e.path());
     std::sort(dirs.begin(), dirs.end());
+    std::vector<std::pair<std::string, std::vector<fs::path>>> sets;
     for (const fs::path& dir : dirs) {
         std::vector<fs::path> files;
         for (const auto& e : fs::directory_iterator(dir))
             if (e.path().extension() == ".json") files.push_back(e.path());
         if (files.empty()) continue;
         std::sort(files.begin(), files.end());
+        sets.emplace_back(dir.filename().string(), std::move(files));
+    }
+    return sets;
+}
+
+Pose2dReport RunPose2d(const std::filesystem::path& data, const Estimate2D& estimate,
+                       const std::vector<std::pair<std::filesystem::path, int>>& counted, double min_oks) {
+    Pose2dReport r;
+    for (const auto& [name, files] : Pose2dSets(data)) {
         Pose2dSet set;
-        set.name = dir.filename().string();
+        set.name = name;
         for (const auto& file : files)
             for (auto& image : ScoreEstimator(file, estimate, min_oks)) {
                 set.total += image.score;

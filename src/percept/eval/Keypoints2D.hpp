@@ -22,6 +22,7 @@ struct AnnotatedPerson {
     std::array<Eigen::Vector2d, kNumCocoJoints> keypoints{};
     std::array<int, kNumCocoJoints> visibility{};  ///< 0 not labelled, 1 occluded, 2 visible
     double area = 0;  ///< the annotation's area, else 0.53 x box area (CrowdPose has none)
+    Eigen::Vector4d box = Eigen::Vector4d::Zero();  ///< the annotation's bbox: x, y, width, height (pixels)
     int labelled = 0; ///< keypoints with visibility > 0
 };
 
@@ -87,6 +88,9 @@ struct Pose2dReport {
     std::vector<CountedPhoto> counted;
     double MsPerImage() const { return images ? 1000 * seconds / double(images) : 0.0; }
 };
+/// The annotated sets under `data`: each sub-folder holding COCO-style .json files, in name
+/// order, with its .json files in name order. Folders without one are left out.
+std::vector<std::pair<std::string, std::vector<std::filesystem::path>>> Pose2dSets(const std::filesystem::path& data);
 using Estimate2D = std::function<std::vector<Skeleton2D>(const ColorImage&)>;
 /// Scores `estimate` on every set under `data` (`percept eval pose2d`) and counts the people it
 /// finds in `counted` (photo, people counted by eye). Throws percept::Error when `data` holds

@@ -2,9 +2,14 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/io/ImageIo.hpp"
 #include "percept/sim/Simulator.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 
 namespace percept::train {
@@ -111,6 +116,25 @@ PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
             progress(sim.scenario().name + ": " + std::to_string(pos - pos0) + " positives, " +
                      std::to_string(neg - neg0) + " negatives");
     }
+    // Real people-free images: their sliding person boxes are negatives.
+    std::vector<std::vector<Eigen::Vector4d>> real_boxes;
+    std::vector<ColorImage> real_images;
+    for (const auto& file : config.real_negatives) {
+        real_images.push_back(io::ReadColor(file));
+        const ColorImage& im = real_images.back();
+        real_boxes.push_back(detect::SlidingPersonBoxes(im.width(), im.height(), config.real_negative_heights));
+        const auto& boxes = real_boxes.back();
+        const detect::ByteImage view(im.data(), im.width(), im.height(), 3);
+        const std::size_t n = std::min(boxes.size(), config.real_negatives_per_image);
+        for (std::size_t i = 0; i < n; ++i)
+            if (detect::HogSvmClassifier::Features(view, detect::WindowOfBox(boxes[i * boxes.size() / n]), hog)) {
+                samples.push_back({hog, false});
+                ++result.real_negatives;
+            }
+    }
+    if (progress && !config.real_negatives.empty())
+        progress(std::to_string(result.real_negatives) + " negatives from " + std::to_string(config.real_negatives.size()) +
+                 " real images");
     // Held-out split (every k-th sample).
     std::vector<std::vector<float>> train_pos, train_neg;
     std::vector<const Sample*> test;
@@ -130,12 +154,38 @@ PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
     if (progress)
         progress("training a linear SVM on " + std::to_string(train_pos.size()) + " + " +
                  std::to_string(train_neg.size()) + " samples");
-    const detect::LinearSvm svm = detect::TrainLinearSvm(train_pos, train_neg, config.c);
+    detect::LinearSvm svm = detect::TrainLinearSvm(train_pos, train_neg, config.c);
+    if (!real_images.empty() && std::isfinite(config.hard_negative_score)) {
+        // One round of hard-negative mining over every sliding box of the real images.
+        for (std::size_t r = 0; r < real_images.size(); ++r) {
+            const ColorImage& im = real_images[r];
+            const detect::ByteImage view(im.data(), im.width(), im.height(), 3);
+            std::vector<std::pair<float, std::vector<float>>> hard;
+            for (const auto& box : real_boxes[r]) {
+                if (!detect::HogSvmClassifier::Features(view, detect::WindowOfBox(box), hog)) continue;
+                const float score = std::inner_product(hog.begin(), hog.end(), svm.weights.begin(), 0.0f) - svm.bias;
+                if (score > config.hard_negative_score) hard.emplace_back(score, hog);
+            }
+            std::sort(hard.begin(), hard.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+            hard.resize(std::min(hard.size(), config.hard_negatives_per_image));
+            for (auto& h : hard) train_neg.push_back(std::move(h.second));
+            result.hard_negatives += hard.size();
+        }
+        result.negatives += result.hard_negatives;
+        if (progress)
+            progress("hard-negative mining: " + std::to_string(result.hard_negatives) +
+                     " real boxes scored above " + fmt::format("{:g}", config.hard_negative_score) + "; training again");
+        if (result.hard_negatives > 0) svm = detect::TrainLinearSvm(train_pos, train_neg, config.c);
+    }
     // dlib's f(x) = w.x - b; the classifier stores b with the same sign.
     std::string provenance = "percept train person-classifier: ";
     for (const auto& f : config.scenarios) provenance += f.stem().string() + " ";
     provenance += "(seed +" + std::to_string(config.seed_offset) + "), " + std::to_string(result.positives) +
-                  " positives, " + std::to_string(result.negatives) + " negatives, C = " + std::to_string(config.c);
+                  " positives, " + std::to_string(result.negatives) + " negatives";
+    if (!config.real_negatives.empty())
+        provenance += " (" + std::to_string(result.real_negatives) + " from " + std::to_string(config.real_negatives.size()) +
+                      " real people-free images, " + std::to_string(result.hard_negatives) + " of them mined)";
+    provenance += ", C = " + std::to_string(config.c);
     result.classifier = std::make_shared<detect::HogSvmClassifier>(svm.weights, svm.bias,
                                                                    detect::ToString(config.image), provenance);
     for (const Sample* s : test) {

@@ -25,6 +25,17 @@ struct PersonTrainingConfig {
     double match_m = 0.35;       ///< candidate-to-person distance for a positive
     double ambiguous_m = 0.8;    ///< candidates between match_m and this of a person are skipped
     int random_negatives_per_frame = 2;
+    /// Real images known to hold nobody (photos of rooms, streets, objects, paintings): their
+    /// sliding person boxes are negatives, so that the classifier does not learn renders only
+    /// (trained on renders alone it accepted a third of real background windows and posters).
+    std::vector<std::filesystem::path> real_negatives;
+    std::vector<double> real_negative_heights = {0.25, 0.4, 0.6, 0.8};  ///< box heights / image height
+    std::size_t real_negatives_per_image = 150;  ///< evenly subsampled boxes of each image
+    /// Hard-negative mining (Dalal & Triggs 2005) on the real negatives: after a first training,
+    /// every sliding box of them scoring above this is added and the SVM trained again.
+    /// Infinity: no mining.
+    double hard_negative_score = -0.5;
+    std::size_t hard_negatives_per_image = 300;
     double c = 0.01;             ///< SVM C
     double holdout_fraction = 0.2;  ///< samples kept out of training to measure accuracy
     detect::PeopleDetectorConfig detector;
@@ -33,6 +44,7 @@ struct PersonTrainingConfig {
 struct PersonTrainingResult {
     std::shared_ptr<detect::HogSvmClassifier> classifier;
     std::size_t positives = 0, negatives = 0, frames = 0;
+    std::size_t real_negatives = 0, hard_negatives = 0;  ///< of negatives: from the real images, mined
     // held-out samples
     std::size_t test_tp = 0, test_fp = 0, test_tn = 0, test_fn = 0;
     double TestAccuracy() const {
