@@ -4,6 +4,7 @@
 #include "Paths.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/pose/MoveNet.hpp"
 #include "percept/train/PersonTraining.hpp"
 
 #include <fmt/format.h>
@@ -19,8 +20,11 @@ struct Options {
     std::string image = "color", out;
     double duration_s = 0, step_s = 0.5, c = 0.01;
     unsigned long long seed_offset = 1000;
-    std::vector<std::string> real_negatives;
+    std::vector<std::string> real_negatives, real_positives;
     double hard_negative_score = -0.5;
+    int real_positive_step = 10, real_positive_copies = 1;
+    bool calibrate_on_real = false;
+    float real_positive_min_score = 0.3f;
 };
 
 int Train(const Options& o) {
@@ -33,12 +37,22 @@ int Train(const Options& o) {
     cfg.seed_offset = o.seed_offset;
     cfg.real_negatives.assign(o.real_negatives.begin(), o.real_negatives.end());
     cfg.hard_negative_score = o.hard_negative_score;
+    cfg.real_positives.assign(o.real_positives.begin(), o.real_positives.end());
+    cfg.real_positive_frame_step = o.real_positive_step;
+    cfg.real_positive_min_score = o.real_positive_min_score;
+    cfg.real_positive_copies = o.real_positive_copies;
+    cfg.calibrate_on_real = o.calibrate_on_real;
+    std::unique_ptr<pose::MoveNetEstimator> movenet;
+    if (!cfg.real_positives.empty()) {
+        movenet = std::make_unique<pose::MoveNetEstimator>();
+        cfg.real_pose = [&movenet](const ColorImage& im) { return movenet->Estimate(im); };
+    }
     const auto r = train::TrainPersonClassifier(cfg, [](const std::string& s) { std::cout << s << '\n'; });
     r.classifier->Save(o.out);
     std::cout << fmt::format(
-        "{} frames, {} positives, {} negatives ({} from real images, {} mined); held-out samples: accuracy {:.4f}, precision {:.4f}, recall "
+        "{} frames, {} positives ({} from real images), {} negatives ({} from real images, {} mined); held-out samples: accuracy {:.4f}, precision {:.4f}, recall "
         "{:.4f} (tp {}, fp {}, tn {}, fn {})\nwrote {}\n",
-        r.frames, r.positives, r.negatives, r.real_negatives, r.hard_negatives, r.TestAccuracy(), r.TestPrecision(), r.TestRecall(), r.test_tp, r.test_fp,
+        r.frames, r.positives, r.real_positives, r.negatives, r.real_negatives, r.hard_negatives, r.TestAccuracy(), r.TestPrecision(), r.TestRecall(), r.test_tp, r.test_fp,
         r.test_tn, r.test_fn, o.out);
     return kOk;
 }
@@ -65,6 +79,19 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
                     "real images that hold nobody (repeatable): their sliding person boxes are negatives, with one "
                     "round of hard-negative mining (docs/detect.md lists the shipped classifier's)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--real-positives", o->real_positives,
+                    "real photos, image folders or videos of people (repeatable): the whole standing people MoveNet "
+                    "finds in them are positives, and their mirror images")
+        ->check(CLI::ExistingPath);
+    cmd->add_option("--real-positive-step", o->real_positive_step, "use every n-th frame of a --real-positives video")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--real-positive-min-score", o->real_positive_min_score,
+                    "MoveNet pose score a real positive needs")->capture_default_str();
+    cmd->add_option("--real-positive-copies", o->real_positive_copies,
+                    "each training real positive counts this many times")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_flag("--calibrate-on-real", o->calibrate_on_real,
+                  "move the classifier's 0 to the equal-error score of the held-out real samples (every 5th block "
+                  "of 50 video frames, every 5th image)");
     cmd->add_option("--hard-negative-score", o->hard_negative_score,
                     "real boxes scoring above this after the first training are added and the SVM trained again")
         ->capture_default_str();

@@ -504,6 +504,14 @@ TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
     ASSERT_EQ(real.code, 0) << real.err;
     EXPECT_NE(real.out.find("negatives from 1 real images"), std::string::npos) << real.out;
     EXPECT_NE(real.out.find("hard-negative mining: "), std::string::npos) << real.out;
+    if (!nn::TryFindModelFile(nn::kMoveNetModel).empty()) {  // real positives: MoveNet boxes the people
+        const Result pos = Percept("train person-classifier --scenario office-4cam --duration 2 --step 1 "
+                                   "--real-positives " + (tmp / "rec" / "cam1" / "color").string() + " --real-positive-copies 2 --out " +
+                                   (tmp / "p.yaml").string());
+        ASSERT_EQ(pos.code, 0) << pos.err;
+        EXPECT_NE(pos.out.find("color: "), std::string::npos) << pos.out;  // the folder's count line
+        EXPECT_NE(pos.out.find("real positives (mirrors included)"), std::string::npos) << pos.out;
+    }
     const Result bad = Percept("train person-classifier --scenario office-4cam --duration 2 --real-negatives " + out +
                                " --out " + (tmp / "x.yaml").string());
     EXPECT_EQ(bad.code, 1);  // a classifier file is not an image

@@ -3,10 +3,14 @@
 #include "TestSupport.hpp"
 
 #include "percept/detect/PclPeople.hpp"
+#include "percept/eval/Keypoints2D.hpp"
 #include "percept/eval/PersonWindows.hpp"
 #include "percept/nn/ModelPath.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace percept::test {
 namespace {
@@ -73,6 +77,61 @@ TEST(PersonWindows, RealPhotosAndTheDeskFrame) {
     EXPECT_LT(p.Accepted(p.background), 0.05);
     EXPECT_GT(p.Auc(), 0.9);
     std::cout << eval::PersonWindowMarkdown(r);
+}
+
+// The standing box from a pose (body proportions, not fitted) against the annotated boxes of
+// the whole, upright people of pose2d_mmpose, their annotated keypoints as the pose. COCO's
+// boxes enclose hair, raised arms and loose clothes: measured, the rule's head top lies on
+// average 7.5 % of the height below the annotated top and its soles 5.7 % above the annotated
+// bottom (at most 13 %). The bounds (15 % each, 10 % on average) are regression alarms.
+TEST(PersonWindows, StandingBoxFromPoseAgreesWithTheAnnotatedBoxes) {
+    PERCEPT_REQUIRE_DATA(pose, "pose2d_mmpose");
+    const eval::PersonWindowSelection sel;
+    int n = 0;
+    double top_sum = 0, bottom_sum = 0;
+    for (const auto& [set, files] : eval::Pose2dSets(pose))
+        for (const auto& file : files)
+            for (const auto& im : eval::LoadKeypointAnnotations(file))
+                for (const auto& p : im.people) {
+                    if (p.box[3] < sel.min_height_px || p.box[3] / p.box[2] < sel.min_aspect) continue;
+                    Skeleton2D s;
+                    for (int j = 0; j < kNumCocoJoints; ++j) {
+                        s.joints[j].pixel = p.keypoints[j];
+                        s.joints[j].valid = p.visibility[j] > 0;
+                    }
+                    const auto box = detect::StandingBoxFromPose(s);
+                    if (!box) continue;
+                    const double h = p.box[3];
+                    const double top = ((*box)[1] - p.box[1]) / h, bottom = ((*box)[1] + (*box)[3] - p.box[1] - h) / h;
+                    std::cout << fmt::format("{} {}: top {:+.3f}, bottom {:+.3f} of the height\n", set,
+                                             im.file.filename().string(), top, bottom);
+                    EXPECT_LT(std::abs(top), 0.15);
+                    EXPECT_LT(std::abs(bottom), 0.15);
+                    top_sum += std::abs(top);
+                    bottom_sum += std::abs(bottom);
+                    ++n;
+                }
+    ASSERT_GE(n, 6);
+    EXPECT_LT(top_sum / n, 0.10);
+    EXPECT_LT(bottom_sum / n, 0.10);
+    std::cout << fmt::format("{} people: mean |top| {:.3f}, mean |bottom| {:.3f} of the height\n", n, top_sum / n,
+                             bottom_sum / n);
+}
+
+TEST(PersonWindows, StandingBoxNeedsEyesShouldersAndAnklesInOrder) {
+    Skeleton2D s;
+    auto set = [&](Joint j, double x, double y) { s[j] = {{x, y}, 1.f, true}; };
+    set(Joint::kLeftEye, 100, 100);
+    set(Joint::kLeftShoulder, 100, 150);
+    EXPECT_FALSE(detect::StandingBoxFromPose(s));  // no ankle
+    set(Joint::kLeftAnkle, 100, 500);
+    const auto box = detect::StandingBoxFromPose(s);
+    ASSERT_TRUE(box);
+    EXPECT_NEAR((*box)[1], 100 - 0.54 * 50, 1e-9);
+    EXPECT_NEAR((*box)[1] + (*box)[3], 500 + 0.043 * 400, 1e-9);
+    EXPECT_NEAR((*box)[0] + (*box)[2] / 2, 100, 1e-9);
+    set(Joint::kLeftAnkle, 100, 120);  // ankles above the shoulders: lying or upside down
+    EXPECT_FALSE(detect::StandingBoxFromPose(s));
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 #include <opencv2/objdetect.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <numeric>
 
@@ -155,6 +157,31 @@ PersonWindow WindowOfBox(const Eigen::Vector4d& box) {
     w.bottom = {cx, box[1] + box[3]};
     w.centre = {cx, box[1] + box[3] / 2};
     return w;
+}
+
+std::optional<Eigen::Vector4d> StandingBoxFromPose(const Skeleton2D& pose) {
+    auto mean = [&](std::initializer_list<Joint> joints, int axis, bool take_max = false) -> std::optional<double> {
+        double sum = 0, best = -std::numeric_limits<double>::infinity();
+        int n = 0;
+        for (Joint j : joints)
+            if (pose[j].valid && pose[j].pixel.allFinite()) {
+                sum += pose[j].pixel[axis];
+                best = std::max(best, pose[j].pixel[axis]);
+                ++n;
+            }
+        if (n == 0) return std::nullopt;
+        return take_max ? best : sum / n;
+    };
+    std::optional<double> eye = mean({Joint::kLeftEye, Joint::kRightEye}, 1);
+    if (!eye) eye = mean({Joint::kNose}, 1);
+    const auto shoulder = mean({Joint::kLeftShoulder, Joint::kRightShoulder}, 1);
+    const auto ankle = mean({Joint::kLeftAnkle, Joint::kRightAnkle}, 1, true);
+    const auto cx = mean({Joint::kLeftShoulder, Joint::kRightShoulder, Joint::kLeftHip, Joint::kRightHip}, 0);
+    if (!eye || !shoulder || !ankle || !cx || !(*ankle > *shoulder && *shoulder > *eye)) return std::nullopt;
+    const double top = *eye - 0.54 * (*shoulder - *eye);
+    const double bottom = *ankle + 0.043 * (*ankle - *eye);
+    const double h = bottom - top, w = 0.4 * h;
+    return Eigen::Vector4d(*cx - w / 2, top, w, h);
 }
 
 }  // namespace percept::detect

@@ -9,9 +9,11 @@
 /// `trainedLinearSVMForPeopleDetectionWithHOG.yaml` uses PCL's own HOG; it is loaded by
 /// percept_detect_pcl (PclPeople.hpp) for comparison.
 #include "percept/core/Image.hpp"
+#include "percept/core/Skeleton.hpp"
 #include <Eigen/Core>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,6 +76,14 @@ std::vector<Eigen::Vector4d> SlidingPersonBoxes(int width, int height, const std
 /// The classifier window of a person's box: head top at the top edge's middle, feet at the
 /// bottom edge's, centroid at the box centre.
 PersonWindow WindowOfBox(const Eigen::Vector4d& box);
+
+/// The whole-body box (x, y, width, height) of a standing person from their 2D pose: the head
+/// top lies 0.54 eye-to-shoulder distances above the eyes and the soles 0.043 eye-to-ankle
+/// distances below the ankles (body proportions: eyes at 0.936, shoulders at 0.818, ankles at
+/// 0.039 of the stature; Drillis & Contini); width 0.4 x height around the torso. Needs an eye
+/// (or the nose), a shoulder and an ankle; nullopt otherwise or when the ankles are not below
+/// the eyes.
+std::optional<Eigen::Vector4d> StandingBoxFromPose(const Skeleton2D& pose);
 
 /// The window's pixels, 64x128 gray (row-major), with PCL's geometry: false when the window has
 /// no height. Exposed for PCL's HOG and for pictures.

@@ -24,62 +24,71 @@ std::string Lower(std::string s) {
     return s;
 }
 
-// Color frames from a folder of images or from a video, one at a time.
-class ColorSource {
-public:
-    explicit ColorSource(const fs::path& path) : path_(path) {
-        if (fs::is_directory(path)) {
-            files_ = ImageFilesIn(path);
-            if (files_.empty()) PERCEPT_THROW("{}: no images (png, jpg, bmp, tif, ppm) in the folder", path.string());
-        } else if (fs::is_regular_file(path)) {
-            if (!video_.open(path.string()) || !video_.isOpened())
-                PERCEPT_THROW("{}: OpenCV cannot open it as a video", path.string());
-        } else {
-            PERCEPT_THROW("{}: no such folder or video", path.string());
-        }
-    }
-    bool is_video() const { return files_.empty(); }
-    std::optional<ColorImage> Next(const ExpectedSize& size) {
-        if (!is_video()) {
-            if (next_ >= files_.size()) return std::nullopt;
-            return ReadColor(files_[next_++], size);
-        }
-        cv::Mat bgr;
-        if (!video_.read(bgr) || bgr.empty()) return std::nullopt;
-        ++next_;
-        if (bgr.depth() != CV_8U || (bgr.channels() != 3 && bgr.channels() != 1))
-            PERCEPT_THROW("{}: frame {} is not 8-bit color", path_.string(), next_ - 1);
-        if (bgr.cols != size.width || bgr.rows != size.height)
-            PERCEPT_THROW("{}: frame {} is {}x{}, the calibration says {}x{}", path_.string(), next_ - 1, bgr.cols,
-                          bgr.rows, size.width, size.height);
-        cv::Mat rgb;
-        cv::cvtColor(bgr, rgb, bgr.channels() == 1 ? cv::COLOR_GRAY2RGB : cv::COLOR_BGR2RGB);
-        ColorImage out(rgb.cols, rgb.rows, 3);
-        for (int y = 0; y < rgb.rows; ++y) std::memcpy(out.Row(y), rgb.ptr(y), static_cast<std::size_t>(rgb.cols) * 3);
-        return out;
-    }
-    std::size_t count_hint() const { return files_.size(); }
-
-private:
-    fs::path path_;
-    std::vector<fs::path> files_;
-    std::size_t next_ = 0;
-    cv::VideoCapture video_;
-};
+bool HasImageExtension(const fs::path& file) {
+    static const char* kExtensions[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm"};
+    const std::string ext = Lower(file.extension().string());
+    return std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* x) { return ext == x; });
+}
 
 }  // namespace
 
 std::vector<fs::path> ImageFilesIn(const fs::path& dir) {
-    static const char* kExtensions[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm"};
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir)) {
-        if (!e.is_regular_file()) continue;
-        const std::string ext = Lower(e.path().extension().string());
-        if (std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* x) { return ext == x; }))
-            files.push_back(e.path());
-    }
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file() && HasImageExtension(e.path())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     return files;
+}
+
+struct ColorFrames::Impl {
+    fs::path path;
+    std::vector<fs::path> files;
+    std::size_t next = 0;
+    cv::VideoCapture video;
+};
+
+ColorFrames::ColorFrames(const fs::path& path) : impl_(std::make_unique<Impl>()) {
+    impl_->path = path;
+    if (fs::is_directory(path)) {
+        impl_->files = ImageFilesIn(path);
+        if (impl_->files.empty()) PERCEPT_THROW("{}: no images (png, jpg, bmp, tif, ppm) in the folder", path.string());
+    } else if (fs::is_regular_file(path) && HasImageExtension(path)) {
+        impl_->files = {path};  // one photo
+    } else if (fs::is_regular_file(path)) {
+        if (!impl_->video.open(path.string()) || !impl_->video.isOpened())
+            PERCEPT_THROW("{}: OpenCV cannot open it as a video", path.string());
+    } else {
+        PERCEPT_THROW("{}: no such folder or video", path.string());
+    }
+}
+
+ColorFrames::~ColorFrames() = default;
+ColorFrames::ColorFrames(ColorFrames&&) noexcept = default;
+ColorFrames& ColorFrames::operator=(ColorFrames&&) noexcept = default;
+
+bool ColorFrames::is_video() const { return impl_->files.empty(); }
+std::size_t ColorFrames::count_hint() const { return impl_->files.size(); }
+std::size_t ColorFrames::position() const { return impl_->next; }
+
+std::optional<ColorImage> ColorFrames::Next(const ExpectedSize& size) {
+    Impl& m = *impl_;
+    if (!is_video()) {
+        if (m.next >= m.files.size()) return std::nullopt;
+        return ReadColor(m.files[m.next++], size);
+    }
+    cv::Mat bgr;
+    if (!m.video.read(bgr) || bgr.empty()) return std::nullopt;
+    ++m.next;
+    if (bgr.depth() != CV_8U || (bgr.channels() != 3 && bgr.channels() != 1))
+        PERCEPT_THROW("{}: frame {} is not 8-bit color", m.path.string(), m.next - 1);
+    if ((size.width > 0 && bgr.cols != size.width) || (size.height > 0 && bgr.rows != size.height))
+        PERCEPT_THROW("{}: frame {} is {}x{}, the calibration says {}x{}", m.path.string(), m.next - 1, bgr.cols,
+                      bgr.rows, size.width, size.height);
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, bgr.channels() == 1 ? cv::COLOR_GRAY2RGB : cv::COLOR_BGR2RGB);
+    ColorImage out(rgb.cols, rgb.rows, 3);
+    for (int y = 0; y < rgb.rows; ++y) std::memcpy(out.Row(y), rgb.ptr(y), static_cast<std::size_t>(rgb.cols) * 3);
+    return out;
 }
 
 CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vector<CameraImages>& images,
@@ -120,7 +129,7 @@ CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vec
     RecordingWriter writer(out, summary.network, options.writer);
     for (const CameraInfo& cam : summary.network.cameras) {
         const CameraImages& ci = *by_id.at(cam.id);
-        std::optional<ColorSource> color;
+        std::optional<ColorFrames> color;
         if (cam.has_color) color.emplace(ci.color);
         std::vector<fs::path> depth_files;
         if (cam.has_depth) {

@@ -4,14 +4,40 @@
 /// (docs/recording.md, `percept recording import-cameras`).
 #include "percept/core/Camera.hpp"
 #include "percept/core/Time.hpp"
+#include "percept/core/Image.hpp"
+#include "percept/io/ImageIo.hpp"
 #include "percept/io/Recording.hpp"
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace percept::io {
+
+/// Color frames in order, as RGB: one photo, a folder of 8-bit images (PNG, JPEG, BMP, TIFF,
+/// PPM, PGM; name order) or a video file (whatever OpenCV's video backends read).
+class ColorFrames {
+public:
+    /// Throws percept::Error for a missing path, a folder without images or a file OpenCV
+    /// cannot open as a video.
+    explicit ColorFrames(const std::filesystem::path& path);
+    ~ColorFrames();
+    ColorFrames(ColorFrames&&) noexcept;
+    ColorFrames& operator=(ColorFrames&&) noexcept;
+    /// The next frame, nullopt after the last. A frame that is not 8-bit color, or not of
+    /// `size` where its width or height is set, throws percept::Error naming it.
+    std::optional<ColorImage> Next(const ExpectedSize& size = {});
+    bool is_video() const;
+    std::size_t count_hint() const;  ///< the folder's images; 0 for a video
+    std::size_t position() const;    ///< frames returned so far
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 /// One camera's images. `color`: a folder of 8-bit images (PNG, JPEG, BMP, TIFF, PPM; taken in
 /// name order) or a video file (whatever OpenCV's video backends read). `depth`: a folder of
