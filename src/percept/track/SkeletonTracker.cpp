@@ -259,15 +259,31 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
     any_ = true;
     newest_ns_ = t;
     const int camera = CameraIndex(out.camera_id);
+    const WorldSkeletons in = ToWorld(out, views);
 
-    // Skeletons to the world frame, with their centroids; unusable joints dropped.
-    std::vector<Skeleton3D> skeletons;
-    std::vector<Eigen::Vector3d> centroids;
-    std::vector<const std::vector<BearingView>*> skeleton_views;
+    // Predict every track's centroid to this instant.
+    for (TrackState& track : tracks_) {
+        track.centroid.Predict(ToSeconds(t - track.filter_ns));
+        track.filter_ns = t;
+    }
+    std::vector<Eigen::Vector3d> chests;
+    const Eigen::MatrixXd cost = AssociationCosts(in, t, chests);
+    std::vector<bool> matched(in.skeletons.size(), false);
+    for (const auto& [i, k] : AssignWithGate(cost, config_.gate_chi2)) {
+        UpdateTrack(tracks_[k], in.skeletons[i], chests[i * tracks_.size() + k], t, camera, in.views[i]);
+        matched[i] = true;
+    }
+    RemoveTimedOut(t);  // before starting new tracks from this input
+    MergeDuplicates(t);
+    StartUnmatched(in, matched, t, camera);
+}
+
+SkeletonTracker::WorldSkeletons SkeletonTracker::ToWorld(const NodeOutput& out,
+                                                         const std::vector<std::vector<BearingView>>* views) {
+    WorldSkeletons in;
     for (std::size_t input = 0; input < out.skeletons.size(); ++input) {
-        const Skeleton3D& cam = out.skeletons[input];
         ++stats_.skeletons;
-        Skeleton3D w = cam.Transformed(out.T_world_cam);
+        Skeleton3D w = out.skeletons[input].Transformed(out.T_world_cam);
         for (Joint3D& j : w.joints) {
             if (j.valid && !j.position.allFinite()) {
                 j.valid = false;
@@ -279,28 +295,26 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
             ++stats_.empty_skeletons;
             continue;
         }
-        skeletons.push_back(std::move(w));
-        centroids.push_back(*c);
-        skeleton_views.push_back(views ? &(*views)[input] : nullptr);
+        in.skeletons.push_back(std::move(w));
+        in.centroids.push_back(*c);
+        in.views.push_back(views ? &(*views)[input] : nullptr);
     }
+    return in;
+}
 
-    // Predict every track's centroid to this instant.
-    for (TrackState& track : tracks_) {
-        track.centroid.Predict(ToSeconds(t - track.filter_ns));
-        track.filter_ns = t;
-    }
-    // Costs: squared Mahalanobis distance between a skeleton and each track over the joints both
-    // have (the mean of those joints in the skeleton against the same mean of the track's joint
-    // filters predicted to now: a camera that sees only the legs compares legs with legs),
-    // under the track's centroid covariance. The track's chest estimate is that mean moved by
-    // the track's own chest-to-mean offset.
+// Costs: squared Mahalanobis distance between a skeleton and each track over the joints both
+// have (the per-axis median of measured − predicted over those joints: a camera that sees only
+// the legs compares legs with legs), under the track's centroid covariance. The track's chest
+// estimate is that residual added to the track's chest.
+Eigen::MatrixXd SkeletonTracker::AssociationCosts(const WorldSkeletons& in, Stamp t,
+                                                  std::vector<Eigen::Vector3d>& chests) const {
     const double as = config_.association_sigma_m;
     const Eigen::Matrix3d R = as * as * Eigen::Matrix3d::Identity();
     const double inf = std::numeric_limits<double>::infinity();
+    const auto& skeletons = in.skeletons;
     Eigen::MatrixXd cost(static_cast<Eigen::Index>(skeletons.size()), static_cast<Eigen::Index>(tracks_.size()));
     const std::size_t n_tracks = tracks_.size();
-    std::vector<Eigen::Vector3d> chest_estimate(skeletons.size() * n_tracks);  // [i * n_tracks + k]
-    auto chest_of = [&](std::size_t i, std::size_t k) -> Eigen::Vector3d& { return chest_estimate[i * n_tracks + k]; };
+    chests.assign(skeletons.size() * n_tracks, Eigen::Vector3d::Zero());
     for (std::size_t k = 0; k < tracks_.size(); ++k) {
         const TrackState& tr = tracks_[k];
         const Eigen::Vector3d chest = tr.centroid.position();
@@ -316,8 +330,9 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
         const double horizontal_var = std::max(tr.centroid.covariance()(0, 0), tr.centroid.covariance()(1, 1));
         const double pre_gate = config_.pre_gate_m + std::sqrt(config_.gate_chi2 * (horizontal_var + as * as));
         for (std::size_t i = 0; i < skeletons.size(); ++i) {
-            if ((centroids[i] - chest).head<2>().squaredNorm() > pre_gate * pre_gate) {
-                cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = inf;
+            const auto row = static_cast<Eigen::Index>(i), col = static_cast<Eigen::Index>(k);
+            if ((in.centroids[i] - chest).head<2>().squaredNorm() > pre_gate * pre_gate) {
+                cost(row, col) = inf;
                 continue;
             }
             // The residual between skeleton and track: the per-axis median over the joints
@@ -330,7 +345,6 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
                 rx[n] = d.x(), ry[n] = d.y(), rz[n] = d.z();
                 ++n;
             }
-            const auto row = static_cast<Eigen::Index>(i), col = static_cast<Eigen::Index>(k);
             if (n == 0) {  // nothing in common: cannot be compared
                 cost(row, col) = inf;
                 continue;
@@ -346,16 +360,14 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
             // when it has one, else the track's chest joint moved by the residual.
             const Joint3D& sc = skeletons[i][Joint::kChest];
             const bool track_chest = tr.joints[Index(Joint::kChest)].filter.has_value();
-            chest_of(i, k) = sc.valid ? sc.position : (track_chest ? predicted[Index(Joint::kChest)] : chest) + r;
+            chests[i * n_tracks + k] = sc.valid ? sc.position : (track_chest ? predicted[Index(Joint::kChest)] : chest) + r;
         }
     }
-    std::vector<bool> matched(skeletons.size(), false);
-    for (const auto& [i, k] : AssignWithGate(cost, config_.gate_chi2)) {
-        UpdateTrack(tracks_[k], skeletons[i], chest_of(i, k), t, camera, skeleton_views[i]);
-        matched[i] = true;
-    }
-    // Remove tracks unseen for too long (before starting new ones from this input).
-    // (stable_partition, not remove_if: the timed-out tracks must stay intact to be remembered)
+    return cost;
+}
+
+void SkeletonTracker::RemoveTimedOut(Stamp t) {
+    // stable_partition, not remove_if: the timed-out tracks must stay intact to be remembered.
     const auto old = std::stable_partition(tracks_.begin(), tracks_.end(), [&](const TrackState& tr) {
         const double unseen = ToSeconds(t - tr.last_ns);
         return unseen <= (tr.confirmed ? config_.timeout_s : config_.tentative_timeout_s);
@@ -368,22 +380,23 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
     lost_.erase(std::remove_if(lost_.begin(), lost_.end(),
                                [&](const LostTrack& l) { return ToSeconds(t - l.lost_ns) > config_.reacquire_timeout_s; }),
                 lost_.end());
-    MergeDuplicates(t);
-    for (std::size_t i = 0; i < skeletons.size(); ++i) {
-        if (!matched[i]) {
-            if (skeletons[i].CountValid() < config_.min_joints_to_start) {
-                ++stats_.not_started;
-                continue;
-            }
-            const bool crowded = std::any_of(tracks_.begin(), tracks_.end(), [&](const TrackState& tr) {
-                return (tr.centroid.position() - centroids[i]).head<2>().norm() < config_.new_track_min_distance_m;
-            });
-            if (crowded) {
-                ++stats_.not_started;
-                continue;
-            }
-            Start(skeletons[i], centroids[i], t, camera, skeleton_views[i] ? skeleton_views[i]->size() : 1);
+}
+
+void SkeletonTracker::StartUnmatched(const WorldSkeletons& in, const std::vector<bool>& matched, Stamp t, int camera) {
+    for (std::size_t i = 0; i < in.skeletons.size(); ++i) {
+        if (matched[i]) continue;
+        if (in.skeletons[i].CountValid() < config_.min_joints_to_start) {
+            ++stats_.not_started;
+            continue;
         }
+        const bool crowded = std::any_of(tracks_.begin(), tracks_.end(), [&](const TrackState& tr) {
+            return (tr.centroid.position() - in.centroids[i]).head<2>().norm() < config_.new_track_min_distance_m;
+        });
+        if (crowded) {
+            ++stats_.not_started;
+            continue;
+        }
+        Start(in.skeletons[i], in.centroids[i], t, camera, in.views[i] ? in.views[i]->size() : 1);
     }
 }
 

@@ -211,6 +211,22 @@ private:
     void Measure(JointState& js, const Eigen::Vector3d& z, Stamp t, int camera) const;
     Eigen::Vector3d Predicted(const JointState& js, Stamp t) const;  ///< js.filter must be set
     int CameraIndex(const std::string& id);
+    /// One input's skeletons in the world frame with their centroids (and views); non-finite
+    /// joints dropped, skeletons without a centroid left out (both counted).
+    struct WorldSkeletons {
+        std::vector<Skeleton3D> skeletons;
+        std::vector<Eigen::Vector3d> centroids;
+        std::vector<const std::vector<BearingView>*> views;
+    };
+    WorldSkeletons ToWorld(const NodeOutput& out, const std::vector<std::vector<BearingView>>* views);
+    /// The association cost of skeleton i and track k (infinity: never) and the chest each
+    /// match would measure, `chests[i * tracks + k]`.
+    Eigen::MatrixXd AssociationCosts(const WorldSkeletons& in, Stamp t, std::vector<Eigen::Vector3d>& chests) const;
+    /// Removes the tracks unseen for too long (remembering the confirmed ones for
+    /// re-acquisition) and forgets lost tracks past reacquire_timeout_s.
+    void RemoveTimedOut(Stamp t);
+    /// Starts tracks from the unmatched skeletons that have enough joints and no track near.
+    void StartUnmatched(const WorldSkeletons& in, const std::vector<bool>& matched, Stamp t, int camera);
     void MergeDuplicates(Stamp t);
     void Confirm(TrackState& track, Stamp t);
     Eigen::Matrix3d JointCovariance(const Joint3D& j) const;
