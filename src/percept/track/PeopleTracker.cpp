@@ -47,16 +47,7 @@ void PeopleTracker::Process(Stamp stamp_ns, const std::vector<WorldDetection>& d
     }
     const Stamp t = stamp_ns;
     newest_ns_ = t;
-    // Removal: tentative tracks not confirmed in time, confirmed ones unseen too long.
-    const auto gone = [&](const State& s) {
-        const double unseen = ToSeconds(t - s.last_ns);
-        if (s.id < 0) return ToSeconds(t - s.first_ns) > config_.confirm_window_s && unseen > 0;
-        return unseen > config_.timeout_s;
-    };
-    const std::size_t before = tracks_.size();
-    tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), gone), tracks_.end());
-    stats_.removed += before - tracks_.size();
-
+    RemoveStale(t);
     std::vector<WorldDetection> dets;
     for (const auto& d : detections) {
         ++stats_.detections;
@@ -69,79 +60,100 @@ void PeopleTracker::Process(Stamp stamp_ns, const std::vector<WorldDetection>& d
     for (auto& s : tracks_) Predict(s, t);
     if (dets.empty()) return;
 
-    const auto sigma = [&](const WorldDetection& d) {
-        return config_.position_sigma_m + config_.position_sigma_per_m * std::max(0.0, d.range_m);
+    std::vector<bool> used(dets.size(), false);
+    if (!tracks_.empty()) {
+        for (const auto& [i, k] : AssignWithGate(Costs(dets), gate_chi2_)) {
+            used[static_cast<std::size_t>(k)] = true;
+            Update(tracks_[static_cast<std::size_t>(i)], dets[static_cast<std::size_t>(k)], t);
+        }
+    }
+    // New tracks from the rest, unless next to an existing track.
+    for (std::size_t k = 0; k < dets.size(); ++k) {
+        if (used[k]) continue;
+        const bool near = std::any_of(tracks_.begin(), tracks_.end(), [&](const State& s) {
+            return (s.x.head<2>() - dets[k].position).norm() < config_.new_track_min_distance_m;
+        });
+        if (near) {
+            ++stats_.suppressed;
+            continue;
+        }
+        Start(dets[k], t);
+    }
+}
+
+void PeopleTracker::RemoveStale(Stamp t) {
+    const auto gone = [&](const State& s) {
+        const double unseen = ToSeconds(t - s.last_ns);
+        if (s.id < 0) return ToSeconds(t - s.first_ns) > config_.confirm_window_s && unseen > 0;
+        return unseen > config_.timeout_s;
     };
-    const double kNever = std::numeric_limits<double>::infinity();  // never assigned
+    const std::size_t before = tracks_.size();
+    tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), gone), tracks_.end());
+    stats_.removed += before - tracks_.size();
+}
+
+double PeopleTracker::Sigma(const WorldDetection& d) const {
+    return config_.position_sigma_m + config_.position_sigma_per_m * std::max(0.0, d.range_m);
+}
+
+Eigen::MatrixXd PeopleTracker::Costs(const std::vector<WorldDetection>& dets) const {
+    const double kNever = std::numeric_limits<double>::infinity();
     Eigen::MatrixXd cost(static_cast<Eigen::Index>(tracks_.size()), static_cast<Eigen::Index>(dets.size()));
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
         const Eigen::Matrix2d P = tracks_[i].P.topLeftCorner<2, 2>();
         for (std::size_t k = 0; k < dets.size(); ++k) {
-            const double r = sigma(dets[k]);
+            const double r = Sigma(dets[k]);
             const Eigen::Matrix2d S = P + Eigen::Matrix2d::Identity() * r * r;
             const Eigen::Vector2d v = dets[k].position - tracks_[i].x.head<2>();
             const double m2 = v.dot(S.ldlt().solve(v));
             cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = std::isfinite(m2) ? m2 : kNever;
         }
     }
-    std::vector<bool> used(dets.size(), false);
-    if (!tracks_.empty()) {
-        for (const auto& [i, k] : AssignWithGate(cost, gate_chi2_)) {
-            State& s = tracks_[static_cast<std::size_t>(i)];
-            const WorldDetection& d = dets[static_cast<std::size_t>(k)];
-            used[static_cast<std::size_t>(k)] = true;
-            const double r = sigma(d);
-            Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
-            H(0, 0) = H(1, 1) = 1;
-            const Eigen::Matrix2d S = H * s.P * H.transpose() + Eigen::Matrix2d::Identity() * r * r;
-            const Eigen::Matrix<double, 4, 2> K = s.P * H.transpose() * S.inverse();
-            s.x += K * (d.position - s.x.head<2>());
-            s.P = (Eigen::Matrix4d::Identity() - K * H) * s.P;
-            s.P = 0.5 * (s.P + s.P.transpose());
-            const double hr = config_.height_sigma_m * config_.height_sigma_m;
-            const double kh = s.height_var / (s.height_var + hr);
-            s.height += kh * (d.height_m - s.height);
-            s.height_var *= (1 - kh);
-            s.last_ns = t;
-            ++s.hits;
-            const float c = std::isfinite(d.confidence) ? d.confidence : 0.0f;
-            s.confidence = 0.8f * s.confidence + 0.2f * c;
-            if (s.id < 0 && s.hits >= config_.confirm_hits) {
-                s.id = next_id_++;
-                ++stats_.confirmed;
-            }
-            ++stats_.associated;
-        }
+    return cost;
+}
+
+void PeopleTracker::Update(State& s, const WorldDetection& d, Stamp t) {
+    const double r = Sigma(d);
+    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+    H(0, 0) = H(1, 1) = 1;
+    const Eigen::Matrix2d S = H * s.P * H.transpose() + Eigen::Matrix2d::Identity() * r * r;
+    const Eigen::Matrix<double, 4, 2> K = s.P * H.transpose() * S.inverse();
+    s.x += K * (d.position - s.x.head<2>());
+    s.P = (Eigen::Matrix4d::Identity() - K * H) * s.P;
+    s.P = 0.5 * (s.P + s.P.transpose());
+    const double hr = config_.height_sigma_m * config_.height_sigma_m;
+    const double kh = s.height_var / (s.height_var + hr);
+    s.height += kh * (d.height_m - s.height);
+    s.height_var *= (1 - kh);
+    s.last_ns = t;
+    ++s.hits;
+    const float c = std::isfinite(d.confidence) ? d.confidence : 0.0f;
+    s.confidence = 0.8f * s.confidence + 0.2f * c;
+    if (s.id < 0 && s.hits >= config_.confirm_hits) {
+        s.id = next_id_++;
+        ++stats_.confirmed;
     }
-    // New tracks from the rest, unless next to an existing track.
-    for (std::size_t k = 0; k < dets.size(); ++k) {
-        if (used[k]) continue;
-        const WorldDetection& d = dets[k];
-        bool near = false;
-        for (const auto& s : tracks_)
-            if ((s.x.head<2>() - d.position).norm() < config_.new_track_min_distance_m) near = true;
-        if (near) {
-            ++stats_.suppressed;
-            continue;
-        }
-        State s;
-        s.x << d.position.x(), d.position.y(), 0, 0;
-        const double r = sigma(d);
-        s.P = Eigen::Matrix4d::Zero();
-        s.P(0, 0) = s.P(1, 1) = r * r;
-        s.P(2, 2) = s.P(3, 3) = 1.0;  // walking speed is unknown: ~1 m/s
-        s.height = d.height_m;
-        s.height_var = config_.height_sigma_m * config_.height_sigma_m;
-        s.t_ns = s.first_ns = s.last_ns = t;
-        s.hits = 1;
-        s.confidence = std::isfinite(d.confidence) ? d.confidence : 0.0f;
-        if (config_.confirm_hits <= 1) {
-            s.id = next_id_++;
-            ++stats_.confirmed;
-        }
-        tracks_.push_back(s);
-        ++stats_.started;
+    ++stats_.associated;
+}
+
+void PeopleTracker::Start(const WorldDetection& d, Stamp t) {
+    State s;
+    s.x << d.position.x(), d.position.y(), 0, 0;
+    const double r = Sigma(d);
+    s.P = Eigen::Matrix4d::Zero();
+    s.P(0, 0) = s.P(1, 1) = r * r;
+    s.P(2, 2) = s.P(3, 3) = 1.0;  // walking speed is unknown: ~1 m/s
+    s.height = d.height_m;
+    s.height_var = config_.height_sigma_m * config_.height_sigma_m;
+    s.t_ns = s.first_ns = s.last_ns = t;
+    s.hits = 1;
+    s.confidence = std::isfinite(d.confidence) ? d.confidence : 0.0f;
+    if (config_.confirm_hits <= 1) {
+        s.id = next_id_++;
+        ++stats_.confirmed;
     }
+    tracks_.push_back(s);
+    ++stats_.started;
 }
 
 std::vector<Track> PeopleTracker::Tracks(Stamp now_ns) const {

@@ -76,6 +76,16 @@ private:
         float confidence = 0;
     };
     void Predict(State& s, Stamp t) const;
+    /// Drops tentative tracks not confirmed in time and confirmed ones unseen too long.
+    void RemoveStale(Stamp t);
+    /// The measurement noise of a detection (grows with its range).
+    double Sigma(const WorldDetection& d) const;
+    /// Squared Mahalanobis distances, tracks x detections (infinity: never assigned).
+    Eigen::MatrixXd Costs(const std::vector<WorldDetection>& dets) const;
+    /// The Kalman update of a track with an assigned detection; confirms it after confirm_hits.
+    void Update(State& s, const WorldDetection& d, Stamp t);
+    /// A new (tentative) track at a detection.
+    void Start(const WorldDetection& d, Stamp t);
     PeopleTrackerConfig config_;
     double gate_chi2_;
     std::vector<State> tracks_;
