@@ -18,28 +18,13 @@ const path = require('path');
 const tf = require('@tensorflow/tfjs');
 const posenet = require('@tensorflow-models/posenet');
 const jpeg = require('jpeg-js');
+const { loadModel } = require('./load-model');
 
 // percept's PoseNetConfig defaults, which are TF.js PoseNet's.
 const kStride = 16;
 const kMaxPoses = 10;
 const kPartScoreThreshold = 0.5;
 const kNmsRadius = 20;
-
-async function loadModel(modelJson) {
-  const model = JSON.parse(fs.readFileSync(modelJson, 'utf8'));
-  const dir = path.dirname(modelJson);
-  const specs = [];
-  const buffers = [];
-  for (const group of model.weightsManifest) {
-    for (const p of group.paths) buffers.push(fs.readFileSync(path.join(dir, p)));
-    specs.push(...group.weights);
-  }
-  const all = Buffer.concat(buffers);
-  const weightData = all.buffer.slice(all.byteOffset, all.byteOffset + all.byteLength);
-  return tf.loadGraphModel({
-    load: async () => ({ modelTopology: model.modelTopology, format: model.format, weightSpecs: specs, weightData }),
-  });
-}
 
 function headName(outputs, kind) {
   const name = outputs.find((n) => n.includes(kind));
@@ -56,7 +41,7 @@ async function main() {
   const size = parseInt(sizeArg, 10);
   if (!(size > 32 && (size - 1) % kStride === 0)) throw new Error(`SIZE must be 16k + 1, got ${sizeArg}`);
   await tf.setBackend('cpu');
-  const m = await loadModel(modelJson);
+  const { m } = await loadModel(modelJson);
   const img = jpeg.decode(fs.readFileSync(photo), { useTArray: true, formatAsRGBA: false });
 
   const scale = size / Math.max(img.width, img.height);
