@@ -7,7 +7,10 @@
 #include "percept/nn/ModelPath.hpp"
 #include "percept/pipeline/CameraNode.hpp"
 #include "percept/sim/Simulator.hpp"
-#include "percept/track/Filters.hpp"
+#include "percept/track/AlphaBetaFilter.hpp"
+#include "percept/track/KalmanFilter.hpp"
+#include "percept/track/MovingAverageFilter.hpp"
+#include "percept/track/UnscentedKalmanFilter.hpp"
 #include "percept/track/Hungarian.hpp"
 #include "percept/track/SkeletonTracker.hpp"
 

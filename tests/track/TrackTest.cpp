@@ -1,4 +1,7 @@
-#include "percept/track/Filters.hpp"
+#include "percept/track/AlphaBetaFilter.hpp"
+#include "percept/track/KalmanFilter.hpp"
+#include "percept/track/MovingAverageFilter.hpp"
+#include "percept/track/UnscentedKalmanFilter.hpp"
 #include "percept/track/Hungarian.hpp"
 
 #include "TestSupport.hpp"

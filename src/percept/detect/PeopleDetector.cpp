@@ -290,7 +290,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         return T;
     }();
     const auto to_cam = [&](double gx, double gy, double h) { return T_cam_ground * Eigen::Vector3d(gx, gy, h); };
-    std::vector<std::pair<float, int>> columns;  // (top height, voxel) of each column's highest voxel
+    std::vector<std::pair<float, int>> columns;  // (height of its highest point, voxel) of every voxel of a cluster
     std::vector<int> heads;
     for (int s = 0; s < nv;) {
         int e = s;
@@ -301,7 +301,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         s = e;
         ++r.clusters;
         if (size < c.min_points || size > c.max_points) continue;
-        // Highest voxel of each (ix, iy) column.
+        // Every voxel of the cluster with the height of its highest point (sorted highest first below).
         columns.clear();
         for (int k = first; k < e; ++k) {
             const Voxel& v = m.voxels[static_cast<std::size_t>(m.order[static_cast<std::size_t>(k)])];

@@ -1,3 +1,4 @@
 percept_add_module(track
-  SOURCES Filters.cpp Hungarian.cpp SkeletonTracker.cpp PeopleTracker.cpp
+  SOURCES MotionModel.cpp KalmanFilter.cpp UnscentedKalmanFilter.cpp AlphaBetaFilter.cpp MovingAverageFilter.cpp
+          Hungarian.cpp ReorderBuffer.cpp SkeletonTracker.cpp PeopleTracker.cpp
   PUBLIC_DEPS percept::core)

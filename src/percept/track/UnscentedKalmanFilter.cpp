@@ -1,4 +1,4 @@
-#include "percept/track/Filters.hpp"
+#include "percept/track/UnscentedKalmanFilter.hpp"
 
 #include "percept/core/Error.hpp"
 
@@ -10,72 +10,6 @@
 #include <vector>
 
 namespace percept::track {
-
-namespace {
-
-Matrix6d Transition(double dt) {
-    Matrix6d F = Matrix6d::Identity();
-    F.topRightCorner<3, 3>() = dt * Eigen::Matrix3d::Identity();
-    return F;
-}
-
-Matrix6d ProcessNoise(double dt, double q) {
-    Matrix6d Q = Matrix6d::Zero();
-    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-    Q.topLeftCorner<3, 3>() = q * std::pow(dt, 4) / 4 * I;
-    Q.topRightCorner<3, 3>() = q * std::pow(dt, 3) / 2 * I;
-    Q.bottomLeftCorner<3, 3>() = q * std::pow(dt, 3) / 2 * I;
-    Q.bottomRightCorner<3, 3>() = q * dt * dt * I;
-    return Q;
-}
-
-void Symmetrize(Matrix6d& P) { P = 0.5 * (P + P.transpose()).eval(); }
-
-}  // namespace
-
-PositionVelocityState::PositionVelocityState(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
-                                             const MotionModelConfig& c)
-    : motion_(c) {
-    PERCEPT_ENSURE(p.allFinite() && cov.allFinite(), "a track must start from a finite position");
-    PERCEPT_ENSURE(std::isfinite(c.initial_velocity_sigma) && c.initial_velocity_sigma > 0,
-                   "initial_velocity_sigma must be a positive number of m/s, not {}", c.initial_velocity_sigma);
-    PERCEPT_ENSURE(std::isfinite(c.accel_variance) && c.accel_variance >= 0,
-                   "accel_variance must be a non-negative number of m²/s⁴, not {}", c.accel_variance);
-    x_.head<3>() = p;
-    x_.tail<3>().setZero();
-    P_.setZero();
-    P_.topLeftCorner<3, 3>() = cov;
-    P_.bottomRightCorner<3, 3>() =
-        c.initial_velocity_sigma * c.initial_velocity_sigma * Eigen::Matrix3d::Identity();
-}
-
-double PositionVelocityState::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
-    const Eigen::Vector3d r = z - x_.head<3>();
-    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
-}
-
-KalmanFilter::KalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c)
-    : PositionVelocityState(p, cov, c) {}
-
-void KalmanFilter::Predict(double dt) {
-    if (dt <= 0) return;
-    const Matrix6d F = Transition(dt);
-    x_ = F * x_;
-    P_ = F * P_ * F.transpose() + ProcessNoise(dt, motion_.accel_variance);
-    Symmetrize(P_);
-}
-
-void KalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
-    const Eigen::Matrix3d S = P_.topLeftCorner<3, 3>() + R;
-    const Eigen::Matrix<double, 6, 3> K = P_.leftCols<3>() * S.inverse();
-    x_ += K * (z - x_.head<3>());
-    // Joseph form: stays symmetric positive definite under rounding.
-    Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
-    H.leftCols<3>().setIdentity();
-    const Matrix6d IKH = Matrix6d::Identity() - K * H;
-    P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
-    Symmetrize(P_);
-}
 
 UnscentedKalmanFilter::UnscentedKalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
                                              const UkfConfig& c)
@@ -199,36 +133,6 @@ std::optional<double> UnscentedKalmanFilter::UpdateNonlinear(const std::function
     Symmetrize(P_);
     PERCEPT_ENSURE(x_.allFinite() && P_.allFinite(), "the UKF update is not finite");
     return d2;
-}
-
-AlphaBetaFilter::AlphaBetaFilter(const Eigen::Vector3d& p, double alpha, double beta)
-    : x_(p), alpha_(alpha), beta_(beta) {
-    PERCEPT_ENSURE(alpha > 0 && alpha <= 1 && beta >= 0 && beta < 2, "need 0 < alpha <= 1 and 0 <= beta < 2");
-}
-
-void AlphaBetaFilter::Update(const Eigen::Vector3d& z, double dt) {
-    if (dt <= 0) return;
-    const Eigen::Vector3d predicted = x_ + v_ * dt;  // Algorithm 2, line 2
-    const Eigen::Vector3d r = z - predicted;         // line 3
-    x_ = predicted + alpha_ * r;                     // line 4
-    v_ += beta_ * r / dt;                            // line 5
-}
-
-MovingAverageFilter::MovingAverageFilter(std::size_t k) : k_(k) {
-    PERCEPT_ENSURE(k >= 1, "the moving average needs a window of at least 1");
-}
-
-void MovingAverageFilter::Update(const Eigen::Vector3d& z) {
-    window_.push_back(z);
-    sum_ += z;
-    if (window_.size() > k_) {
-        sum_ -= window_.front();
-        window_.pop_front();
-    }
-}
-
-Eigen::Vector3d MovingAverageFilter::position() const {
-    return window_.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sum_ / static_cast<double>(window_.size()));
 }
 
 }  // namespace percept::track
