@@ -7,5 +7,6 @@ percept_add_test(test_core
     PointCloudTest.cpp
     SkeletonTest.cpp
     TransformTest.cpp
+    UnionFindTest.cpp
     MapTrajectoryTest.cpp
   LIBS percept::core opencv_core opencv_calib3d)

@@ -1,6 +1,7 @@
 #include "percept/detect/PeopleDetector.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/UnionFind.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -43,14 +44,6 @@ struct SubCluster {
     Eigen::Matrix2d xy_sum2 = Eigen::Matrix2d::Zero();
 };
 
-int Find(std::vector<int>& parent, int i) {
-    while (parent[static_cast<std::size_t>(i)] != i) {
-        parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-        i = parent[static_cast<std::size_t>(i)];
-    }
-    return i;
-}
-
 }  // namespace
 
 std::string_view ToString(DetectStatus s) {
@@ -69,7 +62,8 @@ struct PeopleDetector::Impl {
     std::vector<std::uint64_t> keys;
     std::vector<int> slots;
     std::vector<Voxel> voxels;
-    std::vector<int> parent, order, cluster_start;
+    UnionFind clusters;
+    std::vector<int> parent, order, cluster_start;  // parent: each voxel's cluster root
     std::vector<Eigen::Vector3f> sample;
     std::vector<std::uint64_t> tall;  // (ix, iy) columns reaching above people
     std::vector<Voxel> scratch;       // the voxels kept by the density filter, before re-hashing
@@ -255,8 +249,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
     const int nv = static_cast<int>(m.voxels.size());
 
     // 4. Euclidean clustering of the voxel centroids (union-find over neighbouring cells).
-    m.parent.resize(static_cast<std::size_t>(nv));
-    std::iota(m.parent.begin(), m.parent.end(), 0);
+    m.clusters.Reset(static_cast<std::size_t>(nv));
     const int reach = static_cast<int>(std::ceil(c.cluster_tolerance_m * inv_voxel));
     const float tol2 = static_cast<float>(c.cluster_tolerance_m * c.cluster_tolerance_m);
     for (int a = 0; a < nv; ++a) {
@@ -268,14 +261,14 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
                     const int b = m.Lookup(Key(va.ix + dx, va.iy + dy, va.iz + dz));
                     if (b < 0) continue;
                     if ((m.voxels[static_cast<std::size_t>(b)].Centroid() - ca).squaredNorm() > tol2) continue;
-                    const int ra = Find(m.parent, a), rb = Find(m.parent, b);
-                    if (ra != rb) m.parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+                    m.clusters.Unite(a, b);
                 }
     }
     // Voxels ordered by cluster.
     m.order.resize(static_cast<std::size_t>(nv));
     std::iota(m.order.begin(), m.order.end(), 0);
-    for (int a = 0; a < nv; ++a) m.parent[static_cast<std::size_t>(a)] = Find(m.parent, a);
+    m.parent.resize(static_cast<std::size_t>(nv));
+    for (int a = 0; a < nv; ++a) m.parent[static_cast<std::size_t>(a)] = m.clusters.Find(a);
     std::sort(m.order.begin(), m.order.end(), [&](int a, int b) {
         return m.parent[static_cast<std::size_t>(a)] < m.parent[static_cast<std::size_t>(b)];
     });

@@ -1,6 +1,7 @@
 #include "percept/fall/Baseline.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/UnionFind.hpp"
 
 #include <cmath>
 #include <limits>
@@ -43,12 +44,7 @@ std::vector<BaselineCandidate> BaselineDetect(const FallResult& r, const Baselin
     // while tolerance < 2 voxels; larger tolerances search further).
     const int reach = static_cast<int>(std::ceil(c.tolerance_m / c.voxel_m));
     const float tol2 = static_cast<float>(c.tolerance_m * c.tolerance_m);
-    std::vector<int> parent(centroid.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-    };
+    UnionFind sets(centroid.size());
     for (std::size_t k = 0; k < centroid.size(); ++k)
         for (int dx = -reach; dx <= reach; ++dx)
             for (int dy = -reach; dy <= reach; ++dy)
@@ -56,17 +52,17 @@ std::vector<BaselineCandidate> BaselineDetect(const FallResult& r, const Baselin
                     const auto it = voxel_of.find(Key(cell[k].x() + dx, cell[k].y() + dy, cell[k].z() + dz));
                     if (it == voxel_of.end() || it->second <= static_cast<int>(k)) continue;
                     if ((centroid[it->second] - centroid[k]).squaredNorm() < tol2)
-                        parent[find(static_cast<int>(k))] = find(it->second);
+                        sets.Unite(static_cast<int>(k), it->second);
                 }
     std::unordered_map<int, int> cluster_of;
     std::vector<int> voxels_in;
     for (std::size_t k = 0; k < centroid.size(); ++k) {
-        auto [it, fresh] = cluster_of.emplace(find(static_cast<int>(k)), static_cast<int>(out.size()));
+        auto [it, fresh] = cluster_of.emplace(sets.Find(static_cast<int>(k)), static_cast<int>(out.size()));
         if (fresh) out.emplace_back(), voxels_in.push_back(0);
         ++voxels_in[it->second];
     }
     for (std::size_t i = 0; i < r.points.size(); ++i)
-        out[cluster_of[find(point_voxel[i])]].points.push_back(i);
+        out[cluster_of[sets.Find(point_voxel[i])]].points.push_back(i);
     std::vector<BaselineCandidate> kept;
     std::vector<Eigen::Vector3f> pts;
     for (std::size_t k = 0; k < out.size(); ++k) {

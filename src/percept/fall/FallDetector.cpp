@@ -1,6 +1,7 @@
 #include "percept/fall/FallDetector.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/UnionFind.hpp"
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/statistical_outlier_removal.h>
@@ -468,21 +469,16 @@ namespace {
 // appended to `out`.
 void Linkage(const FallResult& r, const std::vector<int>& members, double tol, std::vector<std::vector<int>>& out) {
     const std::size_t n = members.size();
-    std::vector<int> parent(n);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-    };
+    UnionFind sets(n);
     const float tol2 = static_cast<float>(tol * tol);
     for (std::size_t a = 0; a < n; ++a)
         for (std::size_t b = a + 1; b < n; ++b)
             if ((r.patches[members[a]].centroid - r.patches[members[b]].centroid).squaredNorm() < tol2)
-                parent[find(static_cast<int>(a))] = find(static_cast<int>(b));
+                sets.Unite(static_cast<int>(a), static_cast<int>(b));
     std::vector<int> group_of(n, -1);
     const std::size_t first = out.size();
     for (std::size_t a = 0; a < n; ++a) {
-        const int root = find(static_cast<int>(a));
+        const int root = sets.Find(static_cast<int>(a));
         if (group_of[root] < 0) group_of[root] = static_cast<int>(out.size() - first), out.emplace_back();
         out[first + group_of[root]].push_back(members[a]);
     }
