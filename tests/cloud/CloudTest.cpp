@@ -221,7 +221,7 @@ DepthImage SimulatedWall(double noise_scale, double flying, bool with_step, std:
     sim::RenderBuffers b;
     b.Reset(m.depth.width(), m.depth.height());
     sim::Render(rays, Eigen::Isometry3f::Identity(), items, b);
-    sim::Rng rng(seed);
+    Rng rng(seed);
     DepthImage d;
     sim::SensorOutput out;
     out.depth = &d;

@@ -9,13 +9,6 @@
 namespace percept::detect {
 namespace {
 
-std::uint64_t NextRandom(std::uint64_t& s) {  // splitmix64
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
 std::optional<Plane> PlaneThrough(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
     const Eigen::Vector3d n = (b - a).cast<double>().cross((c - a).cast<double>());
     const double len = n.norm();
@@ -113,9 +106,9 @@ GroundStatus GroundPlaneEstimator::Update(std::span<const Eigen::Vector3f> point
     std::optional<Plane> best;
     std::size_t best_count = 0;
     for (int it = 0; it < config_.iterations; ++it) {
-        const auto& a = points[lower[NextRandom(rng_) % lower.size()]];
-        const auto& b = points[lower[NextRandom(rng_) % lower.size()]];
-        const auto& c = points[lower[NextRandom(rng_) % lower.size()]];
+        const auto& a = points[lower[rng_.Next() % lower.size()]];
+        const auto& b = points[lower[rng_.Next() % lower.size()]];
+        const auto& c = points[lower[rng_.Next() % lower.size()]];
         const auto h = PlaneThrough(a, b, c);
         if (!h || !Acceptable(*h)) continue;
         std::size_t count = 0;

@@ -2,6 +2,7 @@
 /// The ground plane in a camera's frame: from the calibration (the world floor z = 0) when it is
 /// known, else estimated by RANSAC on the lower part of the cloud with a prior on the camera's
 /// height and tilt, and tracked over time (seed thesis Sec. 2.3; Munaro & Menegatti 2014).
+#include "percept/core/Random.hpp"
 #include "percept/core/Transform.hpp"
 #include <Eigen/Core>
 #include <cstdint>
@@ -62,7 +63,7 @@ private:
     bool Acceptable(const Plane& p) const;
     GroundPlaneConfig config_;
     std::optional<Plane> plane_;
-    std::uint64_t rng_;
+    SplitMix64 rng_;  // the RANSAC hypotheses: the same for the same seed
 };
 
 /// The least-squares plane through `points` (normal oriented towards the origin side, i.e. d > 0);

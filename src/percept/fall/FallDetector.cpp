@@ -1,6 +1,7 @@
 #include "percept/fall/FallDetector.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Random.hpp"
 #include "percept/core/UnionFind.hpp"
 
 #include <pcl/ModelCoefficients.h>
@@ -103,13 +104,8 @@ struct FallDetector::Impl {
     std::vector<int> grid;  // decimated image -> index into pts, -1
     std::vector<int> near_idx, far_idx, roi;
     std::vector<float> mean_dist, dist;
-    std::uint64_t rng = 0;
+    XorShift64 rng;
     Eigen::Vector2f cam_xy = Eigen::Vector2f::Zero();  // the camera in the floor frame, this frame
-
-    std::uint64_t Next() {
-        rng ^= rng << 13, rng ^= rng >> 7, rng ^= rng << 17;
-        return rng;
-    }
 
     std::optional<FloorFit> Ransac(const std::vector<int>& cand, const FallDetectorConfig& c) {
         if (cand.size() < c.floor_min_points) return std::nullopt;
@@ -118,9 +114,9 @@ struct FallDetector::Impl {
         std::optional<FloorFit> best;
         std::size_t best_count = 0;
         for (int it = 0; it < c.floor_iterations; ++it) {
-            const Eigen::Vector3f& p0 = pts[cand[Next() % cand.size()]];
-            const Eigen::Vector3f& p1 = pts[cand[Next() % cand.size()]];
-            const Eigen::Vector3f& p2 = pts[cand[Next() % cand.size()]];
+            const Eigen::Vector3f& p0 = pts[cand[rng.Next() % cand.size()]];
+            const Eigen::Vector3f& p1 = pts[cand[rng.Next() % cand.size()]];
+            const Eigen::Vector3f& p2 = pts[cand[rng.Next() % cand.size()]];
             const Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
             if (std::abs(n.z()) < 1e-6f) continue;
             const double a = -n.x() / n.z(), b = -n.y() / n.z();
@@ -324,7 +320,7 @@ FallResult FallDetector::Segment(const PointCloud& cloud, const Isometry3d& T_fl
         if (std::abs(q.z()) >= c.floor_search_m) continue;
         if ((q.head<2>() - cam.head<2>()).squaredNorm() < split2) m.near_idx.push_back(static_cast<int>(i));
     }
-    m.rng = 0x9E3779B97F4A7C15ull;  // the same hypotheses for the same frame
+    m.rng = XorShift64(0x9E3779B97F4A7C15ull);  // the same hypotheses for the same frame
     std::optional<FloorFit> near = c.pcl_stages ? m.PclPlane(m.near_idx, c) : m.Ransac(m.near_idx, c);
     for (std::size_t i = 0; i < m.pts.size(); ++i) {
         const Eigen::Vector3f& q = m.pts[i];

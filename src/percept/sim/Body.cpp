@@ -1,6 +1,6 @@
 #include "percept/sim/Body.hpp"
 
-#include "percept/sim/Random.hpp"
+#include "percept/core/Random.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Scenario files (docs/simulation.md).
 #include "percept/core/Error.hpp"
 #include "percept/io/internal/Yaml.hpp"
-#include "percept/sim/Random.hpp"
+#include "percept/core/Random.hpp"
 #include "percept/sim/Scenario.hpp"
 
 #include <cmath>

@@ -13,7 +13,7 @@
 
 #include "percept/core/Image.hpp"
 #include "percept/core/Intrinsics.hpp"
-#include "percept/sim/Random.hpp"
+#include "percept/core/Random.hpp"
 #include "percept/sim/Renderer.hpp"
 
 #include <optional>

@@ -1,7 +1,7 @@
 #include "percept/sim/Simulator.hpp"
 
 #include "percept/core/Error.hpp"
-#include "percept/sim/Random.hpp"
+#include "percept/core/Random.hpp"
 
 #include <algorithm>
 #include <atomic>

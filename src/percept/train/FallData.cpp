@@ -2,7 +2,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
-#include "percept/sim/Random.hpp"
+#include "percept/core/Random.hpp"
 #include "percept/sim/Simulator.hpp"
 
 #include <fmt/format.h>
@@ -56,7 +56,7 @@ bool Clear(const sim::Scene& scene, const Vector2d& xy, double clearance) {
 
 sim::Scenario LyingSceneAttempt(SceneFamily family, std::uint64_t seed, int views, std::uint64_t attempt) {
     const int fam = static_cast<int>(family);
-    sim::Rng rng(sim::SubSeed(seed, 11 + 12 * static_cast<std::uint64_t>(fam), attempt));
+    Rng rng(SubSeed(seed, 11 + 12 * static_cast<std::uint64_t>(fam), attempt));
     const bool open = family == SceneFamily::kOpen, empty = family == SceneFamily::kNegatives;
     const double sx = open ? rng.Uniform(7, 11) : empty ? rng.Uniform(4, 9) : rng.Uniform(4.5, 7);
     const double sy = open ? rng.Uniform(6, 9) : empty ? rng.Uniform(4, 8) : rng.Uniform(4, 6);

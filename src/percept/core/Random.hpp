@@ -1,12 +1,16 @@
 #pragma once
-/// A small, fast, portable random generator (xoshiro256**, seeded through splitmix64) with
-/// uniform and Gaussian draws. Identical sequences on every platform and standard library, so a
-/// seeded simulation is bit-for-bit repeatable anywhere.
+/// percept's random generators, identical on every platform and standard library, so that a
+/// seeded run is bit-for-bit repeatable anywhere:
+/// - Rng (xoshiro256**, seeded through splitmix64) with uniform and Gaussian draws: the
+///   simulator's streams;
+/// - SplitMix64 and XorShift64, one cheap step per draw: the RANSAC loops of the ground plane
+///   and of the fall detector's floor (each keeps its own, so that their hypotheses, and the
+///   shipped models trained through them, stay as they are).
 
 #include <cmath>
 #include <cstdint>
 
-namespace percept::sim {
+namespace percept {
 
 /// splitmix64: mixes a 64-bit value; also used to derive independent seeds.
 constexpr std::uint64_t Mix(std::uint64_t x) {
@@ -21,6 +25,33 @@ constexpr std::uint64_t SubSeed(std::uint64_t seed, std::uint64_t a, std::uint64
                                 std::uint64_t c = 0) {
     return Mix(Mix(Mix(Mix(seed) ^ a) ^ (b * 0x632be59bd9b4e019ULL)) ^ (c * 0x85ebca6b));
 }
+
+/// splitmix64 as a generator: the state advances by the golden ratio, each draw is Mix of it.
+class SplitMix64 {
+public:
+    explicit SplitMix64(std::uint64_t seed = 0) : s_(seed) {}
+    std::uint64_t Next() {
+        const std::uint64_t r = Mix(s_);
+        s_ += 0x9e3779b97f4a7c15ULL;
+        return r;
+    }
+
+private:
+    std::uint64_t s_;
+};
+
+/// Marsaglia's xorshift64 (13, 7, 17). The state must not be 0.
+class XorShift64 {
+public:
+    explicit XorShift64(std::uint64_t seed = 0x9e3779b97f4a7c15ULL) : s_(seed ? seed : 0x9e3779b97f4a7c15ULL) {}
+    std::uint64_t Next() {
+        s_ ^= s_ << 13, s_ ^= s_ >> 7, s_ ^= s_ << 17;
+        return s_;
+    }
+
+private:
+    std::uint64_t s_;
+};
 
 class Rng {
 public:
@@ -78,4 +109,4 @@ private:
     bool has_spare_ = false;
 };
 
-}  // namespace percept::sim
+}  // namespace percept
