@@ -7,6 +7,7 @@ percept_add_test(test_core
     PointCloudTest.cpp
     SkeletonTest.cpp
     TransformTest.cpp
+    StatisticsTest.cpp
     UnionFindTest.cpp
     MapTrajectoryTest.cpp
   LIBS percept::core opencv_core opencv_calib3d)

@@ -1,6 +1,7 @@
 #include "percept/eval/PersonWindows.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Statistics.hpp"
 #include "percept/eval/Keypoints2D.hpp"
 #include "percept/io/ImageIo.hpp"
 
@@ -129,11 +130,7 @@ std::string PersonWindowMarkdown(const PersonWindowReport& r) {
         "ROC AUC | median score, people / negatives |\n|---|---|---|---|---|---|---|\n",
         r.windows.size(), r.images, people, desk, background);
     for (const auto& c : r.classifiers) {
-        auto median = [](std::vector<float> v) {
-            if (v.empty()) return std::nanf("");
-            std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-            return v[v.size() / 2];
-        };
+        auto median = [](std::vector<float> v) { return v.empty() ? std::nanf("") : UpperMedianInPlace(v.begin(), v.end()); };
         std::vector<float> negatives = c.desk;
         negatives.insert(negatives.end(), c.background.begin(), c.background.end());
         md += fmt::format("| {} | {:g} | {:.0f} % ({} of {}) | {:.1f} % (of {}) | {:.1f} % (of {}) | {:.3f} | {:.2f} / {:.2f} |\n",

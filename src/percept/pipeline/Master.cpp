@@ -1,6 +1,7 @@
 #include "percept/pipeline/Master.hpp"
 
 #include "percept/core/Log.hpp"
+#include "percept/core/Statistics.hpp"
 #include "percept/pose/Triangulation.hpp"
 #include "percept/track/Hungarian.hpp"
 
@@ -57,9 +58,7 @@ double RayCost(const Rays& a, const Rays& b) {
     for (int j = 0; j < kNumCocoJoints; ++j)
         if (!a.dir[j].isZero() && !b.dir[j].isZero()) d.push_back(RayDistance(a.centre, a.dir[j], b.centre, b.dir[j]));
     if (d.size() < 3) return std::numeric_limits<double>::infinity();
-    auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
-    std::nth_element(d.begin(), mid, d.end());
-    return *mid;
+    return UpperMedianInPlace(d.begin(), d.end());
 }
 
 }  // namespace

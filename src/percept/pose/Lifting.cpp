@@ -1,6 +1,7 @@
 #include "percept/pose/Lifting.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Statistics.hpp"
 
 #include <algorithm>
 #include <array>
@@ -53,8 +54,7 @@ std::optional<DepthSample> Median(ImageView<const T> depth, const Eigen::Vector2
     s.depth_m = median;
     s.count = n;
     for (int i = 0; i < n; ++i) values[i] = std::abs(values[i] - static_cast<float>(median));
-    std::nth_element(values.begin(), values.begin() + n / 2, values.begin() + n);
-    s.spread_m = 1.4826 * values[n / 2];
+    s.spread_m = 1.4826 * UpperMedianInPlace(values.begin(), values.begin() + n);
     return s;
 }
 
@@ -99,8 +99,7 @@ Skeleton3D Lift(const Skeleton2D& sk, ImageView<const T> depth, const Intrinsics
         for (const auto& jt : out.joints)
             if (jt.valid) zs[static_cast<std::size_t>(n++)] = jt.position.z();
         if (n >= 3) {
-            std::nth_element(zs.begin(), zs.begin() + n / 2, zs.begin() + n);
-            const double median = zs[static_cast<std::size_t>(n / 2)];
+            const double median = UpperMedianInPlace(zs.begin(), zs.begin() + n);
             for (auto& jt : out.joints)
                 if (jt.valid && std::abs(jt.position.z() - median) > c.max_depth_from_median_m) jt.valid = false;
         }

@@ -3,6 +3,7 @@
 #include "percept/track/Hungarian.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -420,8 +421,7 @@ void SkeletonTracker::MergeDuplicates(Stamp t) {
                 d[static_cast<std::size_t>(n++)] = (Predicted(ja, t) - Predicted(jb, t)).norm();
             }
             if (n < 4) continue;
-            std::nth_element(d.begin(), d.begin() + n / 2, d.begin() + n);
-            if (d[static_cast<std::size_t>(n / 2)] > config_.merge_distance_m) continue;
+            if (UpperMedianInPlace(d.begin(), d.begin() + n) > config_.merge_distance_m) continue;
             // Keep the confirmed, else the older track (the identity the user has seen); it takes the
             // younger's joints it lacks.
             const bool a_first = tracks_[a].confirmed != tracks_[b].confirmed ? tracks_[a].confirmed
