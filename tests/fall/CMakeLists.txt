@@ -1,5 +1,5 @@
 percept_add_test(test_fall
-  SOURCES FallModelTest.cpp FallDetectorTest.cpp ValidatorTest.cpp
+  SOURCES FallModelTest.cpp FallDetectorTest.cpp FallExperimentTest.cpp ValidatorTest.cpp
   LIBS percept::eval percept::train percept::pipeline percept::fall percept::io percept::sim percept::cloud)
 
 # Four 300 s patrols of home-patrol: ctest -L long.

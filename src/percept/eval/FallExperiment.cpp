@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -189,6 +190,126 @@ PatrolResult RunFallPatrol(sim::Scenario scenario, const train::FallModels& mode
     }
     for (int h : hits) res.found_once += h == 1, res.found_twice += h > 1;
     return res;
+}
+
+std::vector<train::FallFrame> MakeFallFrames(const std::vector<train::SceneFamily>& families, std::uint64_t seed,
+                                             int n, const train::FallDataConfig& data, const FallProgress& progress) {
+    std::vector<train::FallFrame> all;
+    for (auto f : families) {
+        auto part = train::MakeFallFrames(f, seed, n, data, [&](const std::string& s) {
+            if (progress) progress(s, true);
+        });
+        std::move(part.begin(), part.end(), std::back_inserter(all));
+    }
+    return all;
+}
+
+FallSplitResult RunFallSplit(const FallSplitConfig& c, const FallProgress& progress) {
+    const std::uint64_t test_end = c.test_seed + static_cast<std::uint64_t>(c.test_scenes);
+    const std::uint64_t train_end = c.first_seed + static_cast<std::uint64_t>(c.scenes);
+    if (!(test_end <= c.first_seed || c.test_seed >= train_end))
+        PERCEPT_THROW("test scenes {}..{} overlap the training scenes {}..{}", c.test_seed, test_end - 1, c.first_seed,
+                      train_end - 1);
+    const auto line = [&](const std::string& s) {
+        if (progress) progress(s, false);
+    };
+    auto train = MakeFallFrames({c.train_family}, c.first_seed, c.scenes, c.data, progress);
+    // Extra negatives from rooms with nobody in them (the seed's NYU Depth v2 frames).
+    auto neg = MakeFallFrames({train::SceneFamily::kNegatives}, c.first_seed, c.scenes / 2, c.data, progress);
+    std::move(neg.begin(), neg.end(), std::back_inserter(train));
+    FallSplitResult r;
+    r.models = train::TrainFallModels(train, c.training, &r.training, line);
+    const auto test = MakeFallFrames({c.test_family}, c.test_seed, c.test_scenes, c.data, progress);
+    r.scores = EvaluateFall(test, r.models, c.training.detector, nullptr, c.training);
+    // Map verification needs each frame's room map: evaluated per scene.
+    BinaryCounts with_map;
+    for (int k = 0; k < c.test_scenes; ++k) {
+        std::vector<train::FallFrame> scene;
+        const std::string prefix =
+            fmt::format("{}-{}/", train::ToString(c.test_family), c.test_seed + static_cast<std::uint64_t>(k));
+        for (const auto& f : test)
+            if (f.scene.rfind(prefix, 0) == 0) scene.push_back(f);
+        const fall::MapVerifier map(
+            train::LyingScene(c.test_family, c.test_seed + static_cast<std::uint64_t>(k), c.data.views).scene.Map());
+        const BinaryCounts m = EvaluateFall(scene, r.models, c.training.detector, &map, c.training).single_view_map;
+        with_map.tp += m.tp, with_map.fp += m.fp, with_map.tn += m.tn, with_map.fn += m.fn;
+    }
+    r.scores.single_view_map = with_map;
+    return r;
+}
+
+namespace {
+
+std::string Row(const std::string& name, const BinaryCounts& c) {
+    return fmt::format("| {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {} | {} |\n", name, c.Accuracy(),
+                       c.Precision(), c.Recall(), c.F(0.5), c.tp, c.fp, c.tn, c.fn);
+}
+
+}  // namespace
+
+std::string FallStageTable(const FallStageScores& s) {
+    std::string t =
+        "| stage | accuracy | precision | recall | F0.5 | TP | FP | TN | FN |\n|---|---|---|---|---|---|---|---|---|\n";
+    t += Row("classifier 1 (patches)", s.classifier1);
+    t += Row("classifier 2 (clusters)", s.classifier2);
+    t += Row("baseline B", s.baseline);
+    t += Row("single view (SV)", s.single_view);
+    t += Row("SV + map verification", s.single_view_map);
+    t += fmt::format("\nSingle-view misses of the {} lying people seen: no cluster of positive patches near them {}, "
+                     "their cluster dropped as dense in negatives {}, rejected by classifier 2 {} (a person can "
+                     "also be missed when a detection of them is counted for another).\n",
+                     s.lying_seen, s.miss_no_cluster, s.miss_dense, s.miss_rejected);
+    return t;
+}
+
+std::string FallSplitMarkdown(int split_number, const FallSplitConfig& c, const FallSplitResult& r) {
+    const auto last = [](std::uint64_t first, int n) { return first + static_cast<std::uint64_t>(n) - 1; };
+    std::string md = fmt::format(
+        "## Split {}: trained on `{}` (seeds {}..{}) and `negatives` (seeds {}..{}), tested on `{}` (seeds {}..{})\n\n",
+        split_number, train::ToString(c.train_family), c.first_seed, last(c.first_seed, c.scenes), c.first_seed,
+        last(c.first_seed, c.scenes / 2), train::ToString(c.test_family), c.test_seed, last(c.test_seed, c.test_scenes));
+    const auto& st = r.training;
+    md += fmt::format("Training: {} frames, {} / {} patches (positive / negative), {} / {} clusters, baseline {} / {}; "
+                      "grid search chose C = {}, gamma = {} (classifier 1) and C = {}, gamma = {} (classifier 2). "
+                      "Test: {} frames, {} lying people seen.\n\n",
+                      st.frames, st.patches_pos, st.patches_neg, st.clusters_pos, st.clusters_neg, st.baseline_pos,
+                      st.baseline_neg, r.models.patch->c(), r.models.patch->gamma(), r.models.cluster->c(),
+                      r.models.cluster->gamma(), r.scores.frames, r.scores.lying_seen);
+    return md + FallStageTable(r.scores) + "\n";
+}
+
+std::string FallMeanMarkdown(const std::vector<FallStageScores>& splits) {
+    std::string md = "## Mean over the two splits (F0.5)\n\n| stage |";
+    for (std::size_t i = 0; i < splits.size(); ++i) md += fmt::format(" split {} |", i + 1);
+    md += " mean |\n|---|";
+    for (std::size_t i = 0; i <= splits.size(); ++i) md += "---|";
+    md += "\n";
+    auto row = [&](const std::string& name, BinaryCounts FallStageScores::*stage) {
+        double sum = 0;
+        md += "| " + name + " |";
+        for (const auto& s : splits) {
+            const double f = (s.*stage).F(0.5);
+            sum += f;
+            md += fmt::format(" {:.3f} |", f);
+        }
+        md += fmt::format(" {:.3f} |\n", splits.empty() ? 0.0 : sum / double(splits.size()));
+    };
+    row("classifier 1", &FallStageScores::classifier1);
+    row("classifier 2", &FallStageScores::classifier2);
+    row("baseline B", &FallStageScores::baseline);
+    row("single view", &FallStageScores::single_view);
+    row("SV + map", &FallStageScores::single_view_map);
+    return md + "\n";
+}
+
+std::string PatrolTableHeader() {
+    return "| patrol | frames | detections | rejected by map | lying | reported once | more than once | false positives "
+           "| detector ms/frame |\n|---|---|---|---|---|---|---|---|---|\n";
+}
+
+std::string PatrolRowMarkdown(int patrol_number, const PatrolResult& r) {
+    return fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} |\n", patrol_number, r.frames, r.detections,
+                       r.map_rejected, r.lying, r.found_once, r.found_twice, r.false_positives, r.mean_detect_ms);
 }
 
 }  // namespace percept::eval

@@ -4,7 +4,12 @@
 #include "percept/eval/Metrics.hpp"
 #include "percept/fall/MapVerifier.hpp"
 #include "percept/fall/MultiViewValidator.hpp"
+#include "percept/train/FallData.hpp"
 #include "percept/train/FallTraining.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
 
 namespace percept::eval {
 
@@ -25,6 +30,39 @@ struct FallStageScores {
 FallStageScores EvaluateFall(const std::vector<train::FallFrame>& frames, const train::FallModels& models,
                              const fall::FallDetectorConfig& detector, const fall::MapVerifier* map,
                              const train::FallTrainingConfig& config);
+
+/// Progress of a long run: `in_place` messages update one line (frames generated), the others
+/// are lines of their own.
+using FallProgress = std::function<void(const std::string& message, bool in_place)>;
+
+/// Generated lying-pose frames of several scene families, `n` scenes of each from `seed`.
+std::vector<train::FallFrame> MakeFallFrames(const std::vector<train::SceneFamily>& families, std::uint64_t seed,
+                                             int n, const train::FallDataConfig& data, const FallProgress& progress = {});
+
+/// One split of `percept fall eval` (seed Sec. 6.3): train on `train_family` (scenes
+/// first_seed...) and the negatives family (half as many), test on `test_family` (scenes
+/// test_seed...), the single view + map stage with each test room's own map.
+struct FallSplitConfig {
+    train::SceneFamily train_family = train::SceneFamily::kOpen;
+    train::SceneFamily test_family = train::SceneFamily::kCluttered;
+    std::uint64_t first_seed = 1, test_seed = 1001;
+    int scenes = 60, test_scenes = 30;
+    train::FallDataConfig data;          ///< views; its detector is the training's
+    train::FallTrainingConfig training;  ///< its detector is also the test's
+};
+struct FallSplitResult {
+    train::FallTrainingStats training;
+    train::FallModels models;
+    FallStageScores scores;
+};
+/// Throws percept::Error when the test scenes overlap the training scenes.
+FallSplitResult RunFallSplit(const FallSplitConfig& config, const FallProgress& progress = {});
+
+/// Markdown: the per-stage table with the single-view misses; a split's section (heading,
+/// training summary, table); the mean F0.5 over splits; one patrol's table row and its header.
+std::string FallStageTable(const FallStageScores& scores);
+std::string FallSplitMarkdown(int split_number, const FallSplitConfig& config, const FallSplitResult& result);
+std::string FallMeanMarkdown(const std::vector<FallStageScores>& splits);
 
 /// A whole patrol of a robot scenario (Table 6.7).
 struct PatrolResult {
@@ -61,5 +99,8 @@ sim::Scenario PatrolVariant(sim::Scenario s, int k);
 /// robot's odometry pose) and the multi-view validator (every period_s of simulated time).
 PatrolResult RunFallPatrol(sim::Scenario scenario, const train::FallModels& models, const PatrolConfig& config,
                            const std::function<void(const std::string&)>& progress = {});
+/// The patrols' table header and one patrol's row.
+std::string PatrolTableHeader();
+std::string PatrolRowMarkdown(int patrol_number, const PatrolResult& result);
 
 }  // namespace percept::eval
