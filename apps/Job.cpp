@@ -6,6 +6,7 @@
 #include "percept/core/Error.hpp"
 #include "percept/eval/Metrics.hpp"
 #include "percept/io/Preview.hpp"
+#include "percept/io/TrackStream.hpp"
 #include "percept/pose/Draw.hpp"
 
 #include <fmt/format.h>
@@ -24,32 +25,6 @@ namespace percept::apps {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-nlohmann::json TracksLine(const NodeOutput& out, const std::vector<Track>& tracks, const std::vector<Track>& people) {
-    nlohmann::json line = {{"stamp_ns", out.stamp_ns}, {"camera", out.camera_id}, {"tracks", nlohmann::json::array()},
-                           {"people", nlohmann::json::array()}};
-    // The people tracker's stream, like OpenPTrack's: id, floor position, height, age, confidence.
-    for (const Track& t : people)
-        line["people"].push_back({{"id", t.id},
-                                  {"x", t.position.x()},
-                                  {"y", t.position.y()},
-                                  {"height", t.height_m},
-                                  {"velocity", {t.velocity.x(), t.velocity.y()}},
-                                  {"age_s", t.AgeSeconds(out.stamp_ns)},
-                                  {"confidence", t.confidence}});
-    for (const Track& t : tracks) {
-        nlohmann::json jt = {{"id", t.id}, {"confidence", t.confidence}, {"position", Vec(t.position)},
-                             {"velocity", Vec(t.velocity)}, {"joints", nlohmann::json::object()}};
-        if (t.skeleton)
-            for (int j = 0; j < kNumJoints; ++j)
-                if (t.skeleton->joints[j].valid)
-                    jt["joints"][std::string(JointName(static_cast<Joint>(j)))] = Vec(t.skeleton->joints[j].position);
-        line["tracks"].push_back(std::move(jt));
-    }
-    return line;
-}
 
 // One camera's frame at a snapshot moment, and the fused tracks when the master processed it.
 struct Shot {
@@ -175,8 +150,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     std::error_code ec;
     fs::create_directories(options.out_dir, ec);
     if (ec) PERCEPT_THROW("cannot create the output folder {}: {}", options.out_dir.string(), ec.message());
-    std::ofstream tracks_file(options.out_dir / "tracks.jsonl");
-    if (!tracks_file) PERCEPT_THROW("cannot write {}", (options.out_dir / "tracks.jsonl").string());
+    io::TrackStreamWriter tracks_file(options.out_dir / "tracks.jsonl");
 
     const std::string ref_id = network.cameras[options.reference_camera].id;
     eval::TruthLog truth_log(ref_id, eval::EvalConfig{}.min_visible_joints, 10.0);
@@ -242,9 +216,8 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
         };
         if (lines == 0 || out.stamp_ns - last_written >= write_period) {
             last_written = out.stamp_ns;
-            tracks_file << TracksLine(out, get(), master_ptr ? master_ptr->PeopleTracks(out.stamp_ns) : std::vector<Track>{})
-                               .dump()
-                        << '\n';
+            tracks_file.Write(out.stamp_ns, out.camera_id, get(),
+                              master_ptr ? master_ptr->PeopleTracks(out.stamp_ns) : std::vector<Track>{});
             ++lines;
             for (const Track& t : get()) paths[t.id].push_back(t.position.head<2>());
             if (world_truth)
@@ -283,12 +256,11 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     const pipeline::RunStats run = pipeline::RunPipeline(source, config, master, hooks);
     // The last state, when the rate limit skipped it: a short run still ends with its tracks.
     if (any && last_out.stamp_ns > last_written) {
-        tracks_file << TracksLine(last_out, master.Tracks(track_options), master.PeopleTracks(last_out.stamp_ns)).dump()
-                    << '\n';
+        tracks_file.Write(last_out.stamp_ns, last_out.camera_id, master.Tracks(track_options),
+                          master.PeopleTracks(last_out.stamp_ns));
         ++lines;
     }
-    tracks_file.close();
-    if (!tracks_file) PERCEPT_THROW("writing {} failed", (options.out_dir / "tracks.jsonl").string());
+    tracks_file.Close();
 
     nlohmann::json m = {{"name", options.name},
                         {"estimator", config.estimator},

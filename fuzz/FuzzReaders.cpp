@@ -8,6 +8,7 @@
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/io/OccupancyMapIo.hpp"
 #include "percept/io/PointCloudIo.hpp"
+#include "percept/io/TrackStream.hpp"
 #include "percept/nn/TfjsGraph.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
 #include "percept/sim/Scenario.hpp"
@@ -49,5 +50,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (target == "person_classifier")
         return fuzz::Expect([&] { detect::HogSvmClassifier::Load(fuzz::AsFile(data, size, "classifier.yaml")); });
     if (target == "occupancy_map") return fuzz::Expect([&] { io::ReadOccupancyMap(fuzz::AsFile(data, size, "map.yaml")); });
+    if (target == "track_stream") return fuzz::Expect([&] { io::ParseTrackStreamLine(fuzz::Text(data, size)); });
     throw std::logic_error("unknown fuzz target " + target);
 }

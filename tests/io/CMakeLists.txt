@@ -6,6 +6,7 @@ percept_add_test(test_io
     LimitsTest.cpp
     ImageIoTest.cpp
     LiveSourceTest.cpp
+    TrackStreamTest.cpp
     OccupancyMapIoTest.cpp
     PointCloudIoTest.cpp
     RealDataTest.cpp

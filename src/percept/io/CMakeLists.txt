@@ -10,6 +10,7 @@ percept_add_module(io
     OccupancyMapIo.cpp
     Pcd.cpp
     Preview.cpp
+    TrackStream.cpp
     Ply.cpp
     RecordingReader.cpp
     RecordingWriter.cpp
