@@ -4,9 +4,9 @@
 #include "Commands.hpp"
 #include "Paths.hpp"
 
-#include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/detect/ClassifierImage.hpp"
+#include "percept/detect/FrameDetector.hpp"
 #include "percept/detect/PclPeople.hpp"
 #include "percept/detect/PeopleDetector.hpp"
 #include "percept/io/Calibration.hpp"
@@ -22,6 +22,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace percept::apps {
 namespace {
@@ -89,9 +90,6 @@ public:
         else if (!o.pcl_classifier.empty()) dc.min_confidence = -1.5;  // OpenPTrack's threshold for PCL's SVM
         dc.ground.camera_height_prior_m = o.camera_height_m;
         config_ = dc;
-        cloud::CloudConfig cc;
-        cc.depth_unit_m = cam.depth_unit_m;
-        generator_ = std::make_unique<cloud::CloudGenerator>(*cam.depth, cc);
     }
     void Run(const Frame& f, const PointCloud* given, bool calibrated, const fs::path& draw) {
         const detect::ImageKind want = o_.image == "color" ? detect::ImageKind::kColor
@@ -106,14 +104,9 @@ public:
                           "(registered to the depth), or --no-classifier to accept every person-sized cluster",
                           f.camera_id, f.index);
         if (!detector_) {
-            classifier_ = LoadClassifier(o_, kind);
-            detector_ = std::make_unique<detect::PeopleDetector>(*cam_.depth, config_, classifier_);
-            std::cout << "classifier: " << (classifier_ ? classifier_->Describe() : std::string("none")) << "\n";
-        }
-        const PointCloud* cloud = given;
-        if (!cloud) {
-            generator_->Process(f.depth, nullptr, nullptr, cloud_);
-            cloud = &cloud_;
+            const auto classifier = LoadClassifier(o_, kind);
+            detector_.emplace(*cam_.depth, cam_.depth_unit_m, config_, classifier, kind);
+            std::cout << "classifier: " << (classifier ? classifier->Describe() : std::string("none")) << "\n";
         }
         std::optional<detect::Plane> ground;
         // A camera at the world origin with the identity pose (an import without calibration)
@@ -125,7 +118,7 @@ public:
             warned_identity_ = true;
         }
         if (calibrated && !uncalibrated && !o_.estimate_ground) ground = detect::Plane::FromCalibration(f.T_world_cam);
-        const auto r = detector_->Detect(*cloud, image.empty() ? nullptr : &image, ground);
+        const auto r = detector_->Detect(f, ground, given);
         std::cout << fmt::format("{} frame {}: {}, ground {} (camera {:.2f} m above it), {} voxels, {} clusters, "
                                  "{} candidates ({} rejected by size), {} people\n",
                                  f.camera_id, f.index, detect::ToString(r.status), detect::ToString(r.ground),
@@ -151,11 +144,8 @@ private:
     const CameraInfo& cam_;
     const Options& o_;
     detect::PeopleDetectorConfig config_;
-    std::unique_ptr<cloud::CloudGenerator> generator_;
-    std::unique_ptr<detect::PeopleDetector> detector_;
-    std::shared_ptr<const detect::PersonClassifier> classifier_;
+    std::optional<detect::FrameDetector> detector_;
     Image<std::uint8_t> buffer_;
-    PointCloud cloud_;
     bool warned_identity_ = false;
 };
 

@@ -1,6 +1,7 @@
 // People detection: the ground plane, clusters, the classifier file, and bad input.
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/detect/ClassifierImage.hpp"
+#include "percept/detect/FrameDetector.hpp"
 #include "percept/detect/PeopleDetector.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/sim/Simulator.hpp"
@@ -274,6 +275,43 @@ TEST(PersonClassifier, LinearSvmSeparatesSeparableData) {
     for (const auto& p : neg) right += svm.weights[0] * p[0] + svm.weights[1] * p[1] + svm.weights[2] * p[2] - svm.bias < 0;
     EXPECT_GE(right, 396);
     EXPECT_ERROR_CONTAINS(TrainLinearSvm(pos, {}, 1.0), "positives and negatives");
+}
+
+}  // namespace
+}  // namespace percept::detect
+
+namespace percept::detect {
+namespace {
+
+// The frame detector is the cloud generator, the classifier image and the detector wired once:
+// it finds what they find by hand, and a depth image of the wrong size is "no depth".
+TEST(FrameDetector, FindsWhatTheStagesFindByHandAndRefusesAWrongSizedDepth) {
+    const sim::SimFrame f = Office().Render(0, 30, 1.0);
+    const CameraInfo& cam = *f.frame.camera;
+    const auto classifier = HogSvmClassifier::Load(nn::FindModelFile("percept/person_hog_color.yaml"));
+    FrameDetector fd(*cam.depth, cam.depth_unit_m, {}, classifier, ImageKind::kColor);
+    const auto ground = Plane::FromCalibration(f.frame.T_world_cam);
+    const DetectResult a = fd.Detect(f.frame, ground);
+    EXPECT_FALSE(fd.image().empty());
+
+    cloud::CloudConfig cc;
+    cc.depth_unit_m = cam.depth_unit_m;
+    cloud::CloudGenerator gen(*cam.depth, cc);
+    PointCloud pc;
+    gen.Process(f.frame.depth, nullptr, nullptr, pc);
+    Image<std::uint8_t> buffer;
+    ByteImage image;
+    ClassifierImage(f.frame, ImageKind::kColor, buffer, image);
+    const DetectResult b = PeopleDetector(*cam.depth, {}, classifier).Detect(pc, &image, ground);
+    ASSERT_EQ(a.people.size(), b.people.size());
+    EXPECT_GT(a.people.size(), 0u);
+    for (std::size_t i = 0; i < a.people.size(); ++i) {
+        EXPECT_EQ(a.people[i].top_cam, b.people[i].top_cam);
+        EXPECT_EQ(a.people[i].confidence, b.people[i].confidence);
+    }
+    Frame small = f.frame;
+    small.depth = DepthImage(10, 10);
+    EXPECT_EQ(fd.Detect(small, ground).status, DetectStatus::kNoDepth);
 }
 
 }  // namespace

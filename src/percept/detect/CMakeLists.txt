@@ -1,5 +1,5 @@
 percept_add_module(detect
-  SOURCES GroundPlane.cpp PeopleDetector.cpp PersonClassifier.cpp SvmTraining.cpp ClassifierImage.cpp
+  SOURCES GroundPlane.cpp PeopleDetector.cpp PersonClassifier.cpp SvmTraining.cpp ClassifierImage.cpp FrameDetector.cpp
   PUBLIC_DEPS percept::core percept::cloud
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_objdetect yaml-cpp dlib::dlib)
 

@@ -1,8 +1,7 @@
 #include "percept/pipeline/CameraNode.hpp"
 
-#include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
-#include "percept/detect/ClassifierImage.hpp"
+#include "percept/detect/FrameDetector.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/core/Log.hpp"
 
@@ -15,12 +14,7 @@ struct CameraNode::Impl {
     std::unique_ptr<pose::OracleEstimator> oracle;
     std::unique_ptr<pose::PoseEstimator2D> cnn;  // posenet or movenet
     DepthImageF metres;  // reused when the depth unit is not millimetres
-    // people detection (cameras with depth)
-    std::unique_ptr<cloud::CloudGenerator> cloud;
-    std::unique_ptr<detect::PeopleDetector> detector;
-    detect::ImageKind image_kind = detect::ImageKind::kNone;
-    PointCloud points;
-    Image<std::uint8_t> image_buffer;
+    std::optional<detect::FrameDetector> detector;  // people detection (cameras with depth)
 };
 
 bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color) {
@@ -61,19 +55,15 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
         PERCEPT_THROW("unknown pose estimator '{}' (oracle, posenet or movenet)", config_.estimator);
     }
     if (config_.people_detection && camera_.has_depth && camera_.depth) {
-        cloud::CloudConfig cc;
-        cc.depth_unit_m = camera_.depth_unit_m;
-        cc.max_range_m = config_.detector.max_range_m;
-        impl_->cloud = std::make_unique<cloud::CloudGenerator>(*camera_.depth, cc);
-        impl_->image_kind = camera_.has_color ? detect::ImageKind::kColor
-                            : camera_.has_ir  ? detect::ImageKind::kIr
-                                              : detect::ImageKind::kNone;
+        const detect::ImageKind kind = camera_.has_color ? detect::ImageKind::kColor
+                                       : camera_.has_ir  ? detect::ImageKind::kIr
+                                                         : detect::ImageKind::kNone;
         std::shared_ptr<const detect::PersonClassifier> classifier;
-        const std::string& file = impl_->image_kind == detect::ImageKind::kColor ? config_.person_classifier_color
-                                  : impl_->image_kind == detect::ImageKind::kIr  ? config_.person_classifier_ir
-                                                                                 : std::string();
+        const std::string& file = kind == detect::ImageKind::kColor ? config_.person_classifier_color
+                                  : kind == detect::ImageKind::kIr  ? config_.person_classifier_ir
+                                                                    : std::string();
         if (!file.empty()) classifier = detect::HogSvmClassifier::Load(nn::FindModelFile(file));
-        impl_->detector = std::make_unique<detect::PeopleDetector>(*camera_.depth, config_.detector, classifier);
+        impl_->detector.emplace(*camera_.depth, camera_.depth_unit_m, config_.detector, classifier, kind);
     }
 }
 
@@ -147,27 +137,19 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
     }
     if (impl_->detector) {
         const auto t1 = std::chrono::steady_clock::now();
-        if (!frame.depth.empty() && frame.depth.width() == image_k.width() && frame.depth.height() == image_k.height()) {
-            impl_->cloud->Process(frame.depth, nullptr, nullptr, impl_->points);
-            detect::ByteImage image;
-            detect::ClassifierImage(frame, impl_->image_kind, impl_->image_buffer, image);
-            const auto r = impl_->detector->Detect(impl_->points, image.empty() ? nullptr : &image,
-                                                   detect::Plane::FromCalibration(frame.T_world_cam));
-            switch (r.status) {
-                case detect::DetectStatus::kOk: break;
-                case detect::DetectStatus::kNoDepth: ++stats_.detect_no_depth; break;
-                case detect::DetectStatus::kNoFloor: ++stats_.detect_no_floor; break;
-                case detect::DetectStatus::kClutter:
-                    ++stats_.detect_clutter;
-                    log::WarnLimited("node-clutter", 10.0, "camera '{}': {} person-sized clusters in frame {}: too "
-                                     "cluttered, no people reported", camera_.id, r.candidates.size(), frame.index);
-                    break;
-            }
-            out.detections = r.people;
-            stats_.people_detected += r.people.size();
-        } else {
-            ++stats_.detect_no_depth;
+        const auto r = impl_->detector->Detect(frame, detect::Plane::FromCalibration(frame.T_world_cam));
+        switch (r.status) {
+            case detect::DetectStatus::kOk: break;
+            case detect::DetectStatus::kNoDepth: ++stats_.detect_no_depth; break;
+            case detect::DetectStatus::kNoFloor: ++stats_.detect_no_floor; break;
+            case detect::DetectStatus::kClutter:
+                ++stats_.detect_clutter;
+                log::WarnLimited("node-clutter", 10.0, "camera '{}': {} person-sized clusters in frame {}: too "
+                                 "cluttered, no people reported", camera_.id, r.candidates.size(), frame.index);
+                break;
         }
+        out.detections = r.people;
+        stats_.people_detected += r.people.size();
         stats_.detect_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
