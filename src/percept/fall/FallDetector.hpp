@@ -43,9 +43,7 @@ struct FallDetectorConfig {
     /// Organized decimation before the outlier removal (1: every pixel). The supervoxels are
     /// 6 cm voxels; every third pixel of a 512x424 Kinect v2 image (fx ~365) is 4.1 cm apart at
     /// 5 m and 6.6 cm at the 8 m limit, so voxels stay filled where people are detected. Chosen
-    /// with max_cluster_length_m on the validation scenes (seeds 2001-2030): stride 3 scores as
-    /// stride 2 (single view + map F0.5, mean of the splits, 0.933 against 0.932) at ~70 % of
-    /// the time, stride 4 lower (0.905) (docs/results-fall.md).
+    /// on the validation scenes: as good as stride 2 in ~70 % of the time (docs/results-fall.md).
     int stride = 3;
     // Statistical outlier removal (Sec. 6.2.1).
     int sor_neighbours = 50;
@@ -65,9 +63,8 @@ struct FallDetectorConfig {
     /// down to min_split_tolerance_m. Such a cluster is mostly a person and the clutter within
     /// 1 m of them, whose box and centre are no longer the person's; a longer body (1.9 m tall
     /// with the arms above the head: ~2.4 m) stays one cluster at half the tolerance, its
-    /// patches being centimetres apart. Not in the seed; chosen on the validation scenes (seeds
-    /// 2001-2030, never the test scenes): 2.2 m scored best of 0 / 1.9 / 2.0 / 2.2 / 2.4 / 2.6 /
-    /// 3.0 / 3.5 (docs/results-fall.md).
+    /// patches being centimetres apart. Not in the seed; chosen on the validation scenes
+    /// (docs/results-fall.md lists the values tried).
     double max_cluster_length_m = 2.2;
     double min_split_tolerance_m = 0.25;
     /// Clusters whose positive patches are fewer than this fraction of all the patches in their
