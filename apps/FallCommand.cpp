@@ -4,12 +4,10 @@
 #include "Commands.hpp"
 #include "Paths.hpp"
 
-#include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/io/PointCloudIo.hpp"
 #include "percept/eval/FallExperiment.hpp"
 #include "percept/fall/FallPipeline.hpp"
-#include "percept/io/Recording.hpp"
 #include "percept/sim/Scenario.hpp"
 #include "percept/sim/Simulator.hpp"
 
@@ -108,44 +106,22 @@ int Patrol(const Options& o) {
     const train::FallModels models = LoadModels(o.models);
     nlohmann::json out = nlohmann::json::array();
     if (!o.recording.empty()) {
-        // A recording: frames in the world frame (floor z = 0), its map when it has one.
-        io::RecordingReader reader(o.recording);
-        std::optional<fall::MapVerifier> map;
-        if (reader.HasMap() && !o.no_map) map.emplace(reader.ReadMap());
-        fall::FallPipeline pipe(fall::FallDetector(o.detector, models.patch, models.cluster), std::move(map));
-        std::map<std::string, std::unique_ptr<cloud::CloudGenerator>> gens;
-        PointCloud cloud;
-        std::size_t frames = 0, read = 0;
-        std::map<std::string, std::size_t> seen, processed;  // per camera: --frame-step counts each camera's frames
-        auto print = [](const std::vector<fall::ConfirmedFall>& falls) {
-            for (const auto& c : falls) std::cout << "fallen person at " << ToJson(c).dump() << '\n';
-        };
-        while (auto f = reader.Next()) {
-            if (f->depth.empty() || !f->camera || !f->camera->depth) continue;
-            ++read;
-            if (seen[f->camera_id]++ % static_cast<std::size_t>(o.frame_step) != 0) continue;
-            ++frames;
-            ++processed[f->camera_id];
-            auto& gen = gens[f->camera_id];
-            if (!gen) {
-                cloud::CloudConfig cc;
-                cc.depth_unit_m = f->camera->depth_unit_m;
-                gen = std::make_unique<cloud::CloudGenerator>(*f->camera->depth, cc);
-            }
-            gen->Process(f->depth, nullptr, nullptr, cloud);
-            // World-frame cameras: the floor frame is the map's.
-            print(pipe.Process(cloud, f->T_world_cam, Isometry3d::Identity(), f->stamp_ns).confirmed);
-        }
-        print(pipe.Finish());
-        const auto& validator = pipe.validator();
-        const std::size_t dets = pipe.detections(), rejected = pipe.map_rejected();
+        eval::RecordingPatrolConfig rc;
+        rc.frame_step = o.frame_step;
+        rc.use_map = !o.no_map;
+        rc.detector = o.detector;
+        const auto r = eval::RunFallRecording(o.recording, models, rc, [](const fall::ConfirmedFall& c) {
+            std::cout << "fallen person at " << ToJson(c).dump() << '\n';
+        });
         std::cout << fmt::format("{}: {} frames processed of {} read ({} cameras), {} detections, {} rejected by the map; "
                                  "fallen people reported: {}\n",
-                                 o.recording, frames, read, processed.size(), dets, rejected, validator.confirmed().size());
-        nlohmann::json j = {{"recording", o.recording}, {"frames", frames},       {"frames_read", read},
-                            {"detections", dets},       {"map_rejected", rejected}, {"frames_per_camera", processed}};
+                                 o.recording, r.frames, r.frames_read, r.frames_per_camera.size(), r.detections,
+                                 r.map_rejected, r.reports.size());
+        nlohmann::json j = {{"recording", o.recording}, {"frames", r.frames},           {"frames_read", r.frames_read},
+                            {"detections", r.detections}, {"map_rejected", r.map_rejected},
+                            {"frames_per_camera", r.frames_per_camera}};
         j["reports"] = nlohmann::json::array();
-        for (const auto& c : validator.confirmed()) j["reports"].push_back(ToJson(c));
+        for (const auto& c : r.reports) j["reports"].push_back(ToJson(c));
         out.push_back(j);
     } else {
         const sim::Scenario base = sim::LoadScenario(FindScenario(o.scenario));

@@ -3,6 +3,7 @@
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/fall/FallPipeline.hpp"
+#include "percept/io/Recording.hpp"
 #include "percept/sim/Simulator.hpp"
 
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 
@@ -300,6 +302,45 @@ std::string FallMeanMarkdown(const std::vector<FallStageScores>& splits) {
     row("single view", &FallStageScores::single_view);
     row("SV + map", &FallStageScores::single_view_map);
     return md + "\n";
+}
+
+RecordingPatrolResult RunFallRecording(const std::filesystem::path& recording, const train::FallModels& models,
+                                       const RecordingPatrolConfig& config,
+                                       const std::function<void(const fall::ConfirmedFall&)>& on_report) {
+    PERCEPT_ENSURE(config.frame_step >= 1, "the frame step must be at least 1");
+    io::RecordingReader reader(recording);
+    std::optional<fall::MapVerifier> map;
+    if (reader.HasMap() && config.use_map) map.emplace(reader.ReadMap());
+    fall::FallPipeline pipe(fall::FallDetector(config.detector, models.patch, models.cluster), std::move(map));
+    std::map<std::string, std::unique_ptr<cloud::CloudGenerator>> generators;
+    std::map<std::string, std::size_t> seen;  // per camera: the frame step counts each camera's frames
+    PointCloud cloud;
+    RecordingPatrolResult r;
+    auto report = [&](const std::vector<fall::ConfirmedFall>& falls) {
+        if (on_report)
+            for (const auto& c : falls) on_report(c);
+    };
+    while (auto f = reader.Next()) {
+        if (f->depth.empty() || !f->camera || !f->camera->depth) continue;
+        ++r.frames_read;
+        if (seen[f->camera_id]++ % static_cast<std::size_t>(config.frame_step) != 0) continue;
+        ++r.frames;
+        ++r.frames_per_camera[f->camera_id];
+        auto& gen = generators[f->camera_id];
+        if (!gen) {
+            cloud::CloudConfig cc;
+            cc.depth_unit_m = f->camera->depth_unit_m;
+            gen = std::make_unique<cloud::CloudGenerator>(*f->camera->depth, cc);
+        }
+        gen->Process(f->depth, nullptr, nullptr, cloud);
+        // World-frame cameras: the floor frame is the map's.
+        report(pipe.Process(cloud, f->T_world_cam, Isometry3d::Identity(), f->stamp_ns).confirmed);
+    }
+    report(pipe.Finish());
+    r.detections = pipe.detections();
+    r.map_rejected = pipe.map_rejected();
+    r.reports = pipe.validator().confirmed();
+    return r;
 }
 
 std::string PatrolTableHeader() {

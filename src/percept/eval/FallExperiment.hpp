@@ -7,7 +7,9 @@
 #include "percept/train/FallData.hpp"
 #include "percept/train/FallTraining.hpp"
 
+#include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -99,6 +101,25 @@ sim::Scenario PatrolVariant(sim::Scenario s, int k);
 /// robot's odometry pose) and the multi-view validator (every period_s of simulated time).
 PatrolResult RunFallPatrol(sim::Scenario scenario, const train::FallModels& models, const PatrolConfig& config,
                            const std::function<void(const std::string&)>& progress = {});
+/// A recorded patrol (`percept fall --recording`): every camera with depth, each camera's
+/// every frame_step-th frame, through the detector, the recording's map (when it has one and
+/// use_map) and the multi-view validator. Frames are in the world frame with the floor at z = 0.
+struct RecordingPatrolConfig {
+    int frame_step = 2;  ///< counted per camera
+    bool use_map = true;
+    fall::FallDetectorConfig detector;
+};
+struct RecordingPatrolResult {
+    std::size_t frames = 0, frames_read = 0, detections = 0, map_rejected = 0;
+    std::map<std::string, std::size_t> frames_per_camera;  ///< processed
+    std::vector<fall::ConfirmedFall> reports;              ///< every confirmed fallen person
+};
+/// `on_report` sees each confirmation as it happens. Throws percept::Error for an unreadable
+/// recording.
+RecordingPatrolResult RunFallRecording(const std::filesystem::path& recording, const train::FallModels& models,
+                                       const RecordingPatrolConfig& config,
+                                       const std::function<void(const fall::ConfirmedFall&)>& on_report = {});
+
 /// The patrols' table header and one patrol's row.
 std::string PatrolTableHeader();
 std::string PatrolRowMarkdown(int patrol_number, const PatrolResult& result);
