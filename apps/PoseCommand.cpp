@@ -28,10 +28,11 @@ struct Options {
     std::vector<std::string> images;
     std::vector<std::string> depths;
     std::string intrinsics, out = "out/pose", estimator = "movenet", model, prototxt;
-    std::vector<int> input_sizes = {385};
+    // The library's defaults, not copies of them.
+    std::vector<int> input_sizes = pose::PoseNetConfig{}.input_sizes;
     int movenet_input_size = pose::MoveNetConfig{}.input_size;
     float threshold = -1;  // < 0: the estimator's default
-    double depth_unit_m = 0.001, radius_px = 4.0;
+    double depth_unit_m = 0.001, radius_px = pose::LiftConfig{}.radius_px;
     bool json = false, no_draw = false;
     int threads = 0;
 };
