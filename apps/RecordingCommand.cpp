@@ -158,7 +158,8 @@ int ConvertCalibration(const CalibrationOptions& o) {
 struct ImportCamerasOptions {
     CalibrationOptions calibration;
     std::string network, out;
-    std::vector<std::string> color, depth;
+    std::vector<std::string> color, depth, stamps;
+    std::string stamp_unit = "s";
     io::CameraImportOptions import;
     bool jpeg = false;
 };
@@ -166,19 +167,25 @@ struct ImportCamerasOptions {
 // "ID=PATH" pairs into per-camera sources, in the order the cameras were first named.
 std::vector<io::CameraImages> CameraSources(const ImportCamerasOptions& o) {
     std::vector<io::CameraImages> out;
-    auto add = [&](const std::string& arg, bool color) {
+    enum Slot { kColor, kDepth, kStamps };
+    auto add = [&](const std::string& arg, Slot which) {
         const auto eq = arg.find('=');
         if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
             PERCEPT_THROW("'{}': expected CAMERA=PATH", arg);
         const std::string id = arg.substr(0, eq);
         auto it = std::find_if(out.begin(), out.end(), [&](const io::CameraImages& c) { return c.camera_id == id; });
-        if (it == out.end()) it = out.insert(out.end(), io::CameraImages{id, {}, {}});
-        fs::path& slot = color ? it->color : it->depth;
-        if (!slot.empty()) PERCEPT_THROW("camera '{}' is given {} twice", id, color ? "--color" : "--depth");
+        if (it == out.end()) it = out.insert(out.end(), io::CameraImages{id, {}, {}, {}});
+        fs::path& slot = which == kColor ? it->color : which == kDepth ? it->depth : it->stamps;
+        const char* option = which == kColor ? "--color" : which == kDepth ? "--depth" : "--stamps";
+        if (!slot.empty()) PERCEPT_THROW("camera '{}' is given {} twice", id, option);
         slot = arg.substr(eq + 1);
     };
-    for (const auto& a : o.color) add(a, true);
-    for (const auto& a : o.depth) add(a, false);
+    for (const auto& a : o.color) add(a, kColor);
+    for (const auto& a : o.depth) add(a, kDepth);
+    for (const auto& a : o.stamps) add(a, kStamps);
+    for (const auto& c : out)
+        if (c.color.empty() && c.depth.empty())
+            PERCEPT_THROW("camera '{}' has --stamps but neither --color nor --depth", c.camera_id);
     return out;
 }
 
@@ -186,6 +193,8 @@ int ImportCameras(const ImportCamerasOptions& o) {
     const NetworkInfo calibration = !o.network.empty() ? io::ReadNetworkYaml(o.network) : ReadCalibration(o.calibration);
     io::CameraImportOptions io_options = o.import;
     if (o.jpeg) io_options.writer.color_extension = ".jpg";
+    if (!io::ParseStampUnit(o.stamp_unit, io_options.stamp_unit))
+        PERCEPT_THROW("--stamp-unit {}: expected s, ms, us or ns", o.stamp_unit);
     const io::CameraImportSummary s = io::ImportCameras(calibration, CameraSources(o), o.out, io_options);
     std::cout << fmt::format("wrote {}: {} camera(s)\n", o.out, s.network.cameras.size());
     for (std::size_t i = 0; i < s.network.cameras.size(); ++i) {
@@ -258,7 +267,8 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
         "import-cameras",
         "Make a recording from several cameras' images at once: per camera a folder of images or a video for color "
         "and a folder of 16-bit images for depth, with one calibration (a percept network.yaml, or another tool's "
-        "format as `recording calibration` reads it). Frame i is stamped at i / rate. docs/recording.md.");
+        "format as `recording calibration` reads it). Frame i is stamped at i / rate, or at the i-th time of the "
+        "camera's --stamps file. docs/recording.md.");
     auto* network = multi->add_option("--network", mc->network, "percept network.yaml with every camera")
                         ->check(CLI::ExistingFile);
     multi->add_option("--calibration", mc->calibration.in, "instead of --network: other calibration file(s)")
@@ -270,6 +280,11 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     multi->add_option("--types", mc->calibration.types, "panoptic: camera types to keep");
     multi->add_option("--color", mc->color, "CAMERA=FOLDER or CAMERA=VIDEO (repeat per camera)");
     multi->add_option("--depth", mc->depth, "CAMERA=FOLDER of 16-bit depth images (repeat per camera)");
+    multi->add_option("--stamps", mc->stamps,
+                      "CAMERA=FILE of capture times, one per frame and line, on a clock the cameras share "
+                      "(repeat per camera; '#' lines skipped)");
+    multi->add_option("--stamp-unit", mc->stamp_unit, "unit of the --stamps times: s, ms, us or ns")
+        ->capture_default_str()->check(CLI::IsMember({"s", "ms", "us", "ns"}));
     multi->add_option("--rate", mc->import.rate_hz, "frame rate of every camera (Hz; 0: each camera's from the calibration)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     multi->add_option("--first-stamp-ns", mc->import.first_stamp_ns, "stamp of the first frames")->capture_default_str();

@@ -366,6 +366,17 @@ TEST(Cli, ImportCamerasFromAnOpenCvCalibrationAndImageFolders) {
     const Result inspect = Percept("recording inspect --check " + rec);
     ASSERT_EQ(inspect.code, 0) << inspect.err;
     EXPECT_NE(inspect.out.find("3 frames"), std::string::npos) << inspect.out;
+    // Capture times from a file, in milliseconds.
+    test::WriteText(tmp / "c0.txt", "0\n40\n120\n");
+    const Result stamped = Percept("recording import-cameras --calibration " + (tmp / "c0.yaml").string() +
+                                   " --format opencv --color c0=" + (tmp / "c0").string() + " --stamps c0=" +
+                                   (tmp / "c0.txt").string() + " --stamp-unit ms --out " + rec + "s");
+    ASSERT_EQ(stamped.code, 0) << stamped.err;
+    const Result stamped_inspect = Percept("recording inspect " + rec + "s");
+    EXPECT_NE(stamped_inspect.out.find("0.120 s"), std::string::npos) << stamped_inspect.out;  // the span
+    EXPECT_EQ(Percept("recording import-cameras --calibration " + (tmp / "c0.yaml").string() +
+                      " --format opencv --color c0=" + (tmp / "c0").string() + " --stamps c0=" +
+                      (tmp / "c0.txt").string() + " --stamp-unit min --out " + rec + "m").code, 2);
     // No calibration given, a camera the calibration lacks.
     EXPECT_EQ(Percept("recording import-cameras --color c0=" + (tmp / "c0").string() + " --out " + rec + "2").code, 2);
     const Result unknown = Percept("recording import-cameras --calibration " + (tmp / "c0.yaml").string() +

@@ -10,8 +10,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <optional>
 
@@ -91,6 +94,52 @@ std::optional<ColorImage> ColorFrames::Next(const ExpectedSize& size) {
     return out;
 }
 
+bool ParseStampUnit(const std::string& text, StampUnit& out) {
+    if (text == "s") out = StampUnit::kSeconds;
+    else if (text == "ms") out = StampUnit::kMilliseconds;
+    else if (text == "us") out = StampUnit::kMicroseconds;
+    else if (text == "ns") out = StampUnit::kNanoseconds;
+    else return false;
+    return true;
+}
+
+std::vector<Stamp> ReadStampFile(const fs::path& file, StampUnit unit) {
+    std::ifstream in(file);
+    if (!in) PERCEPT_THROW("cannot read the stamp file {}", file.string());
+    const std::int64_t ns_per_unit = unit == StampUnit::kSeconds        ? 1'000'000'000
+                                     : unit == StampUnit::kMilliseconds ? 1'000'000
+                                     : unit == StampUnit::kMicroseconds ? 1'000
+                                                                        : 1;
+    std::vector<Stamp> out;
+    std::string line;
+    for (std::size_t number = 1; std::getline(in, line); ++number) {
+        const auto first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '#') continue;
+        const auto last = line.find_last_not_of(" \t\r");
+        const std::string text = line.substr(first, last - first + 1);
+        Stamp t = 0;
+        std::int64_t whole = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), whole);
+        if (ec == std::errc() && end == text.data() + text.size()) {
+            if (__builtin_mul_overflow(whole, ns_per_unit, &t))
+                PERCEPT_THROW("{}:{}: {} is outside the 64-bit nanosecond range", file.string(), number, text);
+        } else {
+            char* stop = nullptr;
+            const double v = std::strtod(text.c_str(), &stop);
+            if (stop != text.c_str() + text.size() || !std::isfinite(v))
+                PERCEPT_THROW("{}:{}: '{}' is not a time", file.string(), number, text);
+            const double ns = v * double(ns_per_unit);
+            if (!(std::abs(ns) < 9.2e18))
+                PERCEPT_THROW("{}:{}: {} is outside the 64-bit nanosecond range", file.string(), number, text);
+            t = static_cast<Stamp>(std::llround(ns));
+        }
+        if (!out.empty() && t <= out.back())
+            PERCEPT_THROW("{}:{}: {} is not later than the time before it", file.string(), number, text);
+        out.push_back(t);
+    }
+    return out;
+}
+
 CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vector<CameraImages>& images,
                                   const fs::path& out, const CameraImportOptions& options) {
     PERCEPT_ENSURE(!images.empty(), "no camera images to import");
@@ -140,6 +189,8 @@ CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vec
                 PERCEPT_THROW("camera '{}': {} color images but {} depth images", cam.id, color->count_hint(),
                               depth_files.size());
         }
+        std::vector<Stamp> stamps;
+        if (!ci.stamps.empty()) stamps = ReadStampFile(ci.stamps, options.stamp_unit);
         std::size_t n = 0;
         for (;; ++n) {
             if (options.max_frames && n >= options.max_frames) break;
@@ -167,13 +218,22 @@ CameraImportSummary ImportCameras(const NetworkInfo& calibration, const std::vec
                 }
                 f.depth = ReadImage16(depth_files[n], {cam.depth->width(), cam.depth->height()});
             }
-            // first + i / rate, exact in integers, or an error where it leaves the int64 range.
-            if (!(std::abs(offset_ns) < 9.2e18) ||
-                __builtin_add_overflow(options.first_stamp_ns, static_cast<Stamp>(std::llround(offset_ns)), &f.stamp_ns))
+            // first + the file's time, or first + i / rate; an error where it leaves the int64 range.
+            if (!ci.stamps.empty() && n >= stamps.size())
+                PERCEPT_THROW("camera '{}': the stamp file {} has {} times, but frame {} exists", cam.id,
+                              ci.stamps.string(), stamps.size(), n);
+            const bool in_range = !ci.stamps.empty() ? !__builtin_add_overflow(options.first_stamp_ns, stamps[n], &f.stamp_ns)
+                                  : std::abs(offset_ns) < 9.2e18 &&
+                                        !__builtin_add_overflow(options.first_stamp_ns,
+                                                                static_cast<Stamp>(std::llround(offset_ns)), &f.stamp_ns);
+            if (!in_range)
                 PERCEPT_THROW("camera '{}': frame {} would be stamped outside the 64-bit nanosecond range", cam.id, n);
             writer.Write(f);
         }
         if (n == 0) PERCEPT_THROW("camera '{}': no frames read from {}", cam.id, (cam.has_color ? ci.color : ci.depth).string());
+        if (!ci.stamps.empty() && n != stamps.size() && !(options.max_frames && n == options.max_frames))
+            PERCEPT_THROW("camera '{}': the stamp file {} has {} times for {} frames", cam.id, ci.stamps.string(),
+                          stamps.size(), n);
         summary.frames.push_back(n);
     }
     writer.Close();

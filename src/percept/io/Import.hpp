@@ -45,13 +45,28 @@ private:
 struct CameraImages {
     std::string camera_id;
     std::filesystem::path color, depth;
+    /// Optional: a text file with each frame's capture time, one per line (ReadStampFile), on
+    /// a clock shared by the cameras. Without it frame i is stamped at i / rate.
+    std::filesystem::path stamps;
 };
+
+/// The unit of the numbers in a stamp file.
+enum class StampUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };
+/// "s", "ms", "us", "ns"; false for anything else.
+bool ParseStampUnit(const std::string& text, StampUnit& out);
+
+/// Reads a stamp file: one time per line (a decimal number in `unit`; an integer is read
+/// exactly), blank lines and lines starting with '#' skipped. Throws percept::Error naming the
+/// file and line for a line that is not a finite number, a time outside the 64-bit nanosecond
+/// range, or a time not later than the one before.
+std::vector<Stamp> ReadStampFile(const std::filesystem::path& file, StampUnit unit);
 
 struct CameraImportOptions {
     /// Frame i of a camera is stamped first_stamp_ns + i / rate_hz; 0: each camera's rate_hz
-    /// from the network.
+    /// from the network. With a stamp file: first_stamp_ns + the file's i-th time.
     double rate_hz = 0;
     Stamp first_stamp_ns = 0;
+    StampUnit stamp_unit = StampUnit::kSeconds;  ///< of the stamp files
     std::size_t max_frames = 0;  ///< per camera; 0: all
     RecordingWriterOptions writer;
 };
