@@ -13,7 +13,7 @@ set(seeds_fall_model ${PROJECT_SOURCE_DIR}/models/percept/fall_cluster_svm.yaml)
 set(seeds_person_classifier ${PROJECT_SOURCE_DIR}/models/percept/person_hog_ir.yaml)
 
 set(targets network_yaml pipeline_yaml scenario_yaml pcd ply intrinsics calibration_formats tfjs_weights tfjs_model
-    fall_model person_classifier occupancy_map track_stream)
+    fall_model person_classifier occupancy_map track_stream recording)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/crashes)
 foreach(t IN LISTS targets)
   add_executable(fuzz_${t} FuzzReaders.cpp)

@@ -8,6 +8,7 @@
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/io/OccupancyMapIo.hpp"
 #include "percept/io/PointCloudIo.hpp"
+#include "percept/io/Recording.hpp"
 #include "percept/io/TrackStream.hpp"
 #include "percept/nn/TfjsGraph.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
@@ -51,5 +52,28 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return fuzz::Expect([&] { detect::HogSvmClassifier::Load(fuzz::AsFile(data, size, "classifier.yaml")); });
     if (target == "occupancy_map") return fuzz::Expect([&] { io::ReadOccupancyMap(fuzz::AsFile(data, size, "map.yaml")); });
     if (target == "track_stream") return fuzz::Expect([&] { io::ParseTrackStreamLine(fuzz::Text(data, size)); });
+    if (target == "recording") {
+        // A recording folder from one input: network.yaml, cam0/index.csv and
+        // groundtruth/people.jsonl, split at NULs; the images it names do not exist.
+        std::vector<std::string> parts(3);
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < size; ++i) {
+            if (data[i] == 0 && k + 1 < parts.size()) ++k;
+            else parts[k].push_back(static_cast<char>(data[i]));
+        }
+        const auto dir = fuzz::AsFile(nullptr, 0, "unused").parent_path() / "recording";
+        std::filesystem::remove_all(dir);
+        std::filesystem::create_directories(dir / "cam0");
+        std::filesystem::create_directories(dir / "groundtruth");
+        std::ofstream(dir / "network.yaml") << parts[0];
+        std::ofstream(dir / "cam0" / "index.csv") << parts[1];
+        if (!parts[2].empty()) std::ofstream(dir / "groundtruth" / "people.jsonl") << parts[2];
+        return fuzz::Expect([&] {
+            io::RecordingReader reader(dir);
+            for (int n = 0; n < 1000; ++n)
+                if (!reader.Next()) break;
+            if (reader.HasGroundTruth()) reader.ReadGroundTruth();
+        });
+    }
     throw std::logic_error("unknown fuzz target " + target);
 }
