@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 #include <set>
 
@@ -90,6 +92,31 @@ TEST(Skeleton3D, TransformKeepsCovariancesSymmetricPositiveDefinite) {
     Skeleton3D again = w;
     again.DeriveChest();
     EXPECT_LT((again[Joint::kChest].position - w[Joint::kChest].position).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+TEST(Skeleton, DropNonFiniteJointsCountsAndInvalidatesOnlyThose) {
+    Skeleton3D s;
+    s[Joint::kNose] = {{0, 0, 1}, Eigen::Matrix3d::Identity(), 1.f, true};
+    s[Joint::kLeftEye] = {{NAN, 0, 1}, Eigen::Matrix3d::Identity(), 1.f, true};
+    s[Joint::kRightEye] = {{0, 0, 1}, Eigen::Matrix3d::Constant(INFINITY), 1.f, true};
+    s[Joint::kLeftEar] = {{NAN, NAN, NAN}, Eigen::Matrix3d::Identity(), 1.f, false};  // already invalid: not counted
+    Skeleton3D positions_only = s;
+    EXPECT_EQ(positions_only.DropNonFiniteJoints(false), 1);
+    EXPECT_TRUE(positions_only[Joint::kRightEye].valid);
+    EXPECT_EQ(s.DropNonFiniteJoints(true), 2);
+    EXPECT_FALSE(s[Joint::kRightEye].valid);
+    EXPECT_TRUE(s[Joint::kNose].valid);
+    Skeleton2D p;
+    p[Joint::kNose] = {{1, 2}, 1.f, true};
+    p[Joint::kLeftEye] = {{INFINITY, 2}, 1.f, true};
+    EXPECT_EQ(p.DropNonFiniteJoints(), 1);
+    EXPECT_EQ(p.CountValid(), 1);
 }
 
 }  // namespace

@@ -50,4 +50,18 @@ Skeleton3D Skeleton3D::Transformed(const Isometry3d& T) const {
     return out;
 }
 
+int Skeleton2D::DropNonFiniteJoints() {
+    int n = 0;
+    for (Joint2D& j : joints)
+        if (j.valid && !j.pixel.allFinite()) j.valid = false, ++n;
+    return n;
+}
+
+int Skeleton3D::DropNonFiniteJoints(bool covariance_too) {
+    int n = 0;
+    for (Joint3D& j : joints)
+        if (j.valid && !(j.position.allFinite() && (!covariance_too || j.covariance.allFinite()))) j.valid = false, ++n;
+    return n;
+}
+
 }  // namespace percept

@@ -29,6 +29,8 @@ struct Skeleton2D {
     int CountValid() const;
     /// Sets the chest from the shoulders (midpoint, the lower score); invalid without both.
     void DeriveChest();
+    /// Marks invalid every valid joint whose pixel is not finite; returns how many.
+    int DropNonFiniteJoints();
 };
 
 /// A 3D joint (metres) with a 3x3 position covariance (m²) and a confidence in [0, 1].
@@ -53,6 +55,9 @@ struct Skeleton3D {
     void DeriveChest();
     /// The skeleton with every joint mapped by T (positions, and covariances rotated: R Σ Rᵀ).
     Skeleton3D Transformed(const Isometry3d& T) const;
+    /// Marks invalid every valid joint whose position (with `covariance_too`, or covariance) is
+    /// not finite; returns how many.
+    int DropNonFiniteJoints(bool covariance_too);
 };
 
 }  // namespace percept

@@ -154,24 +154,14 @@ void Master::Process(NodeOutput out) {
 
     if (out.skeletons.empty() && out.skeletons_2d.empty()) ++stats_.empty_outputs;
     for (auto& s : out.skeletons) {
-        int valid = 0;
-        for (auto& j : s.joints) {
-            if (j.valid && !(j.position.allFinite() && j.covariance.allFinite())) {
-                j.valid = false;
-                ++stats_.nan_joints;
-                log::WarnLimited("master-nan-joint", kLogPeriodS, "master: camera '{}' sent non-finite joints: ignored",
-                                 out.camera_id);
-            }
-            valid += j.valid;
+        if (const int dropped = s.DropNonFiniteJoints(true); dropped > 0) {
+            stats_.nan_joints += static_cast<std::size_t>(dropped);
+            log::WarnLimited("master-nan-joint", kLogPeriodS, "master: camera '{}' sent non-finite joints: ignored",
+                             out.camera_id);
         }
-        if (valid == 0) ++stats_.empty_skeletons;
+        if (s.CountValid() == 0) ++stats_.empty_skeletons;
     }
-    for (auto& s : out.skeletons_2d)
-        for (auto& j : s.joints)
-            if (j.valid && !j.pixel.allFinite()) {
-                j.valid = false;
-                ++stats_.nan_joints;
-            }
+    for (auto& s : out.skeletons_2d) stats_.nan_joints += static_cast<std::size_t>(s.DropNonFiniteJoints());
     const CameraInfo* camera = network_.Find(out.camera_id);  // known: Push dropped the others
     if (camera && camera->has_depth && config_.people_detection) {
         std::vector<track::WorldDetection> people;

@@ -285,12 +285,8 @@ SkeletonTracker::WorldSkeletons SkeletonTracker::ToWorld(const NodeOutput& out,
     for (std::size_t input = 0; input < out.skeletons.size(); ++input) {
         ++stats_.skeletons;
         Skeleton3D w = out.skeletons[input].Transformed(out.T_world_cam);
-        for (Joint3D& j : w.joints) {
-            if (j.valid && !j.position.allFinite()) {
-                j.valid = false;
-                ++stats_.invalid_joints;
-            }
-        }
+        // Positions only: a joint without a usable covariance gets default_joint_sigma_m.
+        stats_.invalid_joints += static_cast<std::size_t>(w.DropNonFiniteJoints(false));
         const auto c = Centroid(w);
         if (!c) {
             ++stats_.empty_skeletons;
