@@ -224,19 +224,9 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
                 if (const auto w = world_truth(out.stamp_ns))
                     for (const auto& p : w->people) true_paths[p.id].push_back(p.position.head<2>());
         }
-        if (out.camera_id == ref_id && world_truth) {
-            if (const auto entry = truth_log.Find(out.frame_index, out.stamp_ns, nullptr)) {
-                if (const auto w = world_truth(entry->reference.true_ns)) {
-                    eval::TruthInstant ti;
-                    ti.world = &*w;
-                    ti.reference = &entry->reference;
-                    ti.reference_camera = network.Find(ref_id);
-                    ti.T_world_reference = out.T_world_cam;
-                    ti.visible = entry->visible;
-                    evaluator.Add(get(), ti);
-                    scored = true;
-                }
-            }
+        if (const auto rt = eval::TruthForOutput(truth_log, out, world_truth)) {
+            evaluator.Add(get(), rt->Instant(network.Find(ref_id), out.T_world_cam));
+            scored = true;
         }
         const auto ci = camera_index.find(out.camera_id);
         if (ci == camera_index.end()) return;

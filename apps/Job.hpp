@@ -3,6 +3,7 @@
 // everything a user looks at afterwards written into one folder.
 
 #include "percept/core/GroundTruth.hpp"
+#include "percept/eval/Metrics.hpp"
 #include "percept/pipeline/Pipeline.hpp"
 
 #include <filesystem>
@@ -22,7 +23,7 @@ struct JobOptions {
 };
 
 /// The world ground truth at a true time (simulation clock), when the source has it.
-using WorldTruth = std::function<std::optional<GroundTruthFrame>(Stamp true_ns)>;
+using WorldTruth = eval::WorldTruthAt;
 
 /// Runs `source` through the pipeline. Writes into out_dir: tracks.jsonl (one line per output
 /// stamp: each reported track's id, confidence, floor position and world joints), metrics.json

@@ -109,17 +109,13 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::functi
         mc.tracker.keep_alpha_beta = config.alpha_beta;
         std::vector<PoseEvaluator> evaluators(methods.size(), PoseEvaluator(config.eval));
         const CameraInfo* ref_cam = network.Find(ref_id);
+        const WorldTruthAt world = [&](Stamp true_ns) {
+            return std::optional<GroundTruthFrame>(simulator.TruthAt(ToSeconds(true_ns - sim::kEpochNs)));
+        };
         auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker& tracker) {
-            if (out.camera_id != ref_id) return;
-            const auto entry = truth.Find(out.frame_index, out.stamp_ns, &used);
-            if (!entry) return;
-            const GroundTruthFrame world = simulator.TruthAt(ToSeconds(entry->reference.true_ns - sim::kEpochNs));
-            TruthInstant ti;
-            ti.world = &world;
-            ti.reference = &entry->reference;
-            ti.reference_camera = ref_cam;
-            ti.T_world_reference = out.T_world_cam;
-            ti.visible = entry->visible;
+            const auto rt = TruthForOutput(truth, out, world, &used);
+            if (!rt) return;
+            const TruthInstant ti = rt->Instant(ref_cam, out.T_world_cam);
             for (std::size_t m = 0; m < methods.size(); ++m) evaluators[m].Add(tracker.Tracks(methods[m].options), ti);
         };
         pipeline::Master master(network, mc, on_processed);

@@ -186,4 +186,24 @@ std::optional<TruthLog::Entry> TruthLog::Find(std::int64_t index, Stamp stamp_ns
     return e;
 }
 
+TruthInstant ReferenceTruth::Instant(const CameraInfo* reference_camera, const Isometry3d& T_world_reference) const {
+    TruthInstant ti;
+    ti.world = &world;
+    ti.reference = &entry.reference;
+    ti.reference_camera = reference_camera;
+    ti.T_world_reference = T_world_reference;
+    ti.visible = entry.visible;
+    return ti;
+}
+
+std::optional<ReferenceTruth> TruthForOutput(const TruthLog& log, const NodeOutput& out, const WorldTruthAt& world,
+                                             const std::set<std::string>* cameras) {
+    if (out.camera_id != log.reference_camera() || !world) return std::nullopt;
+    auto entry = log.Find(out.frame_index, out.stamp_ns, cameras);
+    if (!entry) return std::nullopt;
+    auto w = world(entry->reference.true_ns);
+    if (!w) return std::nullopt;
+    return ReferenceTruth{std::move(*entry), std::move(*w)};
+}
+
 }  // namespace percept::eval

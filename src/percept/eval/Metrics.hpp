@@ -160,4 +160,21 @@ private:
     std::map<std::int64_t, CameraTruthFrame> reference_frames_;
 };
 
+/// The world truth at a true time (the simulator's, a recording's ground truth); nullopt where
+/// there is none.
+using WorldTruthAt = std::function<std::optional<GroundTruthFrame>(Stamp true_ns)>;
+
+/// What a reference-camera output is scored against: its truth-log entry and the world truth at
+/// that frame's true time.
+struct ReferenceTruth {
+    TruthLog::Entry entry;
+    GroundTruthFrame world;
+    /// The instant for PoseEvaluator::Add; valid while this object lives.
+    TruthInstant Instant(const CameraInfo* reference_camera, const Isometry3d& T_world_reference) const;
+};
+/// The truth of a node output of the log's reference camera, with the people visible to
+/// `cameras` (null: all); nullopt for another camera's output or a frame without truth.
+std::optional<ReferenceTruth> TruthForOutput(const TruthLog& log, const NodeOutput& out, const WorldTruthAt& world,
+                                             const std::set<std::string>* cameras = nullptr);
+
 }  // namespace percept::eval
