@@ -5,14 +5,12 @@
 
 #include "percept/core/Error.hpp"
 #include "percept/eval/Metrics.hpp"
-#include "percept/io/Preview.hpp"
 #include "percept/io/TrackStream.hpp"
-#include "percept/pose/Draw.hpp"
+#include "percept/io/ImageIo.hpp"
+#include "percept/pipeline/Pictures.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -37,107 +35,12 @@ struct Shot {
     std::vector<Track> tracks;
 };
 
-// What a person can look at: color, else IR contrast-stretched, else depth in false color.
-ColorImage Viewable(const Frame& f) {
-    if (!f.color.empty()) return f.color;
-    if (!f.ir.empty()) return io::StretchIr(f.ir);
-    if (!f.depth.empty()) return io::FalseColorDepth(f.depth, f.camera ? f.camera->depth_unit_m : 0.001, 0.5, 8.0);
-    return {};
-}
-
-// The fused skeletons drawn into the shot's image (world -> camera -> the image's imager).
-cv::Mat DrawShot(Shot& s, const std::string& camera_id, Stamp t0) {
-    const bool color = s.camera && s.camera->color && s.image.width() == s.camera->color->width();
-    const Intrinsics* K = !s.camera ? nullptr : color ? &*s.camera->color : s.camera->depth ? &*s.camera->depth : nullptr;
-    std::vector<Skeleton2D> people;
-    if (K) {
-        const Isometry3d T_img_world = (color ? s.camera->T_cam_color.inverse() : Isometry3d::Identity()) * s.T_world_cam.inverse();
-        for (const Track& t : s.tracks) {
-            if (!t.skeleton) continue;
-            Skeleton2D p;
-            p.id = t.id;
-            p.score = t.confidence;
-            for (int j = 0; j < kNumJoints; ++j) {
-                const Joint3D& q = t.skeleton->joints[j];
-                if (!q.valid) continue;
-                const Eigen::Vector3d pc = T_img_world * q.position;
-                if (pc.z() < 0.1) continue;
-                p.joints[j].pixel = K->Project(pc);
-                p.joints[j].valid = K->Contains(p.joints[j].pixel);
-                p.joints[j].score = 1.0f;
-            }
-            people.push_back(p);
-        }
-    }
-    if (!s.image.empty()) pose::DrawSkeletons(s.image, people);
-    cv::Mat rgb = s.image.empty() ? cv::Mat(240, 320, CV_8UC3, cv::Scalar(40, 40, 40))
-                                  : cv::Mat(s.image.height(), s.image.width(), CV_8UC3, s.image.data()).clone();
-    cv::Mat small;
-    cv::resize(rgb, small, cv::Size(400, std::max(1, rgb.rows * 400 / std::max(1, rgb.cols))), 0, 0, cv::INTER_AREA);
+// The shot's tile: its image with the fused skeletons, and what it shows.
+ColorImage ShotTile(const Shot& s, const std::string& camera_id, Stamp t0) {
     const std::string label = s.taken ? fmt::format("{}  t={:.2f} s  {} track(s){}", camera_id, ToSeconds(s.stamp_ns - t0),
                                                     s.tracks.size(), s.processed ? "" : " (not processed)")
                                       : camera_id + ": no frame";
-    cv::putText(small, label, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
-    return small;
-}
-
-void WriteRgb(const fs::path& file, const cv::Mat& rgb) {
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    if (!cv::imwrite(file.string(), bgr)) PERCEPT_THROW("cannot write {}", file.string());
-}
-
-// Trajectories seen from above: the cameras, each track's path, the true paths in grey.
-void WriteTopView(const fs::path& file, const NetworkInfo& network, const std::map<std::int64_t, std::vector<Eigen::Vector2d>>& tracks,
-                  const std::map<std::int64_t, std::vector<Eigen::Vector2d>>& truth) {
-    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-    auto extend = [&](const Eigen::Vector2d& p) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    };
-    for (const auto& c : network.cameras)
-        if (c.mount == Mount::kFixed) extend(c.T_world_cam.translation().head<2>());
-    for (const auto* m : {&tracks, &truth})
-        for (const auto& [id, pts] : *m)
-            for (const auto& p : pts) extend(p);
-    if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d::Zero();
-    lo -= Eigen::Vector2d(0.5, 0.5);
-    hi += Eigen::Vector2d(0.5, 0.5);
-    const double scale = 800.0 / std::max(1.0, std::max(hi.x() - lo.x(), hi.y() - lo.y()));
-    const int w = static_cast<int>((hi.x() - lo.x()) * scale), h = static_cast<int>((hi.y() - lo.y()) * scale);
-    cv::Mat img(h + 30, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    auto px = [&](const Eigen::Vector2d& p) {
-        return cv::Point(static_cast<int>((p.x() - lo.x()) * scale), static_cast<int>((hi.y() - p.y()) * scale));
-    };
-    // A 1 m grid, coarser by powers of ten over large extents (at most ~100 lines a side; a
-    // camera placed kilometres away made the 1 m loop run for ever).
-    const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
-    const double grid = std::pow(10.0, std::max(0.0, std::ceil(std::log10(std::max(1.0, extent) / 100.0))));
-    for (double x = std::ceil(lo.x() / grid) * grid; x <= hi.x(); x += grid)
-        cv::line(img, px({x, lo.y()}), px({x, hi.y()}), {230, 230, 230});
-    for (double y = std::ceil(lo.y() / grid) * grid; y <= hi.y(); y += grid)
-        cv::line(img, px({lo.x(), y}), px({hi.x(), y}), {230, 230, 230});
-    for (const auto& [id, pts] : truth)
-        for (std::size_t i = 1; i < pts.size(); ++i) cv::line(img, px(pts[i - 1]), px(pts[i]), {170, 170, 170}, 5, cv::LINE_AA);
-    for (const auto& [id, pts] : tracks) {
-        const auto rgb = pose::PersonColor(static_cast<std::size_t>(id));  // as in the snapshots
-        const cv::Scalar color(rgb[0], rgb[1], rgb[2]);
-        for (std::size_t i = 1; i < pts.size(); ++i) cv::line(img, px(pts[i - 1]), px(pts[i]), color, 2, cv::LINE_AA);
-        if (!pts.empty())
-            cv::putText(img, fmt::format("#{}", id), px(pts.front()) + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                        color, 1, cv::LINE_AA);
-    }
-    for (const auto& c : network.cameras) {
-        if (c.mount != Mount::kFixed) continue;
-        const cv::Point p = px(c.T_world_cam.translation().head<2>());
-        const Eigen::Vector3d z = c.T_world_cam.linear().col(2);
-        const Eigen::Vector2d dir = z.head<2>().norm() > 1e-6 ? Eigen::Vector2d(z.head<2>().normalized()) : Eigen::Vector2d(1, 0);
-        cv::arrowedLine(img, p, px(c.T_world_cam.translation().head<2>() + 0.6 * dir), {0, 0, 0}, 2, cv::LINE_AA);
-        cv::putText(img, c.id, p + cv::Point(6, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-    }
-    cv::putText(img, fmt::format("tracks (colour, #id at the start), ground truth (grey), grid {:g} m", grid), {8, h + 20},
-                cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
-    WriteRgb(file, img);
+    return pipeline::SnapshotTile(s.image, s.camera.get(), s.T_world_cam, s.tracks, label);
 }
 
 }  // namespace
@@ -182,7 +85,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
             s.index = f.frame.index;
             s.stamp_ns = f.frame.stamp_ns;
             s.camera = f.frame.camera;
-            s.image = Viewable(f.frame);
+            s.image = pipeline::Viewable(f.frame);
         }
     };
     std::size_t last_percent = 0;
@@ -280,23 +183,15 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
         f << m.dump(2) << '\n';
         if (!f) PERCEPT_THROW("cannot write {}", (options.out_dir / "metrics.json").string());
     }
-    WriteTopView(options.out_dir / "top_view.png", network, paths, true_paths);
+    io::WriteColor(options.out_dir / "top_view.png", pipeline::TopView(network, paths, true_paths));
     if (n_shots > 0) {
-        std::vector<cv::Mat> rows;
+        std::vector<std::vector<ColorImage>> rows;
         for (auto& moment : shots) {
-            std::vector<cv::Mat> tiles;
-            for (std::size_t c = 0; c < moment.size(); ++c) tiles.push_back(DrawShot(moment[c], network.cameras[c].id, first_stamp));
-            int hmax = 0;
-            for (const auto& t : tiles) hmax = std::max(hmax, t.rows);
-            for (auto& t : tiles)
-                if (t.rows < hmax) cv::copyMakeBorder(t, t, 0, hmax - t.rows, 0, 0, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
-            cv::Mat row;
-            cv::hconcat(tiles, row);
-            rows.push_back(row);
+            std::vector<ColorImage> tiles;
+            for (std::size_t c = 0; c < moment.size(); ++c) tiles.push_back(ShotTile(moment[c], network.cameras[c].id, first_stamp));
+            rows.push_back(std::move(tiles));
         }
-        cv::Mat all;
-        cv::vconcat(rows, all);
-        WriteRgb(options.out_dir / "snapshots.png", all);
+        io::WriteColor(options.out_dir / "snapshots.png", pipeline::Mosaic(rows));
     }
 
     std::cout << fmt::format("{}: {} frames in {:.1f} s ({:.1f} frames/s), {} track(s) seen, {} failed frame(s){}\n",

@@ -1,6 +1,6 @@
 percept_add_test(test_pipeline
   SOURCES PipelineConfigTest.cpp MasterTest.cpp PipelineTest.cpp MetricsTest.cpp ShelfTest.cpp Keypoints2DTest.cpp
-          PersonWindowsTest.cpp
+          PersonWindowsTest.cpp PicturesTest.cpp
   LIBS percept::eval percept::pipeline percept::sim percept::track percept::pose percept::detect_pcl)
 
 # 30 simulated minutes through the master, resident memory sampled: ctest -L long.
