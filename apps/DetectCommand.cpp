@@ -95,8 +95,7 @@ public:
         const detect::ImageKind want = o_.image == "color" ? detect::ImageKind::kColor
                                        : o_.image == "ir"  ? detect::ImageKind::kIr
                                                            : detect::ImageKind::kNone;
-        detect::ByteImage image;
-        const detect::ImageKind kind = detect::ClassifierImage(f, want, buffer_, image);
+        const detect::ImageKind kind = detect::AvailableImage(f, want);
         if (want != detect::ImageKind::kNone && kind != want)
             PERCEPT_THROW("--image {}: {} frame {} has no {} image", o_.image, f.camera_id, f.index, o_.image);
         if (kind == detect::ImageKind::kNone && !o_.no_classifier)
@@ -132,6 +131,7 @@ public:
                                      w.y(), w.z(), c.detection.height_m, c.confidence);
         }
         if (!draw.empty()) {
+            const detect::ByteImage& image = detector_->image();  // what the classifier saw
             ColorImage pic = Picture(f, image, cam_.depth_unit_m, given);
             Draw(pic, r, double(pic.width()) / (image.empty() ? cam_.depth->width() : image.width()),
                  double(pic.height()) / (image.empty() ? cam_.depth->height() : image.height()));
@@ -145,7 +145,6 @@ private:
     const Options& o_;
     detect::PeopleDetectorConfig config_;
     std::optional<detect::FrameDetector> detector_;
-    Image<std::uint8_t> buffer_;
     bool warned_identity_ = false;
 };
 

@@ -16,12 +16,19 @@ const char* ToString(ImageKind k) {
     return "?";
 }
 
+ImageKind AvailableImage(const Frame& frame, ImageKind want) {
+    if (!frame.color.empty() && want != ImageKind::kIr) return ImageKind::kColor;
+    if (!frame.ir.empty() && want != ImageKind::kColor) return ImageKind::kIr;
+    return ImageKind::kNone;
+}
+
 ImageKind ClassifierImage(const Frame& frame, ImageKind want, Image<std::uint8_t>& buffer, ByteImage& out) {
-    if (!frame.color.empty() && want != ImageKind::kIr) {
+    const ImageKind kind = AvailableImage(frame, want);
+    if (kind == ImageKind::kColor) {
         out = ByteImage(frame.color.data(), frame.color.width(), frame.color.height(), 3);
         return ImageKind::kColor;
     }
-    if (!frame.ir.empty() && want != ImageKind::kColor) {
+    if (kind == ImageKind::kIr) {
         float lo = 0, hi = 1;
         cloud::IrPercentiles(frame.ir, 1.0, 99.0, lo, hi);
         const float scale = 255.0f / std::max(1.0f, hi - lo);

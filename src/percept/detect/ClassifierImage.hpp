@@ -11,6 +11,9 @@ namespace percept::detect {
 enum class ImageKind { kColor, kIr, kNone };
 const char* ToString(ImageKind k);
 
+/// Which image ClassifierImage would take from the frame for `want`, without preparing it.
+ImageKind AvailableImage(const Frame& frame, ImageKind want);
+
 /// Chooses and prepares the image: `want` kColor or kIr asks for that stream only, kNone for
 /// color when present, else IR. `buffer` holds the stretched IR (reused between frames); `out`
 /// views the color image or the buffer. Returns the kind given, kNone (out empty) when the
