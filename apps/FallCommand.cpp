@@ -70,20 +70,25 @@ std::vector<train::SceneFamily> Families(const std::vector<std::string>& names) 
     return out;
 }
 
-std::vector<train::FallFrame> Frames(const std::vector<train::SceneFamily>& fams, std::uint64_t seed, int n,
-                                        const Options& o, bool verbose) {
+// Progress on the terminal: in-place messages share one line.
+eval::FallProgress TerminalProgress() {
+    auto in_line = std::make_shared<bool>(false);
+    return [in_line](const std::string& s, bool in_place) {
+        if (in_place) {
+            std::cout << s << '\r' << std::flush;
+        } else {
+            if (*in_line) std::cout << '\n';
+            std::cout << s << '\n';
+        }
+        *in_line = in_place;
+    };
+}
+
+train::FallDataConfig DataConfig(const Options& o) {
     train::FallDataConfig dc;
     dc.views = o.views;
     dc.detector = o.detector;
-    std::vector<train::FallFrame> all;
-    for (auto f : fams) {
-        auto part = train::MakeFallFrames(f, seed, n, dc, [&](const std::string& s) {
-            if (verbose) std::cout << s << '\r' << std::flush;
-        });
-        if (verbose) std::cout << '\n';
-        std::move(part.begin(), part.end(), std::back_inserter(all));
-    }
-    return all;
+    return dc;
 }
 
 train::FallTrainingConfig TrainingConfig(const Options& o) {
@@ -208,9 +213,11 @@ int Classify(const Options& o) {
 
 int Train(const Options& o) {
     const auto fams = Families(o.families);
-    const auto frames = Frames(fams, o.first_seed, o.scenes, o, true);
+    const eval::FallProgress progress = TerminalProgress();
+    const auto frames = eval::MakeFallFrames(fams, o.first_seed, o.scenes, DataConfig(o), progress);
     train::FallTrainingStats st;
-    const auto models = train::TrainFallModels(frames, TrainingConfig(o), &st, [](const std::string& s) { std::cout << s << '\n'; });
+    const auto models = train::TrainFallModels(frames, TrainingConfig(o), &st,
+                                               [&](const std::string& s) { progress(s, false); });
     std::string fam;
     for (const auto& f : o.families) fam += (fam.empty() ? "" : ",") + f;
     SaveModels(models, o.out_dir,
@@ -219,20 +226,6 @@ int Train(const Options& o) {
     std::cout << fmt::format("{} frames; wrote {}, {}, {} in {}\n", st.frames, kPatchFile, kClusterFile, kBaselineFile,
                              o.out_dir);
     return kOk;
-}
-
-// Progress on the terminal: in-place messages share one line.
-eval::FallProgress TerminalProgress() {
-    auto in_line = std::make_shared<bool>(false);
-    return [in_line](const std::string& s, bool in_place) {
-        if (in_place) {
-            std::cout << s << '\r' << std::flush;
-        } else {
-            if (*in_line) std::cout << '\n';
-            std::cout << s << '\n';
-        }
-        *in_line = in_place;
-    };
 }
 
 int Eval(const Options& o) {
@@ -266,8 +259,7 @@ int Eval(const Options& o) {
         c.test_seed = o.test_seed;
         c.scenes = o.scenes;
         c.test_scenes = o.test_scenes;
-        c.data.views = o.views;
-        c.data.detector = o.detector;
+        c.data = DataConfig(o);
         c.training = TrainingConfig(o);
         progress(fmt::format("split {}: train on {}, test on {}", split + 1, train::ToString(c.train_family),
                              train::ToString(c.test_family)), false);
