@@ -19,5 +19,12 @@ TEST(Statistics, UpperMedianIsTheMiddleOrTheUpperOfTheTwoMiddleOnes) {
     EXPECT_DOUBLE_EQ(UpperMedianInPlace(prefix.begin(), prefix.begin() + 3), 8);
 }
 
+TEST(Statistics, RocAucCountsOrderedPairsWithTiesAsHalf) {
+    const std::vector<float> pos = {1, 3}, neg = {0, 2, 3};
+    EXPECT_DOUBLE_EQ(RocAuc(pos, neg), 3.5 / 6);  // 1>0; 3>0, 3>2, 3=3 half
+    EXPECT_DOUBLE_EQ(RocAuc(neg, neg), 0.5);     // a set against itself
+    EXPECT_DOUBLE_EQ(RocAuc(std::vector<float>{}, neg), 0.0);
+}
+
 }  // namespace
 }  // namespace percept

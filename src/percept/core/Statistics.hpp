@@ -16,4 +16,15 @@ auto UpperMedianInPlace(RandomIt first, RandomIt last) {
     return *mid;
 }
 
+/// The area under the ROC curve of `positives` against `negatives`: the share of (positive,
+/// negative) pairs the positive scores higher, ties counting half; 0 when either is empty.
+template <class Scores>
+double RocAuc(const Scores& positives, const Scores& negatives) {
+    if (std::empty(positives) || std::empty(negatives)) return 0.0;
+    double wins = 0;
+    for (const auto p : positives)
+        for (const auto n : negatives) wins += p > n ? 1.0 : (p == n ? 0.5 : 0.0);
+    return wins / (double(std::size(positives)) * double(std::size(negatives)));
+}
+
 }  // namespace percept

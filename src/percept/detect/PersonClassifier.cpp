@@ -150,6 +150,14 @@ std::vector<Eigen::Vector4d> SlidingPersonBoxes(int width, int height, const std
     return out;
 }
 
+double BoxIou(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+    const double w = std::min(a[0] + a[2], b[0] + b[2]) - std::max(a[0], b[0]);
+    const double h = std::min(a[1] + a[3], b[1] + b[3]) - std::max(a[1], b[1]);
+    if (w <= 0 || h <= 0) return 0.0;
+    const double inter = w * h;
+    return inter / (a[2] * a[3] + b[2] * b[3] - inter);
+}
+
 PersonWindow WindowOfBox(const Eigen::Vector4d& box) {
     PersonWindow w;
     const double cx = box[0] + box[2] / 2;

@@ -73,6 +73,9 @@ private:
 /// and evaluation on images known to hold nobody.
 std::vector<Eigen::Vector4d> SlidingPersonBoxes(int width, int height, const std::vector<double>& height_fractions,
                                                 double aspect = 0.4, double min_height_px = 64);
+/// Intersection over union of two boxes (x, y, width, height); 0 when they do not overlap.
+double BoxIou(const Eigen::Vector4d& a, const Eigen::Vector4d& b);
+
 /// The classifier window of a person's box: head top at the top edge's middle, feet at the
 /// bottom edge's, centroid at the box centre.
 PersonWindow WindowOfBox(const Eigen::Vector4d& box);

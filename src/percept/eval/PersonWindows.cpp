@@ -14,14 +14,6 @@
 namespace percept::eval {
 namespace {
 
-double Iou(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-    const double w = std::min(a[0] + a[2], b[0] + b[2]) - std::max(a[0], b[0]);
-    const double h = std::min(a[1] + a[3], b[1] + b[3]) - std::max(a[1], b[1]);
-    if (w <= 0 || h <= 0) return 0.0;
-    const double inter = w * h;
-    return inter / (a[2] * a[3] + b[2] * b[3] - inter);
-}
-
 bool Contains(const Eigen::Vector4d& box, double x, double y) {
     return x >= box[0] && x <= box[0] + box[2] && y >= box[1] && y <= box[1] + box[3];
 }
@@ -39,7 +31,7 @@ void AddNegatives(const std::filesystem::path& image, int width, int height, con
          detect::SlidingPersonBoxes(width, height, sel.negative_heights, sel.aspect_of_negatives, sel.min_height_px)) {
         const double cx = box[0] + box[2] / 2, cy = box[1] + box[3] / 2;
         const bool clear = std::none_of(people.begin(), people.end(), [&](const Eigen::Vector4d& p) {
-            return Iou(box, p) > sel.max_negative_iou || Contains(p, cx, cy);
+            return detect::BoxIou(box, p) > sel.max_negative_iou || Contains(p, cx, cy);
         });
         if (clear) found.push_back({image, source, box, false});
     }
@@ -85,11 +77,7 @@ double ClassifierWindowScores::Accepted(const std::vector<float>& scores) const 
 double ClassifierWindowScores::Auc() const {
     std::vector<float> negatives = desk;
     negatives.insert(negatives.end(), background.begin(), background.end());
-    if (people.empty() || negatives.empty()) return 0.0;
-    double wins = 0;
-    for (float p : people)
-        for (float n : negatives) wins += p > n ? 1.0 : (p == n ? 0.5 : 0.0);
-    return wins / (double(people.size()) * double(negatives.size()));
+    return RocAuc(people, negatives);
 }
 
 PersonWindowReport ScorePersonWindows(const std::vector<LabelledWindow>& windows,

@@ -2,6 +2,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/core/Statistics.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/io/Import.hpp"
 #include "percept/sim/Simulator.hpp"
@@ -33,13 +34,6 @@ bool Overlaps(const std::array<int, 4>& box, double x0, double y0, double x1, do
     return !(x1 < box[0] || x0 > box[2] || y1 < box[1] || y0 > box[3]);
 }
 
-double BoxIou(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-    const double w = std::min(a[0] + a[2], b[0] + b[2]) - std::max(a[0], b[0]);
-    const double h = std::min(a[1] + a[3], b[1] + b[3]) - std::max(a[1], b[1]);
-    if (w <= 0 || h <= 0) return 0.0;
-    return w * h / (a[2] * a[3] + b[2] * b[3] - w * h);
-}
-
 ColorImage MirroredImage(const ColorImage& im) {
     ColorImage out(im.width(), im.height(), im.channels());
     const int c = im.channels();
@@ -69,7 +63,7 @@ void AddRealPositives(const ColorImage& im, const PersonTrainingConfig& config, 
             continue;  // cut by the image border: not whole
         bool alone = true;
         for (std::size_t k = 0; k < poses.size() && alone; ++k)
-            alone = k == i || !boxes[k] || BoxIou(b, *boxes[k]) <= 0.3;
+            alone = k == i || !boxes[k] || detect::BoxIou(b, *boxes[k]) <= 0.3;
         if (alone) kept.push_back(b);
     }
     if (kept.empty()) return;
@@ -336,10 +330,7 @@ PersonTrainingResult TrainPersonClassifier(const PersonTrainingConfig& config,
     if (!real_pos.empty() && !real_neg.empty()) {
         const auto [t, rate] = EqualErrorThreshold(real_pos, real_neg);
         result.real_equal_error_rate = rate;
-        double wins = 0;
-        for (float p : real_pos)
-            for (float n : real_neg) wins += p > n ? 1.0 : (p == n ? 0.5 : 0.0);
-        result.real_holdout_auc = wins / (double(real_pos.size()) * double(real_neg.size()));
+        result.real_holdout_auc = RocAuc(real_pos, real_neg);
         if (config.calibrate_on_real) {
             result.bias_shift = t;
             svm.bias += t;
