@@ -61,6 +61,14 @@ void ScoreByLocation(const train::FallFrame& f, const std::vector<bool>& accepte
 
 }  // namespace
 
+FallStageScores& FallStageScores::operator+=(const FallStageScores& o) {
+    classifier1 += o.classifier1, classifier2 += o.classifier2, single_view += o.single_view;
+    single_view_map += o.single_view_map, baseline += o.baseline;
+    frames += o.frames, lying_seen += o.lying_seen;
+    miss_no_cluster += o.miss_no_cluster, miss_dense += o.miss_dense, miss_rejected += o.miss_rejected;
+    return *this;
+}
+
 FallStageScores EvaluateFall(const std::vector<train::FallFrame>& frames, const train::FallModels& models,
                              const fall::FallDetectorConfig& detector_config, const fall::MapVerifier* map,
                              const train::FallTrainingConfig& config) {
@@ -221,22 +229,22 @@ FallSplitResult RunFallSplit(const FallSplitConfig& c, const FallProgress& progr
     std::move(neg.begin(), neg.end(), std::back_inserter(train));
     FallSplitResult r;
     r.models = train::TrainFallModels(train, c.training, &r.training, line);
-    const auto test = MakeFallFrames({c.test_family}, c.test_seed, c.test_scenes, c.data, progress);
-    r.scores = EvaluateFall(test, r.models, c.training.detector, nullptr, c.training);
-    // Map verification needs each frame's room map: evaluated per scene.
-    BinaryCounts with_map;
+    auto test = MakeFallFrames({c.test_family}, c.test_seed, c.test_scenes, c.data, progress);
+    // Every stage is scored per frame, so the scenes are scored one by one, each with its own
+    // room map for the map verification, and added up.
+    std::size_t scored = 0;
     for (int k = 0; k < c.test_scenes; ++k) {
+        const std::uint64_t seed = c.test_seed + static_cast<std::uint64_t>(k);
+        const std::string prefix = fmt::format("{}-{}/", train::ToString(c.test_family), seed);
         std::vector<train::FallFrame> scene;
-        const std::string prefix =
-            fmt::format("{}-{}/", train::ToString(c.test_family), c.test_seed + static_cast<std::uint64_t>(k));
-        for (const auto& f : test)
-            if (f.scene.rfind(prefix, 0) == 0) scene.push_back(f);
-        const fall::MapVerifier map(
-            train::LyingScene(c.test_family, c.test_seed + static_cast<std::uint64_t>(k), c.data.views).scene.Map());
-        const BinaryCounts m = EvaluateFall(scene, r.models, c.training.detector, &map, c.training).single_view_map;
-        with_map.tp += m.tp, with_map.fp += m.fp, with_map.tn += m.tn, with_map.fn += m.fn;
+        for (auto& f : test)
+            if (f.scene.rfind(prefix, 0) == 0) scene.push_back(std::move(f));
+        scored += scene.size();
+        const fall::MapVerifier map(train::LyingScene(c.test_family, seed, c.data.views).scene.Map());
+        r.scores += EvaluateFall(scene, r.models, c.training.detector, &map, c.training);
     }
-    r.scores.single_view_map = with_map;
+    PERCEPT_ENSURE(scored == test.size(), "{} of {} test frames belong to no test scene", test.size() - scored,
+                   test.size());
     return r;
 }
 

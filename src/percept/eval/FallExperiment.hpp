@@ -22,6 +22,8 @@ struct FallStageScores {
     /// Why single-view misses happened: no cluster of positive patches near the person, the
     /// nearest one dropped as dense in negatives, or rejected by classifier 2.
     std::size_t miss_no_cluster = 0, miss_dense = 0, miss_rejected = 0;
+    /// The scores of two sets of frames together (every count is per frame).
+    FallStageScores& operator+=(const FallStageScores& o);
 };
 
 /// Classifier 1 on labelled patches; classifier 2 on labelled clusters; single view: per frame

@@ -32,6 +32,10 @@ struct BinaryCounts {
         else (actual ? fn : tn)++;
     }
     std::size_t Total() const { return tp + fp + tn + fn; }
+    BinaryCounts& operator+=(const BinaryCounts& o) {
+        tp += o.tp, fp += o.fp, tn += o.tn, fn += o.fn;
+        return *this;
+    }
     double Accuracy() const { return Total() ? double(tp + tn) / double(Total()) : 0.0; }
     double Precision() const { return tp + fp ? double(tp) / double(tp + fp) : 0.0; }
     double Recall() const { return tp + fn ? double(tp) / double(tp + fn) : 0.0; }
