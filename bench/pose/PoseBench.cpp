@@ -17,27 +17,33 @@ namespace {
 
 using namespace percept;
 
-bool Available() {
-    return !nn::TryFindModelFile(nn::kPoseNetModel).empty() &&
+bool Available(const char* model) {
+    return !nn::TryFindModelFile(model).empty() &&
            !nn::TryFindModelFile(std::string(nn::kSamplePhotosDir) + "/sample1.jpg").empty();
 }
+bool Available() { return Available(nn::kPoseNetModel); }
+bool MoveNetAvailable() { return Available(nn::kMoveNetModel); }
 
 const ColorImage& Photo() {
     static const ColorImage img = io::ReadColor(nn::FindModelFile(std::string(nn::kSamplePhotosDir) + "/sample1.jpg"));
     return img;
 }
 
-pose::PoseNetEstimator& Estimator(int threads) {
-    static std::unique_ptr<pose::PoseNetEstimator> est;
+// One estimator per type, made again when the thread count changes.
+template <class Estimator, class Config>
+Estimator& Cached(int threads) {
+    static std::unique_ptr<Estimator> est;
     static int current = -1;
     if (!est || current != threads) {
-        pose::PoseNetConfig c;
+        Config c;
         c.threads = threads;
-        est = std::make_unique<pose::PoseNetEstimator>(c);
+        est = std::make_unique<Estimator>(c);
         current = threads;
     }
     return *est;
 }
+pose::PoseNetEstimator& Estimator(int threads) { return Cached<pose::PoseNetEstimator, pose::PoseNetConfig>(threads); }
+pose::MoveNetEstimator& MoveNet(int threads) { return Cached<pose::MoveNetEstimator, pose::MoveNetConfig>(threads); }
 
 void BM_PoseNetForward(benchmark::State& state) {
     if (!Available()) return state.SkipWithError("PoseNet not found: run scripts/fetch-models.sh");
@@ -79,23 +85,6 @@ void BM_PoseNetEndToEnd(benchmark::State& state) {
     EndToEnd(state, Estimator(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_PoseNetEndToEnd)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
-
-bool MoveNetAvailable() {
-    return !nn::TryFindModelFile(nn::kMoveNetModel).empty() &&
-           !nn::TryFindModelFile(std::string(nn::kSamplePhotosDir) + "/sample1.jpg").empty();
-}
-
-pose::MoveNetEstimator& MoveNet(int threads) {
-    static std::unique_ptr<pose::MoveNetEstimator> est;
-    static int current = -1;
-    if (!est || current != threads) {
-        pose::MoveNetConfig c;
-        c.threads = threads;
-        est = std::make_unique<pose::MoveNetEstimator>(c);
-        current = threads;
-    }
-    return *est;
-}
 
 void BM_MoveNetForward(benchmark::State& state) {
     if (!MoveNetAvailable()) return state.SkipWithError("MoveNet not found: run scripts/fetch-models.sh");
