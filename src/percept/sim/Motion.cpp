@@ -225,13 +225,16 @@ void Motion::PopBack() {
     end_time_ = t_;
 }
 
+const Motion::Segment& Motion::SegmentAt(double t) const {
+    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
+                               [](double x, const Segment& s) { return x < s.t1; });
+    return it == segments_.end() ? segments_.back() : *it;
+}
+
 bool Motion::PositionAt(double t, Eigen::Vector2d& position) const {
     position = script_.start;
     if (segments_.empty()) return true;
-    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
-                               [](double x, const Segment& s) { return x < s.t1; });
-    if (it == segments_.end()) it = segments_.end() - 1;
-    const Segment& s = *it;
+    const Segment& s = SegmentAt(t);
     const double local = std::clamp(t, s.t0, s.t1) - s.t0;
     position = s.from;
     switch (s.action.kind) {
@@ -254,11 +257,7 @@ PersonState Motion::At(double t) const {
     st.heading_rad = script_.heading_rad;
     st.pose = StandingPose(st.position, st.heading_rad);
     if (segments_.empty()) return st;
-    // The segment active at t (after the end: the last one, held).
-    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
-                               [](double x, const Segment& s) { return x < s.t1; });
-    if (it == segments_.end()) it = segments_.end() - 1;
-    const Segment& s = *it;
+    const Segment& s = SegmentAt(t);
     const double local = std::clamp(t, s.t0, s.t1) - s.t0;
     const double span = s.t1 - s.t0;
     st.activity = s.action.kind;

@@ -76,6 +76,8 @@ private:
     };
     Script script_;
     std::vector<Segment> segments_;
+    /// The segment active at t (after the end: the last one, held). Precondition: segments.
+    const Segment& SegmentAt(double t) const;
     double end_time_ = 0;
     // Where the next appended action starts.
     double t_ = 0;
