@@ -176,8 +176,8 @@ void CollectRenderedSamples(const PersonTrainingConfig& config, std::vector<Samp
     }
 }
 
-/// The held-out real samples: every holdout_every-th block of 50 video frames, every
-/// holdout_every-th image of a folder and of the negatives' list.
+/// The held-out real samples: every kRealHoldoutEvery-th block of kVideoBlock video frames,
+/// every kRealHoldoutEvery-th image of a folder and of the negatives' list.
 constexpr std::size_t kRealHoldoutEvery = 5;
 constexpr std::size_t kVideoBlock = 50;
 
@@ -193,7 +193,8 @@ void CollectRealPositives(const PersonTrainingConfig& config, std::vector<Sample
             const std::size_t index = frames.position() - 1;
             if (frames.is_video() && index % step != 0) continue;  // every step-th video frame
             const std::size_t unit = frames.is_video() ? index / kVideoBlock : index;
-            const bool holdout = (frames.is_video() || frames.count_hint() > 1) && unit % kRealHoldoutEvery == kRealHoldoutEvery - 1;
+            const bool several = frames.is_video() || frames.count_hint() > 1;  // a single photo always trains
+            const bool holdout = several && unit % kRealHoldoutEvery == kRealHoldoutEvery - 1;
             ++result.real_positive_frames;
             AddRealPositives(*im, config, holdout, samples, result);
         }
