@@ -133,6 +133,14 @@ TEST(Shelf, HeadAndPelvisComeFromShouldersEarsAndHips) {
     EXPECT_TRUE(j[14]->isApprox(Eigen::Vector3d(0, 0, 0.9)));
     EXPECT_TRUE(j[8]->isApprox(Eigen::Vector3d(-0.2, 0, 1.4))); // right shoulder
     EXPECT_FALSE(j[0]);                                          // no ankle
+    // 4D Association's rule: the same bottom, the top 14.5 cm up and 12.5 cm forward; this
+    // person's right shoulder is at -x, so it faces -y.
+    const auto f = eval::ShelfJointsFromSkeleton(s, eval::ShelfHeadRule::kFourDAssociation);
+    ASSERT_TRUE(f[12] && f[13]);
+    EXPECT_TRUE(f[12]->isApprox(Eigen::Vector3d(0, 0, 1.5)));
+    EXPECT_TRUE(f[13]->isApprox(Eigen::Vector3d(0, -0.125, 1.645)));
+    s[Joint::kLeftHip].valid = false;  // no pelvis: no facing direction, no top
+    EXPECT_FALSE(eval::ShelfJointsFromSkeleton(s, eval::ShelfHeadRule::kFourDAssociation)[13]);
     s[Joint::kLeftEar].valid = false;
     EXPECT_FALSE(eval::ShelfJointsFromSkeleton(s)[13]);          // no ears, no eyes: no head
 }
@@ -150,6 +158,7 @@ TEST(Shelf, RealBenchmarkStretchScoresAboveItsFloor) {
     EXPECT_EQ(r.frames, 100u);
     EXPECT_EQ(r.master.instants_triangulated, 100u);  // each instant triangulated once
     EXPECT_GT(r.PcpAverage(), 85.0);
+    EXPECT_GT(r.four_d_protocol.Average(), 85.0);
     EXPECT_LT(r.mpjpe_m.mean, 0.10);
 }
 

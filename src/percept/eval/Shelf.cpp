@@ -4,6 +4,7 @@
 #include "percept/core/Files.hpp"
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/pipeline/Master.hpp"
+#include "percept/track/Hungarian.hpp"
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
@@ -125,6 +126,16 @@ double MeanJointDistance(const ShelfPerson& p, const std::array<std::optional<Ei
     return n >= 3 ? sum / n : std::numeric_limits<double>::infinity();
 }
 
+// PCP's test of one limb: the mean endpoint error under half the true limb length.
+bool LimbCorrect(const ShelfPerson& p, const std::array<std::optional<Eigen::Vector3d>, kShelfJoints>& e,
+                 const ShelfLimb& limb) {
+    const auto& ea = e[limb.a];
+    const auto& eb = e[limb.b];
+    if (!ea || !eb) return false;
+    const double len = (p.joints[limb.a] - p.joints[limb.b]).norm();
+    return (*ea - p.joints[limb.a]).norm() + (*eb - p.joints[limb.b]).norm() < len;
+}
+
 }  // namespace
 
 ShelfData LoadShelf(const std::filesystem::path& dir) {
@@ -151,7 +162,8 @@ ShelfData LoadShelf(const std::filesystem::path& dir) {
     return d;
 }
 
-std::array<std::optional<Eigen::Vector3d>, kShelfJoints> ShelfJointsFromSkeleton(const Skeleton3D& s) {
+std::array<std::optional<Eigen::Vector3d>, kShelfJoints> ShelfJointsFromSkeleton(const Skeleton3D& s,
+                                                                                  ShelfHeadRule rule) {
     std::array<std::optional<Eigen::Vector3d>, kShelfJoints> out;
     auto get = [&](Joint j) -> std::optional<Eigen::Vector3d> {
         return s[j].valid ? std::optional(s[j].position) : std::nullopt;
@@ -167,12 +179,17 @@ std::array<std::optional<Eigen::Vector3d>, kShelfJoints> ShelfJointsFromSkeleton
     const auto chest = mid(Joint::kLeftShoulder, Joint::kRightShoulder);
     auto head = mid(Joint::kLeftEar, Joint::kRightEar);
     if (!head) head = mid(Joint::kLeftEye, Joint::kRightEye);
-    if (chest && head) {
-        const Eigen::Vector3d up = *head - *chest;
-        out[12] = *chest + 0.5 * up;
-        out[13] = *head + 0.5 * up;
-    }
     out[14] = mid(Joint::kLeftHip, Joint::kRightHip);
+    if (!chest || !head) return out;
+    const Eigen::Vector3d up = *head - *chest;
+    out[12] = *chest + 0.5 * up;
+    if (rule == ShelfHeadRule::kEars) {
+        out[13] = *head + 0.5 * up;
+    } else if (out[14]) {
+        const Eigen::Vector3d facing =
+            (*chest - *out[14]).cross(*get(Joint::kRightShoulder) - *get(Joint::kLeftShoulder));
+        if (facing.norm() > 1e-9) out[13] = *out[12] + 0.125 * facing.normalized() + Eigen::Vector3d(0, 0, 0.145);
+    }
     return out;
 }
 
@@ -189,6 +206,34 @@ const std::array<ShelfLimb, 10>& ShelfLimbs() {
                                                      {12, 14, "torso"}}};
     return limbs;
 }
+
+namespace {
+
+// 4D Association's scoring of one frame (see ShelfResult::four_d_protocol).
+void ScoreFourDProtocol(const std::vector<ShelfPerson>& truth, const std::vector<Skeleton3D>& estimates,
+                        ShelfPcpTally& tally) {
+    std::vector<std::array<std::optional<Eigen::Vector3d>, kShelfJoints>> est;
+    for (const auto& s : estimates) est.push_back(ShelfJointsFromSkeleton(s, ShelfHeadRule::kFourDAssociation));
+    std::vector<const ShelfPerson*> actors;
+    for (const ShelfPerson& p : truth)
+        if (p.id >= 0 && p.id < 3) actors.push_back(&p);
+    if (actors.empty() || est.empty()) return;
+    Eigen::MatrixXd cost(static_cast<Eigen::Index>(actors.size()), static_cast<Eigen::Index>(est.size()));
+    for (std::size_t i = 0; i < actors.size(); ++i)
+        for (std::size_t k = 0; k < est.size(); ++k)
+            cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = MeanJointDistance(*actors[i], est[k]);
+    for (const auto& [i, k] : track::AssignWithGate(cost, std::numeric_limits<double>::max())) {
+        const ShelfPerson& p = *actors[static_cast<std::size_t>(i)];
+        const auto a = static_cast<std::size_t>(p.id);
+        for (const ShelfLimb& limb : ShelfLimbs()) {
+            if (!p.valid[limb.a] || !p.valid[limb.b]) continue;
+            ++tally.total[a];
+            if (LimbCorrect(p, est[static_cast<std::size_t>(k)], limb)) ++tally.correct[a];
+        }
+    }
+}
+
+}  // namespace
 
 ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
                      const std::function<void(const std::string&)>& progress) {
@@ -237,12 +282,7 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
                 if (!p.valid[limb.a] || !p.valid[limb.b]) continue;
                 ++r.limbs_total[a];
                 ++r.limb_total_by_type[a][l];
-                if (best < 0) continue;
-                const auto& ea = est[static_cast<std::size_t>(best)][limb.a];
-                const auto& eb = est[static_cast<std::size_t>(best)][limb.b];
-                if (!ea || !eb) continue;
-                const double len = (p.joints[limb.a] - p.joints[limb.b]).norm();
-                if ((*ea - p.joints[limb.a]).norm() + (*eb - p.joints[limb.b]).norm() < len) {
+                if (best >= 0 && LimbCorrect(p, est[static_cast<std::size_t>(best)], limb)) {
                     ++r.limbs_correct[a];
                     ++r.limb_correct_by_type[a][l];
                 }
@@ -255,6 +295,7 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
                     r.joint_error_m[static_cast<std::size_t>(j)].Add(e);
                 }
         }
+        ScoreFourDProtocol(truth, estimates, r.four_d_protocol);
         ++r.frames;
     };
 
@@ -433,6 +474,9 @@ std::string ShelfMarkdownReport(const ShelfResult& r, const ShelfConfig& config)
     s += "| method | actor 1 | actor 2 | actor 3 | average |\n|---|---|---|---|---|\n";
     s += fmt::format("| **percept** ({}) | **{:.1f}** | **{:.1f}** | **{:.1f}** | **{:.1f}** |\n", config.scored, r.Pcp(0),
                      r.Pcp(1), r.Pcp(2), r.PcpAverage());
+    const ShelfPcpTally& q = r.four_d_protocol;
+    s += fmt::format("| percept ({}), scored as 4D Association's evaluation code scores | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n",
+                     config.scored, q.Pcp(0), q.Pcp(1), q.Pcp(2), q.Average());
     s += "| 4D Association (CVPR 2020), published | 99.0 | 96.2 | 97.6 | 97.6 |\n";
     s += "| MVPose (CVPR 2019), published | 98.8 | 94.1 | 97.8 | 96.9 |\n";
     s += "| VoxelPose (ECCV 2020), published | 99.3 | 94.1 | 97.6 | 97.0 |\n";

@@ -47,11 +47,24 @@ struct ShelfData {
 /// Reads calibration.json, detection/<camera>.txt and gt.txt from `dir`. Throws percept::Error.
 ShelfData LoadShelf(const std::filesystem::path& dir);
 
+/// How the truth's two head joints (12 bottom, 13 top) are derived from a percept skeleton. Both
+/// start from the chest c (mid-shoulders) and the midpoint e of the ears (of the eyes when an ear
+/// is missing), with bottom = c + 0.5 (e − c).
+enum class ShelfHeadRule {
+    /// top = e + 0.5 (e − c): the rule of the naive baseline described with the data (with the
+    /// shoulders' midpoint for OpenPose's neck); not tuned on Shelf. percept's default.
+    kEars,
+    /// top = bottom + 0.125 f + 0.145 z, with z the world's up and f the unit facing direction
+    /// (c − pelvis) × (right shoulder − left shoulder): the rule of 4D Association's own Shelf
+    /// evaluation (zhangyux15/4d_association, evaluate_shelf/main.cpp, MappingToShelf), whose
+    /// published numbers were scored with it. Its constants are theirs, not percept's.
+    kFourDAssociation,
+};
+
 /// The Shelf ground truth's 15 joints estimated from a percept skeleton (COCO-17 + chest), and
-/// which of them it has. Head: from the chest c (mid-shoulders) and the midpoint e of the ears
-/// (of the eyes when an ear is missing): bottom = c + 0.5 (e − c), top = e + 0.5 (e − c); the
-/// pelvis is the midpoint of the hips.
-std::array<std::optional<Eigen::Vector3d>, kShelfJoints> ShelfJointsFromSkeleton(const Skeleton3D& s);
+/// which of them it has. Head by `rule`; the pelvis is the midpoint of the hips.
+std::array<std::optional<Eigen::Vector3d>, kShelfJoints> ShelfJointsFromSkeleton(
+    const Skeleton3D& s, ShelfHeadRule rule = ShelfHeadRule::kEars);
 
 /// The ten PCP limbs: (joint a, joint b) of the Shelf ground truth, and their names.
 struct ShelfLimb {
@@ -74,8 +87,30 @@ struct ShelfConfig {
     std::function<void(std::size_t, const std::vector<Skeleton3D>&, const std::vector<std::int64_t>&)> on_frame;
 };
 
+/// Correct and scored limbs per actor.
+struct ShelfPcpTally {
+    std::array<std::size_t, 3> total{}, correct{};
+    double Pcp(int actor) const {
+        return total[actor] ? 100.0 * double(correct[actor]) / double(total[actor]) : 0.0;
+    }
+    /// The mean over the actors that appear in the frames scored.
+    double Average() const {
+        double sum = 0;
+        int n = 0;
+        for (int a = 0; a < 3; ++a)
+            if (total[a]) sum += Pcp(a), ++n;
+        return n ? sum / n : 0.0;
+    }
+};
+
 struct ShelfResult {
     std::size_t frames = 0;
+    /// The same estimates scored as 4D Association's evaluation code scores them: the head by
+    /// ShelfHeadRule::kFourDAssociation, actors matched one-to-one to estimates (Hungarian on
+    /// the mean joint distance), an actor left without an estimate not counted. The
+    /// like-for-like comparison with their published numbers; percept's own protocol
+    /// (limbs_total, limbs_correct) is the stricter one.
+    ShelfPcpTally four_d_protocol;
     std::array<std::size_t, 3> limbs_total{}, limbs_correct{};      ///< per actor
     std::array<std::array<std::size_t, 10>, 3> limb_correct_by_type{};  ///< [actor][limb]
     std::array<std::array<std::size_t, 10>, 3> limb_total_by_type{};
