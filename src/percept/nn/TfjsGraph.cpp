@@ -228,6 +228,33 @@ std::map<std::string, Tensor> DecodeWeights(const json& group, const std::vector
                       what, bytes.size(), offset);
     return out;
 }
+// The weights of every group of a weights manifest, read from the shards beside the file.
+std::map<std::string, Tensor> ReadManifestGroups(const json& groups, const fs::path& dir, const std::string& what) {
+    if (!groups.is_array()) PERCEPT_THROW("{}: the weights manifest must be a list of groups", what);
+    std::map<std::string, Tensor> weights;
+    for (const auto& group : groups) {
+        std::vector<std::uint8_t> bytes;
+        for (const auto& p : group.at("paths")) {
+            // Shards lie beside the model: an absolute path or one climbing out with ".."
+            // (/dev/zero, ../../etc/passwd) is refused.
+            const fs::path rel(p.get<std::string>());
+            if (rel.empty() || rel.is_absolute() || rel.has_root_name() ||
+                std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; }))
+                PERCEPT_THROW("{}: weight shard path '{}' is not a file beside the model", what, rel.string());
+            const fs::path shard = dir / rel;
+            if (!fs::exists(shard)) PERCEPT_THROW("{}: weight shard {} is missing", what, shard.string());
+            RequireRegularFile(shard, "weight shard");
+            if (fs::file_size(shard) > limits::kMaxModelFileBytes)
+                PERCEPT_THROW("{}: weight shard {} is over {} MB", what, shard.string(), limits::kMaxModelFileBytes >> 20);
+            const auto part = ReadAll(shard);
+            bytes.insert(bytes.end(), part.begin(), part.end());
+        }
+        auto w = DecodeTfjsWeights(group.dump(), bytes, what);
+        weights.merge(w);
+    }
+    return weights;
+}
+
 }  // namespace
 
 TfjsGraph ReadTfjsGraph(const fs::path& model_json) {
@@ -278,32 +305,31 @@ TfjsGraph ReadTfjsGraph(const fs::path& model_json) {
         }
         if (!j.contains("weightsManifest"))
             PERCEPT_THROW("{} has no weightsManifest", what);
-        const fs::path dir = model_json.parent_path();
-        for (const auto& group : j["weightsManifest"]) {
-            std::vector<std::uint8_t> bytes;
-            for (const auto& p : group.at("paths")) {
-                // Shards lie beside model.json: an absolute path or one climbing out with ".."
-                // (/dev/zero, ../../etc/passwd) is refused.
-                const fs::path rel(p.get<std::string>());
-                if (rel.empty() || rel.is_absolute() || rel.has_root_name() ||
-                    std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; }))
-                    PERCEPT_THROW("{}: weight shard path '{}' is not a file beside the model", what, rel.string());
-                const fs::path shard = dir / rel;
-                if (!fs::exists(shard))
-                    PERCEPT_THROW("{}: weight shard {} is missing", what, shard.string());
-                RequireRegularFile(shard, "weight shard");
-                if (fs::file_size(shard) > limits::kMaxModelFileBytes)
-                    PERCEPT_THROW("{}: weight shard {} is over {} MB", what, shard.string(), limits::kMaxModelFileBytes >> 20);
-                const auto part = ReadAll(shard);
-                bytes.insert(bytes.end(), part.begin(), part.end());
-            }
-            auto w = DecodeTfjsWeights(group.dump(), bytes, what);
-            g.weights.merge(w);
-        }
+        g.weights = ReadManifestGroups(j["weightsManifest"], model_json.parent_path(), what);
     } catch (const json::exception& e) {
         PERCEPT_THROW("{}: malformed TF.js model ({})", what, e.what());
     }
     return g;
+}
+
+std::map<std::string, Tensor> ReadTfjsWeightsManifest(const fs::path& manifest_json) {
+    const std::string what = manifest_json.string();
+    if (!fs::exists(manifest_json)) PERCEPT_THROW("model file {} does not exist", what);
+    RequireRegularFile(manifest_json, "weights manifest");
+    if (fs::file_size(manifest_json) > limits::kMaxModelFileBytes)
+        PERCEPT_THROW("{} is over {} MB: not a weights manifest", what, limits::kMaxModelFileBytes >> 20);
+    json j;
+    try {
+        std::ifstream in(manifest_json);
+        j = json::parse(in);
+    } catch (const json::exception& e) {
+        PERCEPT_THROW("{} is not valid JSON ({}): a truncated download? fetch it again", what, e.what());
+    }
+    try {
+        return ReadManifestGroups(j, manifest_json.parent_path(), what);
+    } catch (const json::exception& e) {
+        PERCEPT_THROW("{}: malformed weights manifest ({})", what, e.what());
+    }
 }
 
 }  // namespace percept::nn

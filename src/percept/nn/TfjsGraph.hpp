@@ -59,6 +59,11 @@ struct TfjsGraph {
 /// not JSON, not a graph model, a shard missing or of the wrong size, an unknown dtype.
 TfjsGraph ReadTfjsGraph(const std::filesystem::path& model_json);
 
+/// Reads a bare weights manifest (a JSON list of groups of shard paths and weight entries, as
+/// face-api ships its models) and its shards: the weights only, no graph. Shards must lie beside
+/// the manifest. Throws percept::Error naming the file and what is wrong.
+std::map<std::string, Tensor> ReadTfjsWeightsManifest(const std::filesystem::path& manifest_json);
+
 /// Decodes the concatenated bytes of one manifest group into named float tensors (exposed for
 /// tests). dtype float32/int32 as stored; quantization uint8/uint16 (value = min + scale*q) and
 /// float16.
