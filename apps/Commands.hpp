@@ -25,5 +25,6 @@ void AddRunCommand(CLI::App& app, Runner& run);
 void AddDetectCommand(CLI::App& app, Runner& run);
 void AddTrainCommand(CLI::App& app, Runner& run);
 void AddFallCommand(CLI::App& app, Runner& run);
+void AddFacesCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

@@ -13,6 +13,9 @@
 #include "percept/eval/Keypoints2D.hpp"
 #include "percept/eval/PersonWindows.hpp"
 #include "percept/eval/Shelf.hpp"
+#include "percept/eval/Faces.hpp"
+#include "percept/reid/FaceEmbedder.hpp"
+#include "percept/reid/FaceFinder.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/pose/MoveNet.hpp"
@@ -56,6 +59,8 @@ struct Options {
     // eval person-classifier
     std::vector<std::string> classifiers, people_free;
     std::string pcl_classifier;
+    // eval faces
+    std::string bbt_data, dlib_data;
 };
 
 // The Markdown report into --out and the numbers into --json, when asked for.
@@ -66,6 +71,94 @@ void WriteReports(const Options& o, const std::string& md, const nlohmann::json&
         if (!f) PERCEPT_THROW("cannot write {}", file);
         f << text;
     }
+}
+
+// The six sample photos of @vladmandic/face-api and the people in each (counted by eye; the
+// PoseNet test uses the same counts).
+constexpr int kSamplePeople[6] = {3, 3, 3, 4, 5, 4};
+
+// The face stages on real photos: identities of face crops (whole and aligned), detection of
+// labelled faces, clustering of the collage of four actors.
+int RunFacesEval(const Options& o) {
+    reid::FaceEmbedder embedder;
+    const reid::FaceFinder finder;
+    std::string md = "# Results: face detection and descriptors on real photos\n\nMade by `percept eval faces --bbt "
+                     "../shared/data/faces_bbt_dev --dlib ../shared/data/faces_dlib --out docs/results-faces.md` "
+                     "(deterministic). Detector: dlib's HOG + linear SVM (image doubled once); landmarks: dlib's "
+                     "68-point predictor; chips: dlib's alignment (150x150, padding 0.25); descriptor: dlib's metric "
+                     "ResNet with face-api's weights, built in OpenCV DNN (docs/reid.md). Distances are L2; 0.6 is "
+                     "dlib's documented same-person threshold, not tuned here.\n\n";
+    nlohmann::json j = nlohmann::json::object();
+    if (!o.bbt_data.empty()) {
+        md += "## Identities: faces_bbt_dev (4 people x 5 grey 150x150 crops)\n\n"
+              "| chips | aligned | same-person L2 | different-person L2 | ROC AUC | pairs right at 0.6 | clusters (4 people) | "
+              "purity | ms per face |\n|---|---|---|---|---|---|---|---|---|\n";
+        for (const bool align : {false, true}) {
+            const auto s = eval::ScoreFaceIdentities(fs::path(o.bbt_data) / "images", embedder, align ? &finder : nullptr);
+            md += fmt::format("| {} | {} of {} | {:.3f} ± {:.3f} | {:.3f} ± {:.3f} | {:.3f} | {:.1f} % | {} | {:.0f} % | {:.0f} |\n",
+                              align ? "face found and aligned (else whole)" : "the crop whole", s.aligned, s.crops,
+                              s.same.mean, s.same.Std(), s.different.mean, s.different.Std(), s.auc,
+                              100 * s.accuracy_at_threshold, s.clusters, 100 * s.cluster_purity, s.ms_per_face);
+            j[align ? "bbt_aligned" : "bbt_whole"] = {
+                {"crops", s.crops}, {"aligned", s.aligned}, {"same", apps::ToJson(s.same)}, {"different", apps::ToJson(s.different)},
+                {"auc", s.auc}, {"accuracy_at_0_6", s.accuracy_at_threshold}, {"clusters", s.clusters},
+                {"purity", s.cluster_purity}, {"ms_per_face", s.ms_per_face}};
+        }
+        // The group shot and face-api's expected boxes (its SSD test, the data's SOURCES.md).
+        eval::LabelledFaces group{fs::path(o.bbt_data) / "images/bbt4.jpg",
+                                  {{48, 253, 104, 129}, {260, 227, 76, 117}, {466, 165, 88, 130},
+                                   {234, 36, 84, 119}, {577, 65, 84, 105}, {84, 14, 79, 132}},
+                                  std::vector<std::vector<Eigen::Vector2f>>(6)};
+        const auto d = eval::ScoreFaceDetection({group}, finder);
+        md += fmt::format("\nGroup shot bbt4.jpg against face-api's expected boxes: {} of {} faces found at IoU >= 0.5 "
+                          "(mean IoU {:.2f}), {} detections, {:.0f} ms.\n",
+                          d.matched, d.labelled, d.iou.mean, d.detections, d.ms_per_image);
+        j["bbt4"] = {{"labelled", d.labelled}, {"matched", d.matched}, {"detections", d.detections}, {"iou", apps::ToJson(d.iou)}};
+    }
+    if (!o.dlib_data.empty()) {
+        md += "\n## Detection and landmarks: faces_dlib (PASCAL VOC photos, hand-labelled boxes)\n\n"
+              "| set | images | labelled faces | found (IoU >= 0.5) | detections | mean IoU | landmark error / box size | ms per image |\n"
+              "|---|---|---|---|---|---|---|---|\n";
+        for (const char* set : {"training", "testing"}) {
+            const auto truth = eval::ReadImglabXml(fs::path(o.dlib_data) / (std::string(set) + "_with_face_landmarks.xml"));
+            const auto d = eval::ScoreFaceDetection(truth, finder);
+            md += fmt::format("| {} | {} | {} | {} | {} | {:.2f} | {:.3f} | {:.0f} |\n", set, d.images, d.labelled, d.matched,
+                              d.detections, d.iou.mean, d.landmark_error_rel.mean, d.ms_per_image);
+            j[std::string("voc_") + set] = {{"images", d.images}, {"labelled", d.labelled}, {"matched", d.matched},
+                                            {"detections", d.detections}, {"iou", apps::ToJson(d.iou)},
+                                            {"landmark_error_rel", apps::ToJson(d.landmark_error_rel)}};
+        }
+        md += "\n(The XML's landmarks were made by the same dlib predictor from the labelled boxes, so the landmark "
+              "error mostly measures the detector's box against the labelled one.)\n";
+        const ColorImage collage = io::ReadColor(fs::path(o.dlib_data) / "bald_guys.jpg");
+        const auto faces = finder.Find(collage);
+        std::vector<reid::FaceEmbedding> e;
+        for (const auto& f : faces) e.push_back(embedder.Embed(f.chip));
+        const auto labels = eval::ClusterFaces(e);
+        const std::size_t clusters = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
+        md += fmt::format("\nbald_guys.jpg (a collage of four actors; dlib's example finds 4 people): {} faces, {} clusters "
+                          "(chinese whispers, edges below 0.6).\n", faces.size(), clusters);
+        j["bald_guys"] = {{"faces", faces.size()}, {"clusters", clusters}};
+    }
+    std::string counts;
+    std::size_t found_total = 0, people_total = 0;
+    for (int i = 1; i <= 6; ++i) {
+        const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / fmt::format("sample{}.jpg", i));
+        if (photo.empty()) continue;
+        const std::size_t n = finder.Find(io::ReadColor(photo)).size();
+        counts += fmt::format("{}{} of {}", counts.empty() ? "" : ", ", n, kSamplePeople[i - 1]);
+        j["samples"].push_back({{"photo", photo.filename().string()}, {"faces", n}, {"people", kSamplePeople[i - 1]}});
+        found_total += n;
+        people_total += static_cast<std::size_t>(kSamplePeople[i - 1]);
+    }
+    if (!counts.empty())
+        md += fmt::format("\nThe six face-api sample photos (faces found against people in the photo, some turned away "
+                          "or in profile): {}; {} faces for {} people.\n", counts, found_total, people_total);
+    md += fmt::format("\nMachine: {} hardware threads, percept {} ({} build).\n", std::thread::hardware_concurrency(),
+                      build::kVersion, build::kBuildType);
+    std::cout << md;
+    WriteReports(o, md, j);
+    return kOk;
 }
 
 int RunPeople(const Options& o) {
@@ -224,10 +317,6 @@ int RunShelfEval(const Options& o) {
     WriteReports(o, md, j);
     return kOk;
 }
-
-// The six sample photos of @vladmandic/face-api and the people in each (counted by eye; the
-// PoseNet test uses the same counts).
-constexpr int kSamplePeople[6] = {3, 3, 3, 4, 5, 4};
 
 int RunPose2dEval(const Options& o) {
     std::unique_ptr<pose::PoseEstimator2D> estimator;
@@ -392,8 +481,21 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
         ->check(CLI::ExistingFile);
     pc->add_option("--out", o->out, "also write the Markdown report here");
     pc->add_option("--json", o->json, "also write the numbers as JSON here");
-    cmd->callback([&run, o, shelf, p2d, pc] {
-        if (pc->parsed()) run = [o] { return RunPersonClassifierEval(*o); };
+    CLI::App* faces = cmd->add_subcommand(
+        "faces", "Score face detection and the face descriptor on real photos: identities of face crops (same and "
+                 "different-person distances, ROC AUC, clusters), labelled faces found, the four-actor collage "
+                 "(docs/reid.md).");
+    faces->add_option("--bbt", o->bbt_data, "faces_bbt_dev folder (images/<person>/ crops, images/bbt4.jpg)")
+        ->check(CLI::ExistingDirectory);
+    faces->add_option("--dlib", o->dlib_data, "faces_dlib folder (imglab XML of VOC photos, bald_guys.jpg)")
+        ->check(CLI::ExistingDirectory);
+    faces->add_option("--out", o->out, "also write the Markdown report here");
+    faces->add_option("--json", o->json, "also write the numbers as JSON here");
+    cmd->callback([&run, o, shelf, p2d, pc, faces] {
+        if (faces->parsed()) {
+            if (o->bbt_data.empty() && o->dlib_data.empty()) throw CLI::ValidationError("eval faces needs --bbt or --dlib");
+            run = [o] { return RunFacesEval(*o); };
+        } else if (pc->parsed()) run = [o] { return RunPersonClassifierEval(*o); };
         else if (p2d->parsed()) run = [o] { return RunPose2dEval(*o); };
         else if (shelf->parsed()) run = [o] { return RunShelfEval(*o); };
         else run = [o] { return o->people ? RunPeople(*o) : Run(*o); };

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     apps::AddDetectCommand(app, run);
     apps::AddTrainCommand(app, run);
     apps::AddFallCommand(app, run);
+    apps::AddFacesCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -1,0 +1,135 @@
+#include "percept/reid/FaceFinder.hpp"
+
+#include "percept/core/Error.hpp"
+#include "percept/reid/FaceEmbedder.hpp"
+
+#include <dlib/image_processing.h>
+#include <dlib/image_processing/frontal_face_detector.h>
+#include <dlib/image_transforms.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace percept::reid {
+namespace fs = std::filesystem;
+
+double BoxIou(const PixelBox& a, const PixelBox& b) {
+    const double ix = std::max(0, std::min(a.x + a.width, b.x + b.width) - std::max(a.x, b.x));
+    const double iy = std::max(0, std::min(a.y + a.height, b.y + b.height) - std::max(a.y, b.y));
+    const double inter = ix * iy;
+    const double uni = double(a.width) * a.height + double(b.width) * b.height - inter;
+    return uni > 0 ? inter / uni : 0.0;
+}
+
+namespace {
+
+using DlibImage = dlib::matrix<dlib::rgb_pixel>;
+
+DlibImage ToDlib(const ColorImage& im, int x0, int y0, int w, int h) {
+    DlibImage out(h, w);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            out(y, x) = dlib::rgb_pixel(im(x0 + x, y0 + y, 0), im(x0 + x, y0 + y, 1), im(x0 + x, y0 + y, 2));
+    return out;
+}
+
+ColorImage FromDlib(const DlibImage& m) {
+    ColorImage out(static_cast<int>(m.nc()), static_cast<int>(m.nr()), 3);
+    for (long y = 0; y < m.nr(); ++y)
+        for (long x = 0; x < m.nc(); ++x) {
+            const dlib::rgb_pixel& p = m(y, x);
+            out(static_cast<int>(x), static_cast<int>(y), 0) = p.red;
+            out(static_cast<int>(x), static_cast<int>(y), 1) = p.green;
+            out(static_cast<int>(x), static_cast<int>(y), 2) = p.blue;
+        }
+    return out;
+}
+
+dlib::full_object_detection ToShape(const std::array<Eigen::Vector2f, 68>& lm, const dlib::rectangle& rect) {
+    std::vector<dlib::point> parts;
+    for (const auto& p : lm) parts.emplace_back(std::lround(p.x()), std::lround(p.y()));
+    return dlib::full_object_detection(rect, parts);
+}
+
+}  // namespace
+
+struct FaceFinder::Impl {
+    FaceFinderConfig config;
+    // dlib's detector keeps scratch state, hence mutable (one finder per thread).
+    mutable dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+    dlib::shape_predictor predictor;
+};
+
+FaceFinder::FaceFinder(const FaceFinderConfig& config) : impl_(std::make_unique<Impl>()) {
+    impl_->config = config;
+    PERCEPT_ENSURE(config.upsample >= 0 && config.upsample <= 3, "face finder: upsample must be 0..3, got {}", config.upsample);
+    PERCEPT_ENSURE(std::isfinite(config.min_score), "face finder: min_score must be finite");
+    const fs::path f = config.landmark_model;
+    if (!fs::exists(f))
+        PERCEPT_THROW("dlib's landmark model {} does not exist (Debian: apt-get install libdlib-data)", f.string());
+    if (!fs::is_regular_file(f)) PERCEPT_THROW("dlib's landmark model {} is not a regular file", f.string());
+    try {
+        std::ifstream in(f, std::ios::binary);
+        dlib::deserialize(impl_->predictor, in);
+    } catch (const std::exception& e) {
+        PERCEPT_THROW("{} is not a dlib shape predictor (truncated?): {}", f.string(), e.what());
+    }
+    if (impl_->predictor.num_parts() != 68)
+        PERCEPT_THROW("{} predicts {} landmarks; percept needs the 68-point model", f.string(), impl_->predictor.num_parts());
+}
+
+FaceFinder::FaceFinder(FaceFinder&&) noexcept = default;
+FaceFinder& FaceFinder::operator=(FaceFinder&&) noexcept = default;
+FaceFinder::~FaceFinder() = default;
+
+const FaceFinderConfig& FaceFinder::config() const { return impl_->config; }
+
+std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::optional<PixelBox>& region) const {
+    PERCEPT_ENSURE(image.channels() == 3, "face finder: the image must be RGB, got {} channels", image.channels());
+    int x0 = 0, y0 = 0, x1 = image.width(), y1 = image.height();
+    if (region) {
+        x0 = std::clamp(region->x, 0, image.width());
+        y0 = std::clamp(region->y, 0, image.height());
+        x1 = std::clamp(region->x + region->width, x0, image.width());
+        y1 = std::clamp(region->y + region->height, y0, image.height());
+    }
+    std::vector<FoundFace> out;
+    if (x1 - x0 < 8 || y1 - y0 < 8) return out;
+    DlibImage img = ToDlib(image, x0, y0, x1 - x0, y1 - y0);
+    DlibImage up = img;
+    for (int i = 0; i < impl_->config.upsample; ++i) dlib::pyramid_up(up);
+    std::vector<dlib::rect_detection> dets;
+    impl_->detector(up, dets, impl_->config.min_score);
+    const double shrink = std::pow(0.5, impl_->config.upsample);
+    for (const auto& d : dets) {
+        const dlib::rectangle r(std::lround(d.rect.left() * shrink), std::lround(d.rect.top() * shrink),
+                                std::lround(d.rect.right() * shrink), std::lround(d.rect.bottom() * shrink));
+        const dlib::full_object_detection shape = impl_->predictor(img, r);
+        FoundFace f;
+        f.box = {static_cast<int>(r.left()) + x0, static_cast<int>(r.top()) + y0, static_cast<int>(r.width()),
+                 static_cast<int>(r.height())};
+        f.score = d.detection_confidence;
+        for (unsigned k = 0; k < 68; ++k)
+            f.landmarks[k] = Eigen::Vector2f(float(shape.part(k).x() + x0), float(shape.part(k).y() + y0));
+        DlibImage chip;
+        dlib::extract_image_chip(img, dlib::get_face_chip_details(shape, kFaceChipSize, 0.25), chip);
+        f.chip = FromDlib(chip);
+        out.push_back(std::move(f));
+    }
+    std::stable_sort(out.begin(), out.end(), [](const FoundFace& a, const FoundFace& b) { return a.score > b.score; });
+    return out;
+}
+
+ColorImage FaceFinder::Chip(const ColorImage& image, const std::array<Eigen::Vector2f, 68>& landmarks) const {
+    const DlibImage img = ToDlib(image, 0, 0, image.width(), image.height());
+    float minx = 1e30f, miny = 1e30f, maxx = -1e30f, maxy = -1e30f;
+    for (const auto& p : landmarks) minx = std::min(minx, p.x()), miny = std::min(miny, p.y()), maxx = std::max(maxx, p.x()), maxy = std::max(maxy, p.y());
+    const auto shape = ToShape(landmarks, dlib::rectangle(std::lround(minx), std::lround(miny), std::lround(maxx), std::lround(maxy)));
+    DlibImage chip;
+    dlib::extract_image_chip(img, dlib::get_face_chip_details(shape, kFaceChipSize, 0.25), chip);
+    return FromDlib(chip);
+}
+
+}  // namespace percept::reid
