@@ -104,11 +104,8 @@ int RunFacesEval(const Options& o) {
                 {"auc", s.auc}, {"accuracy_at_0_6", s.accuracy_at_threshold}, {"clusters", s.clusters},
                 {"purity", s.cluster_purity}, {"ms_per_face", s.ms_per_face}};
         }
-        // The group shot and face-api's expected boxes (its SSD test, the data's SOURCES.md).
-        eval::LabelledFaces group{fs::path(o.bbt_data) / "images/bbt4.jpg",
-                                  {{48, 253, 104, 129}, {260, 227, 76, 117}, {466, 165, 88, 130},
-                                   {234, 36, 84, 119}, {577, 65, 84, 105}, {84, 14, 79, 132}},
-                                  std::vector<std::vector<Eigen::Vector2f>>(6)};
+        const eval::LabelledFaces group{fs::path(o.bbt_data) / "images/bbt4.jpg", eval::BbtGroupShotBoxes(),
+                                        std::vector<std::vector<Eigen::Vector2f>>(eval::BbtGroupShotBoxes().size())};
         const auto d = eval::ScoreFaceDetection({group}, finder);
         md += fmt::format("\nGroup shot bbt4.jpg against face-api's expected boxes: {} of {} faces found at IoU >= 0.5 "
                           "(mean IoU {:.2f}), {} detections, {:.0f} ms.\n",

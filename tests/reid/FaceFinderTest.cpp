@@ -18,17 +18,24 @@ namespace fs = std::filesystem;
     if (!fs::exists(reid::FaceFinderConfig{}.landmark_model))                              \
     GTEST_SKIP() << "dlib's landmark model not found: apt-get install libdlib-data (scripts/setup.sh)"
 
+// faces_bbt_dev's group shot and the faces found in it.
+struct GroupShot {
+    ColorImage image;
+    std::vector<reid::FoundFace> faces;
+};
+GroupShot FindInGroupShot(const fs::path& dir, const reid::FaceFinder& finder) {
+    GroupShot g{io::ReadColor(dir / "images/bbt4.jpg"), {}};
+    g.faces = finder.Find(g.image);
+    return g;
+}
+
 TEST(FaceFinder, FindsTheSixFacesOfTheGroupShotAndAlignsThem) {
     PERCEPT_REQUIRE_LANDMARKS();
     PERCEPT_REQUIRE_DATA(dir, "faces_bbt_dev");
     const reid::FaceFinder finder;
-    const ColorImage im = io::ReadColor(dir / "images/bbt4.jpg");
-    const auto faces = finder.Find(im);
-    // face-api's expected boxes (its SSD test; the data's SOURCES.md).
-    const reid::PixelBox expected[6] = {{48, 253, 104, 129}, {260, 227, 76, 117}, {466, 165, 88, 130},
-                                        {234, 36, 84, 119},  {577, 65, 84, 105},  {84, 14, 79, 132}};
+    const auto [im, faces] = FindInGroupShot(dir, finder);
     EXPECT_EQ(faces.size(), 6u);
-    for (const auto& e : expected) {
+    for (const auto& e : eval::BbtGroupShotBoxes()) {
         double best = 0;
         for (const auto& f : faces) best = std::max(best, reid::BoxIou(f.box, e));
         EXPECT_GE(best, 0.5) << "expected face at " << e.x << "," << e.y;
@@ -67,8 +74,7 @@ TEST(FaceFinder, ChipFromLandmarksIsTheChipOfTheFind) {
     PERCEPT_REQUIRE_LANDMARKS();
     PERCEPT_REQUIRE_DATA(dir, "faces_bbt_dev");
     const reid::FaceFinder finder;
-    const ColorImage im = io::ReadColor(dir / "images/bbt4.jpg");
-    const auto faces = finder.Find(im);
+    const auto [im, faces] = FindInGroupShot(dir, finder);
     ASSERT_FALSE(faces.empty());
     const ColorImage chip = finder.Chip(im, faces[0].landmarks);
     ASSERT_EQ(chip.size(), faces[0].chip.size());

@@ -15,6 +15,12 @@
 namespace percept::eval {
 namespace fs = std::filesystem;
 
+const std::vector<reid::PixelBox>& BbtGroupShotBoxes() {
+    static const std::vector<reid::PixelBox> boxes = {{48, 253, 104, 129}, {260, 227, 76, 117}, {466, 165, 88, 130},
+                                                      {234, 36, 84, 119},  {577, 65, 84, 105},  {84, 14, 79, 132}};
+    return boxes;
+}
+
 std::vector<unsigned long> ClusterFaces(const std::vector<reid::FaceEmbedding>& faces, double threshold) {
     std::vector<dlib::sample_pair> edges;
     for (std::size_t i = 0; i < faces.size(); ++i)

@@ -47,6 +47,10 @@ struct LabelledFaces {
 std::vector<LabelledFaces> ReadImglabXml(const std::filesystem::path& xml);
 FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder);
 
+/// The six faces of faces_bbt_dev's group shot (images/bbt4.jpg) as face-api's SSD test expects
+/// them (x, y, w, h; the data's SOURCES.md).
+const std::vector<reid::PixelBox>& BbtGroupShotBoxes();
+
 /// Clusters of descriptors by chinese whispers on the graph of pairs closer than `threshold`
 /// (dlib's dnn_face_recognition_ex): a cluster label per descriptor.
 std::vector<unsigned long> ClusterFaces(const std::vector<reid::FaceEmbedding>& faces, double threshold = 0.6);

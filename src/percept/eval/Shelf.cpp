@@ -280,10 +280,10 @@ ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
             for (std::size_t l = 0; l < ShelfLimbs().size(); ++l) {
                 const ShelfLimb& limb = ShelfLimbs()[l];
                 if (!p.valid[limb.a] || !p.valid[limb.b]) continue;
-                ++r.limbs_total[a];
+                ++r.pcp.total[a];
                 ++r.limb_total_by_type[a][l];
                 if (best >= 0 && LimbCorrect(p, est[static_cast<std::size_t>(best)], limb)) {
-                    ++r.limbs_correct[a];
+                    ++r.pcp.correct[a];
                     ++r.limb_correct_by_type[a][l];
                 }
             }

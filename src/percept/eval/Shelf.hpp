@@ -108,10 +108,10 @@ struct ShelfResult {
     /// The same estimates scored as 4D Association's evaluation code scores them: the head by
     /// ShelfHeadRule::kFourDAssociation, actors matched one-to-one to estimates (Hungarian on
     /// the mean joint distance), an actor left without an estimate not counted. The
-    /// like-for-like comparison with their published numbers; percept's own protocol
-    /// (limbs_total, limbs_correct) is the stricter one.
+    /// like-for-like comparison with their published numbers; percept's own protocol (`pcp`)
+    /// is the stricter one.
     ShelfPcpTally four_d_protocol;
-    std::array<std::size_t, 3> limbs_total{}, limbs_correct{};      ///< per actor
+    ShelfPcpTally pcp;  ///< percept's protocol: every actor-frame counts, a miss scores 0
     std::array<std::array<std::size_t, 10>, 3> limb_correct_by_type{};  ///< [actor][limb]
     std::array<std::array<std::size_t, 10>, 3> limb_total_by_type{};
     std::array<std::size_t, 3> person_frames{}, person_missed{};  ///< actor present / no estimate matched
@@ -122,17 +122,8 @@ struct ShelfResult {
     double seconds_grouping = 0, seconds_master = 0;  ///< CPU time after the CNN, one thread
     pipeline::MasterStats master;
     track::SkeletonTrackerStats tracker;
-    double Pcp(int actor) const {
-        return limbs_total[actor] ? 100.0 * double(limbs_correct[actor]) / double(limbs_total[actor]) : 0.0;
-    }
-    /// The mean over the actors that appear in the frames scored.
-    double PcpAverage() const {
-        double sum = 0;
-        int n = 0;
-        for (int a = 0; a < 3; ++a)
-            if (limbs_total[a]) sum += Pcp(a), ++n;
-        return n ? sum / n : 0.0;
-    }
+    double Pcp(int actor) const { return pcp.Pcp(actor); }
+    double PcpAverage() const { return pcp.Average(); }
     double FramesPerSecond() const {
         const double s = seconds_grouping + seconds_master;
         return s > 0 ? double(frames) / s : 0.0;

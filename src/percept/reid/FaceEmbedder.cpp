@@ -40,16 +40,7 @@ public:
     int Build() {
         int x = 0;  // the network input
         x = ConvLayer(x, "conv32_down", 3, 32, 7, 2, false, true);
-        {
-            cv::dnn::LayerParams lp;
-            lp.set("pool", "max");
-            lp.set("kernel_h", 3);
-            lp.set("kernel_w", 3);
-            lp.set("stride_h", 2);
-            lp.set("stride_w", 2);
-            lp.set("pad_mode", "VALID");
-            x = Add("pool", "Pooling", lp, {x});
-        }
+        x = Pool("pool", "max", 3, x);
         for (const char* b : {"conv32_1", "conv32_2", "conv32_3"}) x = Residual(x, b, 32);
         x = ResidualDown(x, "conv64_down", 32, 64, 35);
         for (const char* b : {"conv64_1", "conv64_2", "conv64_3"}) x = Residual(x, b, 64);
@@ -132,6 +123,19 @@ private:
         return id;
     }
 
+    // A k x k pooling with stride 2 and no padding (TF's VALID).
+    int Pool(const std::string& name, const char* kind, int k, int x) {
+        cv::dnn::LayerParams lp;
+        lp.set("pool", kind);
+        lp.set("kernel_h", k);
+        lp.set("kernel_w", k);
+        lp.set("stride_h", 2);
+        lp.set("stride_w", 2);
+        lp.set("pad_mode", "VALID");
+        lp.set("ave_pool_padded_area", false);  // TF averages the cells inside the input only
+        return Add(name, "Pooling", lp, {x});
+    }
+
     int SumRelu(const std::string& p, int a, int b) {
         cv::dnn::LayerParams lp;
         lp.set("operation", "sum");
@@ -160,15 +164,7 @@ private:
             lp.set("value", 0.f);
             out = Add(p + "/pad", "Padding", lp, {out});
         }
-        cv::dnn::LayerParams pl;
-        pl.set("pool", "ave");
-        pl.set("kernel_h", 2);
-        pl.set("kernel_w", 2);
-        pl.set("stride_h", 2);
-        pl.set("stride_w", 2);
-        pl.set("pad_mode", "VALID");
-        pl.set("ave_pool_padded_area", false);
-        int shortcut = Add(p + "/pool", "Pooling", pl, {x});
+        int shortcut = Pool(p + "/pool", "ave", 2, x);
         if (cout != cin) {
             // The pooled input followed by zero channels: a 1x1 conv with [I | 0] weights.
             cv::Mat eye({cout, cin, 1, 1}, CV_32F, cv::Scalar(0));
