@@ -36,3 +36,7 @@ add_executable(bench_fall fall/FallBench.cpp)
 target_link_libraries(bench_fall PRIVATE percept::fall percept::sim percept::nn percept::cloud benchmark::benchmark)
 target_compile_definitions(bench_fall PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_fall PRIVATE ${PERCEPT_WARNINGS})
+
+add_executable(bench_reid reid/ReidBench.cpp)
+target_link_libraries(bench_reid PRIVATE percept::reid percept::io percept::nn benchmark::benchmark opencv_core)
+target_compile_options(bench_reid PRIVATE ${PERCEPT_WARNINGS})
