@@ -36,7 +36,6 @@ int RunEmbed(const EmbedOptions& o) {
         const ColorImage im = io::ReadColor(path);
         auto found = finder.Find(im);
         nlohmann::json entry = {{"image", path}, {"faces", nlohmann::json::array()}};
-        std::vector<ColorImage> chips;
         std::vector<std::string> how;
         if (o.whole_image) {
             // One face crop: its strongest face aligned, else the whole image as the chip.
@@ -53,7 +52,8 @@ int RunEmbed(const EmbedOptions& o) {
         } else {
             how.assign(found.size(), "aligned");
         }
-        for (const auto& f : found) chips.push_back(f.chip);
+        std::vector<const ColorImage*> chips;
+        for (const auto& f : found) chips.push_back(&f.chip);
         const auto emb = embedder.Embed(chips);
         if (!o.json) std::cout << fmt::format("{}: {} face{}\n", path, found.size(), found.size() == 1 ? "" : "s");
         for (std::size_t k = 0; k < found.size(); ++k) {

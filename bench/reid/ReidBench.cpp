@@ -47,7 +47,7 @@ void BM_FaceDescriptor(benchmark::State& state) {
     const auto& in = Load();
     if (!in) return state.SkipWithError("sample photos or models missing: run scripts/fetch-models.sh");
     reid::FaceEmbedder net;
-    const std::vector<ColorImage> chips(static_cast<std::size_t>(state.range(0)), in->chip);
+    const std::vector<const ColorImage*> chips(static_cast<std::size_t>(state.range(0)), &in->chip);
     for (auto _ : state) benchmark::DoNotOptimize(net.Embed(chips));
     state.SetItemsProcessed(state.iterations() * state.range(0));  // faces per second
 }

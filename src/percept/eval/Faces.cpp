@@ -54,12 +54,10 @@ FaceIdentityScore ScoreFaceIdentities(const fs::path& dir, reid::FaceEmbedder& e
         for (const auto& c : crops) {
             const ColorImage im = io::ReadColor(c);
             const auto t0 = std::chrono::steady_clock::now();
-            ColorImage chip = im;
-            if (finder) {
-                const auto found = finder->Find(im);
-                if (!found.empty()) chip = found.front().chip, ++s.aligned;
-            }
-            faces.push_back(embedder.Embed(chip));
+            std::vector<reid::FoundFace> found;
+            if (finder) found = finder->Find(im);
+            if (!found.empty()) ++s.aligned;
+            faces.push_back(embedder.Embed(found.empty() ? im : found.front().chip));
             seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             who.push_back(static_cast<int>(p));
         }

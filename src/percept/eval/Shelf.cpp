@@ -136,6 +136,30 @@ bool LimbCorrect(const ShelfPerson& p, const std::array<std::optional<Eigen::Vec
     return (*ea - p.joints[limb.a]).norm() + (*eb - p.joints[limb.b]).norm() < len;
 }
 
+// 4D Association's scoring of one frame (see ShelfResult::four_d_protocol).
+void ScoreFourDProtocol(const std::vector<ShelfPerson>& truth, const std::vector<Skeleton3D>& estimates,
+                        ShelfPcpTally& tally) {
+    std::vector<std::array<std::optional<Eigen::Vector3d>, kShelfJoints>> est;
+    for (const auto& s : estimates) est.push_back(ShelfJointsFromSkeleton(s, ShelfHeadRule::kFourDAssociation));
+    std::vector<const ShelfPerson*> actors;
+    for (const ShelfPerson& p : truth)
+        if (p.id >= 0 && p.id < 3) actors.push_back(&p);
+    if (actors.empty() || est.empty()) return;
+    Eigen::MatrixXd cost(static_cast<Eigen::Index>(actors.size()), static_cast<Eigen::Index>(est.size()));
+    for (std::size_t i = 0; i < actors.size(); ++i)
+        for (std::size_t k = 0; k < est.size(); ++k)
+            cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = MeanJointDistance(*actors[i], est[k]);
+    for (const auto& [i, k] : track::AssignWithGate(cost, std::numeric_limits<double>::max())) {
+        const ShelfPerson& p = *actors[static_cast<std::size_t>(i)];
+        const auto a = static_cast<std::size_t>(p.id);
+        for (const ShelfLimb& limb : ShelfLimbs()) {
+            if (!p.valid[limb.a] || !p.valid[limb.b]) continue;
+            ++tally.total[a];
+            if (LimbCorrect(p, est[static_cast<std::size_t>(k)], limb)) ++tally.correct[a];
+        }
+    }
+}
+
 }  // namespace
 
 ShelfData LoadShelf(const std::filesystem::path& dir) {
@@ -206,34 +230,6 @@ const std::array<ShelfLimb, 10>& ShelfLimbs() {
                                                      {12, 14, "torso"}}};
     return limbs;
 }
-
-namespace {
-
-// 4D Association's scoring of one frame (see ShelfResult::four_d_protocol).
-void ScoreFourDProtocol(const std::vector<ShelfPerson>& truth, const std::vector<Skeleton3D>& estimates,
-                        ShelfPcpTally& tally) {
-    std::vector<std::array<std::optional<Eigen::Vector3d>, kShelfJoints>> est;
-    for (const auto& s : estimates) est.push_back(ShelfJointsFromSkeleton(s, ShelfHeadRule::kFourDAssociation));
-    std::vector<const ShelfPerson*> actors;
-    for (const ShelfPerson& p : truth)
-        if (p.id >= 0 && p.id < 3) actors.push_back(&p);
-    if (actors.empty() || est.empty()) return;
-    Eigen::MatrixXd cost(static_cast<Eigen::Index>(actors.size()), static_cast<Eigen::Index>(est.size()));
-    for (std::size_t i = 0; i < actors.size(); ++i)
-        for (std::size_t k = 0; k < est.size(); ++k)
-            cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = MeanJointDistance(*actors[i], est[k]);
-    for (const auto& [i, k] : track::AssignWithGate(cost, std::numeric_limits<double>::max())) {
-        const ShelfPerson& p = *actors[static_cast<std::size_t>(i)];
-        const auto a = static_cast<std::size_t>(p.id);
-        for (const ShelfLimb& limb : ShelfLimbs()) {
-            if (!p.valid[limb.a] || !p.valid[limb.b]) continue;
-            ++tally.total[a];
-            if (LimbCorrect(p, est[static_cast<std::size_t>(k)], limb)) ++tally.correct[a];
-        }
-    }
-}
-
-}  // namespace
 
 ShelfResult RunShelf(const ShelfData& data, const ShelfConfig& config,
                      const std::function<void(const std::string&)>& progress) {

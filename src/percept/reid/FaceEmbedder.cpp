@@ -185,6 +185,41 @@ private:
     cv::dnn::Net& net_;
 };
 
+// The network input of one chip written to `out` (3 x 150 x 150 floats, planar RGB).
+void PreprocessInto(const ColorImage& chip, float* out) {
+    PERCEPT_ENSURE(chip.width() > 0 && chip.height() > 0 && chip.channels() == 3,
+                   "a face chip must be a non-empty RGB image, got {}x{}x{}", chip.width(), chip.height(), chip.channels());
+    // Pad to a square as face-api's padToSquare(centre): round(diff / 2) after, the rest before.
+    const int w = chip.width(), h = chip.height(), side = std::max(w, h);
+    const int diff = side - std::min(w, h);
+    const int before = diff - static_cast<int>(std::lround(0.5 * diff));
+    const int ox = w < h ? before : 0, oy = h < w ? before : 0;
+    auto at = [&](int x, int y, int c) -> float {  // the padded square, black outside the chip
+        x -= ox;
+        y -= oy;
+        return x >= 0 && y >= 0 && x < w && y < h ? float(chip(x, y, c)) : 0.0f;
+    };
+    constexpr int n = kFaceChipSize;
+    const double scale = double(side) / n;  // TF1 bilinear: source = destination * in / out
+    for (int y = 0; y < n; ++y) {
+        const double sy = side == n ? y : y * scale;
+        const int y0 = static_cast<int>(std::floor(sy)), y1 = std::min(side - 1, static_cast<int>(std::ceil(sy)));
+        const double fy = sy - y0;
+        for (int x = 0; x < n; ++x) {
+            const double sx = side == n ? x : x * scale;
+            const int x0 = static_cast<int>(std::floor(sx)), x1 = std::min(side - 1, static_cast<int>(std::ceil(sx)));
+            const double fx = sx - x0;
+            for (int c = 0; c < 3; ++c) {
+                const double top = at(x0, y0, c) + (at(x1, y0, c) - at(x0, y0, c)) * fx;
+                const double bottom = at(x0, y1, c) + (at(x1, y1, c) - at(x0, y1, c)) * fx;
+                const float v = static_cast<float>(top + (bottom - top) * fy);
+                out[(static_cast<std::size_t>(c) * n + y) * n + x] = (v - kMeanRgb[c]) / 255.0f;
+            }
+        }
+    }
+}
+
+
 }  // namespace
 
 struct FaceEmbedder::Impl {
@@ -208,49 +243,17 @@ FaceEmbedder::~FaceEmbedder() = default;
 const fs::path& FaceEmbedder::model_file() const { return impl_->file; }
 
 std::vector<float> FaceEmbedder::Preprocess(const ColorImage& chip) {
-    PERCEPT_ENSURE(chip.width() > 0 && chip.height() > 0 && chip.channels() == 3,
-                   "a face chip must be a non-empty RGB image, got {}x{}x{}", chip.width(), chip.height(), chip.channels());
-    // Pad to a square as face-api's padToSquare(centre): round(diff / 2) after, the rest before.
-    const int w = chip.width(), h = chip.height(), side = std::max(w, h);
-    const int diff = side - std::min(w, h);
-    const int before = diff - static_cast<int>(std::lround(0.5 * diff));
-    const int ox = w < h ? before : 0, oy = h < w ? before : 0;
-    auto at = [&](int x, int y, int c) -> float {  // the padded square, black outside the chip
-        x -= ox;
-        y -= oy;
-        return x >= 0 && y >= 0 && x < w && y < h ? float(chip(x, y, c)) : 0.0f;
-    };
-    constexpr int n = kFaceChipSize;
-    std::vector<float> out(static_cast<std::size_t>(3) * n * n);
-    const double scale = double(side) / n;  // TF1 bilinear: source = destination * in / out
-    for (int y = 0; y < n; ++y) {
-        const double sy = side == n ? y : y * scale;
-        const int y0 = static_cast<int>(std::floor(sy)), y1 = std::min(side - 1, static_cast<int>(std::ceil(sy)));
-        const double fy = sy - y0;
-        for (int x = 0; x < n; ++x) {
-            const double sx = side == n ? x : x * scale;
-            const int x0 = static_cast<int>(std::floor(sx)), x1 = std::min(side - 1, static_cast<int>(std::ceil(sx)));
-            const double fx = sx - x0;
-            for (int c = 0; c < 3; ++c) {
-                const double top = at(x0, y0, c) + (at(x1, y0, c) - at(x0, y0, c)) * fx;
-                const double bottom = at(x0, y1, c) + (at(x1, y1, c) - at(x0, y1, c)) * fx;
-                const float v = static_cast<float>(top + (bottom - top) * fy);
-                out[(static_cast<std::size_t>(c) * n + y) * n + x] = (v - kMeanRgb[c]) / 255.0f;
-            }
-        }
-    }
+    std::vector<float> out(static_cast<std::size_t>(3) * kFaceChipSize * kFaceChipSize);
+    PreprocessInto(chip, out.data());
     return out;
 }
 
-std::vector<FaceEmbedding> FaceEmbedder::Embed(const std::vector<ColorImage>& chips) {
+std::vector<FaceEmbedding> FaceEmbedder::Embed(const std::vector<const ColorImage*>& chips) {
     if (chips.empty()) return {};
     constexpr int n = kFaceChipSize;
     const int count = static_cast<int>(chips.size());
     cv::Mat blob({count, 3, n, n}, CV_32F);
-    for (int i = 0; i < count; ++i) {
-        const auto in = Preprocess(chips[static_cast<std::size_t>(i)]);
-        std::copy(in.begin(), in.end(), blob.ptr<float>(i));
-    }
+    for (int i = 0; i < count; ++i) PreprocessInto(*chips[static_cast<std::size_t>(i)], blob.ptr<float>(i));
     impl_->net.setInput(blob);
     const cv::Mat out = impl_->net.forward();
     PERCEPT_ENSURE(out.total() == static_cast<std::size_t>(count) * kEmbeddingSize,
@@ -266,6 +269,6 @@ std::vector<FaceEmbedding> FaceEmbedder::Embed(const std::vector<ColorImage>& ch
     return result;
 }
 
-FaceEmbedding FaceEmbedder::Embed(const ColorImage& chip) { return Embed(std::vector<ColorImage>{chip}).front(); }
+FaceEmbedding FaceEmbedder::Embed(const ColorImage& chip) { return Embed(std::vector<const ColorImage*>{&chip}).front(); }
 
 }  // namespace percept::reid

@@ -54,8 +54,8 @@ public:
     /// The descriptor of one face chip (RGB, any size >= 1x1; an aligned 150x150 chip is used
     /// as it is).
     FaceEmbedding Embed(const ColorImage& chip);
-    /// The descriptors of several chips in one forward pass.
-    std::vector<FaceEmbedding> Embed(const std::vector<ColorImage>& chips);
+    /// The descriptors of several chips in one forward pass (the chips are not copied).
+    std::vector<FaceEmbedding> Embed(const std::vector<const ColorImage*>& chips);
 
     /// The network input of one chip: 3 x 150 x 150 floats, planar RGB (exposed for tests).
     static std::vector<float> Preprocess(const ColorImage& chip);

@@ -97,11 +97,15 @@ std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::opti
     }
     std::vector<FoundFace> out;
     if (x1 - x0 < 8 || y1 - y0 < 8) return out;
-    DlibImage img = ToDlib(image, x0, y0, x1 - x0, y1 - y0);
-    DlibImage up = img;
-    for (int i = 0; i < impl_->config.upsample; ++i) dlib::pyramid_up(up);
+    const DlibImage img = ToDlib(image, x0, y0, x1 - x0, y1 - y0);
     std::vector<dlib::rect_detection> dets;
-    impl_->detector(up, dets, impl_->config.min_score);
+    if (impl_->config.upsample == 0) {
+        impl_->detector(img, dets, impl_->config.min_score);
+    } else {
+        DlibImage up = img;
+        for (int i = 0; i < impl_->config.upsample; ++i) dlib::pyramid_up(up);
+        impl_->detector(up, dets, impl_->config.min_score);
+    }
     const double shrink = std::pow(0.5, impl_->config.upsample);
     for (const auto& d : dets) {
         const dlib::rectangle r(std::lround(d.rect.left() * shrink), std::lround(d.rect.top() * shrink),
