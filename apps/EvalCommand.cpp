@@ -14,6 +14,7 @@
 #include "percept/eval/PersonWindows.hpp"
 #include "percept/eval/Shelf.hpp"
 #include "percept/eval/Faces.hpp"
+#include "percept/eval/Reid.hpp"
 #include "percept/reid/FaceEmbedder.hpp"
 #include "percept/reid/FaceFinder.hpp"
 #include "percept/io/ImageIo.hpp"
@@ -89,6 +90,8 @@ int RunFacesEval(const Options& o) {
                      "ResNet with face-api's weights, built in OpenCV DNN (docs/reid.md). Distances are L2; 0.6 is "
                      "dlib's documented same-person threshold, not tuned here.\n\n";
     nlohmann::json j = nlohmann::json::object();
+    std::vector<eval::NamedPeople> reid_sets;
+    std::vector<std::vector<reid::FaceEmbedding>> strangers;  // one face each: VOC people, sample photos
     if (!o.bbt_data.empty()) {
         md += "## Identities: faces_bbt_dev (4 people x 5 grey 150x150 crops)\n\n"
               "| chips | aligned | same-person L2 | different-person L2 | ROC AUC | pairs right at 0.6 | clusters (4 people) | "
@@ -104,6 +107,8 @@ int RunFacesEval(const Options& o) {
                 {"auc", s.auc}, {"accuracy_at_0_6", s.accuracy_at_threshold}, {"clusters", s.clusters},
                 {"purity", s.cluster_purity}, {"ms_per_face", s.ms_per_face}};
         }
+        reid_sets.push_back({"faces_bbt_dev (4 people x 5 crops)",
+                             eval::EmbedIdentityFolders(fs::path(o.bbt_data) / "images", embedder, &finder).faces});
         const eval::LabelledFaces group{fs::path(o.bbt_data) / "images/bbt4.jpg", eval::BbtGroupShotBoxes(),
                                         std::vector<std::vector<Eigen::Vector2f>>(eval::BbtGroupShotBoxes().size())};
         const auto d = eval::ScoreFaceDetection({group}, finder);
@@ -119,6 +124,8 @@ int RunFacesEval(const Options& o) {
         for (const char* set : {"training", "testing"}) {
             const auto truth = eval::ReadImglabXml(fs::path(o.dlib_data) / (std::string(set) + "_with_face_landmarks.xml"));
             const auto d = eval::ScoreFaceDetection(truth, finder);
+            for (const auto& t : truth)
+                for (const auto& f : finder.Find(io::ReadColor(t.image))) strangers.push_back({embedder.Embed(f.chip)});
             md += fmt::format("| {} | {} | {} | {} | {} | {:.2f} | {:.3f} | {:.0f} |\n", set, d.images, d.labelled, d.matched,
                               d.detections, d.iou.mean, d.landmark_error_rel.mean, d.ms_per_image);
             j[std::string("voc_") + set] = {{"images", d.images}, {"labelled", d.labelled}, {"matched", d.matched},
@@ -136,13 +143,17 @@ int RunFacesEval(const Options& o) {
         md += fmt::format("\nbald_guys.jpg (a collage of four actors; dlib's example finds 4 people): {} faces, {} clusters "
                           "(chinese whispers, edges below 0.6).\n", faces.size(), clusters);
         j["bald_guys"] = {{"faces", faces.size()}, {"clusters", clusters}};
+        reid_sets.push_back({fmt::format("bald_guys.jpg ({} people by clustering, {} faces)", clusters, faces.size()),
+                             eval::GroupByLabel(e, labels)});
     }
     std::string counts;
     std::size_t found_total = 0, people_total = 0;
     for (int i = 1; i <= 6; ++i) {
         const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / fmt::format("sample{}.jpg", i));
         if (photo.empty()) continue;
-        const std::size_t n = finder.Find(io::ReadColor(photo)).size();
+        const auto found = finder.Find(io::ReadColor(photo));
+        for (const auto& f : found) strangers.push_back({embedder.Embed(f.chip)});
+        const std::size_t n = found.size();
         counts += fmt::format("{}{} of {}", counts.empty() ? "" : ", ", n, kSamplePeople[i - 1]);
         j["samples"].push_back({{"photo", photo.filename().string()}, {"faces", n}, {"people", kSamplePeople[i - 1]}});
         found_total += n;
@@ -151,6 +162,29 @@ int RunFacesEval(const Options& o) {
     if (!counts.empty())
         md += fmt::format("\nThe six face-api sample photos (faces found against people in the photo, some turned away "
                           "or in profile): {}; {} faces for {} people.\n", counts, found_total, people_total);
+    if (reid_sets.size() == 2) {
+        const eval::ReidSequenceConfig rc;
+        md += fmt::format(
+            "\n## Re-identification on sequences of the real crops (cross-validated)\n\n"
+            "{} sequences per fold (seed {}): the people of one set visit in random order, {} at a time, up to {} "
+            "visits each, {}-{} frames per visit, a face in {:.0f} % of frames; each visit shows photos no earlier "
+            "visit showed. The gallery starts empty and learns online (Algorithm 4). The likelihood is fitted on the "
+            "other set, never on the scored one. Success: a return given its own identity; failure: any track "
+            "given another person's identity; duplicate: a return declared a new person; re-id time: faces (and "
+            "frames) until a successful decision; recover rate: successes / returns (the seed's Table 5.2). The "
+            "gallery also holds {} strangers from the start, one real face each (every face found in the VOC photos "
+            "and the face-api sample photos): known people who never visit, so that a wrong name is possible.\n",
+            rc.sequences, rc.seed, rc.concurrent, rc.max_visits, rc.min_frames, rc.max_frames, 100 * rc.face_visible,
+            strangers.size());
+        const auto folds = eval::CrossValidateReid(reid_sets, rc, strangers);
+        md += eval::ReidFoldsMarkdown(folds);
+        for (const auto& f : folds)
+            for (const auto& s : f.scores)
+                j["reid"].push_back({{"fit_on", f.fit_on}, {"scored_on", f.scored_on}, {"method", s.method},
+                                     {"tracks", s.tracks}, {"returns", s.returns}, {"success", s.success},
+                                     {"failure", s.failure}, {"duplicate", s.duplicate}, {"undecided", s.undecided},
+                                     {"reid_faces", s.reid_faces.mean}, {"recover_rate", s.recover_rate()}});
+    }
     md += fmt::format("\nMachine: {} hardware threads, percept {} ({} build).\n", std::thread::hardware_concurrency(),
                       build::kVersion, build::kBuildType);
     std::cout << md;

@@ -1,11 +1,16 @@
 // percept faces: face descriptors of photos (dlib's detector, landmarks and alignment, then the
-// 128-D metric ResNet), as text or JSON.
+// 128-D metric ResNet), the likelihood of the Bayesian identifier, the gallery of known people,
+// and re-identification sequences of real crops.
 #include "Commands.hpp"
 
 #include "percept/core/Error.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/reid/FaceEmbedder.hpp"
 #include "percept/reid/FaceFinder.hpp"
+#include "percept/reid/FaceIdentifier.hpp"
+#include "percept/reid/Gallery.hpp"
+#include "percept/eval/Faces.hpp"
+#include "percept/eval/Reid.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -80,6 +85,186 @@ int RunEmbed(const EmbedOptions& o) {
     return kOk;
 }
 
+struct GalleryOptions {
+    std::string gallery, name, likelihood;
+    std::vector<std::string> images, dirs, cluster_photos, stranger_photos;
+    std::string out;
+    bool json = false, largest = false, whole_image = false;
+    int sequences = eval::ReidSequenceConfig{}.sequences;
+    std::uint64_t seed = 1;
+};
+
+reid::FaceLikelihood LoadLikelihood(const std::string& file) {
+    return file.empty() ? reid::DefaultFaceLikelihood() : reid::ReadFaceLikelihood(file);
+}
+
+// Identities from folders of identity subfolders and from photos whose faces are clustered.
+std::vector<std::vector<reid::FaceEmbedding>> CollectIdentities(const GalleryOptions& o, reid::FaceEmbedder& embedder,
+                                                                const reid::FaceFinder& finder) {
+    std::vector<std::vector<reid::FaceEmbedding>> people;
+    for (const auto& d : o.dirs) {
+        auto set = eval::EmbedIdentityFolders(d, embedder, &finder);
+        std::cerr << fmt::format("{}: {} identities, {} images ({} with a face found and aligned)\n", d, set.faces.size(),
+                                 set.crops(), set.aligned);
+        for (auto& f : set.faces) people.push_back(std::move(f));
+    }
+    for (const auto& photo : o.cluster_photos) {
+        std::vector<reid::FaceEmbedding> e;
+        for (const auto& f : finder.Find(io::ReadColor(photo))) e.push_back(embedder.Embed(f.chip));
+        auto groups = eval::GroupByLabel(e, eval::ClusterFaces(e));
+        std::cerr << fmt::format("{}: {} faces, {} people by clustering\n", photo, e.size(), groups.size());
+        for (auto& g : groups) people.push_back(std::move(g));
+    }
+    return people;
+}
+
+int RunFitLikelihood(const GalleryOptions& o) {
+    reid::FaceEmbedder embedder;
+    const reid::FaceFinder finder;
+    const auto fit = reid::FitFaceLikelihood(CollectIdentities(o, embedder, finder));
+    const auto& l = fit.likelihood;
+    std::cout << fmt::format("same person: {} pairs, skew-normal location {:.4f} scale {:.4f} shape {:.3f} (mean {:.3f}, "
+                             "sd {:.3f})\ndifferent people: {} pairs, location {:.4f} scale {:.4f} shape {:.3f} (mean "
+                             "{:.3f}, sd {:.3f})\nthe densities cross at {:.3f}\n",
+                             fit.same.size(), l.same.location, l.same.scale, l.same.shape, l.same.Mean(), l.same.StdDev(),
+                             fit.different.size(), l.different.location, l.different.scale, l.different.shape,
+                             l.different.Mean(), l.different.StdDev(), l.Boundary());
+    if (!o.out.empty()) {
+        std::string on;
+        for (const auto& d : o.dirs) on += (on.empty() ? "" : ", ") + d;
+        for (const auto& d : o.cluster_photos) on += (on.empty() ? "" : ", ") + d + " (clustered)";
+        reid::WriteFaceLikelihood(o.out, fit, on);
+        std::cout << "wrote " << o.out << "\n";
+    }
+    return kOk;
+}
+
+int RunEnroll(const GalleryOptions& o) {
+    reid::FaceEmbedder embedder;
+    const reid::FaceFinder finder;
+    std::vector<reid::FaceEmbedding> faces;
+    for (const auto& path : o.images) {  // every image first: a bad one enrols nothing
+        const ColorImage im = io::ReadColor(path);
+        auto found = finder.Find(im);
+        if (found.size() > 1 && !o.largest)
+            PERCEPT_THROW("{} shows {} faces: crop it to the person, or pass --largest to take the largest face", path,
+                          found.size());
+        if (found.empty() && !o.whole_image)
+            PERCEPT_THROW("no face found in {} (too small, turned away, or not a face); pass --whole-image if it is a "
+                          "face crop", path);
+        const ColorImage* chip = &im;
+        if (!found.empty()) {
+            const auto largest = std::max_element(found.begin(), found.end(), [](const auto& a, const auto& b) {
+                return a.box.width * a.box.height < b.box.width * b.box.height;
+            });
+            chip = &largest->chip;
+        }
+        faces.push_back(embedder.Embed(*chip));
+    }
+    reid::Gallery g(o.gallery);
+    const auto id = g.Enroll(o.name, faces, fmt::format("{} image(s)", o.images.size()));
+    const auto p = g.Find(std::to_string(id));
+    std::cout << fmt::format("{} (person {}): {} face{} added, {} in the gallery\n", p->name, id, faces.size(),
+                             faces.size() == 1 ? "" : "s", p->faces);
+    return kOk;
+}
+
+int RunList(const GalleryOptions& o) {
+    const reid::Gallery g(o.gallery, reid::Gallery::Mode::kReadOnly);
+    const auto people = g.List();
+    if (o.json) {
+        nlohmann::json j = nlohmann::json::array();
+        for (const auto& p : people)
+            j.push_back({{"id", p.id}, {"name", p.name}, {"faces", p.faces}, {"created_ns", p.created_ns},
+                         {"updated_ns", p.updated_ns}});
+        std::cout << j.dump(1) << "\n";
+        return kOk;
+    }
+    std::cout << fmt::format("{}: {} people\n", o.gallery, people.size());
+    for (const auto& p : people)
+        std::cout << fmt::format("  {:>5}  {:<30} {} face{}\n", p.id, p.name.empty() ? "(unnamed)" : p.name, p.faces,
+                                 p.faces == 1 ? "" : "s");
+    return kOk;
+}
+
+int RunForget(const GalleryOptions& o) {
+    reid::Gallery g(o.gallery);
+    if (!g.Forget(o.name)) {
+        std::cerr << fmt::format("percept: {} has no person '{}' (see percept faces list)\n", o.gallery, o.name);
+        return kFailure;
+    }
+    std::cout << fmt::format("forgot '{}': every face descriptor of them is deleted from {}\n", o.name, o.gallery);
+    return kOk;
+}
+
+int RunIdentify(const GalleryOptions& o) {
+    const reid::Gallery g(o.gallery, reid::Gallery::Mode::kReadOnly);
+    reid::FaceIdentifierConfig cfg;
+    cfg.likelihood = LoadLikelihood(o.likelihood);
+    reid::FaceEmbedder embedder;
+    const reid::FaceFinder finder;
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& path : o.images) {
+        // Each photo is identified against the whole gallery; its faces are different people,
+        // observed as concurrent tracks so that two faces cannot take one name.
+        reid::FaceIdentifier identifier(cfg);
+        for (auto& k : g.Load()) identifier.AddKnown(std::move(k));
+        const auto found = finder.Find(io::ReadColor(path));
+        nlohmann::json entry = {{"image", path}, {"faces", nlohmann::json::array()}};
+        if (!o.json) std::cout << fmt::format("{}: {} face{}\n", path, found.size(), found.size() == 1 ? "" : "s");
+        for (std::size_t k = 0; k < found.size(); ++k) identifier.Observe(k + 1, embedder.Embed(found[k].chip));
+        for (std::size_t k = 0; k < found.size(); ++k) {
+            const auto r = *identifier.Identity(k + 1);
+            std::string name, verdict;
+            double p = r.probability;
+            if (r.state == reid::TrackIdentity::State::kKnown) {
+                name = identifier.known().at(r.identity).name;
+                verdict = "known";
+            } else if (r.state == reid::TrackIdentity::State::kNew) {
+                verdict = "not in the gallery";
+            } else {
+                verdict = "not sure";
+                p = 0;
+                for (const auto& [id, q] : identifier.Posterior(k + 1))
+                    if (q > p) p = q, name = id == 0 ? "" : identifier.known().at(id).name;
+            }
+            const auto& b = found[k].box;
+            entry["faces"].push_back({{"box", {b.x, b.y, b.width, b.height}}, {"name", name}, {"verdict", verdict},
+                                      {"probability", p}});
+            if (!o.json)
+                std::cout << fmt::format("  face {} at ({}, {}) {}x{}: {}{} (p = {:.3f})\n", k, b.x, b.y, b.width, b.height,
+                                         verdict, name.empty() ? "" : ": " + name, p);
+        }
+        all.push_back(entry);
+    }
+    if (o.json) std::cout << all.dump(1) << "\n";
+    return kOk;
+}
+
+int RunReidEval(const GalleryOptions& o) {
+    reid::FaceEmbedder embedder;
+    const reid::FaceFinder finder;
+    GalleryOptions scored = o;
+    scored.cluster_photos.clear();
+    const auto people = CollectIdentities(scored, embedder, finder);
+    reid::FaceLikelihood likelihood = LoadLikelihood(o.likelihood);
+    if (!o.cluster_photos.empty()) {
+        GalleryOptions fit_on;
+        fit_on.cluster_photos = o.cluster_photos;
+        likelihood = reid::FitFaceLikelihood(CollectIdentities(fit_on, embedder, finder)).likelihood;
+    }
+    eval::ReidSequenceConfig rc;
+    rc.sequences = o.sequences;
+    rc.seed = o.seed;
+    std::vector<std::vector<reid::FaceEmbedding>> strangers;
+    for (const auto& photo : o.stranger_photos)
+        for (const auto& f : finder.Find(io::ReadColor(photo))) strangers.push_back({embedder.Embed(f.chip)});
+    if (!strangers.empty()) std::cerr << fmt::format("{} strangers in the gallery\n", strangers.size());
+    const auto scores = eval::RunReidSequences(people, eval::TableMethods(likelihood), rc, strangers);
+    std::cout << eval::ReidTable(scores);
+    return kOk;
+}
+
 }  // namespace
 
 void AddFacesCommand(CLI::App& app, Runner& run) {
@@ -102,6 +287,64 @@ void AddFacesCommand(CLI::App& app, Runner& run) {
     embed->add_option("--min-score", o->min_score, "drop detections below this SVM margin")->capture_default_str();
     embed->add_option("--landmark-model", o->landmark_model, "dlib's 68-point shape predictor")->capture_default_str();
     embed->callback([&run, o] { run = [o] { return RunEmbed(*o); }; });
+
+    auto g = std::make_shared<GalleryOptions>();
+    CLI::App* fit = cmd->add_subcommand(
+        "fit-likelihood", "Fit the identifier's same-person and different-person distance distributions (skew-normals, "
+                          "maximum likelihood) to every pair of faces of the given people.");
+    fit->add_option("dirs", g->dirs, "folders of identity subfolders (one person each)")->check(CLI::ExistingDirectory);
+    fit->add_option("--cluster", g->cluster_photos, "photos of several people, several photos each: their faces are "
+                                                    "clustered into people (edges below 0.6)")->check(CLI::ExistingFile);
+    fit->add_option("--out", g->out, "write the likelihood file here (for --likelihood)");
+    fit->callback([&run, g, fit] {
+        if (g->dirs.empty() && g->cluster_photos.empty()) throw CLI::ValidationError("fit-likelihood needs folders or --cluster photos");
+        run = [g] { return RunFitLikelihood(*g); };
+    });
+
+    CLI::App* enroll = cmd->add_subcommand("enroll", "Add a named person's faces to a gallery (created when missing). "
+                                                     "Each image must show one face; nothing is enrolled if one does not.");
+    enroll->add_option("--gallery", g->gallery, "the gallery (SQLite)")->required();
+    enroll->add_option("--name", g->name, "the person's name (case-insensitive; an existing name gets the new faces)")->required();
+    enroll->add_option("images", g->images, "photos of the person")->required()->check(CLI::ExistingFile);
+    enroll->add_flag("--largest", g->largest, "take the largest face of an image that shows several");
+    enroll->add_flag("--whole-image", g->whole_image, "an image with no face found is taken whole as a face crop");
+    enroll->callback([&run, g] { run = [g] { return RunEnroll(*g); }; });
+
+    CLI::App* list = cmd->add_subcommand("list", "List the people of a gallery (id, name, faces).");
+    list->add_option("--gallery", g->gallery, "the gallery (SQLite)")->required()->check(CLI::ExistingFile);
+    list->add_flag("--json", g->json, "print JSON");
+    list->callback([&run, g] { run = [g] { return RunList(*g); }; });
+
+    CLI::App* forget = cmd->add_subcommand("forget", "Delete a person and every face descriptor of them from a gallery, "
+                                                     "for good (the file and its log are overwritten).");
+    forget->add_option("--gallery", g->gallery, "the gallery (SQLite)")->required()->check(CLI::ExistingFile);
+    forget->add_option("person", g->name, "name or id")->required();
+    forget->callback([&run, g] { run = [g] { return RunForget(*g); }; });
+
+    CLI::App* identify = cmd->add_subcommand("identify", "Name the people in photos from a gallery (Bayesian identifier, "
+                                                         "each photo's faces taken as different people).");
+    identify->add_option("--gallery", g->gallery, "the gallery (SQLite)")->required()->check(CLI::ExistingFile);
+    identify->add_option("images", g->images, "photos")->required()->check(CLI::ExistingFile);
+    identify->add_option("--likelihood", g->likelihood, "a likelihood file from fit-likelihood (default: the shipped one)")
+        ->check(CLI::ExistingFile);
+    identify->add_flag("--json", g->json, "print JSON: [{image, faces: [{box, name, verdict, probability}]}]");
+    identify->callback([&run, g] { run = [g] { return RunIdentify(*g); }; });
+
+    CLI::App* ev = cmd->add_subcommand(
+        "eval", "Re-identification on sequences built from real face crops: people visit in random order and come back "
+                "with other photos; Bayesian identifier against majority vote and nearest neighbour (success, failure, "
+                "re-id time, recover rate). Fit the likelihood on other people (--fit-cluster or --likelihood).");
+    ev->add_option("dirs", g->dirs, "folders of identity subfolders to score")->required()->check(CLI::ExistingDirectory);
+    auto* lik = ev->add_option("--likelihood", g->likelihood, "a likelihood file fitted on other people (default: the "
+                                                              "shipped one, fitted on faces_bbt_dev and bald_guys.jpg)")
+                    ->check(CLI::ExistingFile);
+    ev->add_option("--fit-cluster", g->cluster_photos, "fit the likelihood on the clustered faces of these photos")
+        ->check(CLI::ExistingFile)->excludes(lik);
+    ev->add_option("--strangers", g->stranger_photos, "photos of other people: each face found is enrolled as a known "
+                                                      "person who never visits")->check(CLI::ExistingFile);
+    ev->add_option("--sequences", g->sequences, "sequences to run")->capture_default_str()->check(CLI::Range(1, 100000));
+    ev->add_option("--seed", g->seed, "seed of the sequences")->capture_default_str();
+    ev->callback([&run, g] { run = [g] { return RunReidEval(*g); }; });
 }
 
 }  // namespace percept::apps

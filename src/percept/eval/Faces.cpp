@@ -1,5 +1,7 @@
 #include "percept/eval/Faces.hpp"
 
+#include "percept/eval/Reid.hpp"
+
 #include "percept/core/Error.hpp"
 #include "percept/core/Statistics.hpp"
 #include "percept/io/ImageIo.hpp"
@@ -34,34 +36,16 @@ std::vector<unsigned long> ClusterFaces(const std::vector<reid::FaceEmbedding>& 
 
 FaceIdentityScore ScoreFaceIdentities(const fs::path& dir, reid::FaceEmbedder& embedder, const reid::FaceFinder* finder,
                                       double threshold) {
-    if (!fs::is_directory(dir)) PERCEPT_THROW("{} is not a folder of identity subfolders", dir.string());
-    std::vector<fs::path> people;
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_directory()) people.push_back(e.path());
-    std::sort(people.begin(), people.end());
+    const FaceIdentitySet set = EmbedIdentityFolders(dir, embedder, finder);
     FaceIdentityScore s;
     s.threshold = threshold;
+    s.identities = set.faces.size();
+    s.aligned = set.aligned;
     std::vector<reid::FaceEmbedding> faces;
     std::vector<int> who;
-    double seconds = 0;
-    for (std::size_t p = 0; p < people.size(); ++p) {
-        std::vector<fs::path> crops;
-        for (const auto& e : fs::directory_iterator(people[p]))
-            if (e.is_regular_file()) crops.push_back(e.path());
-        std::sort(crops.begin(), crops.end());
-        if (crops.empty()) continue;
-        ++s.identities;
-        for (const auto& c : crops) {
-            const ColorImage im = io::ReadColor(c);
-            const auto t0 = std::chrono::steady_clock::now();
-            std::vector<reid::FoundFace> found;
-            if (finder) found = finder->Find(im);
-            if (!found.empty()) ++s.aligned;
-            faces.push_back(embedder.Embed(found.empty() ? im : found.front().chip));
-            seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            who.push_back(static_cast<int>(p));
-        }
-    }
+    for (std::size_t p = 0; p < set.faces.size(); ++p)
+        for (const auto& f : set.faces[p]) faces.push_back(f), who.push_back(static_cast<int>(p));
+    const double seconds = set.seconds;
     s.crops = faces.size();
     std::vector<double> same, different;  // -distance, so that higher means "same"
     std::size_t right = 0, pairs = 0;

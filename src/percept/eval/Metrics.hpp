@@ -57,6 +57,14 @@ struct RunningStat {
         m2 += d * (x - mean);
     }
     double Std() const { return n > 1 ? std::sqrt(m2 / static_cast<double>(n - 1)) : 0.0; }
+    /// Adds another stat's samples (Chan et al.'s pairwise combination).
+    void Merge(const RunningStat& o) {
+        if (o.n == 0) return;
+        const double na = static_cast<double>(n), nb = static_cast<double>(o.n), d = o.mean - mean;
+        mean += d * nb / (na + nb);
+        m2 += o.m2 + d * d * na * nb / (na + nb);
+        n += o.n;
+    }
 };
 
 struct JointErrors {
