@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 
 namespace percept {
 namespace {
@@ -83,7 +84,7 @@ TEST(Cli, InfoIsHonestAboutTheBuild) {
 // "nan" through: `sim --duration nan` ran the scenario's whole length).
 TEST(Cli, NonFiniteNumbersAreUsageErrors) {
     const std::string existing = std::string(PERCEPT_SOURCE_DIR) + "/README.md";
-    for (const std::string args : {std::string("sim --scenario office-4cam --duration nan --out /tmp/percept-nan"),
+    for (const std::string& args : {std::string("sim --scenario office-4cam --duration nan --out /tmp/percept-nan"),
                                    std::string("eval --duration inf"), "pose --radius -inf " + existing,
                                    std::string("eval pose2d --data . --threshold nan")}) {
         const Result r = Percept(args);
@@ -628,6 +629,41 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
     EXPECT_NE(r.out.find(rec + ": 23 frames processed of 45 read (1 cameras)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("fallen people reported: 1"), std::string::npos) << r.out;  // ben, 5 m ahead
     EXPECT_NE(test::ReadText(tmp / "rec.json").find("\"map_rejected\""), std::string::npos);
+}
+
+TEST(Cli, FacesGalleryEnrolsIdentifiesAndForgetsAndRefusesBadInput) {
+    PERCEPT_REQUIRE_DATA(dir, "faces_bbt_dev");
+    if (nn::TryFindModelFile("face-api/face_recognition_model-weights_manifest.json").empty() ||
+        !std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat"))
+        GTEST_SKIP() << "face models not found: run scripts/setup.sh and scripts/fetch-models.sh";
+    test::TempDir tmp;
+    const std::string db = (tmp / "people.db").string(), img = (dir / "images").string();
+    ASSERT_EQ(Percept("faces enroll --gallery " + db + " --name Sheldon " + img + "/sheldon/sheldon1.png " + img +
+                      "/sheldon/sheldon2.png").code, 0);
+    ASSERT_EQ(Percept("faces enroll --gallery " + db + " --name Penny " + img + "/penny/penny1.png").code, 0);
+    // A group shot has six faces: refused, nothing enrolled.
+    const Result group = Percept("faces enroll --gallery " + db + " --name Howard " + (dir / "images/bbt4.jpg").string());
+    EXPECT_EQ(group.code, 1);
+    EXPECT_NE(group.err.find("6 faces"), std::string::npos) << group.err;
+    const Result list = Percept("faces list --json --gallery " + db);
+    ASSERT_EQ(list.code, 0) << list.err;
+    EXPECT_EQ(list.out.find("Howard"), std::string::npos);
+    EXPECT_NE(list.out.find("Sheldon"), std::string::npos);
+    const Result who = Percept("faces identify --gallery " + db + " " + img + "/sheldon/sheldon4.png " + img +
+                               "/howard/howard1.png");
+    ASSERT_EQ(who.code, 0) << who.err;
+    EXPECT_NE(who.out.find("known: Sheldon"), std::string::npos) << who.out;
+    EXPECT_NE(who.out.find("not in the gallery"), std::string::npos) << who.out;
+    EXPECT_EQ(Percept("faces forget --gallery " + db + " sheldon").code, 0);
+    EXPECT_EQ(Percept("faces forget --gallery " + db + " sheldon").code, 1);
+    EXPECT_EQ(Percept("faces list --json --gallery " + db).out.find("Sheldon"), std::string::npos);
+    // Not a gallery: one line naming the file.
+    const std::string junk = (tmp / "junk.db").string();
+    std::ofstream(junk) << "not a database at all, but long enough to look like a file header...";
+    const Result bad = Percept("faces list --gallery " + junk);
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find(junk), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -93,6 +93,13 @@ struct Faces {
     }
 };
 
+// Faces of `person` observed by `track` until it is decided (at most 10).
+reid::TrackIdentity ObserveUntilDecided(reid::FaceIdentifier& id, reid::TrackKey track, Faces& f, int person) {
+    reid::TrackIdentity r;
+    for (int k = 0; k < 10 && r.state == State::kUndecided; ++k) r = id.Observe(track, f.Of(person));
+    return r;
+}
+
 TEST(FaceIdentifier, SyntheticDistancesAreThoseOfTheRealCrops) {
     Faces f(20);
     double same = 0, diff = 0;
@@ -117,8 +124,7 @@ TEST(FaceIdentifier, RecognisesAKnownPersonAndHoldsTheIdentityWhileTheTrackLives
     Faces f(3);
     reid::FaceIdentifier id;
     for (int p = 0; p < 3; ++p) id.AddKnown({p + 1, "p" + std::to_string(p), f.Several(p, 3)});
-    reid::TrackIdentity r;
-    for (int k = 0; k < 10 && r.state == State::kUndecided; ++k) r = id.Observe(100, f.Of(1));
+    const auto r = ObserveUntilDecided(id, 100, f, 1);
     id.Observe(100, f.Of(1));  // faces after the decision are kept too
     ASSERT_EQ(r.state, State::kKnown);
     EXPECT_EQ(r.identity, 2);
@@ -132,18 +138,16 @@ TEST(FaceIdentifier, RecognisesAKnownPersonAndHoldsTheIdentityWhileTheTrackLives
     id.EndTrack(100);
     EXPECT_EQ(id.known().at(2).faces.size(), 3u + r.faces_at_decision + 1);
     // A new track can now take it again.
-    r = {};
-    for (int k = 0; k < 10 && r.state == State::kUndecided; ++k) r = id.Observe(102, f.Of(1));
-    EXPECT_EQ(r.state, State::kKnown);
-    EXPECT_EQ(r.identity, 2);
+    const auto again = ObserveUntilDecided(id, 102, f, 1);
+    EXPECT_EQ(again.state, State::kKnown);
+    EXPECT_EQ(again.identity, 2);
 }
 
 TEST(FaceIdentifier, AStrangerBecomesANewPersonNotAKnownOne) {
     Faces f(4);
     reid::FaceIdentifier id;
     for (int p = 0; p < 3; ++p) id.AddKnown({p + 1, "", f.Several(p, 3)});
-    reid::TrackIdentity r;
-    for (int k = 0; k < 10 && r.state == State::kUndecided; ++k) r = id.Observe(7, f.Of(3));
+    const auto r = ObserveUntilDecided(id, 7, f, 3);
     EXPECT_EQ(r.state, State::kNew);
     EXPECT_EQ(r.identity, 4);
 }

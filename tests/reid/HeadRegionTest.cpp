@@ -1,0 +1,70 @@
+// Head regions from the skeleton's head joints and from the person's top point.
+#include "percept/reid/HeadRegion.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace percept::test {
+namespace {
+
+Skeleton2D Head(double cx, double cy, double half_width) {
+    Skeleton2D s;
+    auto set = [&](Joint j, double x, double y) { s[j] = {Eigen::Vector2d(x, y), 0.9f, true}; };
+    set(Joint::kNose, cx, cy);
+    set(Joint::kLeftEye, cx + 0.4 * half_width, cy - 0.3 * half_width);
+    set(Joint::kRightEye, cx - 0.4 * half_width, cy - 0.3 * half_width);
+    set(Joint::kLeftEar, cx + half_width, cy - 0.1 * half_width);
+    set(Joint::kRightEar, cx - half_width, cy - 0.1 * half_width);
+    return s;
+}
+
+bool Inside(const reid::PixelBox& b, double x, double y) {
+    return x >= b.x && x <= b.x + b.width && y >= b.y && y <= b.y + b.height;
+}
+
+TEST(HeadRegion, FromJointsCoversTheFaceWithRoomAround) {
+    const auto r = reid::HeadRegionFromJoints(Head(320, 200, 30), 640, 480);
+    ASSERT_TRUE(r);
+    // Ear to ear is 60 px: a 132 px square, shifted up a little.
+    EXPECT_NEAR(r->width, 132, 2);
+    EXPECT_NEAR(r->height, 132, 2);
+    for (const auto& [x, y] : {std::pair{290.0, 170.0}, {350.0, 170.0}, {320.0, 240.0}}) EXPECT_TRUE(Inside(*r, x, y));
+}
+
+TEST(HeadRegion, FromJointsNeedsTwoConfidentFiniteJointsAndIsClipped) {
+    Skeleton2D s = Head(320, 200, 30);
+    for (const Joint j : {Joint::kLeftEye, Joint::kRightEye, Joint::kLeftEar}) s[j].valid = false;
+    s[Joint::kRightEar].score = 0.1f;
+    EXPECT_FALSE(reid::HeadRegionFromJoints(s, 640, 480));
+    s[Joint::kRightEar].score = 0.9f;
+    s[Joint::kRightEar].pixel.x() = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(reid::HeadRegionFromJoints(s, 640, 480));
+    const auto edge = reid::HeadRegionFromJoints(Head(5, 5, 30), 640, 480);
+    ASSERT_TRUE(edge);
+    EXPECT_EQ(edge->x, 0);
+    EXPECT_EQ(edge->y, 0);
+    EXPECT_FALSE(reid::HeadRegionFromJoints(Head(-500, -500, 30), 640, 480));
+    // A tiny face gets the minimum size.
+    EXPECT_EQ(reid::HeadRegionFromJoints(Head(320, 200, 2), 640, 480)->width, 24);
+}
+
+TEST(HeadRegion, FromTopIsTheMetricSquareProjected) {
+    const Intrinsics k(640, 480, 525, 525, 319.5, 239.5);
+    const Eigen::Vector3d top(0.0, -0.5, 3.0);  // 3 m away, 0.5 m above the optical axis
+    const auto r = reid::HeadRegionFromTop(top, k);
+    ASSERT_TRUE(r);
+    // 0.2 m at 3 m with f = 525: 35 px.
+    EXPECT_NEAR(r->width, 35, 2);
+    EXPECT_NEAR(r->height, 35, 2);
+    const double top_v = 239.5 + 525 * (-0.5 - 0.03) / 3.0;
+    EXPECT_NEAR(r->y, top_v, 1.0);
+    EXPECT_TRUE(Inside(*r, 319.5, 239.5 + 525 * (-0.5 + 0.1) / 3.0));  // 10 cm below the top
+    EXPECT_FALSE(reid::HeadRegionFromTop(Eigen::Vector3d(0, 0, -1), k));        // behind
+    EXPECT_FALSE(reid::HeadRegionFromTop(Eigen::Vector3d(50, 0, 3), k));        // off to the side
+    EXPECT_FALSE(reid::HeadRegionFromTop(Eigen::Vector3d(0, std::nan(""), 3), k));
+    EXPECT_FALSE(reid::HeadRegionFromTop(top, Intrinsics{}));
+}
+
+}  // namespace
+}  // namespace percept::test
