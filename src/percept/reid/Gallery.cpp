@@ -139,9 +139,15 @@ Gallery::Gallery(const std::filesystem::path& file, Mode mode) : impl_(std::make
     {
         bool empty = false;
         {
-            Impl::Stmt tables(g, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table'");
-            tables.Step();
-            empty = tables.Int(0) == 0;
+            sqlite3_stmt* tables = nullptr;
+            if (sqlite3_prepare_v2(g.db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table'", -1, &tables, nullptr) !=
+                    SQLITE_OK ||
+                sqlite3_step(tables) != SQLITE_ROW) {
+                sqlite3_finalize(tables);
+                PERCEPT_THROW("{} is not a percept gallery (not a SQLite database: {})", file.string(), sqlite3_errmsg(g.db));
+            }
+            empty = sqlite3_column_int64(tables, 0) == 0;
+            sqlite3_finalize(tables);
         }
         if (empty && mode == Mode::kReadOnly) PERCEPT_THROW("gallery {} is empty: not a percept gallery", file.string());
         if (mode == Mode::kReadWrite) {
