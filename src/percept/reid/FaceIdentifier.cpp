@@ -5,38 +5,49 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include <fstream>
-
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <set>
 #include <unordered_map>
 
 namespace percept::reid {
 namespace {
 
-using Faces = Eigen::Map<const Eigen::Matrix<float, kEmbeddingSize, Eigen::Dynamic>>;
 using Face = Eigen::Map<const Eigen::Matrix<float, kEmbeddingSize, 1>>;
 
 // Eq. 5.4: the distance from a face to an identity's closest face.
 double MinDistance(const std::vector<FaceEmbedding>& faces, const FaceEmbedding& f) {
     if (faces.empty()) return std::numeric_limits<double>::infinity();
-    const Faces g(faces.front().data(), kEmbeddingSize, static_cast<Eigen::Index>(faces.size()));
     const Face x(f.data());
-    return std::sqrt(double((g.colwise() - x).colwise().squaredNorm().minCoeff()));
+    float best = std::numeric_limits<float>::infinity();
+    for (const auto& g : faces) best = std::min(best, (Face(g.data()) - x).squaredNorm());  // no temporaries
+    return std::sqrt(double(best));
 }
 
 bool Finite(const FaceEmbedding& f) {
     return std::all_of(f.begin(), f.end(), [](float v) { return std::isfinite(v); });
 }
 
+// Keeps the `cap` most recent faces.
+void KeepRecent(std::vector<FaceEmbedding>& faces, std::size_t cap) {
+    if (faces.size() > cap) faces.erase(faces.begin(), faces.end() - static_cast<std::ptrdiff_t>(cap));
+}
+
 struct Track {
     std::vector<FaceEmbedding> faces;
     TrackIdentity identity;
     // Bayesian: log of the unnormalised table entries (prior 1 times the likelihoods) per
-    // identity slot; NaN (or past the end): computed from `faces` when next needed.
-    std::vector<double> log_evidence;
+    // identity slot; NaN (or past the end): computed from `faces` when next needed. A cache,
+    // so filled in const code too.
+    mutable std::vector<double> log_evidence;
     double log_new = 0;
+    // The track's row of the table over the current columns, exponentiated; valid while the
+    // columns (Impl::columns_version) and the track's face count are those it was made with.
+    mutable Eigen::RowVectorXd row;
+    mutable std::uint64_t row_version = ~std::uint64_t(0);
+    mutable std::size_t row_faces = 0;
     // Majority vote: a vote per face (0: new person).
     std::vector<IdentityId> votes;
 };
@@ -137,48 +148,51 @@ void WriteFaceLikelihood(const std::filesystem::path& file, const FaceLikelihood
 struct FaceIdentifier::Impl {
     FaceIdentifierConfig cfg;
     std::map<IdentityId, KnownIdentity> known;
-    std::map<IdentityId, TrackKey> held;  // identity -> live track holding it
+    std::set<IdentityId> held;  // identities taken by live tracks
     std::map<TrackKey, Track> tracks;
     IdentityId next_id = 1;
     std::size_t rejected = 0;
+    double threshold = 0;  // the baselines' distance threshold
+    // Changes whenever the candidate columns or an identity's faces change.
+    std::uint64_t columns_version = 0;
 
-    double Threshold() const {
-        return cfg.distance_threshold > 0 ? cfg.distance_threshold : cfg.likelihood.Boundary();
-    }
     bool Available(IdentityId id) const { return held.find(id) == held.end(); }
 
     // The nearest available candidate of a face, or 0 when none is closer than the threshold.
     IdentityId NearestUnderThreshold(const FaceEmbedding& f) const {
         IdentityId best = 0;
-        double best_d = Threshold();
+        double best_d = threshold;
         for (const auto& [id, k] : known)
             if (Available(id))
                 if (const double d = MinDistance(k.faces, f); d < best_d) best_d = d, best = id;
         return best;
     }
 
-    void Decide(TrackKey key, Track& t, IdentityId id, double p) {
+    void Decide(Track& t, IdentityId id, double p) {
         t.identity.faces_at_decision = t.faces.size();
         t.identity.probability = p;
         if (id == 0) {
             id = next_id++;
             known[id] = KnownIdentity{id, "", {}};
+            AddSlot(id);
             t.identity.state = TrackIdentity::State::kNew;
         } else {
             t.identity.state = TrackIdentity::State::kKnown;
         }
         t.identity.identity = id;
-        held[id] = key;
+        held.insert(id);
+        ++columns_version;
         t.log_evidence.clear();
         t.votes.clear();
     }
 
-    // Dense per-identity slots for the tracks' evidence (never reused).
+    // Dense per-identity slots for the tracks' evidence, given when an identity is first
+    // known (never reused).
     std::unordered_map<IdentityId, std::size_t> slots;
-    std::size_t Slot(IdentityId id) {
-        return slots.emplace(id, slots.size()).first->second;
-    }
+    void AddSlot(IdentityId id) { slots.emplace(id, slots.size()); }
+    std::size_t Slot(IdentityId id) const { return slots.at(id); }
     void Invalidate(IdentityId id) {
+        ++columns_version;
         const auto it = slots.find(id);
         if (it == slots.end()) return;
         for (auto& [key, t] : tracks)
@@ -186,11 +200,11 @@ struct FaceIdentifier::Impl {
     }
     static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
-    double& EvidenceAt(Track& t, std::size_t slot) {
+    double& EvidenceAt(const Track& t, std::size_t slot) const {
         if (t.log_evidence.size() <= slot) t.log_evidence.resize(slots.size(), kUnknown);
         return t.log_evidence[slot];
     }
-    double Evidence(Track& t, IdentityId id, std::size_t slot) {
+    double Evidence(const Track& t, IdentityId id, std::size_t slot) const {
         double& e = EvidenceAt(t, slot);
         if (!std::isnan(e)) return e;
         e = 0;
@@ -203,14 +217,14 @@ struct FaceIdentifier::Impl {
     // new-person column (column 0), balanced by Sinkhorn iteration (Eq. 5.1-5.2).
     struct Table {
         std::vector<IdentityId> cols;
-        std::vector<std::pair<TrackKey, Track*>> rows;
+        std::vector<std::pair<TrackKey, const Track*>> rows;
         Eigen::MatrixXd p;
     };
-    Table Solve() {
+    Table Solve() const {
         Table tb;
         for (const auto& [id, k] : known)
             if (Available(id)) tb.cols.push_back(id);
-        for (auto& [key, t] : tracks)
+        for (const auto& [key, t] : tracks)
             if (t.identity.state == TrackIdentity::State::kUndecided && !t.faces.empty()) tb.rows.emplace_back(key, &t);
         const auto nr = static_cast<Eigen::Index>(tb.rows.size()), nc = static_cast<Eigen::Index>(tb.cols.size());
         // K(i, 0) is the new-person column, K(i, 1 + j) candidate j. Each row is shifted by its
@@ -219,13 +233,19 @@ struct FaceIdentifier::Impl {
         for (const IdentityId id : tb.cols) col_slots.push_back(Slot(id));
         Eigen::MatrixXd k(nr, nc + 1);
         for (Eigen::Index i = 0; i < nr; ++i) {
-            Track& t = *tb.rows[static_cast<std::size_t>(i)].second;
-            k(i, 0) = t.log_new;
-            for (Eigen::Index j = 0; j < nc; ++j) {
-                const auto c = static_cast<std::size_t>(j);
-                k(i, j + 1) = Evidence(t, tb.cols[c], col_slots[c]);
+            const Track& t = *tb.rows[static_cast<std::size_t>(i)].second;
+            if (t.row_version != columns_version || t.row_faces != t.faces.size()) {  // only changed rows
+                t.row.resize(nc + 1);
+                t.row(0) = t.log_new;
+                for (Eigen::Index j = 0; j < nc; ++j) {
+                    const auto c = static_cast<std::size_t>(j);
+                    t.row(j + 1) = Evidence(t, tb.cols[c], col_slots[c]);
+                }
+                t.row = (t.row.array() - t.row.maxCoeff()).exp();
+                t.row_version = columns_version;
+                t.row_faces = t.faces.size();
             }
-            k.row(i) = (k.row(i).array() - k.row(i).maxCoeff()).exp();
+            k.row(i) = t.row;
         }
         Eigen::VectorXd r(nr), c = Eigen::VectorXd::Ones(nc + 1), kc = k * c;
         for (int it = 0; it < cfg.sinkhorn_iterations && nr > 0; ++it) {
@@ -254,14 +274,15 @@ struct FaceIdentifier::Impl {
         obs.log_new += std::log(cfg.new_person_weight);
         const Table tb = Solve();
         for (Eigen::Index i = 0; i < tb.p.rows(); ++i) {
-            const auto& [key, t] = tb.rows[static_cast<std::size_t>(i)];
             Eigen::Index best = 0;
             const double p = tb.p.row(i).maxCoeff(&best);
-            if (p > cfg.accept_probability) Decide(key, *t, best == 0 ? 0 : tb.cols[static_cast<std::size_t>(best - 1)], p);
+            if (p > cfg.accept_probability)
+                Decide(tracks.at(tb.rows[static_cast<std::size_t>(i)].first),
+                       best == 0 ? 0 : tb.cols[static_cast<std::size_t>(best - 1)], p);
         }
     }
 
-    void UpdateVote(TrackKey key, Track& t, const FaceEmbedding& f) {
+    void UpdateVote(Track& t, const FaceEmbedding& f) {
         t.votes.push_back(NearestUnderThreshold(f));
         if (static_cast<int>(t.votes.size()) < cfg.vote_faces) return;
         std::map<IdentityId, int> count;
@@ -271,7 +292,7 @@ struct FaceIdentifier::Impl {
         int best_n = count.count(0) ? count[0] : 0;
         for (const auto& [id, n] : count)
             if (id != 0 && n > best_n) best = id, best_n = n;  // ties go to "new person"
-        Decide(key, t, best, double(best_n) / double(t.votes.size()));
+        Decide(t, best, double(best_n) / double(t.votes.size()));
     }
 };
 
@@ -284,6 +305,7 @@ FaceIdentifier::FaceIdentifier(FaceIdentifierConfig config) : impl_(std::make_un
     PERCEPT_ENSURE(config.likelihood.same.scale > 0 && config.likelihood.different.scale > 0,
                    "the likelihood's scales must be > 0");
     impl_->cfg = std::move(config);
+    impl_->threshold = impl_->cfg.distance_threshold > 0 ? impl_->cfg.distance_threshold : impl_->cfg.likelihood.Boundary();
 }
 FaceIdentifier::FaceIdentifier(FaceIdentifier&&) noexcept = default;
 FaceIdentifier& FaceIdentifier::operator=(FaceIdentifier&&) noexcept = default;
@@ -295,10 +317,9 @@ void FaceIdentifier::AddKnown(KnownIdentity identity) {
     for (const auto& f : identity.faces)
         if (!Finite(f)) PERCEPT_THROW("known identity {} has a non-finite face descriptor", identity.id);
     if (!impl_->Available(identity.id)) PERCEPT_THROW("identity {} is held by a live track", identity.id);
-    auto& faces = identity.faces;
-    if (faces.size() > impl_->cfg.max_faces_per_identity)
-        faces.erase(faces.begin(), faces.end() - static_cast<std::ptrdiff_t>(impl_->cfg.max_faces_per_identity));
+    KeepRecent(identity.faces, impl_->cfg.max_faces_per_identity);
     impl_->next_id = std::max(impl_->next_id, identity.id + 1);
+    impl_->AddSlot(identity.id);
     impl_->Invalidate(identity.id);
     const IdentityId id = identity.id;
     impl_->known[id] = std::move(identity);
@@ -322,8 +343,8 @@ TrackIdentity FaceIdentifier::Observe(TrackKey key, const FaceEmbedding& face) {
     if (t.identity.state != TrackIdentity::State::kUndecided) return t.identity;
     switch (impl_->cfg.method) {
         case IdentifyMethod::kBayesian: impl_->UpdateBayesian(t, face); break;
-        case IdentifyMethod::kMajorityVote: impl_->UpdateVote(key, t, face); break;
-        case IdentifyMethod::kNearestNeighbour: impl_->Decide(key, t, impl_->NearestUnderThreshold(face), 1.0); break;
+        case IdentifyMethod::kMajorityVote: impl_->UpdateVote(t, face); break;
+        case IdentifyMethod::kNearestNeighbour: impl_->Decide(t, impl_->NearestUnderThreshold(face), 1.0); break;
     }
     return t.identity;
 }
@@ -336,8 +357,7 @@ void FaceIdentifier::EndTrack(TrackKey key) {
         const IdentityId id = t.identity.identity;
         auto& faces = impl_->known.at(id).faces;
         faces.insert(faces.end(), t.faces.begin(), t.faces.end());
-        const std::size_t cap = impl_->cfg.max_faces_per_identity;
-        if (faces.size() > cap) faces.erase(faces.begin(), faces.end() - static_cast<std::ptrdiff_t>(cap));
+        KeepRecent(faces, impl_->cfg.max_faces_per_identity);
         impl_->held.erase(id);
         impl_->Invalidate(id);
     }
@@ -355,8 +375,7 @@ std::vector<std::pair<IdentityId, double>> FaceIdentifier::Posterior(TrackKey ke
     if (it == impl_->tracks.end() || it->second.identity.state != TrackIdentity::State::kUndecided ||
         it->second.faces.empty() || impl_->cfg.method != IdentifyMethod::kBayesian)
         return {};
-    Impl copy = *impl_;  // Solve fills the evidence cache; this stays const
-    const auto tb = copy.Solve();
+    const auto tb = impl_->Solve();
     std::vector<std::pair<IdentityId, double>> out;
     for (std::size_t i = 0; i < tb.rows.size(); ++i) {
         if (tb.rows[i].first != key) continue;
