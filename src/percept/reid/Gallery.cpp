@@ -50,16 +50,14 @@ struct Gallery::Impl {
     ~Impl() {
         if (db) sqlite3_close_v2(db);
     }
+    // Every SQLite error goes through here: a file that is not a database is named as such.
     [[noreturn]] void Fail(const std::string& what) const {
+        if (db && sqlite3_errcode(db) == SQLITE_NOTADB)
+            PERCEPT_THROW("{} is not a percept gallery (not a SQLite database: {})", file.string(), sqlite3_errmsg(db));
         PERCEPT_THROW("gallery {}: {}: {}", file.string(), what, db ? sqlite3_errmsg(db) : "cannot open");
     }
     void Exec(const char* sql) const {
-        char* err = nullptr;
-        if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-            const std::string msg = err ? err : "?";
-            sqlite3_free(err);
-            PERCEPT_THROW("gallery {}: {}", file.string(), msg);
-        }
+        if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK) Fail(sql);
     }
 
     // A prepared statement, finalized on scope exit.
@@ -105,17 +103,26 @@ struct Gallery::Impl {
         }
     };
 
+    // People with their face counts; `where` binds ?1.
+    static constexpr const char* kPeople =
+        "SELECT p.id, p.name, p.created_ns, p.updated_ns, (SELECT COUNT(*) FROM faces f WHERE f.person_id = p.id) "
+        "FROM people p ";
+    static GalleryPerson Row(const Stmt& q) {
+        return {q.Int(0), q.Text(1), static_cast<std::size_t>(q.Int(4)), q.Int(2), q.Int(3)};
+    }
+    std::optional<GalleryPerson> ByName(const std::string& name) const {
+        Stmt q(*this, (std::string(kPeople) + "WHERE p.name = ?1").c_str());
+        q.Bind(1, name);
+        return q.Step() ? std::optional(Row(q)) : std::nullopt;
+    }
+    // By name (case-insensitive), else by id when the text is a number.
     std::optional<GalleryPerson> Person(const std::string& name_or_id) const {
-        const bool numeric = !name_or_id.empty() && name_or_id.find_first_not_of("0123456789") == std::string::npos &&
-                             name_or_id.size() < 18;
-        Stmt q(*this, numeric ? "SELECT p.id, p.name, p.created_ns, p.updated_ns, (SELECT COUNT(*) FROM faces f WHERE "
-                                "f.person_id = p.id) FROM people p WHERE p.id = ?1 OR p.name = ?2"
-                              : "SELECT p.id, p.name, p.created_ns, p.updated_ns, (SELECT COUNT(*) FROM faces f WHERE "
-                                "f.person_id = p.id) FROM people p WHERE p.name = ?2");
-        if (numeric) q.Bind(1, std::int64_t(std::stoll(name_or_id)));
-        q.Bind(2, name_or_id);
-        if (!q.Step()) return std::nullopt;
-        return GalleryPerson{q.Int(0), q.Text(1), static_cast<std::size_t>(q.Int(4)), q.Int(2), q.Int(3)};
+        if (auto p = ByName(name_or_id)) return p;
+        if (name_or_id.empty() || name_or_id.size() > 18 || name_or_id.find_first_not_of("0123456789") != std::string::npos)
+            return std::nullopt;
+        Stmt q(*this, (std::string(kPeople) + "WHERE p.id = ?1").c_str());
+        q.Bind(1, std::int64_t(std::stoll(name_or_id)));
+        return q.Step() ? std::optional(Row(q)) : std::nullopt;
     }
 
     void InsertFaces(IdentityId id, const std::vector<FaceEmbedding>& faces, const std::string& source, std::int64_t now) const {
@@ -136,59 +143,51 @@ Gallery::Gallery(const std::filesystem::path& file, Mode mode) : impl_(std::make
         impl_->Fail("cannot open");
     sqlite3_busy_timeout(impl_->db, 5000);
     auto& g = *impl_;
+    bool empty = false;
     {
-        bool empty = false;
-        {
-            sqlite3_stmt* tables = nullptr;
-            if (sqlite3_prepare_v2(g.db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table'", -1, &tables, nullptr) !=
-                    SQLITE_OK ||
-                sqlite3_step(tables) != SQLITE_ROW) {
-                sqlite3_finalize(tables);
-                PERCEPT_THROW("{} is not a percept gallery (not a SQLite database: {})", file.string(), sqlite3_errmsg(g.db));
-            }
-            empty = sqlite3_column_int64(tables, 0) == 0;
-            sqlite3_finalize(tables);
-        }
-        if (empty && mode == Mode::kReadOnly) PERCEPT_THROW("gallery {} is empty: not a percept gallery", file.string());
-        if (mode == Mode::kReadWrite) {
-            g.Exec("PRAGMA journal_mode = WAL");
-            g.Exec("PRAGMA synchronous = NORMAL");
-        }
-        g.Exec("PRAGMA foreign_keys = ON");
-        g.Exec("PRAGMA secure_delete = ON");
-        if (empty) {
-            Impl::Transaction t(g);
-            g.Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-                   "CREATE TABLE people(id INTEGER PRIMARY KEY, name TEXT UNIQUE COLLATE NOCASE, created_ns INTEGER NOT "
-                   "NULL, updated_ns INTEGER NOT NULL);"
-                   "CREATE TABLE faces(id INTEGER PRIMARY KEY, person_id INTEGER NOT NULL REFERENCES people(id) ON DELETE "
-                   "CASCADE, descriptor BLOB NOT NULL, source TEXT NOT NULL, added_ns INTEGER NOT NULL);"
-                   "CREATE INDEX faces_person ON faces(person_id);");
-            Impl::Stmt m(g, "INSERT INTO meta(key, value) VALUES ('format', 'percept-gallery'), ('schema_version', ?1), "
-                            "('descriptor', ?2)");
-            m.Bind(1, std::to_string(kSchemaVersion)).Bind(2, std::string(kFaceDescriptorName));
-            m.Step();
-            t.Commit();
-        }
-        Impl::Stmt has_meta(g, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'");
-        has_meta.Step();
-        if (has_meta.Int(0) == 0) PERCEPT_THROW("{} is a SQLite database but not a percept gallery", file.string());
-        std::string format, version, descriptor;
-        Impl::Stmt meta(g, "SELECT key, value FROM meta");
-        while (meta.Step()) {
-            const std::string k = meta.Text(0);
-            if (k == "format") format = meta.Text(1);
-            else if (k == "schema_version") version = meta.Text(1);
-            else if (k == "descriptor") descriptor = meta.Text(1);
-        }
-        if (format != "percept-gallery") PERCEPT_THROW("{} is a SQLite database but not a percept gallery", file.string());
-        if (version != std::to_string(kSchemaVersion))
-            PERCEPT_THROW("gallery {} has schema version {}, this percept reads version {}", file.string(), version,
-                          kSchemaVersion);
-        if (descriptor != kFaceDescriptorName)
-            PERCEPT_THROW("gallery {} holds descriptors of '{}', this percept computes '{}': they cannot be compared; "
-                          "enroll the people again in a new gallery", file.string(), descriptor, kFaceDescriptorName);
+        Impl::Stmt tables(g, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table'");
+        tables.Step();
+        empty = tables.Int(0) == 0;
     }
+    if (empty && mode == Mode::kReadOnly) PERCEPT_THROW("gallery {} is empty: not a percept gallery", file.string());
+    if (mode == Mode::kReadWrite) {
+        g.Exec("PRAGMA journal_mode = WAL");
+        g.Exec("PRAGMA synchronous = NORMAL");
+    }
+    g.Exec("PRAGMA foreign_keys = ON");
+    g.Exec("PRAGMA secure_delete = ON");
+    if (empty) {
+        Impl::Transaction t(g);
+        g.Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+               "CREATE TABLE people(id INTEGER PRIMARY KEY, name TEXT UNIQUE COLLATE NOCASE, created_ns INTEGER NOT "
+               "NULL, updated_ns INTEGER NOT NULL);"
+               "CREATE TABLE faces(id INTEGER PRIMARY KEY, person_id INTEGER NOT NULL REFERENCES people(id) ON DELETE "
+               "CASCADE, descriptor BLOB NOT NULL, source TEXT NOT NULL, added_ns INTEGER NOT NULL);"
+               "CREATE INDEX faces_person ON faces(person_id);");
+        Impl::Stmt m(g, "INSERT INTO meta(key, value) VALUES ('format', 'percept-gallery'), ('schema_version', ?1), "
+                        "('descriptor', ?2)");
+        m.Bind(1, std::to_string(kSchemaVersion)).Bind(2, std::string(kFaceDescriptorName));
+        m.Step();
+        t.Commit();
+    }
+    Impl::Stmt has_meta(g, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'");
+    has_meta.Step();
+    if (has_meta.Int(0) == 0) PERCEPT_THROW("{} is a SQLite database but not a percept gallery", file.string());
+    std::string format, version, descriptor;
+    Impl::Stmt meta(g, "SELECT key, value FROM meta");
+    while (meta.Step()) {
+        const std::string k = meta.Text(0);
+        if (k == "format") format = meta.Text(1);
+        else if (k == "schema_version") version = meta.Text(1);
+        else if (k == "descriptor") descriptor = meta.Text(1);
+    }
+    if (format != "percept-gallery") PERCEPT_THROW("{} is a SQLite database but not a percept gallery", file.string());
+    if (version != std::to_string(kSchemaVersion))
+        PERCEPT_THROW("gallery {} has schema version {}, this percept reads version {}", file.string(), version,
+                      kSchemaVersion);
+    if (descriptor != kFaceDescriptorName)
+        PERCEPT_THROW("gallery {} holds descriptors of '{}', this percept computes '{}': they cannot be compared; "
+                      "enroll the people again in a new gallery", file.string(), descriptor, kFaceDescriptorName);
 }
 Gallery::Gallery(Gallery&&) noexcept = default;
 Gallery& Gallery::operator=(Gallery&&) noexcept = default;
@@ -204,7 +203,7 @@ IdentityId Gallery::Enroll(const std::string& name, const std::vector<FaceEmbedd
     const std::int64_t now = NowNs();
     Impl::Transaction t(g);
     IdentityId id;
-    if (const auto p = g.Person(name); p && p->name.size() == name.size()) {
+    if (const auto p = g.ByName(name)) {
         id = p->id;
         Impl::Stmt u(g, "UPDATE people SET updated_ns = ?1 WHERE id = ?2");
         u.Bind(1, now).Bind(2, id);
@@ -239,7 +238,7 @@ void Gallery::Save(const KnownIdentity& identity) {
 void Gallery::Name(IdentityId id, const std::string& name) {
     if (name.empty() || name.size() > kMaxNameLength) PERCEPT_THROW("a name must have 1 to {} characters", kMaxNameLength);
     auto& g = *impl_;
-    if (const auto p = g.Person(name); p && p->id != id && p->name.size() == name.size())
+    if (const auto p = g.ByName(name); p && p->id != id)
         PERCEPT_THROW("the name {} is taken by person {}", name, p->id);
     Impl::Stmt u(g, "UPDATE people SET name = ?1, updated_ns = ?2 WHERE id = ?3");
     u.Bind(1, name).Bind(2, NowNs()).Bind(3, id);
@@ -248,10 +247,9 @@ void Gallery::Name(IdentityId id, const std::string& name) {
 }
 
 std::vector<GalleryPerson> Gallery::List() const {
-    Impl::Stmt q(*impl_, "SELECT p.id, p.name, p.created_ns, p.updated_ns, (SELECT COUNT(*) FROM faces f WHERE "
-                         "f.person_id = p.id) FROM people p ORDER BY p.id");
+    Impl::Stmt q(*impl_, (std::string(Impl::kPeople) + "ORDER BY p.id").c_str());
     std::vector<GalleryPerson> out;
-    while (q.Step()) out.push_back({q.Int(0), q.Text(1), static_cast<std::size_t>(q.Int(4)), q.Int(2), q.Int(3)});
+    while (q.Step()) out.push_back(Impl::Row(q));
     return out;
 }
 
