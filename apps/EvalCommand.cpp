@@ -123,9 +123,9 @@ int RunFacesEval(const Options& o) {
               "|---|---|---|---|---|---|---|---|\n";
         for (const char* set : {"training", "testing"}) {
             const auto truth = eval::ReadImglabXml(fs::path(o.dlib_data) / (std::string(set) + "_with_face_landmarks.xml"));
-            const auto d = eval::ScoreFaceDetection(truth, finder);
-            for (const auto& t : truth)
-                for (const auto& f : finder.Find(io::ReadColor(t.image))) strangers.push_back({embedder.Embed(f.chip)});
+            std::vector<ColorImage> chips;
+            const auto d = eval::ScoreFaceDetection(truth, finder, &chips);
+            for (const auto& c : chips) strangers.push_back({embedder.Embed(c)});
             md += fmt::format("| {} | {} | {} | {} | {} | {:.2f} | {:.3f} | {:.0f} |\n", set, d.images, d.labelled, d.matched,
                               d.detections, d.iou.mean, d.landmark_error_rel.mean, d.ms_per_image);
             j[std::string("voc_") + set] = {{"images", d.images}, {"labelled", d.labelled}, {"matched", d.matched},
@@ -164,18 +164,11 @@ int RunFacesEval(const Options& o) {
                           "or in profile): {}; {} faces for {} people.\n", counts, found_total, people_total);
     if (reid_sets.size() == 2) {
         const eval::ReidSequenceConfig rc;
-        md += fmt::format(
-            "\n## Re-identification on sequences of the real crops (cross-validated)\n\n"
-            "{} sequences per fold (seed {}): the people of one set visit in random order, {} at a time, up to {} "
-            "visits each, {}-{} frames per visit, a face in {:.0f} % of frames; each visit shows photos no earlier "
-            "visit showed. The gallery starts empty and learns online (Algorithm 4). The likelihood is fitted on the "
-            "other set, never on the scored one. Success: a return given its own identity; failure: any track "
-            "given another person's identity; duplicate: a return declared a new person; re-id time: faces (and "
-            "frames) until a successful decision; recover rate: successes / returns (the seed's Table 5.2). The "
-            "gallery also holds {} strangers from the start, one real face each (every face found in the VOC photos "
-            "and the face-api sample photos): known people who never visit, so that a wrong name is possible.\n",
-            rc.sequences, rc.seed, rc.concurrent, rc.max_visits, rc.min_frames, rc.max_frames, 100 * rc.face_visible,
-            strangers.size());
+        md += "\n## Re-identification on sequences of the real crops (cross-validated)\n\n" + eval::ReidProtocolText(rc) +
+              fmt::format(" The likelihood is fitted on the other set, never on the scored one. The gallery also holds {} "
+                          "strangers from the start, one real face each (every face found in the VOC photos and the "
+                          "face-api sample photos): known people who never visit, so that a wrong name is possible.\n",
+                          strangers.size());
         const auto folds = eval::CrossValidateReid(reid_sets, rc, strangers);
         md += eval::ReidFoldsMarkdown(folds);
         for (const auto& f : folds)

@@ -99,16 +99,17 @@ reid::FaceLikelihood LoadLikelihood(const std::string& file) {
 }
 
 // Identities from folders of identity subfolders and from photos whose faces are clustered.
-std::vector<std::vector<reid::FaceEmbedding>> CollectIdentities(const GalleryOptions& o, reid::FaceEmbedder& embedder,
-                                                                const reid::FaceFinder& finder) {
+std::vector<std::vector<reid::FaceEmbedding>> CollectIdentities(const std::vector<std::string>& dirs,
+                                                                const std::vector<std::string>& cluster_photos,
+                                                                reid::FaceEmbedder& embedder, const reid::FaceFinder& finder) {
     std::vector<std::vector<reid::FaceEmbedding>> people;
-    for (const auto& d : o.dirs) {
+    for (const auto& d : dirs) {
         auto set = eval::EmbedIdentityFolders(d, embedder, &finder);
         std::cerr << fmt::format("{}: {} identities, {} images ({} with a face found and aligned)\n", d, set.faces.size(),
                                  set.crops(), set.aligned);
         for (auto& f : set.faces) people.push_back(std::move(f));
     }
-    for (const auto& photo : o.cluster_photos) {
+    for (const auto& photo : cluster_photos) {
         std::vector<reid::FaceEmbedding> e;
         for (const auto& f : finder.Find(io::ReadColor(photo))) e.push_back(embedder.Embed(f.chip));
         auto groups = eval::GroupByLabel(e, eval::ClusterFaces(e));
@@ -121,7 +122,7 @@ std::vector<std::vector<reid::FaceEmbedding>> CollectIdentities(const GalleryOpt
 int RunFitLikelihood(const GalleryOptions& o) {
     reid::FaceEmbedder embedder;
     const reid::FaceFinder finder;
-    const auto fit = reid::FitFaceLikelihood(CollectIdentities(o, embedder, finder));
+    const auto fit = reid::FitFaceLikelihood(CollectIdentities(o.dirs, o.cluster_photos, embedder, finder));
     const auto& l = fit.likelihood;
     std::cout << fmt::format("same person: {} pairs, skew-normal location {:.4f} scale {:.4f} shape {:.3f} (mean {:.3f}, "
                              "sd {:.3f})\ndifferent people: {} pairs, location {:.4f} scale {:.4f} shape {:.3f} (mean "
@@ -203,12 +204,13 @@ int RunIdentify(const GalleryOptions& o) {
     cfg.likelihood = LoadLikelihood(o.likelihood);
     reid::FaceEmbedder embedder;
     const reid::FaceFinder finder;
+    const auto known = g.Load();
     nlohmann::json all = nlohmann::json::array();
     for (const auto& path : o.images) {
         // Each photo is identified against the whole gallery; its faces are different people,
         // observed as concurrent tracks so that two faces cannot take one name.
         reid::FaceIdentifier identifier(cfg);
-        for (auto& k : g.Load()) identifier.AddKnown(std::move(k));
+        for (const auto& k : known) identifier.AddKnown(k);
         const auto found = finder.Find(io::ReadColor(path));
         nlohmann::json entry = {{"image", path}, {"faces", nlohmann::json::array()}};
         if (!o.json) std::cout << fmt::format("{}: {} face{}\n", path, found.size(), found.size() == 1 ? "" : "s");
@@ -244,15 +246,10 @@ int RunIdentify(const GalleryOptions& o) {
 int RunReidEval(const GalleryOptions& o) {
     reid::FaceEmbedder embedder;
     const reid::FaceFinder finder;
-    GalleryOptions scored = o;
-    scored.cluster_photos.clear();
-    const auto people = CollectIdentities(scored, embedder, finder);
-    reid::FaceLikelihood likelihood = LoadLikelihood(o.likelihood);
-    if (!o.cluster_photos.empty()) {
-        GalleryOptions fit_on;
-        fit_on.cluster_photos = o.cluster_photos;
-        likelihood = reid::FitFaceLikelihood(CollectIdentities(fit_on, embedder, finder)).likelihood;
-    }
+    const auto people = CollectIdentities(o.dirs, {}, embedder, finder);
+    const reid::FaceLikelihood likelihood =
+        o.cluster_photos.empty() ? LoadLikelihood(o.likelihood)
+                                 : reid::FitFaceLikelihood(CollectIdentities({}, o.cluster_photos, embedder, finder)).likelihood;
     eval::ReidSequenceConfig rc;
     rc.sequences = o.sequences;
     rc.seed = o.seed;

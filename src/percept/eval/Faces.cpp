@@ -109,7 +109,8 @@ std::vector<LabelledFaces> ReadImglabXml(const fs::path& xml) {
     return out;
 }
 
-FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder) {
+FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder,
+                                      std::vector<ColorImage>* chips) {
     FaceDetectionScore s;
     double seconds = 0;
     for (const auto& t : truth) {
@@ -120,6 +121,8 @@ FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, c
         ++s.images;
         s.labelled += t.boxes.size();
         s.detections += found.size();
+        if (chips)
+            for (const auto& f : found) chips->push_back(f.chip);
         std::vector<char> taken(t.boxes.size(), 0);
         for (const auto& f : found) {  // strongest first
             int best = -1;

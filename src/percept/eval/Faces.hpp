@@ -45,7 +45,10 @@ struct LabelledFaces {
 /// dlib's imglab XML (images with boxes and optional 68 parts), paths relative to the file.
 /// Throws percept::Error naming the file and line of a malformed entry.
 std::vector<LabelledFaces> ReadImglabXml(const std::filesystem::path& xml);
-FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder);
+/// With `chips`, the aligned chip of every face found is appended to it (for callers that also
+/// describe the faces, without detecting twice).
+FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder,
+                                      std::vector<ColorImage>* chips = nullptr);
 
 /// The six faces of faces_bbt_dev's group shot (images/bbt4.jpg) as face-api's SSD test expects
 /// them (x, y, w, h; the data's SOURCES.md).

@@ -208,6 +208,16 @@ std::vector<ReidScore> RunReidSequences(const std::vector<std::vector<reid::Face
     return scores;
 }
 
+std::string ReidProtocolText(const ReidSequenceConfig& c) {
+    return fmt::format(
+        "{} sequences per fold (seed {}): the people of one set visit in random order, {} at a time, up to {} visits "
+        "each, {}-{} frames per visit, a face in {:.0f} % of frames; each visit shows photos no earlier visit showed. "
+        "The gallery starts empty and learns online (Algorithm 4). Success: a return given its own identity; failure: "
+        "any track given another person's identity; duplicate: a return declared a new person; re-id time: faces (and "
+        "frames) until a successful decision; recover rate: successes / returns (the seed's Table 5.2).",
+        c.sequences, c.seed, c.concurrent, c.max_visits, c.min_frames, c.max_frames, 100 * c.face_visible);
+}
+
 std::string ReidTable(const std::vector<ReidScore>& scores) {
     std::string md =
         "| method | tracks | returns | success | failure (another's identity) | duplicate (known person as new) | "

@@ -73,6 +73,9 @@ std::vector<ReidScore> RunReidSequences(const std::vector<std::vector<reid::Face
 /// Boundary()).
 std::vector<reid::FaceIdentifierConfig> TableMethods(const reid::FaceLikelihood& likelihood);
 
+/// The protocol of `config` in words, for reports.
+std::string ReidProtocolText(const ReidSequenceConfig& config);
+
 /// A Markdown table of scores.
 std::string ReidTable(const std::vector<ReidScore>& scores);
 
