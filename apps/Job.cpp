@@ -114,7 +114,8 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
         std::vector<Track> tracks;
         bool have = false;
         auto get = [&]() -> const std::vector<Track>& {
-            if (!have) tracks = tracker.Tracks(track_options), have = true;
+            // The master's tracks carry the stable ids and names of face re-identification.
+            if (!have) tracks = master_ptr ? master_ptr->Tracks(track_options) : tracker.Tracks(track_options), have = true;
             return tracks;
         };
         if (lines == 0 || out.stamp_ns - last_written >= write_period) {
@@ -168,6 +169,7 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
                         {"master", ToJson(run.master)},
                         {"tracker", ToJson(master.tracker().stats())},
                         {"people_tracker", ToJson(master.people_tracker().stats())}};
+    if (const auto* f = master.face_reid()) m["faces"] = ToJson(*f);
     for (std::size_t i = 0; i < run.nodes.size(); ++i) {
         nlohmann::json n = ToJson(run.nodes[i]);
         n["camera"] = network.cameras[i].id;

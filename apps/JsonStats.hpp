@@ -45,6 +45,20 @@ inline nlohmann::json ToJson(const pipeline::MasterStats& s) {
             {"people_detections", s.people_detections}};
 }
 
+inline nlohmann::json ToJson(const pipeline::FaceReid& f) {
+    const auto& s = f.stats();
+    std::size_t named = 0;
+    for (const auto& [id, k] : f.identifier().known()) named += !k.name.empty();
+    return {{"faces", s.faces},
+            {"assigned", s.assigned},
+            {"unassigned", s.unassigned},
+            {"ambiguous", s.ambiguous},
+            {"rejected", f.identifier().rejected_faces()},
+            {"tracks_ended", s.tracks_ended},
+            {"identities", f.identifier().known().size()},
+            {"named_identities", named}};
+}
+
 inline nlohmann::json ToJson(const track::PeopleTrackerStats& s) {
     return {{"detections", s.detections}, {"associated", s.associated}, {"started", s.started},
             {"confirmed", s.confirmed},   {"removed", s.removed},       {"suppressed", s.suppressed},

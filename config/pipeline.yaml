@@ -125,6 +125,14 @@ tracker:                           # the master's multi-view skeleton tracker
   alpha: 0.5                       # the alpha-beta filter's gains
   beta: 0.16666666666666666        # alpha^2 / (2 - alpha), the Benedict-Bordner pair
 
+faces:                             # re-identification by face in the master (docs/reid.md)
+  enabled: true                    # faces the nodes send are put on tracks and identified
+  head_gate_m: 0.3                 # a face goes to the track whose head is nearest, within this
+  gallery: ""                      # a gallery of named people (percept faces enroll); "": learn online only
+  likelihood: ""                   # a likelihood file (percept faces fit-likelihood); "": the shipped one
+  accept_probability: 0.95         # a track takes an identity above this posterior (seed Sec. 5.2.5)
+  new_person_weight: 1.0           # c of Eq. 5.5: larger makes "a new person" likelier
+
 master:
   reorder_window_s: 0.1            # inputs are held this long and released in stamp order
   camera_timeout_s: 1.0            # a camera silent this long counts as stopped

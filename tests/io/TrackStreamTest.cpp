@@ -56,6 +56,24 @@ TEST(TrackStream, LinesReadBackAsWritten) {
     EXPECT_NE(line.find("\"age_s\":2.5"), std::string::npos) << line;
 }
 
+TEST(TrackStream, StableIdsAndNamesAreWrittenOnlyWhenKnown) {
+    Track known, unknown;
+    known.id = 4, known.stable_id = 12, known.name = "Ada";
+    unknown.id = 5;
+    const std::string line = io::TrackStreamLine(1, "a", {known, unknown}, {});
+    EXPECT_EQ(line.find("\"stable_id\":-1"), std::string::npos) << line;
+    const auto r = io::ParseTrackStreamLine(line);
+    ASSERT_EQ(r.tracks.size(), 2u);
+    EXPECT_EQ(r.tracks[0].stable_id, 12);
+    EXPECT_EQ(r.tracks[0].name, "Ada");
+    EXPECT_EQ(r.tracks[1].stable_id, -1);
+    EXPECT_EQ(r.tracks[1].name, "");
+    const std::string head = R"({"stamp_ns": 1, "camera": "a", "people": [], "tracks": [{"id": 1, "confidence": 1, )"
+                             R"("position": [0, 0, 0], "velocity": [0, 0, 0], )";
+    EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine(head + R"("stable_id": -3}]})"), "stable_id");
+    EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine(head + R"("name": 5}]})"), "name is not a string");
+}
+
 TEST(TrackStream, MalformedLinesAreErrorsNamingTheProblem) {
     EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine("{\"stamp_ns\": 1"), "not a track stream line");
     EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine("[1, 2]"), "must be a JSON object");

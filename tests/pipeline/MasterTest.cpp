@@ -3,6 +3,7 @@
 #include "percept/pipeline/Master.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Random.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/pose/MoveNet.hpp"
@@ -11,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <limits>
+#include <map>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -252,6 +255,98 @@ TEST_F(RgbOnly, AQuietCameraDelaysAnInstantOnlyUntilTheNextOne) {
     master.Finish();
     EXPECT_EQ(master.stats().instants_triangulated, 2u);
     EXPECT_EQ(master.stats().triangulated, 2u);           // one view alone triangulates nothing
+}
+
+// Face descriptors of a person: a centre per person and noise per face, at the same/different
+// distances the real crops measure (same ~0.40, different ~0.85; docs/results-faces.md).
+struct FaceSource {
+    Rng rng{5};
+    std::map<int, FaceDescriptor> centres;
+    FaceDescriptor Of(int person) {
+        auto [it, fresh] = centres.try_emplace(person);
+        if (fresh)
+            for (auto& v : it->second) v = static_cast<float>(rng.Gaussian(0, 0.047));
+        FaceDescriptor f = it->second;
+        for (auto& v : f) v += static_cast<float>(rng.Gaussian(0, 0.025));
+        return f;
+    }
+};
+
+class MasterFaces : public ::testing::Test {
+protected:
+    MasterFaces() : master_(TwoCameras(), PipelineConfig{}) {}
+    // Camera a sees `person` (none: -1) at x for `seconds` from t0, the face on every third frame.
+    void Visit(int person, double x, Stamp t0, double seconds) {
+        for (int i = 0; i < static_cast<int>(seconds * 30); ++i) {
+            NodeOutput o = Output("a", t0 + i * kSecond / 30, {});
+            if (person >= 0) o.skeletons.push_back(Person(x));
+            if (person >= 0 && i % 3 == 0) o.faces.push_back({Person(x)[Joint::kNose].position, faces_.Of(person)});
+            master_.Push(std::move(o));
+        }
+        master_.Finish();
+    }
+    Track Only() {
+        const auto tracks = master_.Tracks();
+        EXPECT_EQ(tracks.size(), 1u);
+        return tracks.empty() ? Track{} : tracks[0];
+    }
+    FaceSource faces_;
+    Master master_;
+};
+
+TEST_F(MasterFaces, APersonWhoLeavesAndComesBackGetsTheirIdentityUnderANewTrack) {
+    Visit(0, 0.0, 0, 3.0);
+    const Track first = Only();
+    ASSERT_GE(first.stable_id, 0) << "the first visit was not given an identity";
+    // The room stays empty for 15 s (past the tracker's re-acquisition: a new track id), then
+    // the person comes back 1.5 m away.
+    Visit(-1, 0.0, 3 * kSecond, 15.0);
+    EXPECT_TRUE(master_.Tracks().empty());
+    Visit(0, 1.5, 18 * kSecond, 3.0);
+    const Track back = Only();
+    EXPECT_NE(back.id, first.id);
+    EXPECT_EQ(back.stable_id, first.stable_id);
+    // Someone else in the same place gets another identity.
+    Visit(-1, 0.0, 21 * kSecond, 15.0);
+    Visit(1, 1.5, 36 * kSecond, 3.0);
+    const Track other = Only();
+    EXPECT_GE(other.stable_id, 0);
+    EXPECT_NE(other.stable_id, first.stable_id);
+    const auto& s = master_.face_reid()->stats();
+    EXPECT_GE(s.tracks_ended, 2u);
+    EXPECT_GT(s.assigned, 0u);
+    EXPECT_EQ(master_.face_reid()->identifier().known().size(), 2u);
+}
+
+TEST_F(MasterFaces, FacesAwayFromEveryHeadOrNotFiniteAreDroppedAndCounted) {
+    Visit(0, 0.0, 0, 2.0);
+    NodeOutput o = Output("a", 3 * kSecond, {Person(0)});
+    o.faces.push_back({Eigen::Vector3d(3, 0, 3), faces_.Of(0)});  // nobody's head
+    o.faces.push_back({Eigen::Vector3d(std::nan(""), 0, 3), faces_.Of(0)});
+    FaceDescriptor bad = faces_.Of(0);
+    bad[7] = std::numeric_limits<float>::infinity();
+    o.faces.push_back({Person(0)[Joint::kNose].position, bad});
+    const auto before = master_.face_reid()->stats();
+    master_.Push(std::move(o));
+    master_.Finish();
+    const auto& after = master_.face_reid()->stats();
+    EXPECT_EQ(after.unassigned - before.unassigned, 2u);
+    EXPECT_EQ(master_.face_reid()->identifier().rejected_faces(), 1u);
+    EXPECT_EQ(master_.Tracks().size(), 1u);
+}
+
+TEST(MasterFacesConfig, FacesCanBeTurnedOffAndBadKeysAreErrors) {
+    const auto off = ParsePipelineConfig("faces: {enabled: false}\n", "t.yaml");
+    EXPECT_FALSE(Master(TwoCameras(), off).face_reid());
+    const auto on = ParsePipelineConfig("faces: {head_gate_m: 0.25, accept_probability: 0.9}\n", "t.yaml");
+    EXPECT_DOUBLE_EQ(on.faces.head_gate_m, 0.25);
+    EXPECT_DOUBLE_EQ(on.faces.identifier.accept_probability, 0.9);
+    EXPECT_THROW(ParsePipelineConfig("faces: {accept_probability: 0.3}\n", "t.yaml"), Error);
+    EXPECT_THROW(ParsePipelineConfig("faces: {head_gate: 1}\n", "t.yaml"), Error);
+    EXPECT_THROW(ParsePipelineConfig("faces: {likelihood: /nonexistent.json}\n", "t.yaml"), Error);
+    auto missing = on;
+    missing.faces.gallery = "/nonexistent/people.db";
+    EXPECT_THROW(Master(TwoCameras(), missing), Error);
 }
 
 TEST(CameraNode, RegisteredColorMustMatchTheScaledDepthIntrinsics) {

@@ -42,6 +42,11 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.rgb_sync_window_s, d.rgb_sync_window_s);
     EXPECT_EQ(shipped.min_joints, d.min_joints);
     EXPECT_EQ(shipped.queue_depth, d.queue_depth);
+    EXPECT_EQ(shipped.faces.enabled, d.faces.enabled);
+    EXPECT_EQ(shipped.faces.head_gate_m, d.faces.head_gate_m);
+    EXPECT_EQ(shipped.faces.gallery, d.faces.gallery);
+    EXPECT_EQ(shipped.faces.identifier.accept_probability, d.faces.identifier.accept_probability);
+    EXPECT_EQ(shipped.faces.identifier.new_person_weight, d.faces.identifier.new_person_weight);
     const auto& t = shipped.tracker;
     const track::SkeletonTrackerConfig dt;
     EXPECT_EQ(t.gate_chi2, dt.gate_chi2);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,6 +23,15 @@ struct PersonDetection {
     float confidence = 0.0f;
 };
 
+/// A 128-D face descriptor (reid::FaceEmbedder; Euclidean metric).
+using FaceDescriptor = std::array<float, 128>;
+
+/// A face one camera saw, with where the head was, for the master's re-identification.
+struct FaceObservation {
+    Eigen::Vector3d head_cam = Eigen::Vector3d::Zero();  ///< the face's centre in the camera frame (m)
+    FaceDescriptor descriptor{};
+};
+
 /// Everything one camera node produced for one frame.
 struct NodeOutput {
     std::string camera_id;
@@ -33,6 +43,8 @@ struct NodeOutput {
     /// From cameras without depth: 2D skeletons (pixels) that the master triangulates with
     /// other views.
     std::vector<Skeleton2D> skeletons_2d;
+    /// Faces seen in this frame (re-identification; empty when the node finds none).
+    std::vector<FaceObservation> faces;
 };
 
 /// A person tracked by the master, in the world frame.

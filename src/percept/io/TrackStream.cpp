@@ -50,6 +50,8 @@ std::string TrackStreamLine(Stamp stamp_ns, const std::string& camera_id, const 
     for (const Track& t : tracks) {
         json jt = {{"id", t.id}, {"confidence", t.confidence}, {"position", Vec(t.position)},
                    {"velocity", Vec(t.velocity)}, {"joints", json::object()}};
+        if (t.stable_id >= 0) jt["stable_id"] = t.stable_id;  // face re-identification
+        if (!t.name.empty()) jt["name"] = t.name;
         if (t.skeleton)
             for (int j = 0; j < kNumJoints; ++j)
                 if (t.skeleton->joints[j].valid)
@@ -87,6 +89,15 @@ TrackStreamRecord ParseTrackStreamLine(const std::string& text) {
             t.confidence = static_cast<float>(Number(jt.value("confidence", json()), "track confidence"));
             t.position = Vector(jt.value("position", json()), 3, "track position");
             t.velocity = Vector(jt.value("velocity", json()), 3, "track velocity");
+            if (jt.contains("stable_id")) {
+                if (!jt["stable_id"].is_number_integer() || jt["stable_id"].get<std::int64_t>() < 0)
+                    PERCEPT_THROW("track {}: stable_id is not an integer >= 0", t.id);
+                t.stable_id = jt["stable_id"].get<std::int64_t>();
+            }
+            if (jt.contains("name")) {
+                if (!jt["name"].is_string()) PERCEPT_THROW("track {}: name is not a string", t.id);
+                t.name = jt["name"].get<std::string>();
+            }
             const json joints = jt.value("joints", json::object());
             if (!joints.is_object()) PERCEPT_THROW("track {}: joints is not an object", t.id);
             Skeleton3D s;

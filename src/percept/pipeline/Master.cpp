@@ -65,7 +65,15 @@ double RayCost(const Rays& a, const Rays& b) {
 
 Master::Master(const NetworkInfo& network, const PipelineConfig& config, Callback on_processed)
     : network_(network), config_(config), on_processed_(std::move(on_processed)),
-      reorder_(config.reorder_window_s), tracker_(config.tracker), people_(config.people_tracker) {}
+      reorder_(config.reorder_window_s), tracker_(config.tracker), people_(config.people_tracker) {
+    if (config.faces.enabled) faces_.emplace(config.faces);
+}
+
+std::vector<Track> Master::Tracks(const track::TrackOutputOptions& options) const {
+    std::vector<Track> tracks = tracker_.Tracks(options);
+    if (faces_) faces_->Label(tracks);
+    return tracks;
+}
 
 void Master::Push(NodeOutput out) {
     ++stats_.received;
@@ -112,6 +120,7 @@ void Master::Finish() {
 void Master::FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views) {
     try {
         tracker_.Process(out, views);
+        if (faces_ && (!out.faces.empty() || faces_->active())) faces_->Update(out, tracker_.Tracks());
     } catch (const Error& e) {
         ++stats_.tracker_errors;
         log::WarnLimited("master-tracker-error", kLogPeriodS, "master: the tracker rejected an input of camera '{}': {}",

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -55,9 +56,10 @@ public:
     /// Processes everything still held (at the end of a run).
     void Finish();
 
-    std::vector<Track> Tracks(const track::TrackOutputOptions& options = {}) const {
-        return tracker_.Tracks(options);
-    }
+    /// The skeleton tracks, with stable_id and name where face re-identification gave one.
+    std::vector<Track> Tracks(const track::TrackOutputOptions& options = {}) const;
+    /// Face re-identification, when enabled (config.faces.enabled).
+    const FaceReid* face_reid() const { return faces_ ? &*faces_ : nullptr; }
     const track::SkeletonTracker& tracker() const { return tracker_; }
     /// The people tracker's confirmed tracks (id, floor position, height, velocity, age,
     /// confidence) predicted to `now_ns`.
@@ -84,6 +86,7 @@ private:
     track::ReorderBuffer reorder_;
     track::SkeletonTracker tracker_;
     track::PeopleTracker people_;
+    std::optional<FaceReid> faces_;
     std::map<std::string, CameraState> cameras_;
     std::vector<NodeOutput> instant_;  // the 2D outputs of the instant being gathered, one per camera
     std::vector<Skeleton3D> last_triangulated_;

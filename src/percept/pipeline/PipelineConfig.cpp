@@ -38,7 +38,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     PipelineConfig c;
     const YamlMap root(io::internal::LoadYamlString(text, source), source, "");
     root.AllowOnly({"estimator", "oracle", "posenet", "movenet", "lift", "triangulation", "node", "detect", "people_tracker",
-                    "tracker", "master"});
+                    "tracker", "master", "faces"});
     c.estimator = root.GetString("estimator", c.estimator);
     if (c.estimator != "oracle" && c.estimator != "posenet" && c.estimator != "movenet")
         root.Fail("estimator", "must be 'oracle', 'movenet' or 'posenet'");
@@ -243,6 +243,20 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.alpha = Positive(t, "alpha", q.alpha);
         q.beta = NonNegative(t, "beta", q.beta);
         if (q.alpha > 1 || q.beta >= 2) t.Fail(q.alpha > 1 ? "alpha" : "beta", "need 0 < alpha <= 1 and 0 <= beta < 2");
+    }
+    if (root.Has("faces")) {
+        const YamlMap f = root.GetMap("faces");
+        f.AllowOnly({"enabled", "head_gate_m", "gallery", "likelihood", "accept_probability", "new_person_weight"});
+        auto& q = c.faces;
+        q.enabled = f.GetBool("enabled", q.enabled);
+        q.head_gate_m = Positive(f, "head_gate_m", q.head_gate_m);
+        q.gallery = f.GetString("gallery", q.gallery);
+        if (const std::string l = f.GetString("likelihood", ""); !l.empty())
+            q.identifier.likelihood = reid::ReadFaceLikelihood(l);
+        q.identifier.accept_probability = Probability(f, "accept_probability", q.identifier.accept_probability);
+        if (!(q.identifier.accept_probability > 0.5 && q.identifier.accept_probability < 1))
+            f.Fail("accept_probability", "must be in (0.5, 1)");
+        q.identifier.new_person_weight = Positive(f, "new_person_weight", q.identifier.new_person_weight);
     }
     if (root.Has("master")) {
         const YamlMap m = root.GetMap("master");

@@ -4,6 +4,7 @@
 /// every key).
 
 #include "percept/detect/PeopleDetector.hpp"
+#include "percept/pipeline/FaceReid.hpp"
 #include "percept/track/PeopleTracker.hpp"
 #include "percept/pose/Lifting.hpp"
 #include "percept/pose/Oracle.hpp"
@@ -49,6 +50,9 @@ struct PipelineConfig {
     /// than this (median over joints, metres; a person's body is ~0.3 m across, so other
     /// people's rays miss by more). Metric, so it holds for any image size and range.
     double rgb_association_gate_m = 0.15;
+
+    /// Re-identification by face in the master (faces the nodes send; docs/reid.md).
+    FaceReidConfig faces;
 
     bool deterministic = false;  ///< one thread, frames in order: identical runs (tests)
     int queue_depth = 4;         ///< frames waiting per camera node before the source waits

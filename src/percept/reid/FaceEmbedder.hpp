@@ -19,6 +19,7 @@
 /// alignCorners false), then (x - [122.782, 117.001, 104.298]) / 255.
 
 #include "percept/core/Image.hpp"
+#include "percept/core/Track.hpp"
 
 #include <array>
 #include <filesystem>
@@ -29,8 +30,8 @@
 namespace percept::reid {
 
 constexpr int kFaceChipSize = 150;
-constexpr int kEmbeddingSize = 128;
-using FaceEmbedding = std::array<float, kEmbeddingSize>;
+using FaceEmbedding = FaceDescriptor;  // core's type, so that node outputs can carry it
+constexpr int kEmbeddingSize = static_cast<int>(std::tuple_size_v<FaceEmbedding>);
 
 /// Euclidean distance between two descriptors (dlib's and face-api's metric: the same person
 /// is typically below 0.6).
