@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
 
 namespace percept::pipeline {
 namespace {
@@ -61,6 +63,46 @@ TEST(Pipeline, TracksTheThreePeopleAndThreadedRunsEqualDeterministicOnes) {
         prints[threaded] = Fingerprint(master);
     }
     EXPECT_EQ(prints[0], prints[1]);
+}
+
+// Two of three people leave for 15-20 s and come back under new track ids; the simulated faces
+// the nodes send must give each returning person their first identity, and nobody another's.
+TEST(Pipeline, PeopleWhoLeaveAndComeBackGetTheirIdentityBack) {
+    sim::Scenario scenario =
+        sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/office-return.yaml");
+    sim::SimOptions so;
+    so.labels = false;
+    sim::Simulator sim(std::move(scenario), so);
+    SimSource source(sim);
+    PipelineConfig config;
+    config.people_detection = false;  // not needed here; halves the run
+    std::map<std::int64_t, std::set<std::int64_t>> stable_of_person, person_of_stable, tracks_of_person;
+    const Master* master_ptr = nullptr;
+    Master master(sim.network(), config, [&](const NodeOutput&, const track::SkeletonTracker& tracker) {
+        const auto truth = sim.TruthAt(ToSeconds(tracker.newest_ns() - sim::kEpochNs));
+        for (const Track& t : master_ptr->Tracks()) {
+            const PersonTruth* who = nullptr;
+            double best = 0.3;
+            for (const PersonTruth& p : truth.people)
+                if (const double d = ((*t.skeleton)[Joint::kChest].position - p.skeleton[Joint::kChest].position).norm();
+                    (*t.skeleton)[Joint::kChest].valid && d < best)
+                    best = d, who = &p;
+            if (!who) continue;
+            tracks_of_person[who->id].insert(t.id);
+            if (t.stable_id < 0) continue;
+            stable_of_person[who->id].insert(t.stable_id);
+            person_of_stable[t.stable_id].insert(who->id);
+        }
+    });
+    master_ptr = &master;
+    RunPipeline(source, config, master);
+    for (const auto& [stable, people] : person_of_stable) EXPECT_EQ(people.size(), 1u) << "identity " << stable;
+    for (const std::int64_t person : {1, 2, 3}) {
+        EXPECT_EQ(stable_of_person[person].size(), 1u) << "person " << person;
+    }
+    for (const std::int64_t person : {1, 2}) EXPECT_GE(tracks_of_person[person].size(), 2u) << "person " << person;
+    EXPECT_GT(master.face_reid()->stats().assigned, 0u);
+    EXPECT_GE(master.face_reid()->stats().tracks_ended, 2u);
 }
 
 // Cameras 2 and 3 without depth: their 2D skeletons are triangulated by the master.

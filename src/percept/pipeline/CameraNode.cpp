@@ -15,6 +15,8 @@ struct CameraNode::Impl {
     std::unique_ptr<pose::PoseEstimator2D> cnn;  // posenet or movenet
     DepthImageF metres;  // reused when the depth unit is not millimetres
     std::optional<detect::FrameDetector> detector;  // people detection (cameras with depth)
+    std::optional<reid::SimulatedFaces> faces;      // oracle: simulated faces from the truth
+    Rng face_rng{0};
 };
 
 bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color) {
@@ -43,6 +45,10 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
         pose::OracleConfig oc = config_.oracle;
         oc.seed = config_.oracle.seed * 1000003u + camera_index;  // independent errors per camera
         impl_->oracle = std::make_unique<pose::OracleEstimator>(oc);
+        if (config_.faces.enabled && config_.faces.simulate) {
+            impl_->faces.emplace(config_.faces.simulated);
+            impl_->face_rng = Rng(SubSeed(config_.faces.simulated.seed, 0xface5, camera_index));
+        }
     } else if (config_.estimator == "posenet" || config_.estimator == "movenet") {
         if (!camera_.has_color)
             PERCEPT_THROW("camera '{}' has no color stream: the {} estimator needs color images", camera_.id,
@@ -89,6 +95,11 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
                              camera_.id, frame.index);
         } else {
             people = impl_->oracle->Detect(*truth, image_k.width(), image_k.height());
+            if (impl_->faces) {  // truth pixels are image_k's, as the oracle's
+                const double color_scale = camera_.color ? camera_.color->fx() / image_k.fx() : 1.0;
+                out.faces = impl_->faces->Observe(*truth, image_k, color_scale, impl_->face_rng);
+                stats_.faces += out.faces.size();
+            }
         }
     } else {
         if (frame.color.empty()) {

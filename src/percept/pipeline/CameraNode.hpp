@@ -20,6 +20,7 @@ struct NodeStats {
     std::size_t dropped_few_joints = 0;  ///< lifted skeletons below min_joints
     std::size_t no_truth = 0;            ///< oracle frames without ground truth (no people reported)
     std::size_t no_image = 0;            ///< frames without the image the estimator needs
+    std::size_t faces = 0;               ///< faces sent to the master (re-identification)
     // people detection
     std::size_t people_detected = 0;     ///< accepted detections
     std::size_t detect_no_depth = 0, detect_no_floor = 0, detect_clutter = 0;  ///< frames by status

@@ -6,6 +6,7 @@
 
 #include "percept/core/Track.hpp"
 #include "percept/reid/FaceIdentifier.hpp"
+#include "percept/reid/SimulatedFaces.hpp"
 
 #include <cstddef>
 #include <optional>
@@ -24,6 +25,10 @@ struct FaceReidConfig {
     /// their names; empty: the master learns people online only.
     std::string gallery;
     reid::FaceIdentifierConfig identifier;
+    /// With the oracle estimator (simulations, ground truth), nodes send simulated faces of the
+    /// people they see frontally (reid::SimulatedFaces): the simulator's bodies have no faces.
+    bool simulate = true;
+    reid::SimulatedFacesConfig simulated;
 };
 
 struct FaceReidStats {

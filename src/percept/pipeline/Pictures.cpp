@@ -38,6 +38,7 @@ ColorImage SnapshotTile(ColorImage image, const CameraInfo* camera, const Isomet
     const bool color = camera && camera->color && image.width() == camera->color->width();
     const Intrinsics* K = !camera ? nullptr : color ? &*camera->color : camera->depth ? &*camera->depth : nullptr;
     std::vector<Skeleton2D> people;
+    std::vector<std::pair<Eigen::Vector2d, std::string>> names;  // over each head: the identity
     if (K) {
         const Isometry3d T_img_world = (color ? camera->T_cam_color.inverse() : Isometry3d::Identity()) * T_world_cam.inverse();
         for (const Track& t : tracks) {
@@ -54,6 +55,9 @@ ColorImage SnapshotTile(ColorImage image, const CameraInfo* camera, const Isomet
                 p.joints[j].valid = K->Contains(p.joints[j].pixel);
                 p.joints[j].score = 1.0f;
             }
+            // The identity from face re-identification, above the id DrawSkeletons writes.
+            if (const Joint2D& nose = p[Joint::kNose]; nose.valid && (t.stable_id >= 0 || !t.name.empty()))
+                names.emplace_back(nose.pixel, t.name.empty() ? fmt::format("P{}", t.stable_id) : t.name);
             people.push_back(p);
         }
     }
@@ -62,6 +66,10 @@ ColorImage SnapshotTile(ColorImage image, const CameraInfo* camera, const Isomet
     cv::Mat small;
     cv::resize(rgb, small, cv::Size(400, std::max(1, rgb.rows * 400 / std::max(1, rgb.cols))), 0, 0, cv::INTER_AREA);
     cv::putText(small, label, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+    const double scale = double(small.cols) / std::max(1, rgb.cols);
+    for (const auto& [px, text] : names)
+        cv::putText(small, text, {int(px.x() * scale) - 8, int(px.y() * scale) - 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                    {255, 255, 0}, 1, cv::LINE_AA);
     return ToImage(small);
 }
 

@@ -24,6 +24,8 @@ ColorImage Viewable(const Frame& frame);
 /// A 400 px wide tile: `image` (as Viewable gives it; empty: a grey placeholder) with the
 /// tracks' skeletons projected into it through the camera's pose at that frame (into the
 /// color imager when the image is the color's, else the depth's), and `label` written on top.
+/// A track identified by face re-identification gets its name (or "P" and its stable id) in
+/// yellow over its head.
 ColorImage SnapshotTile(ColorImage image, const CameraInfo* camera, const Isometry3d& T_world_cam,
                         const std::vector<Track>& tracks, const std::string& label);
 
