@@ -86,7 +86,7 @@ inline nlohmann::json ToJson(const pipeline::NodeStats& n) {
             {"people_3d", n.people_3d},
             {"dropped_few_joints", n.dropped_few_joints},
             {"no_truth", n.no_truth},
-            {"no_image", n.no_image}, {"faces", n.faces},
+            {"no_image", n.no_image}, {"faces", n.faces}, {"face_seconds", n.face_seconds},
             {"people_detected", n.people_detected},
             {"detect_no_depth", n.detect_no_depth},
             {"detect_no_floor", n.detect_no_floor},

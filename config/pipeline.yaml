@@ -132,6 +132,7 @@ faces:                             # re-identification by face in the master (do
   likelihood: ""                   # a likelihood file (percept faces fit-likelihood); "": the shipped one
   accept_probability: 0.95         # a track takes an identity above this posterior (seed Sec. 5.2.5)
   new_person_weight: 1.0           # c of Eq. 5.5: larger makes "a new person" likelier
+  detect_rate_hz: 5.0              # movenet/posenet on RGB-D cameras: real faces looked for at most this often; 0: never
 
 master:
   reorder_window_s: 0.1            # inputs are held this long and released in stamp order

@@ -404,5 +404,49 @@ TEST(CameraNode, DepthlessJointsAreInTheColorIntrinsicsPixels) {
     }
 }
 
+// A real photo as the color of an RGB-D camera (registered, a flat depth of 2 m): the node finds
+// the people's faces in their head regions and sends them at the lifted noses, at most
+// detect_rate_hz times a second.
+TEST(CameraNode, FindsRealFacesInTheHeadRegionsAndPlacesThemAtTheNoses) {
+    if (nn::TryFindModelFile(nn::kMoveNetModel).empty() ||
+        nn::TryFindModelFile("face-api/face_recognition_model-weights_manifest.json").empty() ||
+        nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg").empty() ||
+        !std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat"))
+        GTEST_SKIP() << "models not found: run scripts/setup.sh and scripts/fetch-models.sh";
+    Frame frame;
+    frame.color = io::ReadColor(nn::FindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg"));
+    const int w = frame.color.width(), h = frame.color.height();
+    frame.depth = DepthImage(w, h);
+    for (std::size_t i = 0; i < frame.depth.size(); ++i) frame.depth.data()[i] = 2000;
+    CameraInfo cam;
+    cam.id = "rgbd";
+    cam.depth = Intrinsics(w, h, 0.8 * w, 0.8 * w, w / 2.0 - 0.5, h / 2.0 - 0.5);
+    cam.color = cam.depth;
+    PipelineConfig config;
+    config.estimator = "movenet";
+    config.people_detection = false;
+    config.faces.detect_rate_hz = 5;
+    CameraNode node(cam, config, 0);
+    frame.stamp_ns = kSecond;
+    const NodeOutput out = node.Process(frame, nullptr);
+    ASSERT_FALSE(out.faces.empty());
+    EXPECT_EQ(node.stats().faces, out.faces.size());
+    for (const FaceObservation& f : out.faces) {
+        EXPECT_NEAR(f.head_cam.z(), 2.0, 0.2);  // the lifted nose on the flat depth
+        bool at_a_nose = false;
+        for (const Skeleton3D& s : out.skeletons)
+            at_a_nose = at_a_nose || (s[Joint::kNose].valid && (s[Joint::kNose].position - f.head_cam).norm() < 1e-9);
+        EXPECT_TRUE(at_a_nose);
+    }
+    // 0.1 s later is within the 0.2 s of 5 Hz: no faces; 0.2 s later: again.
+    frame.stamp_ns = kSecond + kSecond / 10;
+    EXPECT_TRUE(node.Process(frame, nullptr).faces.empty());
+    frame.stamp_ns = kSecond + kSecond / 5;
+    EXPECT_FALSE(node.Process(frame, nullptr).faces.empty());
+    config.faces.detect_rate_hz = 0;
+    CameraNode off(cam, config, 0);
+    EXPECT_TRUE(off.Process(frame, nullptr).faces.empty());
+}
+
 }  // namespace
 }  // namespace percept::pipeline

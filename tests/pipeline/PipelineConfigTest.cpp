@@ -47,6 +47,7 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.faces.gallery, d.faces.gallery);
     EXPECT_EQ(shipped.faces.identifier.accept_probability, d.faces.identifier.accept_probability);
     EXPECT_EQ(shipped.faces.identifier.new_person_weight, d.faces.identifier.new_person_weight);
+    EXPECT_EQ(shipped.faces.detect_rate_hz, d.faces.detect_rate_hz);
     const auto& t = shipped.tracker;
     const track::SkeletonTrackerConfig dt;
     EXPECT_EQ(t.gate_chi2, dt.gate_chi2);

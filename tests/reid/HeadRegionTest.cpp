@@ -1,7 +1,15 @@
 // Head regions from the skeleton's head joints and from the person's top point.
 #include "percept/reid/HeadRegion.hpp"
 
+#include "percept/io/ImageIo.hpp"
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pose/MoveNet.hpp"
+#include "percept/reid/FaceEmbedder.hpp"
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
 
 #include <limits>
 
@@ -64,6 +72,44 @@ TEST(HeadRegion, FromTopIsTheMetricSquareProjected) {
     EXPECT_FALSE(reid::HeadRegionFromTop(Eigen::Vector3d(50, 0, 3), k));        // off to the side
     EXPECT_FALSE(reid::HeadRegionFromTop(Eigen::Vector3d(0, std::nan(""), 3), k));
     EXPECT_FALSE(reid::HeadRegionFromTop(top, Intrinsics{}));
+}
+
+// On real photos: the faces found in MoveNet's head regions against those found in the whole
+// image (the six face-api sample photos, 22 people).
+TEST(HeadRegion, MoveNetHeadRegionsFindTheFacesOfTheSamplePhotos) {
+    namespace fs = std::filesystem;
+    if (nn::TryFindModelFile(nn::kMoveNetModel).empty() ||
+        nn::TryFindModelFile("face-api/face_recognition_model-weights_manifest.json").empty() ||
+        !fs::exists(reid::FaceFinderConfig{}.landmark_model))
+        GTEST_SKIP() << "models not found: run scripts/setup.sh and scripts/fetch-models.sh";
+    pose::MoveNetEstimator movenet;
+    const reid::FaceFinder finder;
+    reid::FaceEmbedder embedder;
+    std::size_t whole = 0, in_regions = 0, matched = 0, people = 0;
+    for (int i = 1; i <= 6; ++i) {
+        const auto photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / ("sample" + std::to_string(i) + ".jpg"));
+        if (photo.empty()) GTEST_SKIP() << "sample photos not found: run scripts/fetch-models.sh";
+        const ColorImage im = io::ReadColor(photo);
+        const auto skeletons = movenet.Estimate(im);
+        const auto all = finder.Find(im);
+        const auto faces = reid::FindPeopleFaces(im, skeletons, finder, embedder);
+        people += skeletons.size();
+        whole += all.size();
+        in_regions += faces.size();
+        for (const auto& f : faces) {
+            EXPECT_TRUE(Inside(f.region, f.box.x + f.box.width / 2.0, f.box.y + f.box.height / 2.0));
+            double best = 0;
+            for (const auto& a : all) best = std::max(best, reid::BoxIou(a.box, f.box));
+            matched += best >= 0.5;
+        }
+    }
+    std::cout << "MoveNet people " << people << ", faces in the whole images " << whole << ", in head regions "
+              << in_regions << " (" << matched << " of them also found in the whole image)\n";
+    // Regression alarm (read off this test's first run, 2026-12-24: 22 people, 20 faces in the
+    // whole images, 18 in the head regions, every one of them also found in the whole image).
+    constexpr std::size_t kRegressionMinInRegions = 18;
+    EXPECT_GE(in_regions, kRegressionMinInRegions);
+    EXPECT_EQ(matched, in_regions);
 }
 
 }  // namespace

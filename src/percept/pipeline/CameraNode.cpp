@@ -4,6 +4,9 @@
 #include "percept/detect/FrameDetector.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/core/Log.hpp"
+#include "percept/reid/FaceEmbedder.hpp"
+#include "percept/reid/FaceFinder.hpp"
+#include "percept/reid/HeadRegion.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -17,7 +20,20 @@ struct CameraNode::Impl {
     std::optional<detect::FrameDetector> detector;  // people detection (cameras with depth)
     std::optional<reid::SimulatedFaces> faces;      // oracle: simulated faces from the truth
     Rng face_rng{0};
+    // CNN estimators: real faces in the head regions, loaded on first use.
+    std::optional<reid::FaceFinder> face_finder;
+    std::optional<reid::FaceEmbedder> face_embedder;
+    bool faces_unavailable = false;  // the face models failed to load: no faces, the run goes on
+    Stamp last_faces_ns = 0;
+    bool looked_for_faces = false;
 };
+
+namespace {
+// Whether a node should look for real faces in this frame (rate limit).
+bool FaceFrameDue(Stamp now, Stamp last, bool looked, double rate_hz) {
+    return rate_hz > 0 && (!looked || ToSeconds(now - last) >= 1.0 / rate_hz);
+}
+}  // namespace
 
 bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color) {
     if (!T_cam_color.isApprox(Isometry3d::Identity(), 1e-9)) return false;
@@ -76,6 +92,30 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
 CameraNode::~CameraNode() = default;
 CameraNode::CameraNode(CameraNode&&) noexcept = default;
 
+void CameraNode::FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>& people_color,
+                               const std::vector<int>& lifted, NodeOutput& out) {
+    auto& im = *impl_;
+    if (im.faces_unavailable) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    im.last_faces_ns = frame.stamp_ns;
+    im.looked_for_faces = true;
+    try {
+        if (!im.face_finder) im.face_finder.emplace();
+        if (!im.face_embedder) im.face_embedder.emplace();
+    } catch (const Error& e) {
+        im.faces_unavailable = true;
+        log::Warn("camera '{}': no face re-identification: {}", camera_.id, e.what());
+        return;
+    }
+    for (const auto& f : reid::FindPeopleFaces(frame.color, people_color, *im.face_finder, *im.face_embedder)) {
+        const int s = lifted[f.person];
+        if (s < 0 || !out.skeletons[static_cast<std::size_t>(s)][Joint::kNose].valid) continue;  // no 3D head
+        out.faces.push_back({out.skeletons[static_cast<std::size_t>(s)][Joint::kNose].position, f.descriptor});
+        ++stats_.faces;
+    }
+    stats_.face_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth) {
     const auto t0 = std::chrono::steady_clock::now();
     ++stats_.frames;
@@ -87,6 +127,7 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
 
     // 2D people, in the pixels of the image lifting uses (depth when there is depth).
     std::vector<Skeleton2D> people;
+    std::vector<Skeleton2D> people_color;  // CNN estimators: the same in the color image's pixels
     const Intrinsics& image_k = camera_.has_depth ? *camera_.depth : *camera_.color;
     if (impl_->oracle) {
         if (!truth) {
@@ -107,6 +148,7 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             log::WarnLimited("node-no-color", 10.0, "camera '{}': frame {} has no color image", camera_.id, frame.index);
         } else {
             people = impl_->cnn->Estimate(frame.color);
+            people_color = people;
             // Joints go out in the pixels of the intrinsics that use them: the depth image's
             // (lifting), or the color intrinsics' (triangulation) when the frame was stored at
             // another size.
@@ -135,16 +177,22 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             for (std::size_t i = 0; i < frame.depth.size(); ++i)
                 m.data()[i] = static_cast<float>(frame.depth.data()[i] * camera_.depth_unit_m);
         }
-        for (const auto& p : people) {
+        std::vector<int> lifted(people.size(), -1);  // person -> index in out.skeletons
+        for (std::size_t i = 0; i < people.size(); ++i) {
+            const auto& p = people[i];
             const Skeleton3D s = millimetres ? pose::LiftSkeleton(p, frame.depth.View(), image_k, config_.lift)
                                              : pose::LiftSkeleton(p, impl_->metres.View(), image_k, config_.lift);
             if (s.CountValid() < config_.min_joints) {
                 ++stats_.dropped_few_joints;
                 continue;
             }
+            lifted[i] = static_cast<int>(out.skeletons.size());
             out.skeletons.push_back(s);
         }
         stats_.people_3d += out.skeletons.size();
+        if (!people_color.empty() && config_.faces.enabled &&
+            FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz))
+            FindRealFaces(frame, people_color, lifted, out);
     }
     if (impl_->detector) {
         const auto t1 = std::chrono::steady_clock::now();

@@ -21,6 +21,7 @@ struct NodeStats {
     std::size_t no_truth = 0;            ///< oracle frames without ground truth (no people reported)
     std::size_t no_image = 0;            ///< frames without the image the estimator needs
     std::size_t faces = 0;               ///< faces sent to the master (re-identification)
+    double face_seconds = 0;             ///< of `seconds`: finding and describing real faces
     // people detection
     std::size_t people_detected = 0;     ///< accepted detections
     std::size_t detect_no_depth = 0, detect_no_floor = 0, detect_clutter = 0;  ///< frames by status
@@ -52,6 +53,10 @@ public:
     const CameraInfo& camera() const { return camera_; }
 
 private:
+    // Real faces in the head regions of `people_color` (color pixels); `lifted` maps each
+    // person to its index in out.skeletons (-1: dropped), whose nose places the face.
+    void FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>& people_color, const std::vector<int>& lifted,
+                       NodeOutput& out);
     struct Impl;
     CameraInfo camera_;
     PipelineConfig config_;

@@ -29,6 +29,10 @@ struct FaceReidConfig {
     /// people they see frontally (reid::SimulatedFaces): the simulator's bodies have no faces.
     bool simulate = true;
     reid::SimulatedFacesConfig simulated;
+    /// With MoveNet or PoseNet on color images, nodes with depth look for real faces in the
+    /// people's head regions (dlib's HOG, landmarks, the 128-D descriptor) at most this often
+    /// per camera (Hz; ~30-60 ms a face on one core, docs/reid.md); 0: never.
+    double detect_rate_hz = 5.0;
 };
 
 struct FaceReidStats {

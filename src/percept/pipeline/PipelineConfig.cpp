@@ -246,7 +246,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     }
     if (root.Has("faces")) {
         const YamlMap f = root.GetMap("faces");
-        f.AllowOnly({"enabled", "head_gate_m", "gallery", "likelihood", "accept_probability", "new_person_weight"});
+        f.AllowOnly({"enabled", "head_gate_m", "gallery", "likelihood", "accept_probability", "new_person_weight",
+                     "detect_rate_hz"});
         auto& q = c.faces;
         q.enabled = f.GetBool("enabled", q.enabled);
         q.head_gate_m = Positive(f, "head_gate_m", q.head_gate_m);
@@ -257,6 +258,8 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         if (!(q.identifier.accept_probability > 0.5 && q.identifier.accept_probability < 1))
             f.Fail("accept_probability", "must be in (0.5, 1)");
         q.identifier.new_person_weight = Positive(f, "new_person_weight", q.identifier.new_person_weight);
+        q.detect_rate_hz = NonNegative(f, "detect_rate_hz", q.detect_rate_hz);
+        if (q.detect_rate_hz > 1000) f.Fail("detect_rate_hz", "must be at most 1000");
     }
     if (root.Has("master")) {
         const YamlMap m = root.GetMap("master");

@@ -1,5 +1,7 @@
 #include "percept/reid/HeadRegion.hpp"
 
+#include "percept/reid/FaceEmbedder.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -51,6 +53,26 @@ std::optional<PixelBox> HeadRegionFromTop(const Eigen::Vector3d& top_cam, const 
             x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
         }
     return Clip(x0, y0, x1, y1, intrinsics.width(), intrinsics.height());
+}
+
+std::vector<PersonFace> FindPeopleFaces(const ColorImage& image, const std::vector<Skeleton2D>& people,
+                                        const FaceFinder& finder, FaceEmbedder& embedder, const HeadRegionConfig& config) {
+    std::vector<PersonFace> out;
+    std::vector<const ColorImage*> chips;
+    std::vector<FoundFace> found;
+    found.reserve(people.size());  // chips point into it
+    for (std::size_t i = 0; i < people.size(); ++i) {
+        const auto region = HeadRegionFromJoints(people[i], image.width(), image.height(), config);
+        if (!region) continue;
+        auto faces = finder.Find(image, region);
+        if (faces.empty()) continue;
+        out.push_back({i, *region, faces.front().box, {}});
+        found.push_back(std::move(faces.front()));
+        chips.push_back(&found.back().chip);
+    }
+    const auto d = embedder.Embed(chips);  // one forward pass for every face of the image
+    for (std::size_t k = 0; k < out.size(); ++k) out[k].descriptor = d[k];
+    return out;
 }
 
 }  // namespace percept::reid

@@ -9,11 +9,13 @@
 
 #include "percept/core/Intrinsics.hpp"
 #include "percept/core/Skeleton.hpp"
+#include "percept/core/Track.hpp"
 #include "percept/reid/FaceFinder.hpp"
 
 #include <Eigen/Core>
 
 #include <optional>
+#include <vector>
 
 namespace percept::reid {
 
@@ -37,5 +39,19 @@ std::optional<PixelBox> HeadRegionFromJoints(const Skeleton2D& skeleton, int wid
 /// when the point is not in front of the camera (z < 0.1 m) or the region misses the image.
 std::optional<PixelBox> HeadRegionFromTop(const Eigen::Vector3d& top_cam, const Intrinsics& intrinsics,
                                           const HeadRegionConfig& config = {});
+
+/// A person's face found in their head region, with its descriptor.
+struct PersonFace {
+    std::size_t person = 0;  ///< index into the skeletons given
+    PixelBox region, box;    ///< the head region searched, the face found
+    FaceDescriptor descriptor{};
+};
+class FaceEmbedder;
+/// The faces of people in a color image (seed Sec. 5.2.2): per skeleton (pixels of `image`), the
+/// head region from its head joints, the strongest face the finder sees there, its descriptor.
+/// People without head joints or without a face in the region give nothing.
+std::vector<PersonFace> FindPeopleFaces(const ColorImage& image, const std::vector<Skeleton2D>& people,
+                                        const FaceFinder& finder, FaceEmbedder& embedder,
+                                        const HeadRegionConfig& config = {});
 
 }  // namespace percept::reid
