@@ -30,6 +30,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <numeric>
 #include <thread>
 
 namespace percept::apps {
@@ -78,18 +79,84 @@ void WriteReports(const Options& o, const std::string& md, const nlohmann::json&
 // PoseNet test uses the same counts).
 constexpr int kSamplePeople[6] = {3, 3, 3, 4, 5, 4};
 
-// The face stages on real photos: identities of face crops (whole and aligned), detection of
-// labelled faces, clustering of the collage of four actors.
+// The face-api sample photos as labelled images without boxes (the people counted by eye).
+std::vector<eval::LabelledFaces> SamplePhotos() {
+    std::vector<eval::LabelledFaces> out;
+    for (int i = 1; i <= 6; ++i) {
+        const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / fmt::format("sample{}.jpg", i));
+        if (!photo.empty()) out.push_back({photo, {}, {}});
+    }
+    return out;
+}
+
+// The two face detectors side by side on the real photos: whole images (the group shot, the VOC
+// faces, the sample photos) and MoveNet's head regions (the sample photos, where the region
+// settings were chosen, and the VOC photos, where they are checked).
+std::string CompareFaceDetectors(const Options& o, nlohmann::json& j) {
+    std::vector<eval::LabelledFaces> voc;
+    if (!o.dlib_data.empty())
+        for (const char* set : {"training", "testing"})
+            for (auto& t : eval::ReadImglabXml(fs::path(o.dlib_data) / (std::string(set) + "_with_face_landmarks.xml")))
+                voc.push_back(std::move(t));
+    const auto samples = SamplePhotos();
+    pose::MoveNetEstimator movenet;
+    auto skeletons = [&](const std::vector<eval::LabelledFaces>& images) {
+        std::vector<std::vector<Skeleton2D>> out;
+        for (const auto& t : images) out.push_back(movenet.Estimate(io::ReadColor(t.image)));
+        return out;
+    };
+    const auto voc_people = skeletons(voc), sample_people = skeletons(samples);
+    std::string md = "## Face detectors compared\n\n"
+                     "face-api's SSD MobileNet v1 (whole images at face-api's 512 input; head regions at 160 with 1.8x "
+                     "context) against dlib's HOG (image doubled once). Head regions are MoveNet's (2.2x the spread of "
+                     "the head joints). The SSD region settings were chosen on the sample photos and are checked on the "
+                     "VOC photos. Times are wall time on this machine, all threads.\n\n"
+                     "| detector | bbt4 group shot | VOC faces found (IoU >= 0.5) | VOC detections | sample photos | "
+                     "head regions with a face: sample photos | head regions: VOC faces found / other | ms per head region |\n"
+                     "|---|---|---|---|---|---|---|---|\n";
+    for (const auto kind : {reid::FaceDetectorKind::kSsd, reid::FaceDetectorKind::kHog}) {
+        reid::FaceFinderConfig fc;
+        fc.detector = kind;
+        const reid::FaceFinder finder(fc);
+        std::string group = "-";
+        if (!o.bbt_data.empty()) {
+            const eval::LabelledFaces g{fs::path(o.bbt_data) / "images/bbt4.jpg", eval::BbtGroupShotBoxes(),
+                                        std::vector<std::vector<Eigen::Vector2f>>(eval::BbtGroupShotBoxes().size())};
+            const auto d = eval::ScoreFaceDetection({g}, finder);
+            group = fmt::format("{} of {} ({} detections)", d.matched, d.labelled, d.detections);
+        }
+        const auto v = eval::ScoreFaceDetection(voc, finder);
+        std::size_t sample_faces = 0;
+        for (const auto& t : samples) sample_faces += finder.Find(io::ReadColor(t.image)).size();
+        const auto hs = eval::ScoreHeadRegionFaces(samples, sample_people, finder);
+        const auto hv = eval::ScoreHeadRegionFaces(voc, voc_people, finder);
+        md += fmt::format("| {} | {} | {} of {} | {} | {} faces, {} people | {} of {} ({} people) | {} / {} of {} regions ({} labelled) | {:.0f} |\n",
+                          reid::ToString(kind), group, v.matched, v.labelled, v.detections, sample_faces,
+                          std::accumulate(std::begin(kSamplePeople), std::end(kSamplePeople), 0), hs.found, hs.regions,
+                          hs.people, hv.matched, hv.unmatched, hv.regions, v.labelled,
+                          (hs.ms_per_region * double(hs.regions) + hv.ms_per_region * double(hv.regions)) /
+                              std::max<double>(1.0, double(hs.regions + hv.regions)));
+        j["detectors"][reid::ToString(kind)] = {
+            {"voc_matched", v.matched}, {"voc_labelled", v.labelled}, {"voc_detections", v.detections},
+            {"sample_faces", sample_faces}, {"sample_regions", hs.regions}, {"sample_regions_with_face", hs.found},
+            {"voc_regions", hv.regions}, {"voc_regions_matched", hv.matched}, {"voc_regions_unmatched", hv.unmatched}};
+    }
+    return md + "\n";
+}
+
+// The face stages on real photos: the detectors compared, identities of face crops (whole and
+// aligned), detection of labelled faces, clustering of the collage of four actors.
 int RunFacesEval(const Options& o) {
     reid::FaceEmbedder embedder;
     const reid::FaceFinder finder;
     std::string md = "# Results: face detection and descriptors on real photos\n\nMade by `percept eval faces --bbt "
                      "../shared/data/faces_bbt_dev --dlib ../shared/data/faces_dlib --out docs/results-faces.md` "
-                     "(deterministic). Detector: dlib's HOG + linear SVM (image doubled once); landmarks: dlib's "
-                     "68-point predictor; chips: dlib's alignment (150x150, padding 0.25); descriptor: dlib's metric "
-                     "ResNet with face-api's weights, built in OpenCV DNN (docs/reid.md). Distances are L2; 0.6 is "
-                     "dlib's documented same-person threshold, not tuned here.\n\n";
+                     "(deterministic but for the times). Detector (the default, chosen below): face-api's SSD MobileNet "
+                     "v1; landmarks: dlib's 68-point predictor; chips: dlib's alignment (150x150, padding 0.25); "
+                     "descriptor: dlib's metric ResNet with face-api's weights, built in OpenCV DNN (docs/reid.md). "
+                     "Distances are L2; 0.6 is dlib's documented same-person threshold, not tuned here.\n\n";
     nlohmann::json j = nlohmann::json::object();
+    md += CompareFaceDetectors(o, j);
     std::vector<eval::NamedPeople> reid_sets;
     std::vector<std::vector<reid::FaceEmbedding>> strangers;  // one face each: VOC people, sample photos
     if (!o.bbt_data.empty()) {
@@ -148,9 +215,9 @@ int RunFacesEval(const Options& o) {
     }
     std::string counts;
     std::size_t found_total = 0, people_total = 0;
-    for (int i = 1; i <= 6; ++i) {
-        const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / fmt::format("sample{}.jpg", i));
-        if (photo.empty()) continue;
+    for (const auto& t : SamplePhotos()) {
+        const fs::path& photo = t.image;
+        const int i = photo.stem().string().back() - '0';
         const auto found = finder.Find(io::ReadColor(photo));
         for (const auto& f : found) strangers.push_back({embedder.Embed(f.chip)});
         const std::size_t n = found.size();

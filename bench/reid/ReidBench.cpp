@@ -1,11 +1,13 @@
-// Face stages on one core: the 128-D descriptor of one chip and of a batch of 4, and the face
-// finder (dlib HOG, 68 landmarks, alignment) on a head-sized crop (1.5x the face box) without
-// and with doubling the image first (the default). Uses sample3.jpg of the fetched models
+// Face stages on one core: the 128-D descriptor of one chip and of a batch of 4; the face
+// finder (detection, 68 landmarks, alignment) in a head-sized region (1.5x the face box) with
+// dlib's HOG and with face-api's SSD (the default); the SSD network alone on that crop at three
+// input sizes. Uses sample3.jpg of the fetched models
 // (scripts/fetch-models.sh). Run it on one core: taskset -c 0 build/bench/bench_reid
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/reid/FaceEmbedder.hpp"
 #include "percept/reid/FaceFinder.hpp"
+#include "percept/reid/SsdFaceDetector.hpp"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
@@ -17,16 +19,20 @@ namespace {
 
 using namespace percept;
 
-// The first face of sample3.jpg, and a square crop 1.5x its box around it (a head region).
+// The first face of sample3.jpg, and a square 1.5x its box around it (a head region), as a
+// crop and as a region of the photo.
 struct Inputs {
-    ColorImage crop, chip;
+    ColorImage photo, crop, chip;
+    reid::PixelBox region;
 };
 const std::optional<Inputs>& Load() {
     static const std::optional<Inputs> inputs = []() -> std::optional<Inputs> {
         const auto photo = nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg");
         if (photo.empty()) return std::nullopt;
         const ColorImage im = io::ReadColor(photo);
-        const reid::FaceFinder finder;
+        reid::FaceFinderConfig hog;
+        hog.detector = reid::FaceDetectorKind::kHog;
+        const reid::FaceFinder finder(hog);
         const auto faces = finder.Find(im);
         if (faces.empty()) return std::nullopt;
         const auto& b = faces.front().box;
@@ -37,7 +43,7 @@ const std::optional<Inputs>& Load() {
         for (int y = 0; y < side; ++y)
             for (int x = 0; x < side; ++x)
                 for (int c = 0; c < 3; ++c) crop(x, y, c) = im(x0 + x, y0 + y, c);
-        return Inputs{crop, faces.front().chip};
+        return Inputs{im, crop, faces.front().chip, {x0, y0, side, side}};
     }();
     return inputs;
 }
@@ -53,18 +59,37 @@ void BM_FaceDescriptor(benchmark::State& state) {
 }
 BENCHMARK(BM_FaceDescriptor)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
-void BM_FaceFinderOnHeadCrop(benchmark::State& state) {
+// The face finder (detection, 68 landmarks, alignment) in the head region of the photo: 0 and
+// 1, dlib's HOG with the region doubled 0 or 1 times; 2, face-api's SSD (the default: the
+// region with 1.8x context at a 160 input).
+void BM_FaceFinderInHeadRegion(benchmark::State& state) {
+    cv::setNumThreads(1);
     const auto& in = Load();
     if (!in) return state.SkipWithError("sample photos or models missing: run scripts/fetch-models.sh");
     reid::FaceFinderConfig c;
-    c.upsample = static_cast<int>(state.range(0));
+    c.detector = state.range(0) == 2 ? reid::FaceDetectorKind::kSsd : reid::FaceDetectorKind::kHog;
+    c.upsample = static_cast<int>(std::min<std::int64_t>(state.range(0), 1));
     const reid::FaceFinder finder(c);
     std::size_t found = 0;
-    for (auto _ : state) found = finder.Find(in->crop).size();
+    for (auto _ : state) found = finder.Find(in->photo, in->region).size();
     state.counters["faces"] = double(found);
-    state.counters["crop_px"] = in->crop.width();
+    state.counters["region_px"] = in->region.width;
 }
-BENCHMARK(BM_FaceFinderOnHeadCrop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FaceFinderInHeadRegion)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// face-api's SSD MobileNet v1 on the same head crop, at the network input size given.
+void BM_SsdFaceDetector(benchmark::State& state) {
+    cv::setNumThreads(1);
+    const auto& in = Load();
+    if (!in) return state.SkipWithError("sample photos or models missing: run scripts/fetch-models.sh");
+    reid::SsdFaceDetectorConfig c;
+    c.input_size = static_cast<int>(state.range(0));
+    reid::SsdFaceDetector ssd(c);
+    std::size_t found = 0;
+    for (auto _ : state) found = ssd.Detect(in->crop).size();
+    state.counters["faces"] = double(found);
+}
+BENCHMARK(BM_SsdFaceDetector)->Arg(512)->Arg(256)->Arg(128)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 // The face descriptor network against face-api's own TF.js output
 // (tests/reid/fixtures/face-descriptors.json, made by tools/tfjs-reference/face-descriptor.js)
 // and against the reference descriptors face-api.js ships for two real faces.
+#include "FaceFixtures.hpp"
 #include "TestSupport.hpp"
 
 #include "percept/io/ImageIo.hpp"
@@ -37,15 +38,6 @@ nlohmann::json Fixture() {
     return nlohmann::json::parse(in);
 }
 
-// The synthetic image of the fixture: v(x, y, c) = (7x + 13y + 50c + 3 ((x y) mod 31)) mod 256.
-ColorImage Synthetic(int w, int h) {
-    ColorImage im(w, h, 3);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c) im(x, y, c) = static_cast<std::uint8_t>((7 * x + 13 * y + 50 * c + 3 * ((x * y) % 31)) % 256);
-    return im;
-}
-
 ColorImage Crop(const ColorImage& im, int x0, int y0, int w, int h) {
     ColorImage out(w, h, 3);
     for (int y = 0; y < h; ++y)
@@ -59,7 +51,7 @@ TEST(FaceEmbedder, MatchesFaceApiInTfjsOnASyntheticChip) {
     const auto fx = Fixture();
     FaceEmbedder net;
     // 173 x 131: padded to a square and resized, as the library does.
-    const FaceEmbedding got = net.Embed(Synthetic(fx["synthetic"]["width"], fx["synthetic"]["height"]));
+    const FaceEmbedding got = net.Embed(SyntheticFaceInput(fx["synthetic"]["width"], fx["synthetic"]["height"]));
     const float d = reid::EmbeddingDistance(got, FromJson(fx["synthetic"]["descriptor"]));
     std::cout << "L2 to face-api (TF.js) on the synthetic chip: " << d << "\n";
     EXPECT_LT(d, 1e-4f);  // the same pixels: float rounding only (measured ~1e-6)

@@ -134,6 +134,13 @@ TEST(FaceIdentifier, RecognisesAKnownPersonAndHoldsTheIdentityWhileTheTrackLives
     reid::TrackIdentity second;
     for (int k = 0; k < 10; ++k) second = id.Observe(101, f.Of(1));
     EXPECT_NE(second.identity, 2);
+    // A snapshot has identity 2 with the live track's faces, and ends nothing.
+    const auto snap = id.Snapshot();
+    ASSERT_EQ(snap.size(), id.known().size());
+    EXPECT_EQ(snap[1].id, 2);
+    EXPECT_EQ(snap[1].faces.size(), 3u + r.faces_at_decision + 1);
+    EXPECT_EQ(id.known().at(2).faces.size(), 3u);
+    EXPECT_EQ(id.Identity(100)->identity, 2);
     // When the first track ends, identity 2 keeps its faces, the track's included.
     id.EndTrack(100);
     EXPECT_EQ(id.known().at(2).faces.size(), 3u + r.faces_at_decision + 1);

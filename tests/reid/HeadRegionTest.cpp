@@ -105,9 +105,11 @@ TEST(HeadRegion, MoveNetHeadRegionsFindTheFacesOfTheSamplePhotos) {
     }
     std::cout << "MoveNet people " << people << ", faces in the whole images " << whole << ", in head regions "
               << in_regions << " (" << matched << " of them also found in the whole image)\n";
-    // Regression alarm (read off this test's first run, 2026-12-24: 22 people, 20 faces in the
-    // whole images, 18 in the head regions, every one of them also found in the whole image).
-    constexpr std::size_t kRegressionMinInRegions = 18;
+    // Regression alarm, read off this test's own runs (2026-12-24): with dlib's HOG, 20 faces in
+    // the whole images and 18 in the head regions; with SSD (the default, whose region settings
+    // were chosen on these photos), 22 and 21. The first-principles check is the line below:
+    // a face found in a region is one the whole-image search also finds.
+    constexpr std::size_t kRegressionMinInRegions = 21;
     EXPECT_GE(in_regions, kRegressionMinInRegions);
     EXPECT_EQ(matched, in_regions);
 }

@@ -17,29 +17,7 @@
 const fs = require('fs');
 const path = require('path');
 const jpeg = require('jpeg-js');
-// The library's Node build on @tensorflow/tfjs (it also registers the WASM backend; the CPU
-// backend is selected below).
-const faceapi = require('@vladmandic/face-api/dist/face-api.node-wasm.js');
-
-const tf = faceapi.tf;
-
-function weightMap(dir, name) {
-  const manifest = JSON.parse(fs.readFileSync(path.join(dir, `${name}-weights_manifest.json`), 'utf8'));
-  const maps = {};
-  for (const group of manifest) {
-    const bytes = Buffer.concat(group.paths.map((p) => fs.readFileSync(path.join(dir, p))));
-    Object.assign(maps, tf.io.decodeWeights(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength), group.weights));
-  }
-  return maps;
-}
-
-function synthetic(width, height) {
-  const v = new Int32Array(width * height * 3);
-  for (let y = 0; y < height; ++y)
-    for (let x = 0; x < width; ++x)
-      for (let c = 0; c < 3; ++c) v[(y * width + x) * 3 + c] = (7 * x + 13 * y + 50 * c + 3 * ((x * y) % 31)) % 256;
-  return tf.tensor3d(v, [height, width, 3], 'int32');
-}
+const { faceapi, tf, weightMap, synthetic } = require('./face-api-common.js');
 
 async function descriptor(t) {
   return Array.from(await faceapi.nets.faceRecognitionNet.computeFaceDescriptor(t));

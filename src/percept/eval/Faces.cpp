@@ -5,6 +5,7 @@
 #include "percept/core/Error.hpp"
 #include "percept/core/Statistics.hpp"
 #include "percept/io/ImageIo.hpp"
+#include "percept/reid/HeadRegion.hpp"
 
 #include <dlib/clustering.h>
 
@@ -109,6 +110,52 @@ std::vector<LabelledFaces> ReadImglabXml(const fs::path& xml) {
     return out;
 }
 
+namespace {
+// The labelled box `found` matches: the unmatched one of highest IoU >= 0.5, or -1.
+int MatchLabelled(const reid::PixelBox& found, const std::vector<reid::PixelBox>& boxes, std::vector<char>& taken,
+                  double* iou_out = nullptr) {
+    int best = -1;
+    double best_iou = 0.5;
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+        if (const double iou = reid::BoxIou(found, boxes[k]); !taken[k] && iou >= best_iou) best_iou = iou, best = static_cast<int>(k);
+    if (best >= 0) taken[static_cast<std::size_t>(best)] = 1;
+    if (iou_out) *iou_out = best_iou;
+    return best;
+}
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+HeadRegionFaceScore ScoreHeadRegionFaces(const std::vector<LabelledFaces>& images,
+                                         const std::vector<std::vector<Skeleton2D>>& people,
+                                         const reid::FaceFinder& finder) {
+    PERCEPT_ENSURE(images.size() == people.size(), "head region faces: {} images, {} skeleton lists", images.size(),
+                   people.size());
+    HeadRegionFaceScore s;
+    double seconds = 0;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const ColorImage im = io::ReadColor(images[i].image);
+        std::vector<char> taken(images[i].boxes.size(), 0);
+        ++s.images;
+        for (const auto& person : people[i]) {
+            ++s.people;
+            const auto region = reid::HeadRegionFromJoints(person, im.width(), im.height());
+            if (!region) continue;
+            ++s.regions;
+            const auto t0 = std::chrono::steady_clock::now();
+            const auto found = finder.Find(im, region);
+            seconds += SecondsSince(t0);
+            if (found.empty()) continue;
+            ++s.found;
+            if (images[i].boxes.empty()) continue;
+            (MatchLabelled(found.front().box, images[i].boxes, taken) >= 0 ? s.matched : s.unmatched) += 1;
+        }
+    }
+    s.ms_per_region = s.regions ? 1000 * seconds / double(s.regions) : 0.0;
+    return s;
+}
+
 FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder,
                                       std::vector<ColorImage>* chips) {
     FaceDetectionScore s;
@@ -117,7 +164,7 @@ FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, c
         const ColorImage im = io::ReadColor(t.image);
         const auto t0 = std::chrono::steady_clock::now();
         const auto found = finder.Find(im);
-        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        seconds += SecondsSince(t0);
         ++s.images;
         s.labelled += t.boxes.size();
         s.detections += found.size();
@@ -125,13 +172,9 @@ FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, c
             for (const auto& f : found) chips->push_back(f.chip);
         std::vector<char> taken(t.boxes.size(), 0);
         for (const auto& f : found) {  // strongest first
-            int best = -1;
-            double best_iou = 0.5;
-            for (std::size_t k = 0; k < t.boxes.size(); ++k)
-                if (const double iou = reid::BoxIou(f.box, t.boxes[k]); !taken[k] && iou >= best_iou)
-                    best_iou = iou, best = static_cast<int>(k);
+            double best_iou = 0;
+            const int best = MatchLabelled(f.box, t.boxes, taken, &best_iou);
             if (best < 0) continue;
-            taken[static_cast<std::size_t>(best)] = 1;
             ++s.matched;
             s.iou.Add(best_iou);
             const auto& lm = t.landmarks[static_cast<std::size_t>(best)];

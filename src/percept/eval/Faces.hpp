@@ -3,6 +3,7 @@
 /// against hand-labelled boxes, and the descriptor's separation of identities (same against
 /// different pairs, ROC AUC, clustering as dlib's example does).
 
+#include "percept/core/Skeleton.hpp"
 #include "percept/eval/Metrics.hpp"
 #include "percept/reid/FaceEmbedder.hpp"
 #include "percept/reid/FaceFinder.hpp"
@@ -49,6 +50,20 @@ std::vector<LabelledFaces> ReadImglabXml(const std::filesystem::path& xml);
 /// describe the faces, without detecting twice).
 FaceDetectionScore ScoreFaceDetection(const std::vector<LabelledFaces>& truth, const reid::FaceFinder& finder,
                                       std::vector<ColorImage>* chips = nullptr);
+
+/// Faces found in people's head regions (reid::HeadRegionFromJoints of each skeleton, searched
+/// by the finder), per image of `images`; `people[i]` are image i's 2D skeletons (e.g.
+/// MoveNet's). Where the image has labelled boxes, a face found matches an unmatched labelled
+/// box at IoU >= 0.5 or counts as unmatched.
+struct HeadRegionFaceScore {
+    std::size_t images = 0, people = 0, regions = 0;
+    std::size_t found = 0;               ///< regions with a face
+    std::size_t matched = 0, unmatched = 0;  ///< of those, against the labelled boxes
+    double ms_per_region = 0;            ///< the finder's wall time (detection, landmarks, chip)
+};
+HeadRegionFaceScore ScoreHeadRegionFaces(const std::vector<LabelledFaces>& images,
+                                         const std::vector<std::vector<Skeleton2D>>& people,
+                                         const reid::FaceFinder& finder);
 
 /// The six faces of faces_bbt_dev's group shot (images/bbt4.jpg) as face-api's SSD test expects
 /// them (x, y, w, h; the data's SOURCES.md).

@@ -1,6 +1,7 @@
 #include "percept/reid/FaceEmbedder.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/reid/DnnBuild.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/nn/Tensor.hpp"
 #include "percept/nn/TfjsGraph.hpp"
@@ -34,7 +35,7 @@ constexpr float kMeanRgb[3] = {122.782f, 117.001f, 104.298f};
 class Builder {
 public:
     Builder(const std::map<std::string, nn::Tensor>& w, const std::string& what, cv::dnn::Net& net)
-        : w_(w), what_(what), net_(net) {}
+        : l_(w, what, "face recognition", net) {}
 
     // Returns the id of the last layer (the 128-D output).
     int Build() {
@@ -53,9 +54,9 @@ public:
             cv::dnn::LayerParams lp;
             lp.set("pool", "ave");
             lp.set("global_pooling", true);
-            x = Add("global_avg", "Pooling", lp, {x});
+            x = l_.Add("global_avg", "Pooling", lp, {x});
         }
-        const nn::Tensor& fc = Weight("fc", {256, kEmbeddingSize});
+        const nn::Tensor& fc = l_.Weight("fc", {256, kEmbeddingSize});
         cv::Mat m(kEmbeddingSize, 256, CV_32F);  // InnerProduct: out x in
         for (int i = 0; i < 256; ++i)
             for (int o = 0; o < kEmbeddingSize; ++o)
@@ -65,60 +66,23 @@ public:
         lp.set("bias_term", false);
         lp.set("axis", 1);
         lp.blobs.push_back(m);
-        return Add("fc", "InnerProduct", lp, {x});
+        return l_.Add("fc", "InnerProduct", lp, {x});
     }
 
 private:
-    const nn::Tensor& Weight(const std::string& name, const std::vector<int>& shape) const {
-        const auto it = w_.find(name);
-        if (it == w_.end()) PERCEPT_THROW("{}: the weight '{}' is missing (not face-api's face recognition model?)", what_, name);
-        if (it->second.shape != shape)
-            PERCEPT_THROW("{}: the weight '{}' has shape {}, the face recognition net needs {}", what_, name,
-                          it->second.ShapeString(), fmt::join(shape, "x"));
-        for (float v : it->second.data)
-            if (!std::isfinite(v)) PERCEPT_THROW("{}: the weight '{}' holds a non-finite value", what_, name);
-        return it->second;
-    }
-
-    int Add(const std::string& name, const std::string& type, cv::dnn::LayerParams& lp, const std::vector<int>& inputs) {
-        lp.name = name;
-        lp.type = type;
-        const int id = net_.addLayer(name, type, lp);
-        for (std::size_t i = 0; i < inputs.size(); ++i) net_.connect(inputs[i], 0, id, static_cast<int>(i));
-        return id;
-    }
-
     // conv (k x k, stride, VALID when strided else SAME) + bias, then the per-channel scale
     // folded into the conv: (W x + b) s + t = (s W) x + (s b + t); ReLU when asked.
     int ConvLayer(int x, const std::string& p, int cin, int cout, int k, int stride, bool same, bool relu) {
-        const nn::Tensor& f = Weight(p + "/conv/filters", {k, k, cin, cout});
-        const nn::Tensor& b = Weight(p + "/conv/bias", {cout});
-        const nn::Tensor& s = Weight(p + "/scale/weights", {cout});
-        const nn::Tensor& t = Weight(p + "/scale/biases", {cout});
-        cv::Mat weights({cout, cin, k, k}, CV_32F);
-        float* dst = weights.ptr<float>();
-        for (int y = 0; y < k; ++y)
-            for (int xx = 0; xx < k; ++xx)
-                for (int c = 0; c < cin; ++c)
-                    for (int o = 0; o < cout; ++o)
-                        dst[((static_cast<std::size_t>(o) * cin + c) * k + y) * k + xx] =
-                            f.data[((static_cast<std::size_t>(y) * k + xx) * cin + c) * cout + o] * s.data[o];
-        cv::Mat bias(1, cout, CV_32F);
-        for (int o = 0; o < cout; ++o) bias.at<float>(0, o) = b.data[o] * s.data[o] + t.data[o];
-        cv::dnn::LayerParams lp;
-        lp.set("kernel_h", k);
-        lp.set("kernel_w", k);
-        lp.set("stride_h", stride);
-        lp.set("stride_w", stride);
-        lp.set("num_output", cout);
-        lp.set("bias_term", true);
-        lp.set("pad_mode", same ? "SAME" : "VALID");
-        lp.blobs.push_back(weights);
-        lp.blobs.push_back(bias);
-        int id = Add(p + "/conv", "Convolution", lp, {x});
+        const nn::Tensor& f = l_.Weight(p + "/conv/filters", {k, k, cin, cout});
+        const nn::Tensor& b = l_.Weight(p + "/conv/bias", {cout});
+        const nn::Tensor& s = l_.Weight(p + "/scale/weights", {cout});
+        const nn::Tensor& t = l_.Weight(p + "/scale/biases", {cout});
+        std::vector<float> bias(static_cast<std::size_t>(cout));
+        for (std::size_t o = 0; o < bias.size(); ++o) bias[o] = b.data[o] * s.data[o] + t.data[o];
+        int id = l_.Conv(x, p + "/conv", f, cin, cout, k, stride, same, s.data, bias);
         if (relu) {
             cv::dnn::LayerParams r;
-            id = Add(p + "/relu", "ReLU", r, {id});
+            id = l_.Add(p + "/relu", "ReLU", r, {id});
         }
         return id;
     }
@@ -133,15 +97,15 @@ private:
         lp.set("stride_w", 2);
         lp.set("pad_mode", "VALID");
         lp.set("ave_pool_padded_area", false);  // TF averages the cells inside the input only
-        return Add(name, "Pooling", lp, {x});
+        return l_.Add(name, "Pooling", lp, {x});
     }
 
     int SumRelu(const std::string& p, int a, int b) {
         cv::dnn::LayerParams lp;
         lp.set("operation", "sum");
-        const int sum = Add(p + "/add", "Eltwise", lp, {a, b});
+        const int sum = l_.Add(p + "/add", "Eltwise", lp, {a, b});
         cv::dnn::LayerParams r;
-        return Add(p + "/out", "ReLU", r, {sum});
+        return l_.Add(p + "/out", "ReLU", r, {sum});
     }
 
     int Residual(int x, const std::string& p, int c) {
@@ -162,7 +126,7 @@ private:
             const int pads[8] = {0, 0, 0, 0, 0, 1, 0, 1};  // NCHW: one zero row at the bottom, one column at the right
             lp.set("paddings", cv::dnn::DictValue::arrayInt(pads, 8));
             lp.set("value", 0.f);
-            out = Add(p + "/pad", "Padding", lp, {out});
+            out = l_.Add(p + "/pad", "Padding", lp, {out});
         }
         int shortcut = Pool(p + "/pool", "ave", 2, x);
         if (cout != cin) {
@@ -175,50 +139,19 @@ private:
             lp.set("num_output", cout);
             lp.set("bias_term", false);
             lp.blobs.push_back(eye);
-            shortcut = Add(p + "/zero_channels", "Convolution", lp, {shortcut});
+            shortcut = l_.Add(p + "/zero_channels", "Convolution", lp, {shortcut});
         }
         return SumRelu(p, out, shortcut);
     }
 
-    const std::map<std::string, nn::Tensor>& w_;
-    std::string what_;
-    cv::dnn::Net& net_;
+    dnn_build::Layers l_;
 };
 
-// The network input of one chip written to `out` (3 x 150 x 150 floats, planar RGB).
+// The network input of one chip written to `out` (3 x 150 x 150 floats, planar RGB), padded
+// to a centred square as face-api's padToSquare(true).
 void PreprocessInto(const ColorImage& chip, float* out) {
-    PERCEPT_ENSURE(chip.width() > 0 && chip.height() > 0 && chip.channels() == 3,
-                   "a face chip must be a non-empty RGB image, got {}x{}x{}", chip.width(), chip.height(), chip.channels());
-    // Pad to a square as face-api's padToSquare(centre): round(diff / 2) after, the rest before.
-    const int w = chip.width(), h = chip.height(), side = std::max(w, h);
-    const int diff = side - std::min(w, h);
-    const int before = diff - static_cast<int>(std::lround(0.5 * diff));
-    const int ox = w < h ? before : 0, oy = h < w ? before : 0;
-    auto at = [&](int x, int y, int c) -> float {  // the padded square, black outside the chip
-        x -= ox;
-        y -= oy;
-        return x >= 0 && y >= 0 && x < w && y < h ? float(chip(x, y, c)) : 0.0f;
-    };
-    constexpr int n = kFaceChipSize;
-    const double scale = double(side) / n;  // TF1 bilinear: source = destination * in / out
-    for (int y = 0; y < n; ++y) {
-        const double sy = side == n ? y : y * scale;
-        const int y0 = static_cast<int>(std::floor(sy)), y1 = std::min(side - 1, static_cast<int>(std::ceil(sy)));
-        const double fy = sy - y0;
-        for (int x = 0; x < n; ++x) {
-            const double sx = side == n ? x : x * scale;
-            const int x0 = static_cast<int>(std::floor(sx)), x1 = std::min(side - 1, static_cast<int>(std::ceil(sx)));
-            const double fx = sx - x0;
-            for (int c = 0; c < 3; ++c) {
-                const double top = at(x0, y0, c) + (at(x1, y0, c) - at(x0, y0, c)) * fx;
-                const double bottom = at(x0, y1, c) + (at(x1, y1, c) - at(x0, y1, c)) * fx;
-                const float v = static_cast<float>(top + (bottom - top) * fy);
-                out[(static_cast<std::size_t>(c) * n + y) * n + x] = (v - kMeanRgb[c]) / 255.0f;
-            }
-        }
-    }
+    dnn_build::SquareResizeInto(chip, 0, 0, chip.width(), chip.height(), true, kFaceChipSize, kMeanRgb, 255.0f, out);
 }
-
 
 }  // namespace
 

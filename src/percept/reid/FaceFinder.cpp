@@ -11,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <utility>
 
 namespace percept::reid {
 namespace fs = std::filesystem;
@@ -55,17 +57,83 @@ dlib::full_object_detection ToShape(const std::array<Eigen::Vector2f, 68>& lm, c
 
 }  // namespace
 
+const char* ToString(FaceDetectorKind kind) { return kind == FaceDetectorKind::kHog ? "hog" : "ssd"; }
+
+FaceDetectorKind ParseFaceDetectorKind(const std::string& name) {
+    if (name == "ssd") return FaceDetectorKind::kSsd;
+    if (name == "hog") return FaceDetectorKind::kHog;
+    PERCEPT_THROW("unknown face detector '{}' (ssd or hog)", name);
+}
+
 struct FaceFinder::Impl {
     FaceFinderConfig config;
-    // dlib's detector keeps scratch state, hence mutable (one finder per thread).
+    // The detectors keep scratch state, hence mutable (one finder per thread).
     mutable dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+    mutable std::optional<SsdFaceDetector> ssd, ssd_region;
     dlib::shape_predictor predictor;
+
+    // The detector's boxes in the window's pixels, with their scores.
+    std::vector<std::pair<dlib::rectangle, double>> Hog(const DlibImage& img) const {
+        std::vector<dlib::rect_detection> dets;
+        if (config.upsample == 0) {
+            detector(img, dets, config.min_score);
+        } else {
+            DlibImage up = img;
+            for (int i = 0; i < config.upsample; ++i) dlib::pyramid_up(up);
+            detector(up, dets, config.min_score);
+        }
+        const double shrink = std::pow(0.5, config.upsample);
+        std::vector<std::pair<dlib::rectangle, double>> out;
+        for (const auto& d : dets)
+            out.emplace_back(dlib::rectangle(std::lround(d.rect.left() * shrink), std::lround(d.rect.top() * shrink),
+                                             std::lround(d.rect.right() * shrink), std::lround(d.rect.bottom() * shrink)),
+                             d.detection_confidence);
+        return out;
+    }
+
+    // SSD's boxes, turned into the square boxes the landmark predictor expects, in the window's
+    // pixels.
+    std::vector<std::pair<dlib::rectangle, double>> Ssd(const ColorImage& image, int x0, int y0, int w, int h,
+                                                       bool region) const {
+        auto& net = region ? ssd_region : ssd;
+        if (!net) {
+            SsdFaceDetectorConfig c = config.ssd;
+            if (region) c.input_size = config.ssd_region_input_size;
+            net.emplace(c);
+        }
+        PixelBox window{x0, y0, w, h};
+        if (region) {
+            const double k = config.ssd_region_context;
+            window = {static_cast<int>(std::lround(x0 + 0.5 * w * (1 - k))), static_cast<int>(std::lround(y0 + 0.5 * h * (1 - k))),
+                      static_cast<int>(std::lround(w * k)), static_cast<int>(std::lround(h * k))};
+        }
+        std::vector<std::pair<dlib::rectangle, double>> out;
+        for (const auto& f : net->Detect(image, window)) {
+            const double fx = f.x + 0.5 * f.width, fy = f.y + 0.5 * f.height;
+            if (fx < x0 || fy < y0 || fx >= x0 + w || fy >= y0 + h) continue;  // the face of someone beside
+            const double cx = f.x + 0.5 * f.width - x0, cy = f.y + (0.5 + config.ssd_box_shift_down) * f.height - y0;
+            const double half = 0.5 * config.ssd_box_side * std::sqrt(f.width * f.height);
+            out.emplace_back(dlib::rectangle(std::lround(cx - half), std::lround(cy - half), std::lround(cx + half),
+                                             std::lround(cy + half)),
+                             f.score);
+        }
+        return out;
+    }
 };
 
 FaceFinder::FaceFinder(const FaceFinderConfig& config) : impl_(std::make_unique<Impl>()) {
     impl_->config = config;
     PERCEPT_ENSURE(config.upsample >= 0 && config.upsample <= 3, "face finder: upsample must be 0..3, got {}", config.upsample);
     PERCEPT_ENSURE(std::isfinite(config.min_score), "face finder: min_score must be finite");
+    PERCEPT_ENSURE(config.ssd_region_input_size >= 64 && config.ssd_region_input_size <= 1024 &&
+                       config.ssd_region_input_size % 32 == 0,
+                   "face finder: ssd_region_input_size must be a multiple of 32 in [64, 1024], got {}",
+                   config.ssd_region_input_size);
+    PERCEPT_ENSURE(config.ssd_region_context >= 1 && config.ssd_region_context <= 4,
+                   "face finder: ssd_region_context must be in [1, 4], got {}", config.ssd_region_context);
+    PERCEPT_ENSURE(std::isfinite(config.ssd_box_shift_down) && std::abs(config.ssd_box_shift_down) < 1 &&
+                       config.ssd_box_side > 0.1 && config.ssd_box_side < 10,
+                   "face finder: ssd_box_shift_down must be in (-1, 1) and ssd_box_side in (0.1, 10)");
     const fs::path f = config.landmark_model;
     if (!fs::exists(f))
         PERCEPT_THROW("dlib's landmark model {} does not exist (Debian: apt-get install libdlib-data)", f.string());
@@ -78,6 +146,7 @@ FaceFinder::FaceFinder(const FaceFinderConfig& config) : impl_(std::make_unique<
     }
     if (impl_->predictor.num_parts() != 68)
         PERCEPT_THROW("{} predicts {} landmarks; percept needs the 68-point model", f.string(), impl_->predictor.num_parts());
+    if (config.detector == FaceDetectorKind::kSsd) impl_->ssd.emplace(config.ssd);  // fails now, not on first use
 }
 
 FaceFinder::FaceFinder(FaceFinder&&) noexcept = default;
@@ -98,23 +167,17 @@ std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::opti
     std::vector<FoundFace> out;
     if (x1 - x0 < 8 || y1 - y0 < 8) return out;
     const DlibImage img = ToDlib(image, x0, y0, x1 - x0, y1 - y0);
-    std::vector<dlib::rect_detection> dets;
-    if (impl_->config.upsample == 0) {
-        impl_->detector(img, dets, impl_->config.min_score);
-    } else {
-        DlibImage up = img;
-        for (int i = 0; i < impl_->config.upsample; ++i) dlib::pyramid_up(up);
-        impl_->detector(up, dets, impl_->config.min_score);
-    }
-    const double shrink = std::pow(0.5, impl_->config.upsample);
-    for (const auto& d : dets) {
-        const dlib::rectangle r(std::lround(d.rect.left() * shrink), std::lround(d.rect.top() * shrink),
-                                std::lround(d.rect.right() * shrink), std::lround(d.rect.bottom() * shrink));
+    auto dets = impl_->config.detector == FaceDetectorKind::kHog
+                    ? impl_->Hog(img)
+                    : impl_->Ssd(image, x0, y0, x1 - x0, y1 - y0, region.has_value());
+    if (dets.empty() && impl_->config.detector == FaceDetectorKind::kSsd && !region && impl_->config.ssd_hog_fallback)
+        dets = impl_->Hog(img);
+    for (const auto& [r, score] : dets) {
         const dlib::full_object_detection shape = impl_->predictor(img, r);
         FoundFace f;
         f.box = {static_cast<int>(r.left()) + x0, static_cast<int>(r.top()) + y0, static_cast<int>(r.width()),
                  static_cast<int>(r.height())};
-        f.score = d.detection_confidence;
+        f.score = score;
         for (unsigned k = 0; k < 68; ++k)
             f.landmarks[k] = Eigen::Vector2f(float(shape.part(k).x() + x0), float(shape.part(k).y() + y0));
         DlibImage chip;

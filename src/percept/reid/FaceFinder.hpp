@@ -1,11 +1,15 @@
 #pragma once
-/// Faces in an image: dlib's HOG + linear SVM frontal face detector (built into libdlib, no
-/// model file), dlib's 68-point landmark predictor (shape_predictor_68_face_landmarks.dat,
+/// Faces in an image: a face detector, either face-api's SSD MobileNet v1 (reid::SsdFaceDetector,
+/// the default: it finds turned and small faces that HOG misses, docs/results-faces.md) or
+/// dlib's HOG + linear SVM frontal face detector (built into libdlib, no model file); dlib's
+/// 68-point landmark predictor (shape_predictor_68_face_landmarks.dat,
 /// Debian's libdlib-data) and dlib's alignment of the face to the 150x150 chip its metric
 /// ResNet was trained on (get_face_chip_details with 0.25 padding, extract_image_chip): the
 /// pipeline dlib's own face recognition example uses, in front of reid::FaceEmbedder.
 
 #include "percept/core/Image.hpp"
+#include "percept/reid/PixelBox.hpp"
+#include "percept/reid/SsdFaceDetector.hpp"
 
 #include <Eigen/Core>
 
@@ -17,33 +21,57 @@
 
 namespace percept::reid {
 
-/// A rectangle in image pixels (x, y of the top-left corner).
-struct PixelBox {
-    int x = 0, y = 0, width = 0, height = 0;
-};
-
 struct FoundFace {
     PixelBox box;          ///< the detector's box
-    double score = 0;      ///< the detector's SVM margin (0 is its own threshold)
+    double score = 0;      ///< HOG: the SVM margin (0 is its own threshold); SSD: the probability
     std::array<Eigen::Vector2f, 68> landmarks{};  ///< iBUG 300-W order, image pixels
     ColorImage chip;       ///< the aligned 150x150 RGB chip
 };
 
+enum class FaceDetectorKind { kSsd, kHog };
+const char* ToString(FaceDetectorKind kind);
+/// "ssd" or "hog"; throws percept::Error naming the accepted values.
+FaceDetectorKind ParseFaceDetectorKind(const std::string& name);
+
 struct FaceFinderConfig {
+    FaceDetectorKind detector = FaceDetectorKind::kSsd;
     /// dlib's 68-point landmark model (Debian: libdlib-data).
     std::string landmark_model = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
     /// Times the image is doubled before detection: the detector's smallest face is ~80 px, so
     /// 1 finds faces down to ~40 px (dlib's examples use 1).
     int upsample = 1;
-    double min_score = 0.0;  ///< detections below this SVM margin are dropped (dlib's default 0)
+    double min_score = 0.0;  ///< HOG detections below this SVM margin are dropped (dlib's default 0)
+    /// SSD on whole images (face-api's settings: 512 input, score 0.5).
+    SsdFaceDetectorConfig ssd{};
+    /// SSD's input size for a region (a head region: the face fills a good part of it, so a
+    /// small input finds it at a fraction of the cost; regions smaller than this are enlarged,
+    /// which helps small faces).
+    int ssd_region_input_size = 160;
+    /// SSD sees a region grown by this factor about its centre (clipped to the image), and
+    /// keeps the faces whose centre lies in the region: the network needs context around a
+    /// face (with a tight region, the convolutions' zero padding stands in for it and scores
+    /// become erratic).
+    double ssd_region_context = 1.8;
+    /// SSD's box to the box dlib's landmark predictor was trained on (HOG's square box): the
+    /// centre moved down by this fraction of the box height, the side this times sqrt(w h).
+    /// Fitted on the 19 faces both detectors find in face-api's six sample photos (0.085,
+    /// 0.981; the x offset, -0.034 +- 0.093, is left at 0); on the 66 faces both find in
+    /// faces_dlib the same fit gives 0.082 and 0.952.
+    double ssd_box_shift_down = 0.085;
+    double ssd_box_side = 0.98;
+    /// With SSD, a whole image (no region) in which SSD finds no face is searched by HOG too:
+    /// SSD, trained on scenes, misses the face of a tight face crop (1 of faces_bbt_dev's 20
+    /// crops found, HOG 20), the kind of photo people enrol with. Head regions are not: there a
+    /// miss is usually a head turned away, and HOG would only add its cost.
+    bool ssd_hog_fallback = true;
 };
 
-/// Not safe to call concurrently on one finder (dlib's detector keeps scratch state); use one
+/// Not safe to call concurrently on one finder (the detectors keep scratch state); use one
 /// finder per thread.
 class FaceFinder {
 public:
-    /// Loads the landmark model. Throws percept::Error naming the file when it is missing or
-    /// not a dlib shape predictor.
+    /// Loads the landmark model (and SSD's weights). Throws percept::Error naming the file when
+    /// it is missing or not a dlib shape predictor (or not SSD's weights).
     explicit FaceFinder(const FaceFinderConfig& config = {});
     FaceFinder(FaceFinder&&) noexcept;
     FaceFinder& operator=(FaceFinder&&) noexcept;
@@ -62,8 +90,5 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
-
-/// Intersection over union of two boxes.
-double BoxIou(const PixelBox& a, const PixelBox& b);
 
 }  // namespace percept::reid
