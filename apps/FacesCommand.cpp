@@ -24,6 +24,7 @@ namespace {
 struct EmbedOptions {
     std::vector<std::string> images;
     bool json = false, whole_image = false;
+    std::string detector = reid::ToString(reid::FaceFinderConfig{}.detector);
     int upsample = reid::FaceFinderConfig{}.upsample;
     double min_score = reid::FaceFinderConfig{}.min_score;
     std::string landmark_model = reid::FaceFinderConfig{}.landmark_model;
@@ -32,6 +33,7 @@ struct EmbedOptions {
 int RunEmbed(const EmbedOptions& o) {
     reid::FaceEmbedder embedder;
     reid::FaceFinderConfig fc;
+    fc.detector = reid::ParseFaceDetectorKind(o.detector);
     fc.upsample = o.upsample;
     fc.min_score = o.min_score;
     fc.landmark_model = o.landmark_model;
@@ -86,7 +88,7 @@ int RunEmbed(const EmbedOptions& o) {
 }
 
 struct GalleryOptions {
-    std::string gallery, name, likelihood;
+    std::string gallery, name, likelihood, new_name;
     std::vector<std::string> images, dirs, cluster_photos, stranger_photos;
     std::string out;
     bool json = false, largest = false, whole_image = false;
@@ -198,6 +200,18 @@ int RunForget(const GalleryOptions& o) {
     return kOk;
 }
 
+int RunName(const GalleryOptions& o) {
+    reid::Gallery g(o.gallery);
+    const auto p = g.Find(o.name);
+    if (!p) {
+        std::cerr << fmt::format("percept: {} has no person '{}' (see percept faces list)\n", o.gallery, o.name);
+        return kFailure;
+    }
+    g.Name(p->id, o.new_name);
+    std::cout << fmt::format("person {} is now '{}'\n", p->id, o.new_name);
+    return kOk;
+}
+
 int RunIdentify(const GalleryOptions& o) {
     const reid::Gallery g(o.gallery, reid::Gallery::Mode::kReadOnly);
     reid::FaceIdentifierConfig cfg;
@@ -270,18 +284,22 @@ void AddFacesCommand(CLI::App& app, Runner& run) {
     auto o = std::make_shared<EmbedOptions>();
     CLI::App* embed = cmd->add_subcommand(
         "embed", "Print, per image, the faces found (box, detector score, 68 landmarks) and their 128-D descriptors: "
-                 "dlib's HOG face detector, its 68-point landmarks and 150x150 alignment, dlib's metric ResNet "
-                 "(face-api's weights). Two faces closer than 0.6 (L2) are typically one person.");
+                 "face-api's SSD MobileNet v1 face detector (dlib's HOG where SSD finds none, or with --detector hog), "
+                 "dlib's 68-point landmarks and 150x150 alignment, dlib's metric ResNet (face-api's weights). Two "
+                 "faces closer than 0.6 (L2) are typically one person.");
     embed->add_option("images", o->images, "8-bit photos (JPEG, PNG)")->required()->check(CLI::ExistingFile);
     embed->add_flag("--json", o->json, "print JSON: a list of {image, faces: [{box: [x, y, w, h], score, chip, "
                                        "landmarks, embedding: [128 floats]}]}");
     embed->add_flag("--whole-image", o->whole_image,
                     "each image is one face crop: its strongest face aligned, else the whole image as the chip "
                     "(padded to a square and resized to 150x150)");
-    embed->add_option("--upsample", o->upsample, "times the image is doubled before detection (the detector's "
+    embed->add_option("--detector", o->detector, "ssd (face-api's SSD MobileNet v1; HOG where it finds none) or hog "
+                                                 "(dlib's HOG + linear SVM)")
+        ->capture_default_str()->check(CLI::IsMember({"ssd", "hog"}));
+    embed->add_option("--upsample", o->upsample, "HOG: times the image is doubled before detection (its "
                                                  "smallest face is ~80 px; 0..3)")
         ->capture_default_str()->check(CLI::Range(0, 3));
-    embed->add_option("--min-score", o->min_score, "drop detections below this SVM margin")->capture_default_str();
+    embed->add_option("--min-score", o->min_score, "HOG: drop detections below this SVM margin")->capture_default_str();
     embed->add_option("--landmark-model", o->landmark_model, "dlib's 68-point shape predictor")->capture_default_str();
     embed->callback([&run, o] { run = [o] { return RunEmbed(*o); }; });
 
@@ -317,6 +335,12 @@ void AddFacesCommand(CLI::App& app, Runner& run) {
     forget->add_option("--gallery", g->gallery, "the gallery (SQLite)")->required()->check(CLI::ExistingFile);
     forget->add_option("person", g->name, "name or id")->required();
     forget->callback([&run, g] { run = [g] { return RunForget(*g); }; });
+    CLI::App* name = cmd->add_subcommand("name", "Name (or rename) a person of a gallery, e.g. one the master learnt "
+                                                 "online and saved (faces.save_gallery)");
+    name->add_option("--gallery", g->gallery, "the gallery (SQLite)")->required()->check(CLI::ExistingFile);
+    name->add_option("person", g->name, "current name or id (percept faces list)")->required();
+    name->add_option("new-name", g->new_name, "the name to give")->required();
+    name->callback([&run, g] { run = [g] { return RunName(*g); }; });
 
     CLI::App* identify = cmd->add_subcommand("identify", "Name the people in photos from a gallery (Bayesian identifier, "
                                                          "each photo's faces taken as different people).");

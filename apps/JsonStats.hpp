@@ -56,7 +56,9 @@ inline nlohmann::json ToJson(const pipeline::FaceReid& f) {
             {"rejected", f.identifier().rejected_faces()},
             {"tracks_ended", s.tracks_ended},
             {"identities", f.identifier().known().size()},
-            {"named_identities", named}};
+            {"named_identities", named},
+            {"saved_to_gallery", s.saved},
+            {"gallery_save_error", s.save_error}};
 }
 
 inline nlohmann::json ToJson(const track::PeopleTrackerStats& s) {

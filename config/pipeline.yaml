@@ -129,10 +129,12 @@ faces:                             # re-identification by face in the master (do
   enabled: true                    # faces the nodes send are put on tracks and identified
   head_gate_m: 0.3                 # a face goes to the track whose head is nearest, within this
   gallery: ""                      # a gallery of named people (percept faces enroll); "": learn online only
+  save_gallery: false              # at the end, write every identity (named and learnt) back to the gallery
   likelihood: ""                   # a likelihood file (percept faces fit-likelihood); "": the shipped one
   accept_probability: 0.95         # a track takes an identity above this posterior (seed Sec. 5.2.5)
   new_person_weight: 1.0           # c of Eq. 5.5: larger makes "a new person" likelier
   detect_rate_hz: 5.0              # movenet/posenet on RGB-D cameras: real faces looked for at most this often; 0: never
+  detector: ssd                    # face detector in head regions: ssd (face-api's SSD MobileNet v1) or hog (dlib's)
 
 master:
   reorder_window_s: 0.1            # inputs are held this long and released in stamp order

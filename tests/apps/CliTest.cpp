@@ -631,7 +631,7 @@ TEST(Cli, FallTrainWritesModelsThatFallLoadsAndAShortPatrolReportsTheFirstPerson
     EXPECT_NE(test::ReadText(tmp / "rec.json").find("\"map_rejected\""), std::string::npos);
 }
 
-TEST(Cli, FacesGalleryEnrolsIdentifiesAndForgetsAndRefusesBadInput) {
+TEST(Cli, FacesGalleryEnrolsIdentifiesNamesAndForgetsAndRefusesBadInput) {
     PERCEPT_REQUIRE_DATA(dir, "faces_bbt_dev");
     if (nn::TryFindModelFile("face-api/face_recognition_model-weights_manifest.json").empty() ||
         !std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat"))
@@ -654,6 +654,13 @@ TEST(Cli, FacesGalleryEnrolsIdentifiesAndForgetsAndRefusesBadInput) {
     ASSERT_EQ(who.code, 0) << who.err;
     EXPECT_NE(who.out.find("known: Sheldon"), std::string::npos) << who.out;
     EXPECT_NE(who.out.find("not in the gallery"), std::string::npos) << who.out;
+    // Renaming: by name or id; a name taken by another person, or an unknown person, fails.
+    EXPECT_EQ(Percept("faces name --gallery " + db + " penny Penelope").code, 0);
+    EXPECT_NE(Percept("faces list --gallery " + db).out.find("Penelope"), std::string::npos);
+    const Result taken = Percept("faces name --gallery " + db + " Penelope Sheldon");
+    EXPECT_EQ(taken.code, 1);
+    EXPECT_NE(taken.err.find("taken"), std::string::npos) << taken.err;
+    EXPECT_EQ(Percept("faces name --gallery " + db + " 99 Nobody").code, 1);
     EXPECT_EQ(Percept("faces forget --gallery " + db + " sheldon").code, 0);
     EXPECT_EQ(Percept("faces forget --gallery " + db + " sheldon").code, 1);
     EXPECT_EQ(Percept("faces list --json --gallery " + db).out.find("Sheldon"), std::string::npos);

@@ -2,12 +2,15 @@
 #include "percept/pipeline/CameraNode.hpp"
 #include "percept/pipeline/Master.hpp"
 
+#include "TestSupport.hpp"
+
 #include "percept/core/Error.hpp"
 #include "percept/core/Random.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/nn/ModelPath.hpp"
 #include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
+#include "percept/reid/Gallery.hpp"
 
 #include <gtest/gtest.h>
 
@@ -347,6 +350,72 @@ TEST(MasterFacesConfig, FacesCanBeTurnedOffAndBadKeysAreErrors) {
     auto missing = on;
     missing.faces.gallery = "/nonexistent/people.db";
     EXPECT_THROW(Master(TwoCameras(), missing), Error);
+    EXPECT_EQ(ParsePipelineConfig("faces: {detector: hog}\n", "t.yaml").faces.detector, reid::FaceDetectorKind::kHog);
+    EXPECT_THROW(ParsePipelineConfig("faces: {detector: cnn}\n", "t.yaml"), Error);
+    EXPECT_THROW(ParsePipelineConfig("faces: {save_gallery: true}\n", "t.yaml"), Error);  // no gallery to write
+    const auto save = ParsePipelineConfig("faces: {save_gallery: true, gallery: /tmp/x.db}\n", "t.yaml");
+    EXPECT_TRUE(save.faces.save_gallery);
+}
+
+// With save_gallery, the people one run met are in the gallery for the next: a person seen in
+// one run is recognised in the next under the same identity; a gallery that cannot be written
+// is reported, and the run's state is kept.
+TEST_F(MasterFaces, SavedGalleryCarriesThePeopleToTheNextRun) {
+    test::TempDir tmp;
+    PipelineConfig c;
+    c.faces.gallery = (tmp / "people.db").string();
+    c.faces.save_gallery = true;
+    master_ = Master(TwoCameras(), c);  // the gallery does not exist yet
+    Visit(0, 0.0, 0, 3.0);
+    const Track first = Only();
+    ASSERT_GE(first.stable_id, 0);
+    master_.SaveFaceGallery();  // the track is still live: its faces are saved with it
+    EXPECT_EQ(master_.face_reid()->stats().saved, 1u);
+    EXPECT_TRUE(master_.face_reid()->stats().save_error.empty());
+    {
+        const reid::Gallery g(tmp / "people.db", reid::Gallery::Mode::kReadOnly);
+        const auto people = g.List();
+        ASSERT_EQ(people.size(), 1u);
+        EXPECT_EQ(people[0].id, first.stable_id);
+        EXPECT_GT(people[0].faces, 0u);
+    }
+    // The next run: the same person is known from the start, someone else is new.
+    master_ = Master(TwoCameras(), c);
+    EXPECT_EQ(master_.face_reid()->identifier().known().size(), 1u);
+    Visit(0, 1.0, 0, 3.0);
+    EXPECT_EQ(Only().stable_id, first.stable_id);
+    Visit(-1, 0.0, 3 * kSecond, 15.0);
+    Visit(1, 1.0, 18 * kSecond, 3.0);
+    EXPECT_NE(Only().stable_id, first.stable_id);
+    master_.SaveFaceGallery();
+    EXPECT_EQ(reid::Gallery(tmp / "people.db", reid::Gallery::Mode::kReadOnly).List().size(), 2u);
+    // A gallery that cannot be written (its folder is a file): logged and counted, no throw.
+    test::WriteText(tmp / "file", "x");
+    c.faces.gallery = (tmp / "file" / "people.db").string();
+    master_ = Master(TwoCameras(), c);
+    Visit(0, 0.0, 0, 3.0);
+    EXPECT_NO_THROW(master_.SaveFaceGallery());
+    EXPECT_EQ(master_.face_reid()->stats().saved, 0u);
+    EXPECT_FALSE(master_.face_reid()->stats().save_error.empty());
+    EXPECT_GE(Only().stable_id, 0);  // the run's state is kept
+}
+
+// A camera without depth sends each face as a ray: it goes to the track whose head is near the
+// ray, and is dropped when no head or two heads are.
+TEST_F(MasterFaces, FacesFromCamerasWithoutDepthAreRaysThroughTheHead) {
+    Visit(0, 0.0, 0, 2.0);  // a track at x = 0
+    const auto& s0 = master_.face_reid()->stats();
+    const std::size_t assigned0 = s0.assigned, unassigned0 = s0.unassigned;
+    NodeOutput o = Output("a", 2 * kSecond, {Person(0)});
+    const Eigen::Vector3d nose = Person(0)[Joint::kNose].position;  // in camera a's frame (identity pose)
+    o.faces.push_back({nose.normalized(), faces_.Of(0), true});
+    o.faces.push_back({(nose + Eigen::Vector3d(0.6, 0, 0)).normalized(), faces_.Of(0), true});  // beside the head
+    o.faces.push_back({-nose.normalized(), faces_.Of(0), true});  // behind the camera
+    master_.Push(std::move(o));
+    master_.Finish();
+    const auto& s = master_.face_reid()->stats();
+    EXPECT_EQ(s.assigned - assigned0, 1u);
+    EXPECT_EQ(s.unassigned - unassigned0, 2u);
 }
 
 TEST(CameraNode, RegisteredColorMustMatchTheScaledDepthIntrinsics) {
@@ -404,15 +473,21 @@ TEST(CameraNode, DepthlessJointsAreInTheColorIntrinsicsPixels) {
     }
 }
 
+// MoveNet, the face models and sample3.jpg, for the nodes' real faces.
+bool FaceModelsPresent() {
+    for (const std::filesystem::path m : {std::filesystem::path(nn::kMoveNetModel),
+                                          std::filesystem::path("face-api/face_recognition_model-weights_manifest.json"),
+                                          std::filesystem::path("face-api/ssd_mobilenetv1_model-weights_manifest.json"),
+                                          std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg"})
+        if (nn::TryFindModelFile(m).empty()) return false;
+    return std::filesystem::exists(reid::FaceFinderConfig{}.landmark_model);
+}
+
 // A real photo as the color of an RGB-D camera (registered, a flat depth of 2 m): the node finds
 // the people's faces in their head regions and sends them at the lifted noses, at most
 // detect_rate_hz times a second.
 TEST(CameraNode, FindsRealFacesInTheHeadRegionsAndPlacesThemAtTheNoses) {
-    if (nn::TryFindModelFile(nn::kMoveNetModel).empty() ||
-        nn::TryFindModelFile("face-api/face_recognition_model-weights_manifest.json").empty() ||
-        nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg").empty() ||
-        !std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat"))
-        GTEST_SKIP() << "models not found: run scripts/setup.sh and scripts/fetch-models.sh";
+    if (!FaceModelsPresent()) GTEST_SKIP() << "models not found: run scripts/setup.sh and scripts/fetch-models.sh";
     Frame frame;
     frame.color = io::ReadColor(nn::FindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg"));
     const int w = frame.color.width(), h = frame.color.height();
@@ -446,6 +521,37 @@ TEST(CameraNode, FindsRealFacesInTheHeadRegionsAndPlacesThemAtTheNoses) {
     config.faces.detect_rate_hz = 0;
     CameraNode off(cam, config, 0);
     EXPECT_TRUE(off.Process(frame, nullptr).faces.empty());
+}
+
+// The same photo from a camera without depth, calibrated at twice the stored size: each face
+// goes out as the ray through it, which projects back onto a face of the image.
+TEST(CameraNode, CamerasWithoutDepthSendFacesAsRays) {
+    if (!FaceModelsPresent()) GTEST_SKIP() << "models not found: run scripts/setup.sh and scripts/fetch-models.sh";
+    Frame frame;
+    frame.color = io::ReadColor(nn::FindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg"));
+    frame.stamp_ns = kSecond;
+    const int w = frame.color.width(), h = frame.color.height();
+    CameraInfo cam;
+    cam.id = "rgb";
+    cam.has_depth = false;
+    cam.color = Intrinsics(2 * w, 2 * h, 1.6 * w, 1.6 * w, w - 0.5, h - 0.5);
+    PipelineConfig config;
+    config.estimator = "movenet";
+    config.people_detection = false;
+    CameraNode node(cam, config, 0);
+    const NodeOutput out = node.Process(frame, nullptr);
+    ASSERT_FALSE(out.faces.empty());
+    ASSERT_FALSE(out.skeletons_2d.empty());
+    for (const FaceObservation& f : out.faces) {
+        EXPECT_TRUE(f.ray);
+        EXPECT_NEAR(f.head_cam.norm(), 1.0, 1e-9);
+        // The ray projects near a nose of the 2D skeletons (color intrinsics' pixels).
+        const Eigen::Vector2d px = cam.color->Project(f.head_cam);
+        double nearest = 1e9;
+        for (const Skeleton2D& s : out.skeletons_2d)
+            if (s[Joint::kNose].score > 0.3) nearest = std::min(nearest, (s[Joint::kNose].pixel - px).norm());
+        EXPECT_LT(nearest, 0.1 * 2 * w) << "a face ray away from every nose";
+    }
 }
 
 }  // namespace

@@ -48,6 +48,8 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.faces.identifier.accept_probability, d.faces.identifier.accept_probability);
     EXPECT_EQ(shipped.faces.identifier.new_person_weight, d.faces.identifier.new_person_weight);
     EXPECT_EQ(shipped.faces.detect_rate_hz, d.faces.detect_rate_hz);
+    EXPECT_EQ(shipped.faces.detector, d.faces.detector);
+    EXPECT_EQ(shipped.faces.save_gallery, d.faces.save_gallery);
     const auto& t = shipped.tracker;
     const track::SkeletonTrackerConfig dt;
     EXPECT_EQ(t.gate_chi2, dt.gate_chi2);

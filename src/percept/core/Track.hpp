@@ -28,8 +28,11 @@ using FaceDescriptor = std::array<float, 128>;
 
 /// A face one camera saw, with where the head was, for the master's re-identification.
 struct FaceObservation {
-    Eigen::Vector3d head_cam = Eigen::Vector3d::Zero();  ///< the face's centre in the camera frame (m)
+    /// The face's centre in the camera frame (m); with `ray`, the unit direction towards it from
+    /// the camera centre (a camera without depth: the face is somewhere on that ray).
+    Eigen::Vector3d head_cam = Eigen::Vector3d::Zero();
     FaceDescriptor descriptor{};
+    bool ray = false;
 };
 
 /// Everything one camera node produced for one frame.

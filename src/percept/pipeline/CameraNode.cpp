@@ -100,7 +100,11 @@ void CameraNode::FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>
     im.last_faces_ns = frame.stamp_ns;
     im.looked_for_faces = true;
     try {
-        if (!im.face_finder) im.face_finder.emplace();
+        if (!im.face_finder) {
+            reid::FaceFinderConfig fc;
+            fc.detector = config_.faces.detector;
+            im.face_finder.emplace(fc);
+        }
         if (!im.face_embedder) im.face_embedder.emplace();
     } catch (const Error& e) {
         im.faces_unavailable = true;
@@ -108,6 +112,17 @@ void CameraNode::FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>
         return;
     }
     for (const auto& f : reid::FindPeopleFaces(frame.color, people_color, *im.face_finder, *im.face_embedder)) {
+        if (!camera_.has_depth) {
+            // No depth: the ray through the face's centre (color pixels -> the intrinsics' size).
+            const Intrinsics& k = *camera_.color;
+            const Eigen::Vector2d px((f.box.x + 0.5 * f.box.width) * k.width() / frame.color.width(),
+                                     (f.box.y + 0.5 * f.box.height) * k.height() / frame.color.height());
+            const Eigen::Vector3d dir = k.Unproject(px, 1.0).normalized();
+            if (!dir.allFinite()) continue;
+            out.faces.push_back({dir, f.descriptor, true});
+            ++stats_.faces;
+            continue;
+        }
         const int s = lifted[f.person];
         if (s < 0 || !out.skeletons[static_cast<std::size_t>(s)][Joint::kNose].valid) continue;  // no 3D head
         out.faces.push_back({out.skeletons[static_cast<std::size_t>(s)][Joint::kNose].position, f.descriptor});
@@ -163,6 +178,9 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
 
     if (!camera_.has_depth) {
         out.skeletons_2d = std::move(people);
+        if (!people_color.empty() && config_.faces.enabled && camera_.color &&
+            FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz))
+            FindRealFaces(frame, people_color, {}, out);
     } else if (frame.depth.empty() || frame.depth.width() != image_k.width() || frame.depth.height() != image_k.height()) {
         if (!people.empty()) {
             ++stats_.no_image;

@@ -115,6 +115,10 @@ void Master::Finish() {
     FlushInstant();
 }
 
+void Master::SaveFaceGallery() {
+    if (faces_) faces_->SaveGallery();
+}
+
 // The tracker on one input; an input it cannot take (e.g. a configured covariance that
 // overflows) is counted and logged, and the run goes on.
 void Master::FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views) {

@@ -55,6 +55,9 @@ public:
     void Push(NodeOutput out);
     /// Processes everything still held (at the end of a run).
     void Finish();
+    /// At the end of a run, with faces.save_gallery: writes the identities to the gallery
+    /// (FaceReid::SaveGallery; failures are logged and counted, not thrown).
+    void SaveFaceGallery();
 
     /// The skeleton tracks, with stable_id and name where face re-identification gave one.
     std::vector<Track> Tracks(const track::TrackOutputOptions& options = {}) const;

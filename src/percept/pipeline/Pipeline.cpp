@@ -136,6 +136,7 @@ private:
 RunStats RunPipeline(FrameSource& source, const PipelineConfig& config, Master& master, const RunHooks& hooks) {
     RunStats stats = RunNodes(source, config, [&](NodeOutput out) { master.Push(std::move(out)); }, hooks);
     master.Finish();
+    master.SaveFaceGallery();
     stats.master = master.stats();
     return stats;
 }

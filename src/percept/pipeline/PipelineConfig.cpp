@@ -247,11 +247,13 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("faces")) {
         const YamlMap f = root.GetMap("faces");
         f.AllowOnly({"enabled", "head_gate_m", "gallery", "likelihood", "accept_probability", "new_person_weight",
-                     "detect_rate_hz"});
+                     "detect_rate_hz", "detector", "save_gallery"});
         auto& q = c.faces;
         q.enabled = f.GetBool("enabled", q.enabled);
         q.head_gate_m = Positive(f, "head_gate_m", q.head_gate_m);
         q.gallery = f.GetString("gallery", q.gallery);
+        q.save_gallery = f.GetBool("save_gallery", q.save_gallery);
+        if (q.save_gallery && q.gallery.empty()) f.Fail("save_gallery", "needs a gallery file (faces.gallery)");
         if (const std::string l = f.GetString("likelihood", ""); !l.empty())
             q.identifier.likelihood = reid::ReadFaceLikelihood(l);
         q.identifier.accept_probability = Probability(f, "accept_probability", q.identifier.accept_probability);
@@ -260,6 +262,11 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
         q.identifier.new_person_weight = Positive(f, "new_person_weight", q.identifier.new_person_weight);
         q.detect_rate_hz = NonNegative(f, "detect_rate_hz", q.detect_rate_hz);
         if (q.detect_rate_hz > 1000) f.Fail("detect_rate_hz", "must be at most 1000");
+        if (f.Has("detector")) {
+            const std::string d = f.GetString("detector", "");
+            if (d != "ssd" && d != "hog") f.Fail("detector", "must be ssd or hog");
+            q.detector = reid::ParseFaceDetectorKind(d);
+        }
     }
     if (root.Has("master")) {
         const YamlMap m = root.GetMap("master");

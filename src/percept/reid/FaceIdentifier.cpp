@@ -364,6 +364,19 @@ void FaceIdentifier::EndTrack(TrackKey key) {
     impl_->tracks.erase(it);
 }
 
+std::vector<KnownIdentity> FaceIdentifier::Snapshot() const {
+    std::map<IdentityId, KnownIdentity> all = impl_->known;
+    for (const auto& [key, t] : impl_->tracks) {
+        if (t.identity.state == TrackIdentity::State::kUndecided) continue;
+        auto& faces = all.at(t.identity.identity).faces;
+        faces.insert(faces.end(), t.faces.begin(), t.faces.end());
+        KeepRecent(faces, impl_->cfg.max_faces_per_identity);
+    }
+    std::vector<KnownIdentity> out;
+    for (auto& [id, k] : all) out.push_back(std::move(k));
+    return out;
+}
+
 std::optional<TrackIdentity> FaceIdentifier::Identity(TrackKey key) const {
     const auto it = impl_->tracks.find(key);
     if (it == impl_->tracks.end()) return std::nullopt;

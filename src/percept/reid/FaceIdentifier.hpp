@@ -137,6 +137,10 @@ public:
 
     /// Every known identity (held ones included), by id.
     const std::map<IdentityId, KnownIdentity>& known() const;
+    /// Every known identity with the faces it would have if every live track ended now (those
+    /// of the track holding it added, as EndTrack does), without ending any: what a gallery
+    /// saved now should hold.
+    std::vector<KnownIdentity> Snapshot() const;
     std::size_t live_tracks() const;
     std::size_t rejected_faces() const;
     const FaceIdentifierConfig& config() const;
