@@ -38,7 +38,7 @@ struct FaceReidConfig {
     reid::SimulatedFacesConfig simulated;
     /// With MoveNet or PoseNet on color images, nodes look for real faces in the
     /// people's head regions (the detector below, dlib's landmarks, the 128-D descriptor) at
-    /// most this often per camera (Hz; ~35 ms a face on one core, docs/reid.md); 0: never.
+    /// most this often per camera (Hz; ~30 ms a face on one core with SSD, docs/reid.md); 0: never.
     double detect_rate_hz = 5.0;
     /// The face detector of the head regions: SSD (face-api's SSD MobileNet v1, the default) or
     /// HOG (dlib's); docs/results-faces.md compares them.

@@ -73,16 +73,22 @@ struct FaceFinder::Impl {
     dlib::shape_predictor predictor;
 
     // The detector's boxes in the window's pixels, with their scores.
-    std::vector<std::pair<dlib::rectangle, double>> Hog(const DlibImage& img) const {
+    std::vector<std::pair<dlib::rectangle, double>> Hog(const DlibImage& img, bool region) const {
         std::vector<dlib::rect_detection> dets;
-        if (config.upsample == 0) {
+        double shrink = std::pow(0.5, config.upsample);
+        if (region && config.hog_region_side > 0) {
+            const double scale = double(config.hog_region_side) / double(std::max(img.nr(), img.nc()));
+            DlibImage resized(std::max(1L, std::lround(img.nr() * scale)), std::max(1L, std::lround(img.nc() * scale)));
+            dlib::resize_image(img, resized);
+            detector(resized, dets, config.min_score);
+            shrink = double(img.nc()) / double(resized.nc());
+        } else if (config.upsample == 0) {
             detector(img, dets, config.min_score);
         } else {
             DlibImage up = img;
             for (int i = 0; i < config.upsample; ++i) dlib::pyramid_up(up);
             detector(up, dets, config.min_score);
         }
-        const double shrink = std::pow(0.5, config.upsample);
         std::vector<std::pair<dlib::rectangle, double>> out;
         for (const auto& d : dets)
             out.emplace_back(dlib::rectangle(std::lround(d.rect.left() * shrink), std::lround(d.rect.top() * shrink),
@@ -125,6 +131,8 @@ FaceFinder::FaceFinder(const FaceFinderConfig& config) : impl_(std::make_unique<
     impl_->config = config;
     PERCEPT_ENSURE(config.upsample >= 0 && config.upsample <= 3, "face finder: upsample must be 0..3, got {}", config.upsample);
     PERCEPT_ENSURE(std::isfinite(config.min_score), "face finder: min_score must be finite");
+    PERCEPT_ENSURE(config.hog_region_side == 0 || (config.hog_region_side >= 80 && config.hog_region_side <= 2000),
+                   "face finder: hog_region_side must be 0 or in [80, 2000], got {}", config.hog_region_side);
     PERCEPT_ENSURE(config.ssd_region_input_size >= 64 && config.ssd_region_input_size <= 1024 &&
                        config.ssd_region_input_size % 32 == 0,
                    "face finder: ssd_region_input_size must be a multiple of 32 in [64, 1024], got {}",
@@ -168,10 +176,10 @@ std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::opti
     if (x1 - x0 < 8 || y1 - y0 < 8) return out;
     const DlibImage img = ToDlib(image, x0, y0, x1 - x0, y1 - y0);
     auto dets = impl_->config.detector == FaceDetectorKind::kHog
-                    ? impl_->Hog(img)
+                    ? impl_->Hog(img, region.has_value())
                     : impl_->Ssd(image, x0, y0, x1 - x0, y1 - y0, region.has_value());
     if (dets.empty() && impl_->config.detector == FaceDetectorKind::kSsd && !region && impl_->config.ssd_hog_fallback)
-        dets = impl_->Hog(img);
+        dets = impl_->Hog(img, false);
     for (const auto& [r, score] : dets) {
         const dlib::full_object_detection shape = impl_->predictor(img, r);
         FoundFace f;

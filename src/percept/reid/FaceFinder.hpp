@@ -41,6 +41,11 @@ struct FaceFinderConfig {
     /// 1 finds faces down to ~40 px (dlib's examples use 1).
     int upsample = 1;
     double min_score = 0.0;  ///< HOG detections below this SVM margin are dropped (dlib's default 0)
+    /// HOG in a region: the region is resized so that its longer side is this many pixels, and
+    /// searched without `upsample` (the face, about half a head region, comes out near 90 px, just
+    /// above the detector's 80 px window; a large region costs less, a small one is enlarged as
+    /// doubling would). 0: the region as it is, with `upsample`.
+    int hog_region_side = 200;
     /// SSD on whole images (face-api's settings: 512 input, score 0.5).
     SsdFaceDetectorConfig ssd{};
     /// SSD's input size for a region (a head region: the face fills a good part of it, so a
