@@ -70,6 +70,56 @@ TEST(FaceFinder, FindsEveryFrontalFaceInThreeSamplePhotos) {
     }
 }
 
+// Turned faces: sample2.jpg has three people, two of them turned well away from the camera.
+// SSD finds all three, HOG only the frontal one.
+TEST(FaceFinder, SsdFindsTurnedFacesThatHogMisses) {
+    PERCEPT_REQUIRE_LANDMARKS();
+    const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / "sample2.jpg");
+    if (photo.empty() || nn::TryFindModelFile(reid::SsdFaceDetectorConfig{}.model).empty())
+        GTEST_SKIP() << "sample photos or the SSD model not found: run scripts/fetch-models.sh";
+    const ColorImage im = io::ReadColor(photo);
+    reid::FaceFinderConfig hog;
+    hog.detector = reid::FaceDetectorKind::kHog;
+    EXPECT_EQ(reid::FaceFinder().Find(im).size(), 3u);
+    EXPECT_EQ(reid::FaceFinder(hog).Find(im).size(), 1u);
+}
+
+// No face, a face too small to find, a region of a few pixels: nothing, never a crash, with
+// either detector.
+TEST(FaceFinder, NoFaceTinyFacesAndTinyRegionsGiveNothing) {
+    PERCEPT_REQUIRE_LANDMARKS();
+    const fs::path photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / "sample3.jpg");
+    if (photo.empty() || nn::TryFindModelFile(reid::SsdFaceDetectorConfig{}.model).empty())
+        GTEST_SKIP() << "sample photos or the SSD model not found: run scripts/fetch-models.sh";
+    const ColorImage im = io::ReadColor(photo);
+    // The photo shrunk 24 times: its faces are under 12 px.
+    ColorImage small(im.width() / 24, im.height() / 24, 3);
+    for (int y = 0; y < small.height(); ++y)
+        for (int x = 0; x < small.width(); ++x)
+            for (int c = 0; c < 3; ++c) small(x, y, c) = im(24 * x + 12, 24 * y + 12, c);
+    ColorImage flat(320, 240, 3);
+    for (int y = 0; y < 240; ++y)
+        for (int x = 0; x < 320; ++x)
+            for (int c = 0; c < 3; ++c) flat(x, y, c) = static_cast<std::uint8_t>((x + 2 * y + 40 * c) % 256);
+    for (const auto kind : {reid::FaceDetectorKind::kSsd, reid::FaceDetectorKind::kHog}) {
+        reid::FaceFinderConfig c;
+        c.detector = kind;
+        const reid::FaceFinder finder(c);
+        EXPECT_TRUE(finder.Find(small).empty()) << reid::ToString(kind);
+        EXPECT_TRUE(finder.Find(flat).empty()) << reid::ToString(kind);
+        EXPECT_TRUE(finder.Find(im, reid::PixelBox{100, 100, 6, 6}).empty()) << reid::ToString(kind);
+        EXPECT_TRUE(finder.Find(im, reid::PixelBox{100, 100, 0, -5}).empty()) << reid::ToString(kind);
+        EXPECT_TRUE(finder.Find(ColorImage(1, 1, 3)).empty()) << reid::ToString(kind);
+    }
+    reid::FaceFinderConfig bad;
+    bad.ssd_region_input_size = 100;
+    EXPECT_ERROR_CONTAINS(reid::FaceFinder{bad}, "ssd_region_input_size");
+    bad = {};
+    bad.hog_region_side = 20;
+    EXPECT_ERROR_CONTAINS(reid::FaceFinder{bad}, "hog_region_side");
+    EXPECT_ERROR_CONTAINS(reid::ParseFaceDetectorKind("cnn"), "ssd or hog");
+}
+
 TEST(FaceFinder, ChipFromLandmarksIsTheChipOfTheFind) {
     PERCEPT_REQUIRE_LANDMARKS();
     PERCEPT_REQUIRE_DATA(dir, "faces_bbt_dev");
