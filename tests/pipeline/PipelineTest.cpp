@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <map>
+#include <iostream>
 #include <set>
 
 namespace percept::pipeline {
@@ -125,16 +126,33 @@ private:
 };
 
 TEST(Pipeline, CamerasWithoutDepthJoinThroughTriangulation) {
-    for (const auto& rgb_only : {std::set<std::size_t>{2, 3}, std::set<std::size_t>{0, 1, 2, 3}}) {
+    std::size_t identified_with_depth = 0;  // the first run: every camera with depth
+    for (const auto& rgb_only : {std::set<std::size_t>{}, std::set<std::size_t>{2, 3}, std::set<std::size_t>{0, 1, 2, 3}}) {
         sim::Simulator sim = Office(3.0);
         WithoutDepth source(sim, rgb_only);
         PipelineConfig config;
         config.deterministic = true;
         Master master(source.network(), config);
         const RunStats run = RunPipeline(source, config, master);
+        const auto tracks = master.Tracks();
+        // Faces arrive from every camera, as rays from those without depth, and find their tracks
+        // as well as the cameras with depth make them.
+        const auto& f = master.face_reid()->stats();
+        std::size_t identified = 0;
+        for (const Track& t : tracks) identified += t.stable_id >= 0;
+        std::cout << rgb_only.size() << " cameras without depth: " << f.faces << " faces, " << f.assigned
+                  << " assigned, " << f.ambiguous << " ambiguous, " << identified << " of " << tracks.size()
+                  << " tracks identified\n";
+        EXPECT_GT(f.faces, 0u);
+        EXPECT_GT(f.assigned, 0.8 * double(f.faces));
+        if (rgb_only.empty()) {
+            identified_with_depth = identified;
+            EXPECT_GE(identified, 2u);
+            continue;
+        }
+        EXPECT_EQ(identified, identified_with_depth);
         EXPECT_GT(run.master.triangulated, 100u);
         for (std::size_t i : rgb_only) EXPECT_EQ(run.nodes[i].people_3d, 0u);  // 2D only
-        const auto tracks = master.Tracks();
         const auto truth = sim.TruthAt(ToSeconds(master.tracker().newest_ns() - sim::kEpochNs));
         EXPECT_EQ(tracks.size(), 3u) << rgb_only.size() << " cameras without depth";
         for (const PersonTruth& p : truth.people) {

@@ -154,6 +154,8 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             if (impl_->faces) {  // truth pixels are image_k's, as the oracle's
                 const double color_scale = camera_.color ? camera_.color->fx() / image_k.fx() : 1.0;
                 out.faces = impl_->faces->Observe(*truth, image_k, color_scale, impl_->face_rng);
+                if (!camera_.has_depth)  // what a camera without depth can know: the ray
+                    for (auto& f : out.faces) f.head_cam.normalize(), f.ray = true;
                 stats_.faces += out.faces.size();
             }
         }

@@ -291,6 +291,10 @@ void Master::FlushInstant() {
     ++stats_.instants_triangulated;
     last_triangulated_ = world.skeletons;
     FeedTracker(world, &bearings);  // also when empty: time moves on for the tracker
+    // The views' faces (rays, in their cameras' frames) go to the tracks just updated.
+    if (faces_)
+        for (const NodeOutput& o : instant_)
+            if (!o.faces.empty()) faces_->Update(o, tracker_.Tracks());
     // The instant's outputs, in arrival order, now that the tracker holds their result.
     std::vector<NodeOutput> done;
     done.swap(instant_);
