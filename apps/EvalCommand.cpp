@@ -107,8 +107,8 @@ std::string CompareFaceDetectors(const Options& o, nlohmann::json& j) {
     };
     const auto voc_people = skeletons(voc), sample_people = skeletons(samples);
     std::string md = "## Face detectors compared\n\n"
-                     "face-api's SSD MobileNet v1 (whole images at face-api's 512 input; head regions at 160 with 1.8x "
-                     "context) against dlib's HOG (image doubled once). Head regions are MoveNet's (2.2x the spread of "
+                     "face-api's SSD MobileNet v1 (whole images at face-api's 512 input; head regions at a 160 input, "
+                     "in a window where the face is 40 px) against dlib's HOG (image doubled once). Head regions are MoveNet's (2.2x the spread of "
                      "the head joints). The SSD region settings were chosen on the sample photos and are checked on the "
                      "VOC photos. Times are wall time on this machine, all threads.\n\n"
                      "| detector | bbt4 group shot | VOC faces found (IoU >= 0.5) | VOC detections | sample photos | "

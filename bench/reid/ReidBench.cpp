@@ -60,16 +60,16 @@ void BM_FaceDescriptor(benchmark::State& state) {
 BENCHMARK(BM_FaceDescriptor)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 // The face finder (detection, 68 landmarks, alignment) in the head region of the photo: 0,
-// dlib's HOG on the region resized to 200 px (its default); 1, HOG on the region doubled, as a
-// whole image is searched; 2, face-api's SSD (the finder's default: the region with 1.8x
-// context at a 160 input).
+// dlib's HOG on the region resized so that its face is 90 px (its default); 1, HOG on the region
+// doubled, as a whole image is searched; 2, face-api's SSD (the finder's default: a window in
+// which the face is 40 px of a 160 input).
 void BM_FaceFinderInHeadRegion(benchmark::State& state) {
     cv::setNumThreads(1);
     const auto& in = Load();
     if (!in) return state.SkipWithError("sample photos or models missing: run scripts/fetch-models.sh");
     reid::FaceFinderConfig c;
     c.detector = state.range(0) == 2 ? reid::FaceDetectorKind::kSsd : reid::FaceDetectorKind::kHog;
-    if (state.range(0) == 1) c.hog_region_side = 0, c.upsample = 1;
+    if (state.range(0) == 1) c.hog_region_face_px = 0, c.upsample = 1;
     const reid::FaceFinder finder(c);
     std::size_t found = 0;
     for (auto _ : state) found = finder.Find(in->photo, in->region).size();

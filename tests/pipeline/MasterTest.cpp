@@ -321,9 +321,23 @@ TEST_F(MasterFaces, APersonWhoLeavesAndComesBackGetsTheirIdentityUnderANewTrack)
     EXPECT_EQ(master_.face_reid()->identifier().known().size(), 2u);
 }
 
+// The same when the camera sends nothing at all while the room is empty (it stopped): the
+// stale track ends before the returning person is associated, so the return is a new track
+// that gets the identity back by face.
+TEST_F(MasterFaces, AfterAGapWithNoOutputsTheReturnIsANewTrackWithTheOldIdentity) {
+    Visit(0, 0.0, 0, 3.0);
+    const Track first = Only();
+    ASSERT_GE(first.stable_id, 0);
+    Visit(0, 1.5, 18 * kSecond, 3.0);  // nothing pushed from 3 s to 18 s
+    const Track back = Only();
+    EXPECT_NE(back.id, first.id);
+    EXPECT_EQ(back.stable_id, first.stable_id);
+    EXPECT_GE(master_.tracker().stats().tracks_removed, 1u);
+}
+
 TEST_F(MasterFaces, FacesAwayFromEveryHeadOrNotFiniteAreDroppedAndCounted) {
     Visit(0, 0.0, 0, 2.0);
-    NodeOutput o = Output("a", 3 * kSecond, {Person(0)});
+    NodeOutput o = Output("a", 2 * kSecond, {Person(0)});  // the next frame
     o.faces.push_back({Eigen::Vector3d(3, 0, 3), faces_.Of(0)});  // nobody's head
     o.faces.push_back({Eigen::Vector3d(std::nan(""), 0, 3), faces_.Of(0)});
     FaceDescriptor bad = faces_.Of(0);

@@ -115,8 +115,12 @@ TEST(FaceFinder, NoFaceTinyFacesAndTinyRegionsGiveNothing) {
     bad.ssd_region_input_size = 100;
     EXPECT_ERROR_CONTAINS(reid::FaceFinder{bad}, "ssd_region_input_size");
     bad = {};
-    bad.hog_region_side = 20;
-    EXPECT_ERROR_CONTAINS(reid::FaceFinder{bad}, "hog_region_side");
+    bad.hog_region_face_px = 20;
+    EXPECT_ERROR_CONTAINS(reid::FaceFinder{bad}, "hog_region_face_px");
+    bad = {};
+    bad.ssd_region_face_px = 120;  // more than half the 160 input
+    EXPECT_ERROR_CONTAINS(reid::FaceFinder{bad}, "ssd_region_face_px");
+    EXPECT_ERROR_CONTAINS(reid::FaceFinder().Find(ColorImage(64, 64, 3), reid::PixelBox{0, 0, 32, 32}, 0.0), "face_fraction");
     EXPECT_ERROR_CONTAINS(reid::ParseFaceDetectorKind("cnn"), "ssd or hog");
 }
 

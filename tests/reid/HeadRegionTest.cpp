@@ -116,3 +116,41 @@ TEST(HeadRegion, MoveNetHeadRegionsFindTheFacesOfTheSamplePhotos) {
 
 }  // namespace
 }  // namespace percept::test
+
+namespace percept::test {
+namespace {
+
+// The fallback region on real faces: for each face of sample3.jpg, a camera that sees it as a
+// 0.16 m wide face, and the person's top 3 cm above the face's box; the 0.2 m square above the
+// top, projected, contains the face, which the finder finds there again.
+TEST(HeadRegion, FromTopFindsTheRealFacesBelowThePersonsTop) {
+    namespace fs = std::filesystem;
+    const auto photo = nn::TryFindModelFile(fs::path(nn::kSamplePhotosDir) / "sample3.jpg");
+    if (photo.empty() || nn::TryFindModelFile("face-api/face_recognition_model-weights_manifest.json").empty() ||
+        !fs::exists(reid::FaceFinderConfig{}.landmark_model))
+        GTEST_SKIP() << "models not found: run scripts/setup.sh and scripts/fetch-models.sh";
+    const ColorImage im = io::ReadColor(photo);
+    const Intrinsics k(im.width(), im.height(), 0.8 * im.width(), 0.8 * im.width(), im.width() / 2.0, im.height() / 2.0);
+    const reid::FaceFinder finder;
+    reid::FaceEmbedder embedder;
+    const auto faces = finder.Find(im);
+    ASSERT_EQ(faces.size(), 3u);
+    std::vector<std::optional<reid::PixelBox>> regions;
+    for (const auto& f : faces) {
+        const double z = 0.16 * k.fx() / f.box.width;
+        const Eigen::Vector3d top = k.Unproject({f.box.x + 0.5 * f.box.width, f.box.y}, z) - Eigen::Vector3d(0, 0.03, 0);
+        regions.push_back(reid::HeadRegionFromTop(top, k));
+        ASSERT_TRUE(regions.back());
+    }
+    regions.push_back(std::nullopt);  // a person without a region: skipped
+    const auto found = reid::FindFacesInRegions(im, regions, finder, embedder, reid::kTopRegionFaceFraction);
+    ASSERT_EQ(found.size(), 3u);
+    for (const auto& p : found) {
+        EXPECT_GT(reid::BoxIou(p.box, faces[p.person].box), 0.5) << "face " << p.person;
+        // The same face from another box: the same person by a wide margin (half dlib's 0.6).
+        EXPECT_LT(reid::EmbeddingDistance(p.descriptor, embedder.Embed(faces[p.person].chip)), 0.3);
+    }
+}
+
+}  // namespace
+}  // namespace percept::test

@@ -111,7 +111,8 @@ void CameraNode::FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>
         log::Warn("camera '{}': no face re-identification: {}", camera_.id, e.what());
         return;
     }
-    for (const auto& f : reid::FindPeopleFaces(frame.color, people_color, *im.face_finder, *im.face_embedder)) {
+    const auto joint_faces = reid::FindPeopleFaces(frame.color, people_color, *im.face_finder, *im.face_embedder);
+    for (const auto& f : joint_faces) {
         if (!camera_.has_depth) {
             // No depth: the ray through the face's centre (color pixels -> the intrinsics' size).
             const Intrinsics& k = *camera_.color;
@@ -128,7 +129,29 @@ void CameraNode::FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>
         out.faces.push_back({out.skeletons[static_cast<std::size_t>(s)][Joint::kNose].position, f.descriptor});
         ++stats_.faces;
     }
+    if (camera_.has_depth && camera_.color && !out.detections.empty()) FindFacesAboveTops(frame, out);
     stats_.face_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void CameraNode::FindFacesAboveTops(const Frame& frame, NodeOutput& out) {
+    auto& im = *impl_;
+    constexpr double kCoveredM = 0.4;  // a skeleton's head this near the top: that person's face was searched
+    const Intrinsics k = camera_.color->Resized(frame.color.width(), frame.color.height());
+    std::vector<std::optional<reid::PixelBox>> regions;
+    for (const PersonDetection& d : out.detections) {
+        bool covered = false;
+        for (const Skeleton3D& s : out.skeletons)
+            for (const Joint j : {Joint::kNose, Joint::kLeftEye, Joint::kRightEye, Joint::kLeftEar, Joint::kRightEar})
+                covered = covered || (s[j].valid && (s[j].position - d.top_cam).norm() < kCoveredM);
+        regions.push_back(covered ? std::nullopt : reid::HeadRegionFromTop(d.top_cam, k));
+    }
+    const Eigen::Vector3d down_cam = frame.T_world_cam.linear().transpose() * Eigen::Vector3d(0, 0, -0.1);
+    for (const auto& f : reid::FindFacesInRegions(frame.color, regions, *im.face_finder, *im.face_embedder,
+                                                  reid::kTopRegionFaceFraction)) {
+        out.faces.push_back({out.detections[f.person].top_cam + down_cam, f.descriptor});
+        ++stats_.faces;
+        ++stats_.faces_from_top;
+    }
 }
 
 NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth) {
@@ -178,11 +201,12 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
     }
     stats_.people_2d += people.size();
 
+    bool faces_due = false;
+    std::vector<int> lifted_of;  // person -> index in out.skeletons
     if (!camera_.has_depth) {
         out.skeletons_2d = std::move(people);
-        if (!people_color.empty() && config_.faces.enabled && camera_.color &&
-            FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz))
-            FindRealFaces(frame, people_color, {}, out);
+        faces_due = !people_color.empty() && config_.faces.enabled && camera_.color &&
+                    FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz);
     } else if (frame.depth.empty() || frame.depth.width() != image_k.width() || frame.depth.height() != image_k.height()) {
         if (!people.empty()) {
             ++stats_.no_image;
@@ -210,9 +234,10 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
             out.skeletons.push_back(s);
         }
         stats_.people_3d += out.skeletons.size();
-        if (!people_color.empty() && config_.faces.enabled &&
-            FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz))
-            FindRealFaces(frame, people_color, lifted, out);
+        // With a CNN, faces are looked for even when it saw nobody: the detector's people too.
+        faces_due = impl_->cnn && !frame.color.empty() && config_.faces.enabled &&
+                    FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz);
+        lifted_of = std::move(lifted);
     }
     if (impl_->detector) {
         const auto t1 = std::chrono::steady_clock::now();
@@ -231,6 +256,7 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
         stats_.people_detected += r.people.size();
         stats_.detect_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
+    if (faces_due) FindRealFaces(frame, people_color, lifted_of, out);  // after detection: the tops too
     stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }

@@ -22,6 +22,7 @@ struct NodeStats {
     std::size_t no_image = 0;            ///< frames without the image the estimator needs
     std::size_t faces = 0;               ///< faces sent to the master (re-identification)
     double face_seconds = 0;             ///< of `seconds`: finding and describing real faces
+    std::size_t faces_from_top = 0;      ///< of `faces`: found above a detected person's top (no head joints)
     // people detection
     std::size_t people_detected = 0;     ///< accepted detections
     std::size_t detect_no_depth = 0, detect_no_floor = 0, detect_clutter = 0;  ///< frames by status
@@ -54,9 +55,12 @@ public:
 
 private:
     // Real faces in the head regions of `people_color` (color pixels); `lifted` maps each
-    // person to its index in out.skeletons (-1: dropped), whose nose places the face.
+    // person to its index in out.skeletons (-1: dropped), whose nose places the face. With
+    // depth, also above the top of each detected person no skeleton's head covers (the seed's
+    // 0.2 m square, Sec. 5.2.2), placed 0.1 m below the top.
     void FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>& people_color, const std::vector<int>& lifted,
                        NodeOutput& out);
+    void FindFacesAboveTops(const Frame& frame, NodeOutput& out);
     struct Impl;
     CameraInfo camera_;
     PipelineConfig config_;

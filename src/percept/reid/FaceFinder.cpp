@@ -73,11 +73,12 @@ struct FaceFinder::Impl {
     dlib::shape_predictor predictor;
 
     // The detector's boxes in the window's pixels, with their scores.
-    std::vector<std::pair<dlib::rectangle, double>> Hog(const DlibImage& img, bool region) const {
+    // `face_px` > 0: a region expected to hold a face that wide (image pixels).
+    std::vector<std::pair<dlib::rectangle, double>> Hog(const DlibImage& img, double face_px) const {
         std::vector<dlib::rect_detection> dets;
         double shrink = std::pow(0.5, config.upsample);
-        if (region && config.hog_region_side > 0) {
-            const double scale = double(config.hog_region_side) / double(std::max(img.nr(), img.nc()));
+        if (face_px > 0 && config.hog_region_face_px > 0) {
+            const double scale = config.hog_region_face_px / face_px;
             DlibImage resized(std::max(1L, std::lround(img.nr() * scale)), std::max(1L, std::lround(img.nc() * scale)));
             dlib::resize_image(img, resized);
             detector(resized, dets, config.min_score);
@@ -100,7 +101,8 @@ struct FaceFinder::Impl {
     // SSD's boxes, turned into the square boxes the landmark predictor expects, in the window's
     // pixels.
     std::vector<std::pair<dlib::rectangle, double>> Ssd(const ColorImage& image, int x0, int y0, int w, int h,
-                                                       bool region) const {
+                                                       double face_px) const {
+        const bool region = face_px > 0;
         auto& net = region ? ssd_region : ssd;
         if (!net) {
             SsdFaceDetectorConfig c = config.ssd;
@@ -109,9 +111,12 @@ struct FaceFinder::Impl {
         }
         PixelBox window{x0, y0, w, h};
         if (region) {
-            const double k = config.ssd_region_context;
-            window = {static_cast<int>(std::lround(x0 + 0.5 * w * (1 - k))), static_cast<int>(std::lround(y0 + 0.5 * h * (1 - k))),
-                      static_cast<int>(std::lround(w * k)), static_cast<int>(std::lround(h * k))};
+            // The square, about the region's centre, in which the expected face is
+            // ssd_region_face_px of the network input.
+            const double side = face_px * config.ssd_region_input_size / config.ssd_region_face_px;
+            const int iside = static_cast<int>(std::lround(side));
+            window = {static_cast<int>(std::lround(x0 + 0.5 * (w - side))), static_cast<int>(std::lround(y0 + 0.5 * (h - side))),
+                      iside, iside};
         }
         std::vector<std::pair<dlib::rectangle, double>> out;
         for (const auto& f : net->Detect(image, window)) {
@@ -131,14 +136,15 @@ FaceFinder::FaceFinder(const FaceFinderConfig& config) : impl_(std::make_unique<
     impl_->config = config;
     PERCEPT_ENSURE(config.upsample >= 0 && config.upsample <= 3, "face finder: upsample must be 0..3, got {}", config.upsample);
     PERCEPT_ENSURE(std::isfinite(config.min_score), "face finder: min_score must be finite");
-    PERCEPT_ENSURE(config.hog_region_side == 0 || (config.hog_region_side >= 80 && config.hog_region_side <= 2000),
-                   "face finder: hog_region_side must be 0 or in [80, 2000], got {}", config.hog_region_side);
+    PERCEPT_ENSURE(config.hog_region_face_px == 0 || (config.hog_region_face_px >= 40 && config.hog_region_face_px <= 400),
+                   "face finder: hog_region_face_px must be 0 or in [40, 400], got {}", config.hog_region_face_px);
     PERCEPT_ENSURE(config.ssd_region_input_size >= 64 && config.ssd_region_input_size <= 1024 &&
                        config.ssd_region_input_size % 32 == 0,
                    "face finder: ssd_region_input_size must be a multiple of 32 in [64, 1024], got {}",
                    config.ssd_region_input_size);
-    PERCEPT_ENSURE(config.ssd_region_context >= 1 && config.ssd_region_context <= 4,
-                   "face finder: ssd_region_context must be in [1, 4], got {}", config.ssd_region_context);
+    PERCEPT_ENSURE(config.ssd_region_face_px >= 16 && config.ssd_region_face_px <= 0.5 * config.ssd_region_input_size,
+                   "face finder: ssd_region_face_px must be in [16, half the region input size], got {}",
+                   config.ssd_region_face_px);
     PERCEPT_ENSURE(std::isfinite(config.ssd_box_shift_down) && std::abs(config.ssd_box_shift_down) < 1 &&
                        config.ssd_box_side > 0.1 && config.ssd_box_side < 10,
                    "face finder: ssd_box_shift_down must be in (-1, 1) and ssd_box_side in (0.1, 10)");
@@ -163,7 +169,12 @@ FaceFinder::~FaceFinder() = default;
 
 const FaceFinderConfig& FaceFinder::config() const { return impl_->config; }
 
-std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::optional<PixelBox>& region) const {
+std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::optional<PixelBox>& region,
+                                        double face_fraction) const {
+    PERCEPT_ENSURE(face_fraction > 0.05 && face_fraction <= 1.5, "face finder: face_fraction must be in (0.05, 1.5], got {}",
+                   face_fraction);
+    // The face the region should hold, in image pixels (0: a whole image, any size).
+    const double face_px = region ? face_fraction * std::max(region->width, region->height) : 0.0;
     PERCEPT_ENSURE(image.channels() == 3, "face finder: the image must be RGB, got {} channels", image.channels());
     int x0 = 0, y0 = 0, x1 = image.width(), y1 = image.height();
     if (region) {
@@ -176,10 +187,10 @@ std::vector<FoundFace> FaceFinder::Find(const ColorImage& image, const std::opti
     if (x1 - x0 < 8 || y1 - y0 < 8) return out;
     const DlibImage img = ToDlib(image, x0, y0, x1 - x0, y1 - y0);
     auto dets = impl_->config.detector == FaceDetectorKind::kHog
-                    ? impl_->Hog(img, region.has_value())
-                    : impl_->Ssd(image, x0, y0, x1 - x0, y1 - y0, region.has_value());
+                    ? impl_->Hog(img, face_px)
+                    : impl_->Ssd(image, x0, y0, x1 - x0, y1 - y0, face_px);
     if (dets.empty() && impl_->config.detector == FaceDetectorKind::kSsd && !region && impl_->config.ssd_hog_fallback)
-        dets = impl_->Hog(img, false);
+        dets = impl_->Hog(img, 0.0);
     for (const auto& [r, score] : dets) {
         const dlib::full_object_detection shape = impl_->predictor(img, r);
         FoundFace f;

@@ -41,22 +41,23 @@ struct FaceFinderConfig {
     /// 1 finds faces down to ~40 px (dlib's examples use 1).
     int upsample = 1;
     double min_score = 0.0;  ///< HOG detections below this SVM margin are dropped (dlib's default 0)
-    /// HOG in a region: the region is resized so that its longer side is this many pixels, and
-    /// searched without `upsample` (the face, about half a head region, comes out near 90 px, just
-    /// above the detector's 80 px window; a large region costs less, a small one is enlarged as
-    /// doubling would). 0: the region as it is, with `upsample`.
-    int hog_region_side = 200;
+    /// HOG in a region: the region is resized so that the face it is expected to hold (the
+    /// region's face fraction, see Find) is this many pixels wide, and searched without
+    /// `upsample`: just above the detector's 80 px window. A large region costs less, a small
+    /// one is enlarged as doubling would. 0: the region as it is, with `upsample`.
+    int hog_region_face_px = 90;
     /// SSD on whole images (face-api's settings: 512 input, score 0.5).
     SsdFaceDetectorConfig ssd{};
-    /// SSD's input size for a region (a head region: the face fills a good part of it, so a
-    /// small input finds it at a fraction of the cost; regions smaller than this are enlarged,
-    /// which helps small faces).
+    /// SSD's input size for a region: a head region holds one face of known rough size, so a
+    /// small input finds it at a fraction of the 512 input's cost.
     int ssd_region_input_size = 160;
-    /// SSD sees a region grown by this factor about its centre (clipped to the image), and
-    /// keeps the faces whose centre lies in the region: the network needs context around a
-    /// face (with a tight region, the convolutions' zero padding stands in for it and scores
-    /// become erratic).
-    double ssd_region_context = 1.8;
+    /// SSD sees a window around the region, sized so that the face the region is expected to
+    /// hold is this many pixels wide in the network input, and keeps the faces whose centre
+    /// lies in the region. Measured on sample3.jpg's three faces (mean score over input sizes
+    /// 96 to 224): 0.6–0.97 at 30 px, 0.96–0.98 at 40 px, 0.93–0.97 at 50 px, 0.75–0.90 at
+    /// 60 px, 0.29–0.45 at 70 px (between the first two layers' anchors), 0.2–0.86 at 80 px.
+    /// The window also gives the network the context around the face it was trained with.
+    double ssd_region_face_px = 40;
     /// SSD's box to the box dlib's landmark predictor was trained on (HOG's square box): the
     /// centre moved down by this fraction of the box height, the side this times sqrt(w h).
     /// Fitted on the 19 faces both detectors find in face-api's six sample photos (0.085,
@@ -71,6 +72,12 @@ struct FaceFinderConfig {
     bool ssd_hog_fallback = true;
 };
 
+/// A face's width over the side of a head region from the head joints (2.2x their spread; the
+/// SSD boxes of the six sample photos' faces span 0.34–0.47 of MoveNet's regions).
+constexpr double kJointRegionFaceFraction = 0.45;
+/// ... over the side of the 0.2 m square above a person's top: a 0.16 m wide face.
+constexpr double kTopRegionFaceFraction = 0.8;
+
 /// Not safe to call concurrently on one finder (the detectors keep scratch state); use one
 /// finder per thread.
 class FaceFinder {
@@ -84,7 +91,11 @@ public:
 
     /// Every face in `image` (RGB), strongest first; with `region`, only inside it (clipped to
     /// the image), e.g. a person's head region. Coordinates are the whole image's.
-    std::vector<FoundFace> Find(const ColorImage& image, const std::optional<PixelBox>& region = std::nullopt) const;
+    /// `face_fraction`: the width of the face a region is expected to hold over the region's
+    /// longer side (kJointRegionFaceFraction for HeadRegionFromJoints, kTopRegionFaceFraction
+    /// for HeadRegionFromTop); it sets the scale at which the region is searched.
+    std::vector<FoundFace> Find(const ColorImage& image, const std::optional<PixelBox>& region = std::nullopt,
+                                double face_fraction = kJointRegionFaceFraction) const;
 
     /// The aligned chip of a face given its 68 landmarks (image pixels).
     ColorImage Chip(const ColorImage& image, const std::array<Eigen::Vector2f, 68>& landmarks) const;

@@ -55,24 +55,30 @@ std::optional<PixelBox> HeadRegionFromTop(const Eigen::Vector3d& top_cam, const 
     return Clip(x0, y0, x1, y1, intrinsics.width(), intrinsics.height());
 }
 
-std::vector<PersonFace> FindPeopleFaces(const ColorImage& image, const std::vector<Skeleton2D>& people,
-                                        const FaceFinder& finder, FaceEmbedder& embedder, const HeadRegionConfig& config) {
+std::vector<PersonFace> FindFacesInRegions(const ColorImage& image, const std::vector<std::optional<PixelBox>>& regions,
+                                           const FaceFinder& finder, FaceEmbedder& embedder, double face_fraction) {
     std::vector<PersonFace> out;
     std::vector<const ColorImage*> chips;
     std::vector<FoundFace> found;
-    found.reserve(people.size());  // chips point into it
-    for (std::size_t i = 0; i < people.size(); ++i) {
-        const auto region = HeadRegionFromJoints(people[i], image.width(), image.height(), config);
-        if (!region) continue;
-        auto faces = finder.Find(image, region);
+    found.reserve(regions.size());  // chips point into it
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+        if (!regions[i]) continue;
+        auto faces = finder.Find(image, regions[i], face_fraction);
         if (faces.empty()) continue;
-        out.push_back({i, *region, faces.front().box, {}});
+        out.push_back({i, *regions[i], faces.front().box, {}});
         found.push_back(std::move(faces.front()));
         chips.push_back(&found.back().chip);
     }
     const auto d = embedder.Embed(chips);  // one forward pass for every face of the image
     for (std::size_t k = 0; k < out.size(); ++k) out[k].descriptor = d[k];
     return out;
+}
+
+std::vector<PersonFace> FindPeopleFaces(const ColorImage& image, const std::vector<Skeleton2D>& people,
+                                        const FaceFinder& finder, FaceEmbedder& embedder, const HeadRegionConfig& config) {
+    std::vector<std::optional<PixelBox>> regions;
+    for (const auto& p : people) regions.push_back(HeadRegionFromJoints(p, image.width(), image.height(), config));
+    return FindFacesInRegions(image, regions, finder, embedder);
 }
 
 }  // namespace percept::reid

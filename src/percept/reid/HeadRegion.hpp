@@ -47,6 +47,12 @@ struct PersonFace {
     FaceDescriptor descriptor{};
 };
 class FaceEmbedder;
+/// The strongest face in each region of `image` that has one, with its descriptor (one forward
+/// pass for all); `person` is the region's index.
+/// `face_fraction`: as FaceFinder::Find's.
+std::vector<PersonFace> FindFacesInRegions(const ColorImage& image, const std::vector<std::optional<PixelBox>>& regions,
+                                           const FaceFinder& finder, FaceEmbedder& embedder,
+                                           double face_fraction = kJointRegionFaceFraction);
 /// The faces of people in a color image (seed Sec. 5.2.2): per skeleton (pixels of `image`), the
 /// head region from its head joints, the strongest face the finder sees there, its descriptor.
 /// People without head joints or without a face in the region give nothing.

@@ -262,6 +262,10 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
     const int camera = CameraIndex(out.camera_id);
     const WorldSkeletons in = ToWorld(out, views);
 
+    // Tracks unseen for longer than their timeout end before this input is associated: after a
+    // gap in the inputs (a camera that sent nothing), a stale track's grown covariance would
+    // otherwise take whoever appears, anywhere near.
+    RemoveTimedOut(t);
     // Predict every track's centroid to this instant.
     for (TrackState& track : tracks_) {
         track.centroid.Predict(ToSeconds(t - track.filter_ns));
@@ -274,7 +278,6 @@ void SkeletonTracker::Process(const NodeOutput& out, const std::vector<std::vect
         UpdateTrack(tracks_[k], in.skeletons[i], chests[i * tracks_.size() + k], t, camera, in.views[i]);
         matched[i] = true;
     }
-    RemoveTimedOut(t);  // before starting new tracks from this input
     MergeDuplicates(t);
     StartUnmatched(in, matched, t, camera);
 }
