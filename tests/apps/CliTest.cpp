@@ -104,6 +104,16 @@ TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {
     const Result bad = Percept("recording inspect " + dir.path().string());
     EXPECT_EQ(bad.code, 1);
     EXPECT_NE(bad.err.find("network.yaml:5: unknown key 'strems' in cameras[0]"), std::string::npos) << bad.err;
+    // A truncated PNG or JPEG: the decoder's reason is in percept's one line, nothing before it.
+    const auto photo = nn::TryFindModelFile(std::filesystem::path(nn::kSamplePhotosDir) / "sample1.jpg");
+    if (photo.empty()) GTEST_SKIP() << "sample photos not found: run scripts/fetch-models.sh";
+    const std::string jpeg = test::ReadText(photo);
+    test::WriteText(dir / "cut.jpg", jpeg.substr(0, jpeg.size() / 2));
+    const Result cut = Percept("faces embed " + (dir / "cut.jpg").string());
+    EXPECT_EQ(cut.code, 1);
+    EXPECT_EQ(Lines(cut.err), 1) << cut.err;
+    EXPECT_EQ(cut.err.rfind("percept: error: ", 0), 0u) << cut.err;
+    EXPECT_NE(cut.err.find("corrupt or truncated (libjpeg: "), std::string::npos) << cut.err;
 }
 
 TEST(Cli, ImportsTheRealFrameAndInspectsIt) {

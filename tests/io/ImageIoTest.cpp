@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -51,6 +54,63 @@ TEST(ImageIo, BadInputIsAClearError) {
     EXPECT_ERROR_CONTAINS(ReadImage16(dir / "text.png"), "cannot decode");
     EXPECT_ERROR_CONTAINS(WriteImage16(dir / "nofolder" / "x.png", d), "cannot write the image");
     EXPECT_ERROR_CONTAINS(WriteImage16(dir / "e.png", DepthImage()), "must be non-empty");
+}
+
+// PNG and JPEG are decoded by libpng and libjpeg directly: the same pixels as OpenCV's
+// decoders, and their complaints in percept's message, not on stderr.
+TEST(ImageIo, PngAndJpegDecodeAsOpenCvDoesAndTheirErrorsStayInTheMessage) {
+    test::TempDir dir;
+    cv::Mat bgr(37, 53, CV_8UC3), bgra(37, 53, CV_8UC4), gray(37, 53, CV_8UC1), gray16(37, 53, CV_16UC1);
+    cv::randu(bgr, 0, 256);
+    cv::randu(bgra, 0, 256);
+    cv::randu(gray, 0, 256);
+    cv::randu(gray16, 0, 65536);
+    const std::pair<const char*, const cv::Mat*> files[] = {{"bgr.png", &bgr},  {"bgra.png", &bgra}, {"gray.png", &gray},
+                                                            {"g16.png", &gray16}, {"bgr.jpg", &bgr},  {"gray.jpg", &gray}};
+    for (const auto& [name, m] : files) ASSERT_TRUE(cv::imwrite((dir / name).string(), *m));
+    // A palette PNG at 2 bits a pixel (OpenCV cannot write one): 2x2, red, green / blue, white.
+    const unsigned char palette_png[] = {
+        0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00, 0x00,
+        0x00, 0x02, 0x00, 0x00, 0x00, 0x02, 0x02, 0x03, 0x00, 0x00, 0x00, 0x0f, 0xd8, 0xe5, 0xb7, 0x00, 0x00, 0x00,
+        0x0c, 0x50, 0x4c, 0x54, 0x45, 0xff, 0x00, 0x00, 0x00, 0xff, 0x00, 0x00, 0x00, 0xff, 0xff, 0xff, 0xff, 0xfb,
+        0x00, 0x60, 0xf6, 0x00, 0x00, 0x00, 0x0c, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0x63, 0x10, 0x60, 0xd8, 0x00,
+        0x00, 0x00, 0xe4, 0x00, 0xc1, 0x27, 0xa8, 0xe8, 0x57, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae,
+        0x42, 0x60, 0x82};
+    {
+        std::ofstream out(dir / "palette.png", std::ios::binary);
+        out.write(reinterpret_cast<const char*>(palette_png), sizeof palette_png);
+    }
+    const char* color_files[] = {"bgr.png", "bgra.png", "gray.png", "bgr.jpg", "gray.jpg", "palette.png"};
+    for (const char* name : color_files) {
+        const cv::Mat cv_m = cv::imread((dir / name).string(), cv::IMREAD_UNCHANGED);
+        ASSERT_FALSE(cv_m.empty()) << name;
+        cv::Mat rgb;
+        cv::cvtColor(cv_m, rgb, cv_m.channels() == 1 ? cv::COLOR_GRAY2RGB
+                                : cv_m.channels() == 3 ? cv::COLOR_BGR2RGB : cv::COLOR_BGRA2RGB);
+        const ColorImage mine = ReadColor(dir / name);
+        ASSERT_EQ(mine.width(), rgb.cols) << name;
+        ASSERT_EQ(mine.height(), rgb.rows) << name;
+        EXPECT_EQ(std::memcmp(mine.data(), rgb.data, mine.size()), 0) << name << ": other pixels than OpenCV's";
+    }
+    const auto p = ReadColor(dir / "palette.png");
+    EXPECT_EQ(p(0, 0, 0), 255);  // red
+    EXPECT_EQ(p(0, 0, 1), 0);
+    EXPECT_EQ(p(1, 0, 1), 255);  // green
+    EXPECT_EQ(p(0, 1, 2), 255);  // blue
+    EXPECT_EQ(p(0, 1, 0), 0);
+    EXPECT_EQ(p(1, 1, 0), 255);  // white
+    const auto g16 = ReadImage16(dir / "g16.png");
+    EXPECT_EQ(std::memcmp(g16.data(), gray16.data, g16.size() * 2), 0);
+    EXPECT_EQ(std::memcmp(ReadImage8(dir / "gray.png").data(), gray.data, gray.total()), 0);
+    // Truncated: one percept error each, nothing printed by the decoders.
+    for (const char* name : {"bgr.png", "bgr.jpg"}) {
+        const std::string bytes = test::ReadText(dir / name);
+        const std::filesystem::path cut = dir / (std::string("cut-") + name);
+        test::WriteText(cut, bytes.substr(0, bytes.size() * 2 / 3));
+        testing::internal::CaptureStderr();
+        EXPECT_ERROR_CONTAINS(ReadColor(cut), "is corrupt or truncated");
+        EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << name;
+    }
 }
 
 TEST(ImageIo, SignedOrFloatDepthIsRejectedNotReinterpreted) {

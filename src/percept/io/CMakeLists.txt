@@ -16,10 +16,11 @@ percept_add_module(io
     RecordingWriter.cpp
     Versions.cpp
     internal/Csv.cpp
+    internal/Decode.cpp
     internal/Png.cpp
     internal/Yaml.cpp
   PUBLIC_DEPS percept::core
-  PRIVATE_DEPS PNG::PNG opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS PNG::PNG JPEG::JPEG opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio yaml-cpp nlohmann_json::nlohmann_json)
 set_source_files_properties(Versions.cpp PROPERTIES
   COMPILE_DEFINITIONS "PERCEPT_YAML_CPP_VERSION=\"${yaml-cpp_VERSION}\"")
 

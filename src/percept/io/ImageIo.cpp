@@ -3,6 +3,7 @@
 #include "percept/core/Files.hpp"
 #include "percept/core/Limits.hpp"
 
+#include "percept/io/internal/Decode.hpp"
 #include "percept/io/internal/Png.hpp"
 
 #include <opencv2/core.hpp>
@@ -72,6 +73,9 @@ cv::Mat Load(const std::filesystem::path& file, int flags, ExpectedSize expected
                           expected.width > 0 ? std::to_string(expected.width) : "any",
                           expected.height > 0 ? std::to_string(expected.height) : "any");
     }
+    // PNG and JPEG: decoded here, so that their errors reach the message, not stderr.
+    if (flags == cv::IMREAD_UNCHANGED || flags == (cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED))
+        if (auto decoded = internal::DecodePngOrJpeg(file, limits::kMaxImagePixels, limits::kMaxImageSide)) return *decoded;
     cv::Mat m;
     try {
         m = cv::imread(file.string(), flags);
