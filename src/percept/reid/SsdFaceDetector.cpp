@@ -7,7 +7,6 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -241,23 +240,7 @@ SsdFaceDetector::Raw SsdFaceDetector::Forward(const ColorImage& image, const std
     const int n = impl_->config.input_size;
     cv::Mat blob({1, 3, n, n}, CV_32F);
     constexpr float kSub[3] = {127.5f, 127.5f, 127.5f};
-    const int side = std::max(win.w, win.h);
-    if (impl_->config.antialias && side > 2 * n) {
-        // The window padded to a square at the bottom and right (black), shrunk by area.
-        cv::Mat square(side, side, CV_8UC3, cv::Scalar::all(0));
-        for (int y = 0; y < win.h; ++y)
-            for (int x = 0; x < win.w; ++x)
-                for (int c = 0; c < 3; ++c) square.ptr<std::uint8_t>(y)[3 * x + c] = image(win.x0 + x, win.y0 + y, c);
-        cv::Mat small;
-        cv::resize(square, small, cv::Size(n, n), 0, 0, cv::INTER_AREA);
-        float* out = blob.ptr<float>();
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x)
-                for (int c = 0; c < 3; ++c)
-                    out[(static_cast<std::size_t>(c) * n + y) * n + x] = (float(small.ptr<std::uint8_t>(y)[3 * x + c]) - kSub[c]) / 127.5f;
-    } else {
-        dnn_build::SquareResizeInto(image, win.x0, win.y0, win.w, win.h, false, n, kSub, 127.5f, blob.ptr<float>());
-    }
+    dnn_build::SquareResizeInto(image, win.x0, win.y0, win.w, win.h, false, n, kSub, 127.5f, blob.ptr<float>());
     impl_->net.setInput(blob);
     std::vector<cv::Mat> outs;
     impl_->net.forward(outs, impl_->outputs);

@@ -38,10 +38,6 @@ struct SsdFaceDetectorConfig {
     double min_confidence = 0.5;  ///< face-api's default
     double iou_threshold = 0.5;   ///< face-api's non-maximum suppression
     int max_results = 100;        ///< face-api's default
-    /// Shrink the input by area averaging (cv::INTER_AREA) instead of face-api's bilinear
-    /// resampling, which aliases when it shrinks more than 2x: with it, a face's score swings
-    /// with the sampling phase (e.g. 0.45 at a 160 input, 0.96 at 128, for the same face).
-    bool antialias = false;
 };
 
 /// A detection: the box in image pixels (not rounded) and the network's score in (0, 1).
