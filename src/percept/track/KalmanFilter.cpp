@@ -6,27 +6,33 @@
 
 namespace percept::track {
 
-KalmanFilter::KalmanFilter(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const MotionModelConfig& c)
-    : PositionVelocityState(p, cov, c) {}
+template <int D>
+KalmanFilterT<D>::KalmanFilterT(const Vector& p, const Matrix& cov, const MotionModelConfig& c) : Base(p, cov, c) {}
 
-void KalmanFilter::Predict(double dt) {
+template <int D>
+void KalmanFilterT<D>::Predict(double dt) {
     if (dt <= 0) return;
-    const Matrix6d F = Transition(dt);
-    x_ = F * x_;
-    P_ = F * P_ * F.transpose() + ProcessNoise(dt, motion_.accel_variance);
-    Symmetrize(P_);
+    const auto F = Base::Transition(dt);
+    this->x_ = F * this->x_;
+    this->P_ = F * this->P_ * F.transpose() + Base::ProcessNoise(dt, this->motion_.accel_variance);
+    Base::Symmetrize(this->P_);
 }
 
-void KalmanFilter::Update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
-    const Eigen::Matrix3d S = P_.topLeftCorner<3, 3>() + R;
-    const Eigen::Matrix<double, 6, 3> K = P_.leftCols<3>() * S.inverse();
-    x_ += K * (z - x_.head<3>());
+template <int D>
+void KalmanFilterT<D>::Update(const Vector& z, const Matrix& R) {
+    using Gain = Eigen::Matrix<double, 2 * D, D>;
+    const Matrix S = this->P_.template topLeftCorner<D, D>() + R;
+    const Gain K = this->P_.template leftCols<D>() * S.inverse();
+    this->x_ += K * (z - this->x_.template head<D>());
     // Joseph form: stays symmetric positive definite under rounding.
-    Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
-    H.leftCols<3>().setIdentity();
-    const Matrix6d IKH = Matrix6d::Identity() - K * H;
-    P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
-    Symmetrize(P_);
+    Eigen::Matrix<double, D, 2 * D> H = Eigen::Matrix<double, D, 2 * D>::Zero();
+    H.template leftCols<D>().setIdentity();
+    const typename Base::Covariance IKH = Base::Covariance::Identity() - K * H;
+    this->P_ = IKH * this->P_ * IKH.transpose() + K * R * K.transpose();
+    Base::Symmetrize(this->P_);
 }
+
+template class KalmanFilterT<2>;
+template class KalmanFilterT<3>;
 
 }  // namespace percept::track

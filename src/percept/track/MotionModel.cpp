@@ -9,41 +9,46 @@
 
 namespace percept::track {
 
-Matrix6d PositionVelocityState::Transition(double dt) {
-    Matrix6d F = Matrix6d::Identity();
-    F.topRightCorner<3, 3>() = dt * Eigen::Matrix3d::Identity();
+template <int D>
+typename PositionVelocityStateT<D>::Covariance PositionVelocityStateT<D>::Transition(double dt) {
+    Covariance F = Covariance::Identity();
+    F.template topRightCorner<D, D>() = dt * Matrix::Identity();
     return F;
 }
 
-Matrix6d PositionVelocityState::ProcessNoise(double dt, double q) {
-    Matrix6d Q = Matrix6d::Zero();
-    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-    Q.topLeftCorner<3, 3>() = q * std::pow(dt, 4) / 4 * I;
-    Q.topRightCorner<3, 3>() = q * std::pow(dt, 3) / 2 * I;
-    Q.bottomLeftCorner<3, 3>() = q * std::pow(dt, 3) / 2 * I;
-    Q.bottomRightCorner<3, 3>() = q * dt * dt * I;
+template <int D>
+typename PositionVelocityStateT<D>::Covariance PositionVelocityStateT<D>::ProcessNoise(double dt, double q) {
+    Covariance Q = Covariance::Zero();
+    const Matrix I = Matrix::Identity();
+    Q.template topLeftCorner<D, D>() = q * std::pow(dt, 4) / 4 * I;
+    Q.template topRightCorner<D, D>() = q * std::pow(dt, 3) / 2 * I;
+    Q.template bottomLeftCorner<D, D>() = q * std::pow(dt, 3) / 2 * I;
+    Q.template bottomRightCorner<D, D>() = q * dt * dt * I;
     return Q;
 }
 
-PositionVelocityState::PositionVelocityState(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov,
-                                             const MotionModelConfig& c)
+template <int D>
+PositionVelocityStateT<D>::PositionVelocityStateT(const Vector& p, const Matrix& cov, const MotionModelConfig& c)
     : motion_(c) {
     PERCEPT_ENSURE(p.allFinite() && cov.allFinite(), "a track must start from a finite position");
     PERCEPT_ENSURE(std::isfinite(c.initial_velocity_sigma) && c.initial_velocity_sigma > 0,
                    "initial_velocity_sigma must be a positive number of m/s, not {}", c.initial_velocity_sigma);
     PERCEPT_ENSURE(std::isfinite(c.accel_variance) && c.accel_variance >= 0,
                    "accel_variance must be a non-negative number of m²/s⁴, not {}", c.accel_variance);
-    x_.head<3>() = p;
-    x_.tail<3>().setZero();
+    x_.template head<D>() = p;
+    x_.template tail<D>().setZero();
     P_.setZero();
-    P_.topLeftCorner<3, 3>() = cov;
-    P_.bottomRightCorner<3, 3>() =
-        c.initial_velocity_sigma * c.initial_velocity_sigma * Eigen::Matrix3d::Identity();
+    P_.template topLeftCorner<D, D>() = cov;
+    P_.template bottomRightCorner<D, D>() = c.initial_velocity_sigma * c.initial_velocity_sigma * Matrix::Identity();
 }
 
-double PositionVelocityState::Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
-    const Eigen::Vector3d r = z - x_.head<3>();
-    return r.dot((P_.topLeftCorner<3, 3>() + R).ldlt().solve(r));
+template <int D>
+double PositionVelocityStateT<D>::Mahalanobis2(const Vector& z, const Matrix& R) const {
+    const Vector r = z - x_.template head<D>();
+    return r.dot((P_.template topLeftCorner<D, D>() + R).ldlt().solve(r));
 }
+
+template class PositionVelocityStateT<2>;
+template class PositionVelocityStateT<3>;
 
 }  // namespace percept::track

@@ -1,9 +1,10 @@
 #pragma once
-/// The state both position-velocity filters share (KalmanFilter, UnscentedKalmanFilter).
+/// The state the position-velocity filters share (KalmanFilterT, UnscentedKalmanFilter), in
+/// D dimensions: 3 for skeleton joints and centroids, 2 for people on the floor.
 ///
-/// State: position and velocity (6-D), metres and m/s. Motion model: constant velocity with
-/// white-noise acceleration of variance `accel_variance` (m²/s⁴): over dt the process noise is
-/// q [dt⁴/4 I, dt³/2 I; dt³/2 I, dt² I]. Measurements are positions with covariance R.
+/// State: position and velocity (2D values), metres and m/s. Motion model: constant velocity
+/// with white-noise acceleration of variance `accel_variance` (m²/s⁴): over dt the process noise
+/// is q [dt⁴/4 I, dt³/2 I; dt³/2 I, dt² I]. Measurements are positions with covariance R.
 
 #include <Eigen/Core>
 
@@ -17,30 +18,40 @@ struct MotionModelConfig {
     double initial_velocity_sigma = 1.0;  ///< m/s, for a new track
 };
 
-/// The position-velocity state both Kalman filters share: a new track starts at a position
+/// The position-velocity state of D-dimensional positions: a new track starts at a position
 /// with zero velocity of spread `initial_velocity_sigma`.
-class PositionVelocityState {
+template <int D>
+class PositionVelocityStateT {
 public:
+    using Vector = Eigen::Matrix<double, D, 1>;
+    using Matrix = Eigen::Matrix<double, D, D>;
+    using State = Eigen::Matrix<double, 2 * D, 1>;
+    using Covariance = Eigen::Matrix<double, 2 * D, 2 * D>;
+
     /// Squared Mahalanobis distance of a measurement from the current position
     /// (innovation covariance H P Hᵀ + R).
-    double Mahalanobis2(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
+    double Mahalanobis2(const Vector& z, const Matrix& R) const;
 
-    const Vector6d& state() const { return x_; }
-    const Matrix6d& covariance() const { return P_; }
-    Eigen::Vector3d position() const { return x_.head<3>(); }
-    Eigen::Vector3d velocity() const { return x_.tail<3>(); }
+    const State& state() const { return x_; }
+    const Covariance& covariance() const { return P_; }
+    Vector position() const { return x_.template head<D>(); }
+    Vector velocity() const { return x_.template tail<D>(); }
 
 protected:
     /// The constant-velocity transition over dt and its white-noise-acceleration process noise.
-    static Matrix6d Transition(double dt);
-    static Matrix6d ProcessNoise(double dt, double accel_variance);
-    static void Symmetrize(Matrix6d& P) { P = 0.5 * (P + P.transpose()).eval(); }
-    /// Throws percept::Error unless the position and its covariance are finite.
-    PositionVelocityState(const Eigen::Vector3d& position, const Eigen::Matrix3d& position_cov,
-                          const MotionModelConfig& config);
-    Vector6d x_;
-    Matrix6d P_;
+    static Covariance Transition(double dt);
+    static Covariance ProcessNoise(double dt, double accel_variance);
+    static void Symmetrize(Covariance& P) { P = 0.5 * (P + P.transpose()).eval(); }
+    /// Throws percept::Error unless the position and its covariance are finite and the motion
+    /// model's values are valid.
+    PositionVelocityStateT(const Vector& position, const Matrix& position_cov, const MotionModelConfig& config);
+    State x_;
+    Covariance P_;
     MotionModelConfig motion_;
 };
+
+extern template class PositionVelocityStateT<2>;
+extern template class PositionVelocityStateT<3>;
+using PositionVelocityState = PositionVelocityStateT<3>;
 
 }  // namespace percept::track

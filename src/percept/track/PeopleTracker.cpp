@@ -23,18 +23,7 @@ PeopleTracker::PeopleTracker(PeopleTrackerConfig config) : config_(config) {
 void PeopleTracker::Predict(State& s, Stamp t) const {
     const double dt = std::max(0.0, ToSeconds(t - s.t_ns));
     if (dt <= 0) return;
-    Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
-    F(0, 2) = F(1, 3) = dt;
-    // Discrete white-noise acceleration (per axis: [dt^4/4, dt^3/2; dt^3/2, dt^2] q).
-    const double q = config_.acceleration_sigma * config_.acceleration_sigma;
-    Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
-    for (int a = 0; a < 2; ++a) {
-        Q(a, a) = dt * dt * dt * dt / 4 * q;
-        Q(a, a + 2) = Q(a + 2, a) = dt * dt * dt / 2 * q;
-        Q(a + 2, a + 2) = dt * dt * q;
-    }
-    s.x = F * s.x;
-    s.P = F * s.P * F.transpose() + Q;
+    s.kf.Predict(dt);
     s.height_var += 0.01 * dt;  // heights change slowly (bending, sitting)
     s.t_ns = t;
 }
@@ -71,7 +60,7 @@ void PeopleTracker::Process(Stamp stamp_ns, const std::vector<WorldDetection>& d
     for (std::size_t k = 0; k < dets.size(); ++k) {
         if (used[k]) continue;
         const bool near = std::any_of(tracks_.begin(), tracks_.end(), [&](const State& s) {
-            return (s.x.head<2>() - dets[k].position).norm() < config_.new_track_min_distance_m;
+            return (s.kf.position() - dets[k].position).norm() < config_.new_track_min_distance_m;
         });
         if (near) {
             ++stats_.suppressed;
@@ -100,12 +89,9 @@ Eigen::MatrixXd PeopleTracker::Costs(const std::vector<WorldDetection>& dets) co
     const double kNever = std::numeric_limits<double>::infinity();
     Eigen::MatrixXd cost(static_cast<Eigen::Index>(tracks_.size()), static_cast<Eigen::Index>(dets.size()));
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
-        const Eigen::Matrix2d P = tracks_[i].P.topLeftCorner<2, 2>();
         for (std::size_t k = 0; k < dets.size(); ++k) {
             const double r = Sigma(dets[k]);
-            const Eigen::Matrix2d S = P + Eigen::Matrix2d::Identity() * r * r;
-            const Eigen::Vector2d v = dets[k].position - tracks_[i].x.head<2>();
-            const double m2 = v.dot(S.ldlt().solve(v));
+            const double m2 = tracks_[i].kf.Mahalanobis2(dets[k].position, Eigen::Matrix2d::Identity() * r * r);
             cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = std::isfinite(m2) ? m2 : kNever;
         }
     }
@@ -114,13 +100,7 @@ Eigen::MatrixXd PeopleTracker::Costs(const std::vector<WorldDetection>& dets) co
 
 void PeopleTracker::Update(State& s, const WorldDetection& d, Stamp t) {
     const double r = Sigma(d);
-    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
-    H(0, 0) = H(1, 1) = 1;
-    const Eigen::Matrix2d S = H * s.P * H.transpose() + Eigen::Matrix2d::Identity() * r * r;
-    const Eigen::Matrix<double, 4, 2> K = s.P * H.transpose() * S.inverse();
-    s.x += K * (d.position - s.x.head<2>());
-    s.P = (Eigen::Matrix4d::Identity() - K * H) * s.P;
-    s.P = 0.5 * (s.P + s.P.transpose());
+    s.kf.Update(d.position, Eigen::Matrix2d::Identity() * r * r);
     const double hr = config_.height_sigma_m * config_.height_sigma_m;
     const double kh = s.height_var / (s.height_var + hr);
     s.height += kh * (d.height_m - s.height);
@@ -137,12 +117,11 @@ void PeopleTracker::Update(State& s, const WorldDetection& d, Stamp t) {
 }
 
 void PeopleTracker::Start(const WorldDetection& d, Stamp t) {
-    State s;
-    s.x << d.position.x(), d.position.y(), 0, 0;
     const double r = Sigma(d);
-    s.P = Eigen::Matrix4d::Zero();
-    s.P(0, 0) = s.P(1, 1) = r * r;
-    s.P(2, 2) = s.P(3, 3) = 1.0;  // walking speed is unknown: ~1 m/s
+    MotionModelConfig motion;
+    motion.accel_variance = config_.acceleration_sigma * config_.acceleration_sigma;
+    motion.initial_velocity_sigma = 1.0;  // walking speed is unknown: ~1 m/s
+    State s{KalmanFilterT<2>(d.position, Eigen::Matrix2d::Identity() * r * r, motion)};
     s.height = d.height_m;
     s.height_var = config_.height_sigma_m * config_.height_sigma_m;
     s.t_ns = s.first_ns = s.last_ns = t;
@@ -164,8 +143,8 @@ std::vector<Track> PeopleTracker::Tracks(Stamp now_ns) const {
         Predict(p, now_ns);
         Track tr;
         tr.id = s.id;
-        tr.position = Eigen::Vector3d(p.x(0), p.x(1), 0);
-        tr.velocity = Eigen::Vector3d(p.x(2), p.x(3), 0);
+        tr.position = Eigen::Vector3d(p.kf.position().x(), p.kf.position().y(), 0);
+        tr.velocity = Eigen::Vector3d(p.kf.velocity().x(), p.kf.velocity().y(), 0);
         tr.height_m = p.height;
         tr.first_seen_ns = s.first_ns;
         tr.last_seen_ns = s.last_ns;

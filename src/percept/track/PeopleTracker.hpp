@@ -8,6 +8,7 @@
 /// to it), in the order the master gives them.
 #include "percept/core/Time.hpp"
 #include "percept/core/Track.hpp"
+#include "percept/track/KalmanFilter.hpp"
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -67,8 +68,7 @@ public:
 
 private:
     struct State {
-        Eigen::Vector4d x;       // x, y, vx, vy
-        Eigen::Matrix4d P;
+        KalmanFilterT<2> kf;     // floor position and velocity
         double height = 0, height_var = 0;
         Stamp t_ns = 0, first_ns = 0, last_ns = 0;
         int hits = 0;
