@@ -154,6 +154,48 @@ void CameraNode::FindFacesAboveTops(const Frame& frame, NodeOutput& out) {
     }
 }
 
+std::vector<int> CameraNode::Lift(const Frame& frame, const std::vector<Skeleton2D>& people, const Intrinsics& image_k,
+                                  NodeOutput& out) {
+    const bool millimetres = std::abs(camera_.depth_unit_m - 0.001) < 1e-12;
+    if (!millimetres && !people.empty()) {  // once per frame, not per person
+        auto& m = impl_->metres;
+        m.Resize(frame.depth.width(), frame.depth.height());
+        for (std::size_t i = 0; i < frame.depth.size(); ++i)
+            m.data()[i] = static_cast<float>(frame.depth.data()[i] * camera_.depth_unit_m);
+    }
+    std::vector<int> lifted(people.size(), -1);  // person -> index in out.skeletons
+    for (std::size_t i = 0; i < people.size(); ++i) {
+        const auto& p = people[i];
+        const Skeleton3D s = millimetres ? pose::LiftSkeleton(p, frame.depth.View(), image_k, config_.lift)
+                                         : pose::LiftSkeleton(p, impl_->metres.View(), image_k, config_.lift);
+        if (s.CountValid() < config_.min_joints) {
+            ++stats_.dropped_few_joints;
+            continue;
+        }
+        lifted[i] = static_cast<int>(out.skeletons.size());
+        out.skeletons.push_back(s);
+    }
+    return lifted;
+}
+
+void CameraNode::Detect(const Frame& frame, NodeOutput& out) {
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto r = impl_->detector->Detect(frame, detect::Plane::FromCalibration(frame.T_world_cam));
+    switch (r.status) {
+        case detect::DetectStatus::kOk: break;
+        case detect::DetectStatus::kNoDepth: ++stats_.detect_no_depth; break;
+        case detect::DetectStatus::kNoFloor: ++stats_.detect_no_floor; break;
+        case detect::DetectStatus::kClutter:
+            ++stats_.detect_clutter;
+            log::WarnLimited("node-clutter", 10.0, "camera '{}': {} person-sized clusters in frame {}: too "
+                             "cluttered, no people reported", camera_.id, r.candidates.size(), frame.index);
+            break;
+    }
+    out.detections = r.people;
+    stats_.people_detected += r.people.size();
+    stats_.detect_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+}
+
 NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth) {
     const auto t0 = std::chrono::steady_clock::now();
     ++stats_.frames;
@@ -214,48 +256,13 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
                              camera_.id, frame.index);
         }
     } else {
-        const bool millimetres = std::abs(camera_.depth_unit_m - 0.001) < 1e-12;
-        if (!millimetres && !people.empty()) {  // once per frame, not per person
-            auto& m = impl_->metres;
-            m.Resize(frame.depth.width(), frame.depth.height());
-            for (std::size_t i = 0; i < frame.depth.size(); ++i)
-                m.data()[i] = static_cast<float>(frame.depth.data()[i] * camera_.depth_unit_m);
-        }
-        std::vector<int> lifted(people.size(), -1);  // person -> index in out.skeletons
-        for (std::size_t i = 0; i < people.size(); ++i) {
-            const auto& p = people[i];
-            const Skeleton3D s = millimetres ? pose::LiftSkeleton(p, frame.depth.View(), image_k, config_.lift)
-                                             : pose::LiftSkeleton(p, impl_->metres.View(), image_k, config_.lift);
-            if (s.CountValid() < config_.min_joints) {
-                ++stats_.dropped_few_joints;
-                continue;
-            }
-            lifted[i] = static_cast<int>(out.skeletons.size());
-            out.skeletons.push_back(s);
-        }
+        lifted_of = Lift(frame, people, image_k, out);
         stats_.people_3d += out.skeletons.size();
         // With a CNN, faces are looked for even when it saw nobody: the detector's people too.
         faces_due = impl_->cnn && !frame.color.empty() && config_.faces.enabled &&
                     FaceFrameDue(frame.stamp_ns, impl_->last_faces_ns, impl_->looked_for_faces, config_.faces.detect_rate_hz);
-        lifted_of = std::move(lifted);
     }
-    if (impl_->detector) {
-        const auto t1 = std::chrono::steady_clock::now();
-        const auto r = impl_->detector->Detect(frame, detect::Plane::FromCalibration(frame.T_world_cam));
-        switch (r.status) {
-            case detect::DetectStatus::kOk: break;
-            case detect::DetectStatus::kNoDepth: ++stats_.detect_no_depth; break;
-            case detect::DetectStatus::kNoFloor: ++stats_.detect_no_floor; break;
-            case detect::DetectStatus::kClutter:
-                ++stats_.detect_clutter;
-                log::WarnLimited("node-clutter", 10.0, "camera '{}': {} person-sized clusters in frame {}: too "
-                                 "cluttered, no people reported", camera_.id, r.candidates.size(), frame.index);
-                break;
-        }
-        out.detections = r.people;
-        stats_.people_detected += r.people.size();
-        stats_.detect_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    }
+    if (impl_->detector) Detect(frame, out);
     if (faces_due) FindRealFaces(frame, people_color, lifted_of, out);  // after detection: the tops too
     stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;

@@ -61,6 +61,12 @@ private:
     void FindRealFaces(const Frame& frame, const std::vector<Skeleton2D>& people_color, const std::vector<int>& lifted,
                        NodeOutput& out);
     void FindFacesAboveTops(const Frame& frame, NodeOutput& out);
+    // The 2D people lifted with the frame's depth into out.skeletons; returns, per person, its
+    // index there (-1: too few joints).
+    std::vector<int> Lift(const Frame& frame, const std::vector<Skeleton2D>& people, const Intrinsics& image_k,
+                          NodeOutput& out);
+    // The depth people detector on the frame, into out.detections.
+    void Detect(const Frame& frame, NodeOutput& out);
     struct Impl;
     CameraInfo camera_;
     PipelineConfig config_;
