@@ -35,6 +35,13 @@ void KeepRecent(std::vector<FaceEmbedding>& faces, std::size_t cap) {
     if (faces.size() > cap) faces.erase(faces.begin(), faces.end() - static_cast<std::ptrdiff_t>(cap));
 }
 
+// An identity's faces with a track's appended, the `cap` most recent kept (Algorithm 4's return
+// of a track's faces to its identity).
+void AddRecent(std::vector<FaceEmbedding>& faces, const std::vector<FaceEmbedding>& more, std::size_t cap) {
+    faces.insert(faces.end(), more.begin(), more.end());
+    KeepRecent(faces, cap);
+}
+
 struct Track {
     std::vector<FaceEmbedding> faces;
     TrackIdentity identity;
@@ -355,9 +362,7 @@ void FaceIdentifier::EndTrack(TrackKey key) {
     Track& t = it->second;
     if (t.identity.state != TrackIdentity::State::kUndecided) {
         const IdentityId id = t.identity.identity;
-        auto& faces = impl_->known.at(id).faces;
-        faces.insert(faces.end(), t.faces.begin(), t.faces.end());
-        KeepRecent(faces, impl_->cfg.max_faces_per_identity);
+        AddRecent(impl_->known.at(id).faces, t.faces, impl_->cfg.max_faces_per_identity);
         impl_->held.erase(id);
         impl_->Invalidate(id);
     }
@@ -368,9 +373,7 @@ std::vector<KnownIdentity> FaceIdentifier::Snapshot() const {
     std::map<IdentityId, KnownIdentity> all = impl_->known;
     for (const auto& [key, t] : impl_->tracks) {
         if (t.identity.state == TrackIdentity::State::kUndecided) continue;
-        auto& faces = all.at(t.identity.identity).faces;
-        faces.insert(faces.end(), t.faces.begin(), t.faces.end());
-        KeepRecent(faces, impl_->cfg.max_faces_per_identity);
+        AddRecent(all.at(t.identity.identity).faces, t.faces, impl_->cfg.max_faces_per_identity);
     }
     std::vector<KnownIdentity> out;
     for (auto& [id, k] : all) out.push_back(std::move(k));
