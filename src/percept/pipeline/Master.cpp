@@ -121,10 +121,22 @@ void Master::SaveFaceGallery() {
 
 // The tracker on one input; an input it cannot take (e.g. a configured covariance that
 // overflows) is counted and logged, and the run goes on.
-void Master::FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views) {
+void Master::FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views,
+                         const std::vector<NodeOutput>* views_outputs) {
     try {
         tracker_.Process(out, views);
-        if (faces_ && (!out.faces.empty() || faces_->active())) faces_->Update(out, tracker_.Tracks());
+        if (!faces_) return;
+        // The faces go to the tracks just updated: those of `out`, or, for a triangulated
+        // instant, of its views (rays, in their cameras' frames).
+        bool any = !out.faces.empty();
+        if (views_outputs)
+            for (const NodeOutput& o : *views_outputs) any = any || !o.faces.empty();
+        if (!any && !faces_->active()) return;
+        const std::vector<Track> tracks = tracker_.Tracks();
+        faces_->Update(out, tracks);
+        if (views_outputs)
+            for (const NodeOutput& o : *views_outputs)
+                if (!o.faces.empty()) faces_->Update(o, tracks);
     } catch (const Error& e) {
         ++stats_.tracker_errors;
         log::WarnLimited("master-tracker-error", kLogPeriodS, "master: the tracker rejected an input of camera '{}': {}",
@@ -290,11 +302,7 @@ void Master::FlushInstant() {
     }
     ++stats_.instants_triangulated;
     last_triangulated_ = world.skeletons;
-    FeedTracker(world, &bearings);  // also when empty: time moves on for the tracker
-    // The views' faces (rays, in their cameras' frames) go to the tracks just updated.
-    if (faces_)
-        for (const NodeOutput& o : instant_)
-            if (!o.faces.empty()) faces_->Update(o, tracker_.Tracks());
+    FeedTracker(world, &bearings, &instant_);  // also when empty: time moves on for the tracker
     // The instant's outputs, in arrival order, now that the tracker holds their result.
     std::vector<NodeOutput> done;
     done.swap(instant_);

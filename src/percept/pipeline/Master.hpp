@@ -81,7 +81,10 @@ private:
     void CheckStopped(Stamp now);
     void AddToInstant(NodeOutput out);
     void FlushInstant();
-    void FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views = nullptr);
+    // The tracker on `out`, then face re-identification on its faces and, for a triangulated
+    // instant, on those of `views_outputs` (the instant's 2D outputs).
+    void FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views = nullptr,
+                     const std::vector<NodeOutput>* views_outputs = nullptr);
 
     NetworkInfo network_;
     PipelineConfig config_;
