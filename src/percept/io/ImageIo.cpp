@@ -33,21 +33,6 @@ std::string DepthName(int depth) {
     }
 }
 
-// A PNG's size from its IHDR chunk (the first 24 bytes), without decoding; nullopt for other
-// formats.
-std::optional<std::pair<std::uint32_t, std::uint32_t>> PngSize(const std::filesystem::path& file) {
-    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    unsigned char b[24];
-    std::ifstream in(file, std::ios::binary);
-    if (!in.read(reinterpret_cast<char*>(b), sizeof b) || std::memcmp(b, kSignature, 8) != 0 ||
-        std::memcmp(b + 12, "IHDR", 4) != 0)
-        return std::nullopt;
-    auto be32 = [&](int at) {
-        return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
-    };
-    return std::pair{be32(16), be32(20)};
-}
-
 // Before any decoding: OpenCV's own bound on decoded pixels (every format it reads) set to
 // percept's, unless the user set one; read by OpenCV once, at its first decode.
 void LimitDecodedPixels() {
@@ -61,21 +46,19 @@ void LimitDecodedPixels() {
 cv::Mat Load(const std::filesystem::path& file, int flags, ExpectedSize expected = {}) {
     RequireRegularFile(file, "image file");
     LimitDecodedPixels();
-    if (const auto size = PngSize(file)) {  // a PNG bomb is refused from its header
-        const auto [w, h] = *size;
-        if (w > std::uint32_t(limits::kMaxImageSide) || h > std::uint32_t(limits::kMaxImageSide) ||
-            std::int64_t{w} * h > limits::kMaxImagePixels)
-            PERCEPT_THROW("{}: the PNG is {}x{}, larger than percept reads ({} MP)", file.string(), w, h,
+    // PNG and JPEG: decoded here, so that their errors reach the message, not stderr; a
+    // decompression bomb or a wrong size is refused from the header, before decoding.
+    const auto check = [&](long long w, long long h) {
+        if (w > limits::kMaxImageSide || h > limits::kMaxImageSide || w * h > limits::kMaxImagePixels)
+            PERCEPT_THROW("{}: the image is {}x{}, larger than percept reads ({} MP)", file.string(), w, h,
                           limits::kMaxImagePixels / 1'000'000);
-        if ((expected.width > 0 && w != std::uint32_t(expected.width)) ||
-            (expected.height > 0 && h != std::uint32_t(expected.height)))
+        if ((expected.width > 0 && w != expected.width) || (expected.height > 0 && h != expected.height))
             PERCEPT_THROW("{}: image is {}x{}, expected {}x{}", file.string(), w, h,
                           expected.width > 0 ? std::to_string(expected.width) : "any",
                           expected.height > 0 ? std::to_string(expected.height) : "any");
-    }
-    // PNG and JPEG: decoded here, so that their errors reach the message, not stderr.
+    };
     if (flags == cv::IMREAD_UNCHANGED || flags == (cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED))
-        if (auto decoded = internal::DecodePngOrJpeg(file, limits::kMaxImagePixels, limits::kMaxImageSide)) return *decoded;
+        if (auto decoded = internal::DecodePngOrJpeg(file, check)) return *decoded;
     cv::Mat m;
     try {
         m = cv::imread(file.string(), flags);

@@ -14,6 +14,8 @@
 namespace percept::io::internal {
 namespace {
 
+using SizeCheck = std::function<void(long long, long long)>;
+
 // The decoders' C callbacks longjmp back here on errors. Only plain data lives in the frames
 // between setjmp and longjmp (no destructors are skipped): the messages go to fixed buffers.
 struct Failure {
@@ -88,7 +90,22 @@ bool PngRows(png_structp png, png_infop info, Failure& e, png_bytep* rows) {
     return true;
 }
 
-cv::Mat DecodePng(const std::filesystem::path& file, FILE* f, long long max_pixels, int max_side) {
+// The size in a PNG's IHDR chunk (the first 24 bytes), read before libpng sees the file: a
+// decompression bomb is refused from its header whatever the rest (its CRC included) holds.
+void CheckPngHeaderSize(FILE* f, const SizeCheck& check_size) {
+    unsigned char b[24];
+    const bool ok = std::fread(b, 1, sizeof b, f) == sizeof b && std::memcmp(b + 12, "IHDR", 4) == 0;
+    std::rewind(f);
+    if (!ok) return;  // libpng says what is wrong
+    auto be32 = [&](int at) {
+        return (static_cast<long long>(b[at]) << 24) | (static_cast<long long>(b[at + 1]) << 16) |
+               (static_cast<long long>(b[at + 2]) << 8) | b[at + 3];
+    };
+    check_size(be32(16), be32(20));
+}
+
+cv::Mat DecodePng(const std::filesystem::path& file, FILE* f, const SizeCheck& check_size) {
+    CheckPngHeaderSize(f, check_size);
     Failure e;
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &e, PngError, PngWarning);
     if (!png) PERCEPT_THROW("{}: cannot start the PNG decoder", file.string());
@@ -101,10 +118,6 @@ cv::Mat DecodePng(const std::filesystem::path& file, FILE* f, long long max_pixe
     if (!info) PERCEPT_THROW("{}: cannot start the PNG decoder", file.string());
     PngInfo h;
     if (!PngHeader(png, info, f, e, h)) PERCEPT_THROW("{}: cannot decode the image: not a readable PNG (libpng: {})", file.string(), e.message);
-    if (h.width == 0 || h.height == 0 || h.width > png_uint_32(max_side) || h.height > png_uint_32(max_side) ||
-        static_cast<long long>(h.width) * h.height > max_pixels)
-        PERCEPT_THROW("{}: the PNG is {}x{}, outside what percept reads (at most {} px a side, {} MP)", file.string(),
-                      h.width, h.height, max_side, max_pixels / 1'000'000);
     if ((h.depth != 8 && h.depth != 16) || h.channels < 1 || h.channels > 4)
         PERCEPT_THROW("{}: a PNG of {} channels at {} bits is not read", file.string(), h.channels, h.depth);
     cv::Mat m(static_cast<int>(h.height), static_cast<int>(h.width), CV_MAKETYPE(h.depth == 16 ? CV_16U : CV_8U, h.channels));
@@ -165,7 +178,7 @@ bool JpegRows(jpeg_decompress_struct& cinfo, Failure& e, cv::Mat& m) {
     return true;
 }
 
-std::optional<cv::Mat> DecodeJpeg(const std::filesystem::path& file, FILE* f, long long max_pixels, int max_side) {
+std::optional<cv::Mat> DecodeJpeg(const std::filesystem::path& file, FILE* f, const SizeCheck& check_size) {
     Failure e;
     jpeg_decompress_struct cinfo;
     jpeg_error_mgr jerr;
@@ -181,10 +194,7 @@ std::optional<cv::Mat> DecodeJpeg(const std::filesystem::path& file, FILE* f, lo
     JpegInfo h;
     if (!JpegHeader(cinfo, f, e, h)) PERCEPT_THROW("{}: cannot decode the image: not a readable JPEG (libjpeg: {})", file.string(), e.message);
     if (!h.supported) return std::nullopt;  // CMYK: OpenCV converts it
-    if (h.width == 0 || h.height == 0 || h.width > JDIMENSION(max_side) || h.height > JDIMENSION(max_side) ||
-        static_cast<long long>(h.width) * h.height > max_pixels)
-        PERCEPT_THROW("{}: the JPEG is {}x{}, outside what percept reads (at most {} px a side, {} MP)", file.string(),
-                      h.width, h.height, max_side, max_pixels / 1'000'000);
+    check_size(h.width, h.height);
     if (h.channels != 1 && h.channels != 3)
         PERCEPT_THROW("{}: a JPEG of {} channels is not read", file.string(), h.channels);
     cv::Mat m(static_cast<int>(h.height), static_cast<int>(h.width), CV_8UC(h.channels));
@@ -196,12 +206,12 @@ std::optional<cv::Mat> DecodeJpeg(const std::filesystem::path& file, FILE* f, lo
 
 }  // namespace
 
-std::optional<cv::Mat> DecodePngOrJpeg(const std::filesystem::path& file, long long max_pixels, int max_side) {
+std::optional<cv::Mat> DecodePngOrJpeg(const std::filesystem::path& file, const SizeCheck& check_size) {
     const File f(file);
     if (!f.get()) PERCEPT_THROW("{}: cannot open the image: {}", file.string(), std::strerror(errno));
     switch (Sniff(f.get())) {
-        case Kind::kPng: return DecodePng(file, f.get(), max_pixels, max_side);
-        case Kind::kJpeg: return DecodeJpeg(file, f.get(), max_pixels, max_side);
+        case Kind::kPng: return DecodePng(file, f.get(), check_size);
+        case Kind::kJpeg: return DecodeJpeg(file, f.get(), check_size);
         case Kind::kOther: break;
     }
     return std::nullopt;

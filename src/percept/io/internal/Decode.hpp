@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 namespace percept::io::internal {
@@ -15,8 +16,9 @@ namespace percept::io::internal {
 /// The decoded image when `file` is a PNG or a JPEG of a kind decoded here; nullopt for other
 /// formats (and CMYK JPEGs), which the caller gives to OpenCV. Throws percept::Error naming the
 /// file for a corrupt or truncated file (a JPEG's "premature end" warning included: no
-/// partially grey image comes back), and for an image larger than `max_pixels` or
-/// `max_side`, checked from the header before any pixel is decoded.
-std::optional<cv::Mat> DecodePngOrJpeg(const std::filesystem::path& file, long long max_pixels, int max_side);
+/// partially grey image comes back). `check_size(width, height)` runs on the header's size
+/// before any pixel is decoded (and may throw: a decompression bomb, an unexpected size).
+std::optional<cv::Mat> DecodePngOrJpeg(const std::filesystem::path& file,
+                                       const std::function<void(long long width, long long height)>& check_size);
 
 }  // namespace percept::io::internal
