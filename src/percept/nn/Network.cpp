@@ -225,19 +225,9 @@ private:
         const auto dil = n.Ints("dilations");
         lp.set("dilation_h", dil.size() == 4 ? static_cast<int>(dil[1]) : 1);
         lp.set("dilation_w", dil.size() == 4 ? static_cast<int>(dil[2]) : 1);
-        // HWIO (or HW,C,multiplier) -> OIHW with O = c*multiplier + m for depthwise.
-        const int in_per_group = depthwise ? 1 : cin;
-        cv::Mat weights({cout, in_per_group, kh, kw}, CV_32F);
-        float* dst = weights.ptr<float>();
-        for (int y = 0; y < kh; ++y)
-            for (int x = 0; x < kw; ++x)
-                for (int c = 0; c < cin; ++c)
-                    for (int o = 0; o < cm; ++o) {
-                        const float v = w->data[((static_cast<std::size_t>(y) * kw + x) * cin + c) * cm + o];
-                        const int oc = depthwise ? c * cm + o : o;
-                        const int ic = depthwise ? 0 : c;
-                        dst[((static_cast<std::size_t>(oc) * in_per_group + ic) * kh + y) * kw + x] = v;
-                    }
+        const std::vector<float> oihw = FilterToOihw(*w, depthwise);
+        cv::Mat weights({cout, depthwise ? 1 : cin, kh, kw}, CV_32F);
+        std::copy(oihw.begin(), oihw.end(), weights.ptr<float>());
         lp.blobs.push_back(weights);
         std::size_t next_input = 2;
         std::size_t act_begin = 0;

@@ -24,4 +24,8 @@ struct Tensor {
     std::string ShapeString() const;
 };
 
+/// A TF conv filter of rank 4 (H x W x I x O, or H x W x C x multiplier for a depthwise one)
+/// reordered to OpenCV DNN's O x I x H x W (depthwise: O = c * multiplier + m, I = 1).
+std::vector<float> FilterToOihw(const Tensor& filter, bool depthwise);
+
 }  // namespace percept::nn

@@ -106,6 +106,23 @@ std::map<std::string, Tensor> DecodeWeights(const json& group, const std::vector
 
 std::string Tensor::ShapeString() const { return ShapeText(shape); }
 
+std::vector<float> FilterToOihw(const Tensor& w, bool depthwise) {
+    PERCEPT_ENSURE(w.shape.size() == 4, "a conv filter must have rank 4, got {}", w.ShapeString());
+    const int kh = w.shape[0], kw = w.shape[1], cin = w.shape[2], cm = w.shape[3];
+    const int in_per_group = depthwise ? 1 : cin;
+    std::vector<float> out(w.data.size());
+    for (int y = 0; y < kh; ++y)
+        for (int x = 0; x < kw; ++x)
+            for (int c = 0; c < cin; ++c)
+                for (int o = 0; o < cm; ++o) {
+                    const int oc = depthwise ? c * cm + o : o;
+                    const int ic = depthwise ? 0 : c;
+                    out[((static_cast<std::size_t>(oc) * in_per_group + ic) * kh + y) * kw + x] =
+                        w.data[((static_cast<std::size_t>(y) * kw + x) * cin + c) * cm + o];
+                }
+    return out;
+}
+
 const TfjsAttr* TfjsNode::Find(const std::string& key) const {
     const auto it = attr.find(key);
     return it == attr.end() ? nullptr : &it->second;

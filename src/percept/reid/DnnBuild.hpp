@@ -49,19 +49,11 @@ public:
     /// `groups` = cin for a depthwise one (filters k x k x cin x 1).
     int Conv(int x, const std::string& name, const nn::Tensor& f, int cin, int cout, int k, int stride, bool same,
              const std::vector<float>& scale, const std::vector<float>& bias, bool depthwise = false) {
-        const int in_per_group = depthwise ? 1 : cin;
-        cv::Mat weights({cout, in_per_group, k, k}, CV_32F);
+        const std::vector<float> oihw = nn::FilterToOihw(f, depthwise);
+        const std::size_t per_output = oihw.size() / static_cast<std::size_t>(cout);
+        cv::Mat weights({cout, depthwise ? 1 : cin, k, k}, CV_32F);
         float* dst = weights.ptr<float>();
-        for (int y = 0; y < k; ++y)
-            for (int xx = 0; xx < k; ++xx)
-                for (int c = 0; c < in_per_group; ++c)
-                    for (int o = 0; o < cout; ++o) {
-                        // HWIO, or HW(C x 1) for a depthwise filter
-                        const std::size_t src = depthwise ? (static_cast<std::size_t>(y) * k + xx) * cin + o
-                                                          : ((static_cast<std::size_t>(y) * k + xx) * cin + c) * cout + o;
-                        dst[((static_cast<std::size_t>(o) * in_per_group + c) * k + y) * k + xx] =
-                            f.data[src] * scale[static_cast<std::size_t>(o)];
-                    }
+        for (std::size_t i = 0; i < oihw.size(); ++i) dst[i] = oihw[i] * scale[i / per_output];
         cv::Mat b(1, cout, CV_32F);
         for (int o = 0; o < cout; ++o) b.at<float>(0, o) = bias[static_cast<std::size_t>(o)];
         cv::dnn::LayerParams lp;
