@@ -5,7 +5,10 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn objdetect ml)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn objdetect ml calib3d aruco)
+# Ceres: the calibration's joint pose-graph solve (percept::calib).
+find_package(Ceres 2.1 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(dlib REQUIRED)
 # PCL: the reference people detector (percept_detect_pcl) and comparison tests/benchmarks.
 find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree octree features filters sample_consensus segmentation people)
