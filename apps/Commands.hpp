@@ -26,5 +26,6 @@ void AddDetectCommand(CLI::App& app, Runner& run);
 void AddTrainCommand(CLI::App& app, Runner& run);
 void AddFallCommand(CLI::App& app, Runner& run);
 void AddFacesCommand(CLI::App& app, Runner& run);
+void AddCalibrateCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

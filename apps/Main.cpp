@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     apps::AddTrainCommand(app, run);
     apps::AddFallCommand(app, run);
     apps::AddFacesCommand(app, run);
+    apps::AddCalibrateCommand(app, run);
 
     try {
         app.parse(argc, argv);

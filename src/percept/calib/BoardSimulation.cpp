@@ -82,7 +82,10 @@ Image<std::uint8_t> RenderBoardView(const BoardSpec& board, const Intrinsics& k,
                             const double tu = (b.x() / board.square_m + 1.0) * kTexturePx;
                             const double tv = (b.y() / board.square_m + 1.0) * kTexturePx;
                             if (tu >= 0 && tv >= 0 && tu < texture.width() && tv < texture.height()) {
-                                sample = options.black + scale * texture(static_cast<int>(tu), static_cast<int>(tv)) / 255.0;
+                                // The printed side faces away from the board's z axis; the back
+                                // is plain.
+                                sample = denom > 0 ? options.black + scale * texture(static_cast<int>(tu), static_cast<int>(tv)) / 255.0
+                                                   : 0.5 * (options.black + options.white);
                             }
                         }
                         sum += sample;
@@ -94,6 +97,30 @@ Image<std::uint8_t> RenderBoardView(const BoardSpec& board, const Intrinsics& k,
             }
             value += options.noise_sigma * rng.QuickGaussian();
             out(x, y) = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+        }
+    }
+    return out;
+}
+
+DepthImage RenderBoardDepth(const BoardSpec& board, const Intrinsics& k, const Isometry3d& T_cam_board) {
+    DepthImage out(k.width(), k.height(), 1, 0);
+    const Eigen::Matrix3d R = T_cam_board.linear();
+    const Eigen::Vector3d t = T_cam_board.translation();
+    const Eigen::Vector3d normal = R.col(2);
+    const double plane = normal.dot(t);
+    for (int y = 0; y < k.height(); ++y) {
+        for (int x = 0; x < k.width(); ++x) {
+            const Eigen::Vector2d m = k.Normalize(Eigen::Vector2d(x, y));
+            const Eigen::Vector3d ray(m.x(), m.y(), 1.0);
+            const double denom = normal.dot(ray);
+            if (std::abs(denom) < 1e-9 || plane / denom <= 0) continue;
+            const Eigen::Vector3d hit = ray * (plane / denom);
+            const Eigen::Vector3d b = R.transpose() * (hit - t);
+            if (b.x() < -board.square_m || b.y() < -board.square_m || b.x() > board.WidthM() + board.square_m ||
+                b.y() > board.HeightM() + board.square_m) {
+                continue;
+            }
+            out(x, y) = static_cast<std::uint16_t>(std::clamp(std::lround(hit.z() * 1000.0), 0L, 65535L));
         }
     }
     return out;

@@ -25,6 +25,10 @@ Image<std::uint8_t> RenderBoardView(const BoardSpec& board, const Intrinsics& k,
                                     const Isometry3d& T_cam_board, Rng& rng,
                                     const BoardRenderOptions& options = {});
 
+/// The board's depth (millimetres along the optical axis, at pixel centres; 0 off the board)
+/// for a camera of intrinsics `k` that sees it at T_cam_board.
+DepthImage RenderBoardDepth(const BoardSpec& board, const Intrinsics& k, const Isometry3d& T_cam_board);
+
 /// True when every corner of the board projects inside the image with a margin, the board
 /// faces the camera (its normal within `max_angle_deg` of the line of sight) and its squares are
 /// at least `min_square_px` pixels.

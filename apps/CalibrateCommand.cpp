@@ -1,0 +1,467 @@
+// percept calibrate board | intrinsics | network | simulate: the camera network's calibration
+// from recordings of a board (docs/calibration.md).
+#include "Commands.hpp"
+#include "Paths.hpp"
+
+#include "percept/calib/Board.hpp"
+#include "percept/calib/BoardSimulation.hpp"
+#include "percept/calib/Detection.hpp"
+#include "percept/calib/IntrinsicCalibration.hpp"
+#include "percept/calib/NetworkCalibration.hpp"
+#include "percept/calib/Report.hpp"
+#include "percept/core/Error.hpp"
+#include "percept/io/Calibration.hpp"
+#include "percept/io/ImageIo.hpp"
+#include "percept/io/Recording.hpp"
+#include "percept/sim/Scenario.hpp"
+#include "percept/sim/Simulator.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+
+namespace percept::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace percept::calib;
+
+constexpr const char* kBoardHelp =
+    "the board: chessboard:COLSxROWS:SQUARE_M (inner corners) or charuco:COLSxROWS:SQUARE_M:MARKER_M[:DICT] (squares)";
+
+struct BoardOptions {
+    std::string board, out;
+    bool overwrite = false;
+};
+
+struct Common {
+    std::string recording, board, out, report_dir, stream = "auto";
+    int step = 1;
+    bool overwrite = false, quiet = false;
+};
+
+struct IntrinsicsCmd {
+    Common common;
+    std::string camera, model = "plumb_bob";
+    int max_views = IntrinsicsOptions{}.max_views;
+};
+
+struct NetworkCmd {
+    Common common;
+    std::string reference, compare_to;
+    double floor_at_s = -1, sync_ms = 20, max_view_rms_px = NetworkOptions{}.max_view_rms_px;
+    double size_tolerance = 0.05;
+};
+
+struct SimulateCmd {
+    std::string scenario = "office-4cam", board = "chessboard:8x5:0.15", out;
+    int placements = 30;
+    std::uint64_t seed = 1;
+    bool overwrite = false;
+};
+
+void RefuseOverwrite(const std::string& out, bool overwrite) {
+    if (fs::exists(out) && !overwrite) {
+        PERCEPT_THROW("{} exists; pass --overwrite to replace it", out);
+    }
+}
+
+// Which image of a camera the board is seen in.
+bool UseIr(const CameraInfo& cam, const std::string& stream) {
+    if (stream == "color") {
+        PERCEPT_ENSURE(cam.has_color && cam.color, "camera '{}' has no colour stream", cam.id);
+        return false;
+    }
+    if (stream == "ir") {
+        PERCEPT_ENSURE(cam.has_ir && cam.depth, "camera '{}' has no IR stream", cam.id);
+        return true;
+    }
+    PERCEPT_ENSURE(stream == "auto", "--stream must be auto, color or ir, not '{}'", stream);
+    return !(cam.has_color && cam.color);
+}
+
+struct Seen {
+    std::string camera;
+    Stamp stamp = 0;
+    std::int64_t index = 0;
+    BoardDetection detection;
+    DepthImage depth;  // kept for the size check (RGB-D cameras)
+};
+
+// Detects the board in every `step`-th frame of the selected cameras.
+std::vector<Seen> DetectAll(const Common& o, const BoardSpec& board, const std::vector<std::string>& cameras,
+                            const NetworkInfo& network, bool keep_depth) {
+    PERCEPT_ENSURE(o.step >= 1, "--step must be at least 1, not {}", o.step);
+    io::RecordingReaderOptions ro;
+    ro.cameras = cameras;
+    ro.skip_unreadable = true;
+    ro.load_depth = keep_depth;
+    io::RecordingReader reader(o.recording, ro);
+    const BoardDetector detector(board);
+    std::map<std::string, std::int64_t> count;
+    std::vector<Seen> out;
+    std::size_t frames = 0;
+    while (auto frame = reader.Next()) {
+        if (count[frame->camera_id]++ % o.step != 0) continue;
+        const CameraInfo& cam = *network.Find(frame->camera_id);
+        const bool ir = UseIr(cam, o.stream);
+        Image<std::uint8_t> gray;
+        if (ir && !frame->ir.empty()) gray = IrToGray(frame->ir);
+        else if (!ir && !frame->color.empty()) gray = ToGray(frame->color);
+        if (gray.empty()) continue;
+        Seen s{frame->camera_id, frame->stamp_ns, frame->index, detector.Detect(gray.View()), {}};
+        if (keep_depth && !s.detection.empty()) s.depth = std::move(frame->depth);
+        out.push_back(std::move(s));
+        if (!o.quiet && ++frames % 50 == 0) std::cerr << fmt::format("calibrate: {} frames searched\r", frames);
+    }
+    if (!o.quiet && frames >= 50) std::cerr << '\n';
+    if (reader.skipped_frames() > 0) {
+        std::cerr << fmt::format("calibrate: {} unreadable frames skipped\n", reader.skipped_frames());
+    }
+    return out;
+}
+
+int RunBoard(const BoardOptions& o) {
+    const BoardSpec board = ParseBoardSpec(o.board);
+    RefuseOverwrite(o.out, o.overwrite);
+    WriteBoard(o.out, board);
+    std::cout << fmt::format("wrote {}: {} ({} corners), {:.1f} x {:.1f} cm with a one-square margin; print at "
+                             "100% and measure a square: it must be {:.1f} mm\n",
+                             o.out, board.ToString(), board.CornerCount(), (board.squares_x + 2) * board.square_m * 100,
+                             (board.squares_y + 2) * board.square_m * 100, board.square_m * 1000);
+    return kOk;
+}
+
+int RunIntrinsics(const IntrinsicsCmd& o) {
+    const BoardSpec board = ParseBoardSpec(o.common.board);
+    RefuseOverwrite(o.common.out, o.common.overwrite);
+    io::RecordingReader probe(o.common.recording);
+    NetworkInfo network = probe.network();
+    const CameraInfo* cam = network.Find(o.camera);
+    PERCEPT_ENSURE(cam, "recording {} has no camera '{}'", o.common.recording, o.camera);
+    const bool ir = UseIr(*cam, o.common.stream);
+    const Intrinsics& factory = ir ? *cam->depth : *cam->color;
+
+    const auto seen = DetectAll(o.common, board, {o.camera}, network, false);
+    std::vector<BoardDetection> views;
+    for (const auto& s : seen) views.push_back(s.detection);
+    IntrinsicsOptions options;
+    options.model = ParseDistortionModel(o.model);
+    options.max_views = o.max_views;
+    const IntrinsicsResult r = CalibrateIntrinsics(board, factory.width(), factory.height(), views, options);
+
+    const auto& k = r.intrinsics;
+    std::cout << fmt::format("{} {} intrinsics ({}): {} of {} frames used, RMS {:.3f} px, coverage {:.0f}% of the "
+                             "image, tilts up to {:.0f} deg\n",
+                             o.camera, ir ? "IR" : "colour", ToString(options.model), r.used_views, views.size(), r.rms_px,
+                             r.coverage * 100, r.max_tilt_deg);
+    std::cout << fmt::format("  fx {:.2f} +- {:.2f}  fy {:.2f} +- {:.2f}  cx {:.2f} +- {:.2f}  cy {:.2f} +- {:.2f}\n",
+                             k.fx(), r.sigmas[0], k.fy(), r.sigmas[1], k.cx(), r.sigmas[2], k.cy(), r.sigmas[3]);
+    std::cout << fmt::format("  distortion {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f}\n", k.distortion()[0],
+                             k.distortion()[1], k.distortion()[2], k.distortion()[3], k.distortion()[4], k.distortion()[5],
+                             k.distortion()[6], k.distortion()[7]);
+    std::cout << fmt::format("  was: {}\n", factory.ToString());
+    for (const auto& v : r.views) {
+        if (v.used) {
+            std::cout << fmt::format("  frame {:>5}: {:.3f} px, tilt {:.0f} deg\n", seen[v.index].index, v.rms_px, v.tilt_deg);
+        }
+    }
+    for (auto& c : network.cameras) {
+        if (c.id != o.camera) continue;
+        if (ir) c.depth = k;
+        else c.color = k;
+    }
+    network.Validate();
+    io::WriteNetworkYaml(o.common.out, network);
+    if (!o.common.report_dir.empty()) {
+        fs::create_directories(o.common.report_dir);
+        std::vector<BoardDetection> used;
+        std::vector<Isometry3d> poses;
+        for (const auto& v : r.views) {
+            if (!v.used) continue;
+            used.push_back(views[v.index]);
+            poses.push_back(EstimateBoardPose(board, k, views[v.index]));
+        }
+        io::WriteColor(fs::path(o.common.report_dir) / (o.camera + "-coverage.png"), DrawCoverage(board, k, used, poses));
+    }
+    std::cout << fmt::format("wrote {} (camera {}'s {} intrinsics replaced)\n", o.common.out, o.camera, ir ? "depth/IR" : "colour");
+    return kOk;
+}
+
+int RunNetwork(const NetworkCmd& o) {
+    const BoardSpec board = ParseBoardSpec(o.common.board);
+    RefuseOverwrite(o.common.out, o.common.overwrite);
+    PERCEPT_ENSURE(o.sync_ms > 0 && o.sync_ms < 1000, "--sync-ms must be in (0, 1000), not {}", o.sync_ms);
+    NetworkInfo network = io::RecordingReader(o.common.recording).network();
+    std::vector<std::string> ids;
+    std::vector<CameraToCalibrate> cameras;
+    for (const auto& c : network.cameras) {
+        if (c.mount != Mount::kFixed) continue;
+        ids.push_back(c.id);
+        const bool ir = UseIr(c, o.common.stream);
+        cameras.push_back({c.id, ir ? *c.depth : *c.color});
+    }
+    PERCEPT_ENSURE(cameras.size() >= 2, "the network has {} fixed camera(s); a network calibration needs two or more",
+                   cameras.size());
+    auto seen = DetectAll(o.common, board, ids, network, true);
+
+    // Placements: detections of different cameras within --sync-ms of the first one (the board
+    // held still), at most one per camera.
+    std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.stamp < b.stamp; });
+    std::vector<BoardView> views;
+    std::vector<Stamp> placement_stamp;
+    std::map<std::string, int> per_camera;
+    std::vector<std::string> in_placement;
+    for (const auto& s : seen) {
+        if (s.detection.empty()) continue;
+        ++per_camera[s.camera];
+        const bool same = !placement_stamp.empty() &&
+                          static_cast<double>(s.stamp - placement_stamp.back()) <= o.sync_ms * 1e6 &&
+                          std::find(in_placement.begin(), in_placement.end(), s.camera) == in_placement.end();
+        if (!same) {
+            placement_stamp.push_back(s.stamp);
+            in_placement.clear();
+        }
+        in_placement.push_back(s.camera);
+        views.push_back({s.camera, static_cast<std::int64_t>(placement_stamp.size() - 1), s.detection});
+    }
+    for (const auto& id : ids) {
+        if (!per_camera.count(id)) std::cerr << fmt::format("calibrate: camera {} never saw the board\n", id);
+    }
+    NetworkOptions options;
+    options.reference = o.reference;
+    options.max_view_rms_px = o.max_view_rms_px;
+    const NetworkResult r = CalibrateNetwork(board, cameras, views, options);
+    for (const auto& d : r.dropped) {
+        std::cout << fmt::format("  dropped: {} at placement {}: {}\n", d.camera_id, d.placement, d.reason);
+    }
+    const auto unconnected = r.unconnected();
+    if (!unconnected.empty()) {
+        std::string list;
+        for (const auto& id : unconnected) list += (list.empty() ? "" : ", ") + id;
+        PERCEPT_THROW("camera(s) {} share no board placement with the others (directly or through other cameras): "
+                      "hold the board where one of them and a calibrated camera both see it; nothing written",
+                      list);
+    }
+
+    // The board's printed size against depth: the median ratio over views with depth.
+    std::vector<double> ratios;
+    {
+        std::map<std::string, std::size_t> index;
+        for (std::size_t c = 0; c < cameras.size(); ++c) index[cameras[c].id] = c;
+        std::map<std::int64_t, std::size_t> placement;
+        for (std::size_t p = 0; p < r.placements.size(); ++p) placement[r.placements[p]] = p;
+        std::size_t vi = 0;
+        for (const auto& s : seen) {
+            if (s.detection.empty()) continue;
+            const auto& v = views[vi++];
+            const CameraInfo& cam = *network.Find(s.camera);
+            if (s.depth.empty() || !cam.depth || !placement.count(v.placement)) continue;
+            const bool ir = UseIr(cam, o.common.stream);
+            const Isometry3d T_imager_board = r.cameras[index[s.camera]].T_ref_cam.inverse() * r.T_ref_board[placement[v.placement]];
+            const Isometry3d T_depth_board = ir ? T_imager_board : cam.T_cam_color * T_imager_board;
+            const double ratio = BoardDepthRatio(board, *cam.depth, T_depth_board, s.depth, cam.depth_unit_m);
+            if (std::isfinite(ratio)) ratios.push_back(ratio);
+        }
+    }
+    if (ratios.size() >= 3) {
+        std::sort(ratios.begin(), ratios.end());
+        const double ratio = ratios[ratios.size() / 2];
+        std::cout << fmt::format("board size against depth ({} views): measured / printed = {:.3f}\n", ratios.size(), ratio);
+        PERCEPT_ENSURE(std::abs(ratio - 1.0) <= o.size_tolerance,
+                       "the depth cameras see the board {:.0f}% {} than {} says: its squares look {:.1f} mm, not "
+                       "{:.1f} mm; measure a printed square and give it in --board; nothing written",
+                       std::abs(ratio - 1) * 100, ratio > 1 ? "larger" : "smaller", board.ToString(),
+                       board.square_m * ratio * 1000, board.square_m * 1000);
+    }
+
+    // The world frame: the board laid on the floor, or the reference camera where the recording
+    // put it.
+    const std::size_t ref = static_cast<std::size_t>(
+        std::find_if(r.cameras.begin(), r.cameras.end(), [&](const auto& c) { return c.T_ref_cam.isApprox(Isometry3d::Identity()); }) -
+        r.cameras.begin());
+    const CameraInfo& ref_cam = *network.Find(cameras[std::min(ref, cameras.size() - 1)].id);
+    auto imager_offset = [&](const CameraInfo& c) {
+        return UseIr(c, o.common.stream) ? Isometry3d::Identity() : c.T_cam_color;
+    };
+    Isometry3d T_world_ref = ref_cam.T_world_cam * imager_offset(ref_cam);
+    std::string world = fmt::format("the reference camera {} kept where the recording's network.yaml puts it", ref_cam.id);
+    if (o.floor_at_s >= 0) {
+        io::RecordingReader reader(o.common.recording);
+        const Stamp at = reader.FirstStamp() + static_cast<Stamp>(o.floor_at_s * 1e9);
+        std::size_t best = r.placements.size();
+        double best_dt = 1e300;
+        for (std::size_t p = 0; p < r.placements.size(); ++p) {
+            const double dt = std::abs(static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[p])] - at));
+            if (dt < best_dt) {
+                best_dt = dt;
+                best = p;
+            }
+        }
+        PERCEPT_ENSURE(best < r.placements.size() && best_dt < 1e9,
+                       "no board placement within 1 s of --floor-at {} s", o.floor_at_s);
+        T_world_ref = (r.T_ref_board[best] * FloorBoardToWorld()).inverse();
+        world = fmt::format("the board on the floor at {:.2f} s (z up, x along the board's columns)",
+                            static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - reader.FirstStamp()) * 1e-9);
+    }
+
+    std::optional<NetworkInfo> previous;
+    if (!o.compare_to.empty()) previous = io::ReadNetworkYaml(o.compare_to);
+    std::cout << fmt::format("network: {} cameras, {} placements, RMS {:.3f} px, {} views dropped, solved in {:.2f} s; "
+                             "world: {}\n",
+                             cameras.size(), r.placements.size(), r.rms_px, r.dropped.size(), r.solve_seconds, world);
+    for (std::size_t c = 0; c < cameras.size(); ++c) {
+        const auto& rep = r.cameras[c];
+        for (auto& cam : network.cameras) {
+            if (cam.id != rep.id) continue;
+            cam.T_world_cam = T_world_ref * rep.T_ref_cam * imager_offset(cam).inverse();
+            const Eigen::Vector3d p = cam.T_world_cam.translation();
+            std::string line = fmt::format("  {:<8} {:>3} views  RMS {:.3f} px  sigma {:.1f} mm {:.3f} deg  at ({:.3f}, {:.3f}, {:.3f}) m",
+                                           rep.id, rep.views, rep.rms_px, rep.sigma_position_mm, rep.sigma_rotation_deg, p.x(),
+                                           p.y(), p.z());
+            if (previous) {
+                if (const CameraInfo* old = previous->Find(rep.id); old && previous->Find(ref_cam.id)) {
+                    // Relative to the reference camera, so that a different world frame does not count.
+                    const CameraInfo& old_ref = *previous->Find(ref_cam.id);
+                    const Isometry3d before = old_ref.T_world_cam.inverse() * old->T_world_cam;
+                    const Isometry3d after = network.Find(ref_cam.id)->T_world_cam.inverse() * cam.T_world_cam;
+                    line += fmt::format("  vs {}: {:.1f} mm {:.3f} deg", o.compare_to, TranslationDistance(before, after) * 1000,
+                                        RotationDistance(before, after) * 180 / M_PI);
+                }
+            }
+            std::cout << line << '\n';
+        }
+    }
+    network.Validate();
+    io::WriteNetworkYaml(o.common.out, network);
+    if (!o.common.report_dir.empty()) {
+        fs::create_directories(o.common.report_dir);
+        io::WriteColor(fs::path(o.common.report_dir) / "top-view.png", DrawTopView(network));
+        nlohmann::json j;
+        j["rms_px"] = r.rms_px;
+        j["placements"] = r.placements.size();
+        j["world"] = world;
+        for (const auto& rep : r.cameras) {
+            j["cameras"].push_back({{"id", rep.id}, {"views", rep.views}, {"dropped", rep.dropped}, {"rms_px", rep.rms_px},
+                                    {"sigma_position_mm", rep.sigma_position_mm}, {"sigma_rotation_deg", rep.sigma_rotation_deg}});
+        }
+        std::ofstream(fs::path(o.common.report_dir) / "report.json") << j.dump(2) << '\n';
+    }
+    std::cout << fmt::format("wrote {}\n", o.common.out);
+    return kOk;
+}
+
+int RunSimulate(const SimulateCmd& o) {
+    const BoardSpec board = ParseBoardSpec(o.board);
+    PERCEPT_ENSURE(o.placements >= 2 && o.placements <= 2000, "--placements must be 2..2000, not {}", o.placements);
+    sim::Simulator simulator(sim::LoadScenario(FindScenario(o.scenario)));
+    const NetworkInfo& network = simulator.network();
+    const auto placements = PlaceBoards(network, board, o.placements, o.seed);
+    io::RecordingWriterOptions wo;
+    wo.overwrite = o.overwrite;
+    io::RecordingWriter writer(o.out, network, wo);
+    Rng rng(SubSeed(o.seed, 0xCA11B));
+    std::size_t seen = 0;
+    for (std::size_t p = 0; p < placements.size(); ++p) {
+        for (const auto& cam : network.cameras) {
+            if (cam.mount != Mount::kFixed) continue;
+            const Intrinsics& k = BoardImager(cam);
+            const Isometry3d T = BoardImagerPose(cam).inverse() * placements[p].T_world_board;
+            Frame f;
+            f.camera = std::make_shared<CameraInfo>(cam);
+            f.camera_id = cam.id;
+            f.stamp_ns = static_cast<Stamp>(p) * 1'000'000'000LL;
+            f.index = static_cast<std::int64_t>(p);
+            f.T_world_cam = cam.T_world_cam;
+            const auto gray = RenderBoardView(board, k, T, rng);
+            seen += BoardVisible(board, k, T) ? 1 : 0;
+            if (cam.has_color && cam.color) {
+                f.color = ColorImage(gray.width(), gray.height(), 3);
+                for (std::size_t i = 0; i < gray.size(); ++i) {
+                    for (int c = 0; c < 3; ++c) f.color.data()[i * 3 + static_cast<std::size_t>(c)] = gray.data()[i];
+                }
+            } else if (cam.has_ir) {
+                f.ir = IrImage(gray.width(), gray.height(), 1);
+                for (std::size_t i = 0; i < gray.size(); ++i) f.ir.data()[i] = static_cast<std::uint16_t>(gray.data()[i] * 16);
+            }
+            if (cam.has_depth && cam.depth) {
+                f.depth = RenderBoardDepth(board, *cam.depth, cam.has_color ? cam.T_cam_color * T : T);
+            }
+            writer.Write(f);
+        }
+    }
+    writer.Close();
+    std::cout << fmt::format("wrote {}: {} board placements ({}) in view of the {} cameras of '{}' ({} views in full; "
+                             "the first lies on the floor, at 0 s), one per second; network.yaml holds the true poses\n",
+                             o.out, placements.size(), board.ToString(), network.cameras.size(), o.scenario, seen);
+    return kOk;
+}
+
+void AddCommon(CLI::App* cmd, Common& c) {
+    cmd->add_option("--recording", c.recording, "recording folder with the board's views")->required();
+    cmd->add_option("--board", c.board, kBoardHelp)->required();
+    cmd->add_option("--out", c.out, "network.yaml to write")->required();
+    cmd->add_option("--stream", c.stream, "image to find the board in: auto (colour, else IR), color or ir")->capture_default_str();
+    cmd->add_option("--step", c.step, "search every N-th frame of each camera")->capture_default_str();
+    cmd->add_option("--report-dir", c.report_dir, "folder for the report's pictures (and report.json)");
+    cmd->add_flag("--overwrite", c.overwrite, "replace an existing --out");
+    cmd->add_flag("--quiet", c.quiet, "no progress on stderr");
+}
+
+}  // namespace
+
+void AddCalibrateCommand(CLI::App& app, Runner& run) {
+    CLI::App* cmd = app.add_subcommand("calibrate", "Calibrate the camera network from recordings of a board "
+                                                    "(docs/calibration.md).");
+    cmd->require_subcommand(1);
+
+    auto b = std::make_shared<BoardOptions>();
+    CLI::App* board = cmd->add_subcommand("board", "Write a board to print (.pdf at its exact size, or .png at 300 dpi).");
+    board->add_option("--board", b->board, kBoardHelp)->required();
+    board->add_option("--out", b->out, "board.pdf or board.png")->required();
+    board->add_flag("--overwrite", b->overwrite, "replace an existing --out");
+    board->callback([&run, b] { run = [b] { return RunBoard(*b); }; });
+
+    auto i = std::make_shared<IntrinsicsCmd>();
+    CLI::App* intr = cmd->add_subcommand("intrinsics", "One camera's intrinsics and lens distortion from a recording of "
+                                                       "the board moved through its view; writes network.yaml with them.");
+    AddCommon(intr, i->common);
+    intr->add_option("--camera", i->camera, "the camera to calibrate")->required();
+    intr->add_option("--model", i->model, "distortion model: plumb_bob, rational or none")->capture_default_str();
+    intr->add_option("--max-views", i->max_views, "views chosen for the solve (coverage, tilt)")->capture_default_str();
+    intr->callback([&run, i] { run = [i] { return RunIntrinsics(*i); }; });
+
+    auto n = std::make_shared<NetworkCmd>();
+    CLI::App* net = cmd->add_subcommand("network", "Every fixed camera's pose from a recording of the board held where "
+                                                   "two or more cameras see it; writes network.yaml.");
+    AddCommon(net, n->common);
+    net->add_option("--reference", n->reference, "the camera the solve starts from (default: the first)");
+    net->add_option("--floor-at", n->floor_at_s, "seconds into the recording when the board lay face up on the floor: "
+                                                 "it sets the world frame (z up, floor z = 0)");
+    net->add_option("--sync-ms", n->sync_ms, "views of different cameras this close in time are one placement")->capture_default_str();
+    net->add_option("--max-view-rms", n->max_view_rms_px, "views worse than this (px) after the solve are dropped")->capture_default_str();
+    net->add_option("--size-tolerance", n->size_tolerance, "largest relative difference between the board's size and "
+                                                           "what depth measures")->capture_default_str();
+    net->add_option("--compare-to", n->compare_to, "another network.yaml: print each camera's difference to it "
+                                                   "(relative to the reference camera)");
+    net->callback([&run, n] { run = [n] { return RunNetwork(*n); }; });
+
+    auto s = std::make_shared<SimulateCmd>();
+    CLI::App* simc = cmd->add_subcommand("simulate", "Write a recording of a board held in view of a simulated "
+                                                     "network's cameras (to try or test the calibration).");
+    simc->add_option("--scenario", s->scenario, "scenario name or YAML file")->capture_default_str();
+    simc->add_option("--board", s->board, kBoardHelp)->capture_default_str();
+    simc->add_option("--placements", s->placements, "board placements (the first on the floor)")->capture_default_str();
+    simc->add_option("--seed", s->seed, "random seed")->capture_default_str();
+    simc->add_option("--out", s->out, "recording folder to write")->required();
+    simc->add_flag("--overwrite", s->overwrite, "replace a recording already in --out");
+    simc->callback([&run, s] { run = [s] { return RunSimulate(*s); }; });
+}
+
+}  // namespace percept::apps
