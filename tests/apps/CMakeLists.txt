@@ -1,3 +1,3 @@
-percept_add_test(test_apps SOURCES CliTest.cpp LIBS percept::nn)
+percept_add_test(test_apps SOURCES CliTest.cpp CalibrateCliTest.cpp LIBS percept::nn percept::io)
 target_compile_definitions(test_apps PRIVATE PERCEPT_EXE="$<TARGET_FILE:percept>")
 add_dependencies(test_apps percept)

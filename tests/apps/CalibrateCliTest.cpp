@@ -1,0 +1,94 @@
+// percept calibrate as a user runs it: a simulated board recording in, a network.yaml out that
+// matches the true poses; the bad cases end in one clear line and write nothing.
+#include "TestSupport.hpp"
+
+#include "percept/io/Calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+
+namespace percept {
+namespace {
+
+struct Result {
+    int code = -1;
+    std::string out, err;
+};
+
+Result Percept(const test::TempDir& dir, const std::string& args) {
+    const std::string cmd = "cd " + dir.path().string() + " && " + std::string(PERCEPT_EXE) + " " + args + " >out.txt 2>err.txt";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = test::ReadText(dir / "out.txt");
+    r.err = test::ReadText(dir / "err.txt");
+    return r;
+}
+
+TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
+    test::TempDir dir;
+    Result r = Percept(dir, "calibrate simulate --out rec --placements 30 --seed 7");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --floor-at 0 --out net.yaml "
+                 "--compare-to rec/network.yaml --report-dir report --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("board size against depth"), std::string::npos) << r.out;
+    const NetworkInfo truth = io::ReadNetworkYaml(dir / "rec/network.yaml");
+    const NetworkInfo ours = io::ReadNetworkYaml(dir / "net.yaml");
+    ASSERT_EQ(ours.cameras.size(), truth.cameras.size());
+    const Isometry3d truth_ref = truth.cameras[0].T_world_cam, ours_ref = ours.cameras[0].T_world_cam;
+    for (std::size_t c = 0; c < truth.cameras.size(); ++c) {
+        const Isometry3d a = truth_ref.inverse() * truth.cameras[c].T_world_cam;
+        const Isometry3d b = ours_ref.inverse() * ours.cameras[c].T_world_cam;
+        EXPECT_LT(TranslationDistance(a, b), 0.01) << truth.cameras[c].id;
+        EXPECT_LT(RotationDistance(a, b) * 180 / M_PI, 0.3) << truth.cameras[c].id;
+        // The floor board sets z = 0: the cameras' heights come back.
+        EXPECT_NEAR(ours.cameras[c].T_world_cam.translation().z(), truth.cameras[c].T_world_cam.translation().z(), 0.01);
+    }
+    EXPECT_TRUE(std::filesystem::exists(dir / "report/top-view.png"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "report/report.json"));
+
+    // A second run does not replace net.yaml without --overwrite.
+    const std::string before = test::ReadText(dir / "net.yaml");
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --out net.yaml --quiet");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("pass --overwrite"), std::string::npos) << r.err;
+    EXPECT_EQ(test::ReadText(dir / "net.yaml"), before);
+
+    // A wrong square size: depth says the board is 25% larger.
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.12 --out small.yaml --quiet");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("25% larger"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("150.0 mm, not 120.0 mm"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "small.yaml"));
+
+    // The wrong kind of board: nothing found anywhere.
+    r = Percept(dir, "calibrate network --recording rec --board charuco:5x7:0.04:0.03 --out none.yaml --quiet");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("never saw the board"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no board placement is seen by two cameras"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "none.yaml"));
+}
+
+TEST(CalibrateCli, BoardIsWrittenAndBadSpecsAreRefused) {
+    test::TempDir dir;
+    Result r = Percept(dir, "calibrate board --board charuco:5x7:0.04:0.03 --out board.pdf");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("it must be 40.0 mm"), std::string::npos) << r.out;
+    EXPECT_EQ(test::ReadText(dir / "board.pdf").rfind("%PDF", 0), 0u);
+    r = Percept(dir, "calibrate board --board chessboard:9x6 --out b.png");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("expected chessboard:COLSxROWS:SQUARE_M"), std::string::npos) << r.err;
+    r = Percept(dir, "calibrate board --board charuco:5x7:0.04:0.03 --out board.pdf");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("pass --overwrite"), std::string::npos) << r.err;
+    r = Percept(dir, "calibrate intrinsics --recording nowhere --camera cam0 --board chessboard:9x6:0.025 --out k.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.err.rfind("percept: ", 0), 0u) << r.err;
+}
+
+}  // namespace
+}  // namespace percept
