@@ -8,8 +8,10 @@
 #include "percept/calib/Detection.hpp"
 #include "percept/calib/IntrinsicCalibration.hpp"
 #include "percept/calib/NetworkCalibration.hpp"
+#include "percept/calib/PeopleRefinement.hpp"
 #include "percept/calib/Report.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/detect/FrameDetector.hpp"
 #include "percept/io/Calibration.hpp"
 #include "percept/io/ImageIo.hpp"
 #include "percept/io/Recording.hpp"
@@ -57,6 +59,13 @@ struct NetworkCmd {
     std::string reference, compare_to;
     double floor_at_s = -1, sync_ms = 20, max_view_rms_px = NetworkOptions{}.max_view_rms_px;
     double size_tolerance = 0.05;
+};
+
+struct RefineCmd {
+    std::string recording, network, out, reference;
+    double near_side_m = RefinementOptions{}.near_side_m;
+    int step = 1;
+    bool overwrite = false, no_floor = false, quiet = false;
 };
 
 struct SimulateCmd {
@@ -357,6 +366,84 @@ int RunNetwork(const NetworkCmd& o) {
     return kOk;
 }
 
+int RunRefine(const RefineCmd& o) {
+    RefuseOverwrite(o.out, o.overwrite);
+    PERCEPT_ENSURE(o.step >= 1, "--step must be at least 1, not {}", o.step);
+    io::RecordingReaderOptions ro;
+    ro.load_color = false;
+    ro.load_ir = false;
+    ro.skip_unreadable = true;
+    io::RecordingReader reader(o.recording, ro);
+    const NetworkInfo network = o.network.empty() ? reader.network() : io::ReadNetworkYaml(o.network);
+    // One people detector per camera with depth, its floor estimated (not taken from the
+    // calibration being checked) with the calibrated height as the prior.
+    std::map<std::string, std::unique_ptr<detect::FrameDetector>> detectors;
+    std::map<std::string, std::vector<detect::Plane>> planes;
+    std::map<std::string, std::int64_t> count;
+    for (const auto& c : network.cameras) {
+        if (c.mount != Mount::kFixed || !c.has_depth || !c.depth) continue;
+        PERCEPT_ENSURE(reader.network().Find(c.id), "camera '{}' of {} is not in the recording", c.id, o.network);
+        detect::PeopleDetectorConfig dc;
+        dc.ground.camera_height_prior_m = c.T_world_cam.translation().z();
+        detectors[c.id] = std::make_unique<detect::FrameDetector>(*c.depth, c.depth_unit_m, dc, nullptr, detect::ImageKind::kNone);
+    }
+    PERCEPT_ENSURE(detectors.size() >= 2, "refinement needs two or more fixed depth cameras; {} has {}", o.recording,
+                   detectors.size());
+    std::vector<PersonSighting> sightings;
+    std::size_t frames = 0, several = 0;
+    while (auto frame = reader.Next()) {
+        const auto it = detectors.find(frame->camera_id);
+        if (it == detectors.end() || count[frame->camera_id]++ % o.step != 0 || frame->depth.empty()) continue;
+        const detect::DetectResult r = it->second->Detect(*frame, std::nullopt);
+        if (r.plane && (r.ground == detect::GroundStatus::kEstimated || r.ground == detect::GroundStatus::kTracked)) {
+            planes[frame->camera_id].push_back(*r.plane);
+        }
+        if (r.people.size() == 1) {
+            sightings.push_back({frame->camera_id, frame->stamp_ns, r.people.front().top_cam});
+        } else if (r.people.size() > 1) {
+            ++several;
+        }
+        if (!o.quiet && ++frames % 100 == 0) std::cerr << fmt::format("calibrate: {} frames\r", frames);
+    }
+    if (!o.quiet && frames >= 100) std::cerr << '\n';
+    std::map<std::string, detect::Plane> floors;
+    if (!o.no_floor) {
+        for (auto& [id, list] : planes) {
+            if (list.size() < 5) continue;
+            // The median plane: normal components and height, each the median over the frames.
+            detect::Plane p;
+            for (int k = 0; k < 4; ++k) {
+                std::vector<double> v;
+                for (const auto& q : list) v.push_back(k < 3 ? q.normal(k) : q.d);
+                std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+                (k < 3 ? p.normal(k) : p.d) = v[v.size() / 2];
+            }
+            p.normal.normalize();
+            floors[id] = p;
+        }
+    }
+    RefinementOptions options;
+    options.reference = o.reference;
+    options.near_side_m = o.near_side_m;
+    const RefinementResult r = RefineFromPeople(network, sightings, floors, options);
+    std::cout << fmt::format("refinement: {} sightings of one person ({} frames with several people skipped); "
+                             "disagreement {:.0f} -> {:.0f} mm RMS; near-side offset {:.0f} mm\n",
+                             sightings.size(), several, r.before_mm, r.after_mm, r.offset_m * 1000);
+    for (const auto& c : r.cameras) {
+        std::string floor = floors.count(c.id) ? fmt::format("floor {:.2f} deg, {:+.0f} mm{}", c.floor_tilt_deg, c.floor_height_mm,
+                                                              c.floor_applied ? "" : " (not applied)")
+                                               : std::string("no floor");
+        std::string plane = c.applied ? fmt::format("moved {:+.0f} {:+.0f} mm, {:+.2f} deg", c.dx_mm, c.dy_mm, c.dyaw_deg)
+                                      : "kept: " + c.why_not;
+        std::cout << fmt::format("  {:<8} {:>5} matches  {:.0f} -> {:.0f} mm  {}; {}\n", c.id, c.matches, c.before_mm,
+                                 c.after_mm, floor, plane);
+    }
+    r.network.Validate();
+    io::WriteNetworkYaml(o.out, r.network);
+    std::cout << fmt::format("wrote {}\n", o.out);
+    return kOk;
+}
+
 int RunSimulate(const SimulateCmd& o) {
     const BoardSpec board = ParseBoardSpec(o.board);
     PERCEPT_ENSURE(o.placements >= 2 && o.placements <= 2000, "--placements must be 2..2000, not {}", o.placements);
@@ -451,6 +538,21 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     net->add_option("--compare-to", n->compare_to, "another network.yaml: print each camera's difference to it "
                                                    "(relative to the reference camera)");
     net->callback([&run, n] { run = [n] { return RunNetwork(*n); }; });
+
+    auto f = std::make_shared<RefineCmd>();
+    CLI::App* refine = cmd->add_subcommand("refine", "Refine a calibrated network from a recording of one person walking "
+                                                     "through it: each camera's floor, then the tracks made to agree.");
+    refine->add_option("--recording", f->recording, "recording of one person walking (depth)")->required();
+    refine->add_option("--network", f->network, "the calibration to refine (default: the recording's network.yaml)");
+    refine->add_option("--out", f->out, "network.yaml to write")->required();
+    refine->add_option("--reference", f->reference, "the camera kept in place (default: the first)");
+    refine->add_option("--step", f->step, "use every N-th frame of each camera")->capture_default_str();
+    refine->add_option("--near-side", f->near_side_m, "how far (m) the top of a head seen by a camera lies short of "
+                                                      "the person's axis along the line of sight")->capture_default_str();
+    refine->add_flag("--no-floor", f->no_floor, "keep every camera's tilt and height (no floor from depth)");
+    refine->add_flag("--overwrite", f->overwrite, "replace an existing --out");
+    refine->add_flag("--quiet", f->quiet, "no progress on stderr");
+    refine->callback([&run, f] { run = [f] { return RunRefine(*f); }; });
 
     auto s = std::make_shared<SimulateCmd>();
     CLI::App* simc = cmd->add_subcommand("simulate", "Write a recording of a board held in view of a simulated "

@@ -43,3 +43,8 @@ target_compile_options(bench_reid PRIVATE ${PERCEPT_WARNINGS})
 add_executable(bench_reid_identifier reid/IdentifierBench.cpp)
 target_link_libraries(bench_reid_identifier PRIVATE percept::reid benchmark::benchmark)
 target_compile_options(bench_reid_identifier PRIVATE ${PERCEPT_WARNINGS})
+
+add_executable(bench_calib calib/CalibBench.cpp)
+target_link_libraries(bench_calib PRIVATE percept::calib percept::io benchmark::benchmark opencv_core opencv_calib3d opencv_imgproc)
+target_compile_definitions(bench_calib PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_calib PRIVATE ${PERCEPT_WARNINGS})

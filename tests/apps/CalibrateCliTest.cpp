@@ -2,6 +2,7 @@
 // matches the true poses; the bad cases end in one clear line and write nothing.
 #include "TestSupport.hpp"
 
+#include "percept/core/Random.hpp"
 #include "percept/io/Calibration.hpp"
 
 #include <gtest/gtest.h>
@@ -88,6 +89,54 @@ TEST(CalibrateCli, BoardIsWrittenAndBadSpecsAreRefused) {
     r = Percept(dir, "calibrate intrinsics --recording nowhere --camera cam0 --board chessboard:9x6:0.025 --out k.yaml");
     EXPECT_EQ(r.code, 1);
     EXPECT_EQ(r.err.rfind("percept: ", 0), 0u) << r.err;
+}
+
+}  // namespace
+}  // namespace percept
+
+namespace percept {
+namespace {
+
+// One person walking through the simulated office; the calibration perturbed by 5 cm and 2
+// degrees per camera (the reference camera only in tilt and height: the plane's origin is its).
+TEST(CalibrateCli, RefineFromAWalkingPersonUndoes5cmAnd2Degrees) {
+    test::TempDir dir;
+    Result r = Percept(dir, std::string("sim --scenario ") + PERCEPT_SOURCE_DIR +
+                                "/config/scenarios/calib-walk-4cam.yaml --out walk --no-labels --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const NetworkInfo truth = io::ReadNetworkYaml(dir / "walk/network.yaml");
+    NetworkInfo perturbed = truth;
+    Rng rng(41);
+    for (std::size_t c = 0; c < perturbed.cameras.size(); ++c) {
+        auto& T = perturbed.cameras[c].T_world_cam;
+        const Eigen::Vector3d axis = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), c == 0 ? 0.0 : rng.Uniform(-1, 1)).normalized();
+        const Eigen::Vector3d shift = c == 0 ? Eigen::Vector3d(0, 0, 0.05)
+                                             : Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1)).normalized() * 0.05;
+        T.linear() = Eigen::AngleAxisd(2.0 * M_PI / 180, axis).toRotationMatrix() * T.linear();
+        T.translation() += shift;
+    }
+    io::WriteNetworkYaml(dir / "perturbed.yaml", perturbed);
+    r = Percept(dir, "calibrate refine --recording walk --network perturbed.yaml --out refined.yaml --step 2 --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::printf("%s", r.out.c_str());
+    const NetworkInfo refined = io::ReadNetworkYaml(dir / "refined.yaml");
+    for (std::size_t c = 0; c < truth.cameras.size(); ++c) {
+        const auto& a = truth.cameras[c].T_world_cam;
+        const auto& before = perturbed.cameras[c].T_world_cam;
+        const auto& after = refined.cameras[c].T_world_cam;
+        std::printf("%s: %.1f mm %.2f deg before, %.1f mm %.2f deg after\n", truth.cameras[c].id.c_str(),
+                    TranslationDistance(a, before) * 1000, RotationDistance(a, before) * 180 / M_PI,
+                    TranslationDistance(a, after) * 1000, RotationDistance(a, after) * 180 / M_PI);
+        EXPECT_LT(TranslationDistance(a, after), 0.02) << truth.cameras[c].id;
+        EXPECT_LT(RotationDistance(a, after) * 180 / M_PI, 0.5) << truth.cameras[c].id;
+    }
+    // A recording without people: nothing to refine from, a clear message, nothing written.
+    r = Percept(dir, "calibrate simulate --out boards --placements 3");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Percept(dir, "calibrate refine --recording boards --out none.yaml --quiet");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("the person was seen by 0 camera(s)"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "none.yaml"));
 }
 
 }  // namespace

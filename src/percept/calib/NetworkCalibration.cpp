@@ -239,7 +239,7 @@ NetworkResult CalibrateNetwork(const BoardSpec& board, const std::vector<CameraT
         }
         problem->SetParameterBlockConstant(cam_params[ref].data());
         ceres::Solver::Options solver;
-        solver.linear_solver_type = ceres::SPARSE_SCHUR;
+        solver.linear_solver_type = options.sparse ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
         solver.max_num_iterations = options.max_iterations;
         solver.num_threads = 1;
         solver.logging_type = ceres::SILENT;

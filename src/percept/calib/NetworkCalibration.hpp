@@ -37,6 +37,9 @@ struct NetworkOptions {
     int min_corners = 6;     ///< views of fewer corners are not used
     int max_iterations = 100;
     bool covariance = true;  ///< estimate each camera pose's uncertainty
+    /// Ceres's sparse Schur complement (the default); false: the dense one (the benchmark's
+    /// baseline, slower from a few hundred placements on).
+    bool sparse = true;
 };
 
 struct CameraPoseReport {
