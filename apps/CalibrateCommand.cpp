@@ -6,6 +6,7 @@
 #include "percept/calib/Board.hpp"
 #include "percept/calib/BoardSimulation.hpp"
 #include "percept/calib/Detection.hpp"
+#include "percept/calib/Floor.hpp"
 #include "percept/calib/IntrinsicCalibration.hpp"
 #include "percept/calib/NetworkCalibration.hpp"
 #include "percept/calib/PeopleRefinement.hpp"
@@ -58,6 +59,7 @@ struct NetworkCmd {
     Common common;
     std::string reference, compare_to;
     double floor_at_s = -1, sync_ms = 20, max_view_rms_px = NetworkOptions{}.max_view_rms_px;
+    bool floor_from_depth = false;
     double size_tolerance = 0.05;
 };
 
@@ -84,14 +86,14 @@ void RefuseOverwrite(const std::string& out, bool overwrite) {
 // Which image of a camera the board is seen in.
 bool UseIr(const CameraInfo& cam, const std::string& stream) {
     if (stream == "color") {
-        PERCEPT_ENSURE(cam.has_color && cam.color, "camera '{}' has no colour stream", cam.id);
+        if (!(cam.has_color && cam.color)) PERCEPT_THROW("camera '{}' has no colour stream", cam.id);
         return false;
     }
     if (stream == "ir") {
-        PERCEPT_ENSURE(cam.has_ir && cam.depth, "camera '{}' has no IR stream", cam.id);
+        if (!(cam.has_ir && cam.depth)) PERCEPT_THROW("camera '{}' has no IR stream", cam.id);
         return true;
     }
-    PERCEPT_ENSURE(stream == "auto", "--stream must be auto, color or ir, not '{}'", stream);
+    if (!(stream == "auto")) PERCEPT_THROW("--stream must be auto, color or ir, not '{}'", stream);
     return !(cam.has_color && cam.color);
 }
 
@@ -103,10 +105,49 @@ struct Seen {
     DepthImage depth;  // kept for the size check (RGB-D cameras)
 };
 
-// Detects the board in every `step`-th frame of the selected cameras.
+// Each depth camera's floor: RANSAC planes (the people detector's ground estimation, its
+// height prior from the calibration at hand) over frames, then their median.
+class FloorCollector {
+public:
+    explicit FloorCollector(const NetworkInfo& network) {
+        for (const auto& c : network.cameras) {
+            if (c.mount != Mount::kFixed || !c.has_depth || !c.depth) continue;
+            detect::PeopleDetectorConfig dc;
+            dc.ground.camera_height_prior_m = c.T_world_cam.translation().z();
+            detectors_[c.id] = std::make_unique<detect::FrameDetector>(*c.depth, c.depth_unit_m, dc, nullptr,
+                                                                       detect::ImageKind::kNone);
+        }
+    }
+    bool Has(const std::string& id) const { return detectors_.count(id) > 0; }
+    std::size_t cameras() const { return detectors_.size(); }
+    /// Detects in the frame's depth, keeps its floor; the result for the caller's use.
+    std::optional<detect::DetectResult> Add(const Frame& frame) {
+        const auto it = detectors_.find(frame.camera_id);
+        if (it == detectors_.end() || frame.depth.empty()) return std::nullopt;
+        detect::DetectResult r = it->second->Detect(frame, std::nullopt);
+        if (r.plane && (r.ground == detect::GroundStatus::kEstimated || r.ground == detect::GroundStatus::kTracked)) {
+            planes_[frame.camera_id].push_back(*r.plane);
+        }
+        return r;
+    }
+    std::map<std::string, detect::Plane> Floors() const {
+        std::map<std::string, detect::Plane> out;
+        for (const auto& [id, list] : planes_) {
+            if (const auto p = MedianPlane(list)) out[id] = *p;
+        }
+        return out;
+    }
+
+private:
+    std::map<std::string, std::unique_ptr<detect::FrameDetector>> detectors_;
+    std::map<std::string, std::vector<detect::Plane>> planes_;
+};
+
+// Detects the board in every `step`-th frame of the selected cameras (and, with `floors`, the
+// floor in the first 30 depth frames and every 10th after).
 std::vector<Seen> DetectAll(const Common& o, const BoardSpec& board, const std::vector<std::string>& cameras,
-                            const NetworkInfo& network, bool keep_depth) {
-    PERCEPT_ENSURE(o.step >= 1, "--step must be at least 1, not {}", o.step);
+                            const NetworkInfo& network, bool keep_depth, FloorCollector* floors = nullptr) {
+    if (!(o.step >= 1)) PERCEPT_THROW("--step must be at least 1, not {}", o.step);
     io::RecordingReaderOptions ro;
     ro.cameras = cameras;
     ro.skip_unreadable = true;
@@ -117,7 +158,9 @@ std::vector<Seen> DetectAll(const Common& o, const BoardSpec& board, const std::
     std::vector<Seen> out;
     std::size_t frames = 0;
     while (auto frame = reader.Next()) {
-        if (count[frame->camera_id]++ % o.step != 0) continue;
+        const std::int64_t n = count[frame->camera_id]++;
+        if (floors && (n < 30 || n % 10 == 0)) floors->Add(*frame);
+        if (n % o.step != 0) continue;
         const CameraInfo& cam = *network.Find(frame->camera_id);
         const bool ir = UseIr(cam, o.stream);
         Image<std::uint8_t> gray;
@@ -153,7 +196,7 @@ int RunIntrinsics(const IntrinsicsCmd& o) {
     io::RecordingReader probe(o.common.recording);
     NetworkInfo network = probe.network();
     const CameraInfo* cam = network.Find(o.camera);
-    PERCEPT_ENSURE(cam, "recording {} has no camera '{}'", o.common.recording, o.camera);
+    if (!(cam)) PERCEPT_THROW("recording {} has no camera '{}'", o.common.recording, o.camera);
     const bool ir = UseIr(*cam, o.common.stream);
     const Intrinsics& factory = ir ? *cam->depth : *cam->color;
 
@@ -206,7 +249,7 @@ int RunIntrinsics(const IntrinsicsCmd& o) {
 int RunNetwork(const NetworkCmd& o) {
     const BoardSpec board = ParseBoardSpec(o.common.board);
     RefuseOverwrite(o.common.out, o.common.overwrite);
-    PERCEPT_ENSURE(o.sync_ms > 0 && o.sync_ms < 1000, "--sync-ms must be in (0, 1000), not {}", o.sync_ms);
+    if (!(o.sync_ms > 0 && o.sync_ms < 1000)) PERCEPT_THROW("--sync-ms must be in (0, 1000), not {}", o.sync_ms);
     NetworkInfo network = io::RecordingReader(o.common.recording).network();
     std::vector<std::string> ids;
     std::vector<CameraToCalibrate> cameras;
@@ -216,9 +259,12 @@ int RunNetwork(const NetworkCmd& o) {
         const bool ir = UseIr(c, o.common.stream);
         cameras.push_back({c.id, ir ? *c.depth : *c.color});
     }
-    PERCEPT_ENSURE(cameras.size() >= 2, "the network has {} fixed camera(s); a network calibration needs two or more",
+    if (!(cameras.size() >= 2)) PERCEPT_THROW("the network has {} fixed camera(s); a network calibration needs two or more",
                    cameras.size());
-    auto seen = DetectAll(o.common, board, ids, network, true);
+    if (!(!(o.floor_from_depth && o.floor_at_s >= 0))) PERCEPT_THROW("--floor-at and --floor-from-depth exclude each other");
+    FloorCollector collector(network);
+    auto seen = DetectAll(o.common, board, ids, network, true, &collector);
+    const auto floors = collector.Floors();
 
     // Placements: detections of different cameras within --sync-ms of the first one (the board
     // held still), at most one per camera.
@@ -283,8 +329,7 @@ int RunNetwork(const NetworkCmd& o) {
         std::sort(ratios.begin(), ratios.end());
         const double ratio = ratios[ratios.size() / 2];
         std::cout << fmt::format("board size against depth ({} views): measured / printed = {:.3f}\n", ratios.size(), ratio);
-        PERCEPT_ENSURE(std::abs(ratio - 1.0) <= o.size_tolerance,
-                       "the depth cameras see the board {:.0f}% {} than {} says: its squares look {:.1f} mm, not "
+        if (!(std::abs(ratio - 1.0) <= o.size_tolerance)) PERCEPT_THROW("the depth cameras see the board {:.0f}% {} than {} says: its squares look {:.1f} mm, not "
                        "{:.1f} mm; measure a printed square and give it in --board; nothing written",
                        std::abs(ratio - 1) * 100, ratio > 1 ? "larger" : "smaller", board.ToString(),
                        board.square_m * ratio * 1000, board.square_m * 1000);
@@ -301,6 +346,20 @@ int RunNetwork(const NetworkCmd& o) {
     };
     Isometry3d T_world_ref = ref_cam.T_world_cam * imager_offset(ref_cam);
     std::string world = fmt::format("the reference camera {} kept where the recording's network.yaml puts it", ref_cam.id);
+    if (o.floor_from_depth) {
+        std::vector<CameraFloor> list;
+        for (std::size_t c = 0; c < cameras.size(); ++c) {
+            const auto f = floors.find(cameras[c].id);
+            if (f == floors.end() || !r.cameras[c].connected) continue;
+            const CameraInfo& cam = *network.Find(cameras[c].id);
+            list.push_back({cam.id, r.cameras[c].T_ref_cam * imager_offset(cam).inverse(), f->second});
+        }
+        if (!(!list.empty())) PERCEPT_THROW("--floor-from-depth: no camera's depth showed the floor");
+        const Isometry3d T_world_refdepth = WorldFromFloors(list);
+        T_world_ref = T_world_refdepth;
+        world = fmt::format("the floor in the depth of {} camera(s) (z up; x along {}'s view, the origin below it)",
+                            list.size(), ref_cam.id);
+    }
     if (o.floor_at_s >= 0) {
         io::RecordingReader reader(o.common.recording);
         const Stamp at = reader.FirstStamp() + static_cast<Stamp>(o.floor_at_s * 1e9);
@@ -313,8 +372,7 @@ int RunNetwork(const NetworkCmd& o) {
                 best = p;
             }
         }
-        PERCEPT_ENSURE(best < r.placements.size() && best_dt < 1e9,
-                       "no board placement within 1 s of --floor-at {} s", o.floor_at_s);
+        if (!(best < r.placements.size() && best_dt < 1e9)) PERCEPT_THROW("no board placement within 1 s of --floor-at {} s", o.floor_at_s);
         T_world_ref = (r.T_ref_board[best] * FloorBoardToWorld()).inverse();
         world = fmt::format("the board on the floor at {:.2f} s (z up, x along the board's columns)",
                             static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - reader.FirstStamp()) * 1e-9);
@@ -322,6 +380,7 @@ int RunNetwork(const NetworkCmd& o) {
 
     std::optional<NetworkInfo> previous;
     if (!o.compare_to.empty()) previous = io::ReadNetworkYaml(o.compare_to);
+    std::map<std::string, FloorResidual> floor_residuals;
     std::cout << fmt::format("network: {} cameras, {} placements, RMS {:.3f} px, {} views dropped, solved in {:.2f} s; "
                              "world: {}\n",
                              cameras.size(), r.placements.size(), r.rms_px, r.dropped.size(), r.solve_seconds, world);
@@ -334,6 +393,11 @@ int RunNetwork(const NetworkCmd& o) {
             std::string line = fmt::format("  {:<8} {:>3} views  RMS {:.3f} px  sigma {:.1f} mm {:.3f} deg  at ({:.3f}, {:.3f}, {:.3f}) m",
                                            rep.id, rep.views, rep.rms_px, rep.sigma_position_mm, rep.sigma_rotation_deg, p.x(),
                                            p.y(), p.z());
+            if (const auto f = floors.find(rep.id); f != floors.end()) {
+                const FloorResidual fr = FloorResidualOf(cam.T_world_cam, f->second);
+                line += fmt::format("  floor {:.2f} deg {:+.0f} mm", fr.tilt_deg, fr.height_mm);
+                floor_residuals[rep.id] = fr;
+            }
             if (previous) {
                 if (const CameraInfo* old = previous->Find(rep.id); old && previous->Find(ref_cam.id)) {
                     // Relative to the reference camera, so that a different world frame does not count.
@@ -357,8 +421,13 @@ int RunNetwork(const NetworkCmd& o) {
         j["placements"] = r.placements.size();
         j["world"] = world;
         for (const auto& rep : r.cameras) {
-            j["cameras"].push_back({{"id", rep.id}, {"views", rep.views}, {"dropped", rep.dropped}, {"rms_px", rep.rms_px},
-                                    {"sigma_position_mm", rep.sigma_position_mm}, {"sigma_rotation_deg", rep.sigma_rotation_deg}});
+            nlohmann::json cam = {{"id", rep.id}, {"views", rep.views}, {"dropped", rep.dropped}, {"rms_px", rep.rms_px},
+                                  {"sigma_position_mm", rep.sigma_position_mm}, {"sigma_rotation_deg", rep.sigma_rotation_deg}};
+            if (const auto f = floor_residuals.find(rep.id); f != floor_residuals.end()) {
+                cam["floor_tilt_deg"] = f->second.tilt_deg;
+                cam["floor_height_mm"] = f->second.height_mm;
+            }
+            j["cameras"].push_back(cam);
         }
         std::ofstream(fs::path(o.common.report_dir) / "report.json") << j.dump(2) << '\n';
     }
@@ -368,7 +437,7 @@ int RunNetwork(const NetworkCmd& o) {
 
 int RunRefine(const RefineCmd& o) {
     RefuseOverwrite(o.out, o.overwrite);
-    PERCEPT_ENSURE(o.step >= 1, "--step must be at least 1, not {}", o.step);
+    if (!(o.step >= 1)) PERCEPT_THROW("--step must be at least 1, not {}", o.step);
     io::RecordingReaderOptions ro;
     ro.load_color = false;
     ro.load_ir = false;
@@ -377,51 +446,29 @@ int RunRefine(const RefineCmd& o) {
     const NetworkInfo network = o.network.empty() ? reader.network() : io::ReadNetworkYaml(o.network);
     // One people detector per camera with depth, its floor estimated (not taken from the
     // calibration being checked) with the calibrated height as the prior.
-    std::map<std::string, std::unique_ptr<detect::FrameDetector>> detectors;
-    std::map<std::string, std::vector<detect::Plane>> planes;
-    std::map<std::string, std::int64_t> count;
     for (const auto& c : network.cameras) {
-        if (c.mount != Mount::kFixed || !c.has_depth || !c.depth) continue;
-        PERCEPT_ENSURE(reader.network().Find(c.id), "camera '{}' of {} is not in the recording", c.id, o.network);
-        detect::PeopleDetectorConfig dc;
-        dc.ground.camera_height_prior_m = c.T_world_cam.translation().z();
-        detectors[c.id] = std::make_unique<detect::FrameDetector>(*c.depth, c.depth_unit_m, dc, nullptr, detect::ImageKind::kNone);
+        if (!(c.mount != Mount::kFixed || reader.network().Find(c.id))) PERCEPT_THROW("camera '{}' of {} is not in the recording",
+                       c.id, o.network);
     }
-    PERCEPT_ENSURE(detectors.size() >= 2, "refinement needs two or more fixed depth cameras; {} has {}", o.recording,
-                   detectors.size());
+    FloorCollector collector(network);
+    if (!(collector.cameras() >= 2)) PERCEPT_THROW("refinement needs two or more fixed depth cameras; {} has {}", o.recording,
+                   collector.cameras());
+    std::map<std::string, std::int64_t> count;
     std::vector<PersonSighting> sightings;
     std::size_t frames = 0, several = 0;
     while (auto frame = reader.Next()) {
-        const auto it = detectors.find(frame->camera_id);
-        if (it == detectors.end() || count[frame->camera_id]++ % o.step != 0 || frame->depth.empty()) continue;
-        const detect::DetectResult r = it->second->Detect(*frame, std::nullopt);
-        if (r.plane && (r.ground == detect::GroundStatus::kEstimated || r.ground == detect::GroundStatus::kTracked)) {
-            planes[frame->camera_id].push_back(*r.plane);
-        }
-        if (r.people.size() == 1) {
-            sightings.push_back({frame->camera_id, frame->stamp_ns, r.people.front().top_cam});
-        } else if (r.people.size() > 1) {
+        if (!collector.Has(frame->camera_id) || count[frame->camera_id]++ % o.step != 0) continue;
+        const auto r = collector.Add(*frame);
+        if (!r) continue;
+        if (r->people.size() == 1) {
+            sightings.push_back({frame->camera_id, frame->stamp_ns, r->people.front().top_cam});
+        } else if (r->people.size() > 1) {
             ++several;
         }
         if (!o.quiet && ++frames % 100 == 0) std::cerr << fmt::format("calibrate: {} frames\r", frames);
     }
     if (!o.quiet && frames >= 100) std::cerr << '\n';
-    std::map<std::string, detect::Plane> floors;
-    if (!o.no_floor) {
-        for (auto& [id, list] : planes) {
-            if (list.size() < 5) continue;
-            // The median plane: normal components and height, each the median over the frames.
-            detect::Plane p;
-            for (int k = 0; k < 4; ++k) {
-                std::vector<double> v;
-                for (const auto& q : list) v.push_back(k < 3 ? q.normal(k) : q.d);
-                std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-                (k < 3 ? p.normal(k) : p.d) = v[v.size() / 2];
-            }
-            p.normal.normalize();
-            floors[id] = p;
-        }
-    }
+    const std::map<std::string, detect::Plane> floors = o.no_floor ? std::map<std::string, detect::Plane>{} : collector.Floors();
     RefinementOptions options;
     options.reference = o.reference;
     options.near_side_m = o.near_side_m;
@@ -446,7 +493,7 @@ int RunRefine(const RefineCmd& o) {
 
 int RunSimulate(const SimulateCmd& o) {
     const BoardSpec board = ParseBoardSpec(o.board);
-    PERCEPT_ENSURE(o.placements >= 2 && o.placements <= 2000, "--placements must be 2..2000, not {}", o.placements);
+    if (!(o.placements >= 2 && o.placements <= 2000)) PERCEPT_THROW("--placements must be 2..2000, not {}", o.placements);
     sim::Simulator simulator(sim::LoadScenario(FindScenario(o.scenario)));
     const NetworkInfo& network = simulator.network();
     const auto placements = PlaceBoards(network, board, o.placements, o.seed);
@@ -479,6 +526,7 @@ int RunSimulate(const SimulateCmd& o) {
             }
             if (cam.has_depth && cam.depth) {
                 f.depth = RenderBoardDepth(board, *cam.depth, cam.has_color ? cam.T_cam_color * T : T);
+                AddFloorDepth(*cam.depth, cam.T_world_cam, f.depth);
             }
             writer.Write(f);
         }
@@ -531,6 +579,8 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     net->add_option("--reference", n->reference, "the camera the solve starts from (default: the first)");
     net->add_option("--floor-at", n->floor_at_s, "seconds into the recording when the board lay face up on the floor: "
                                                  "it sets the world frame (z up, floor z = 0)");
+    net->add_flag("--floor-from-depth", n->floor_from_depth, "set the world frame from the floor the cameras' depth sees "
+                                                            "(z up, floor z = 0, x along the reference camera's view)");
     net->add_option("--sync-ms", n->sync_ms, "views of different cameras this close in time are one placement")->capture_default_str();
     net->add_option("--max-view-rms", n->max_view_rms_px, "views worse than this (px) after the solve are dropped")->capture_default_str();
     net->add_option("--size-tolerance", n->size_tolerance, "largest relative difference between the board's size and "

@@ -49,6 +49,17 @@ TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
         // The floor board sets z = 0: the cameras' heights come back.
         EXPECT_NEAR(ours.cameras[c].T_world_cam.translation().z(), truth.cameras[c].T_world_cam.translation().z(), 0.01);
     }
+    // The world from the floor the depth sees instead: the same heights.
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --floor-from-depth --out depth.yaml --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("floor 0.0"), std::string::npos) << r.out;
+    const NetworkInfo from_depth = io::ReadNetworkYaml(dir / "depth.yaml");
+    for (std::size_t c = 0; c < truth.cameras.size(); ++c) {
+        EXPECT_NEAR(from_depth.cameras[c].T_world_cam.translation().z(), truth.cameras[c].T_world_cam.translation().z(), 0.01);
+    }
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --floor-from-depth --floor-at 0 --out x.yaml --quiet");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("exclude each other"), std::string::npos) << r.err;
     EXPECT_TRUE(std::filesystem::exists(dir / "report/top-view.png"));
     EXPECT_TRUE(std::filesystem::exists(dir / "report/report.json"));
 

@@ -126,6 +126,25 @@ DepthImage RenderBoardDepth(const BoardSpec& board, const Intrinsics& k, const I
     return out;
 }
 
+void AddFloorDepth(const Intrinsics& k, const Isometry3d& T_world_cam, DepthImage& depth) {
+    PERCEPT_ENSURE(depth.width() == k.width() && depth.height() == k.height(), "depth image {}x{} for a {}x{} camera",
+                   depth.width(), depth.height(), k.width(), k.height());
+    const Eigen::Vector3d up = T_world_cam.linear().row(2).transpose();  // world z in the camera
+    const double height = T_world_cam.translation().z();
+    for (int y = 0; y < k.height(); ++y) {
+        for (int x = 0; x < k.width(); ++x) {
+            if (depth(x, y) != 0) continue;
+            const Eigen::Vector2d m = k.Normalize(Eigen::Vector2d(x, y));
+            const Eigen::Vector3d ray(m.x(), m.y(), 1.0);
+            const double down = -up.dot(ray);  // how fast the ray descends per unit of z
+            if (down <= 1e-6) continue;
+            const double z = height / down;
+            if (z * ray.norm() > 8.0) continue;
+            depth(x, y) = static_cast<std::uint16_t>(std::lround(z * 1000.0));
+        }
+    }
+}
+
 bool BoardVisible(const BoardSpec& board, const Intrinsics& k, const Isometry3d& T_cam_board, double max_angle_deg,
                   double min_square_px) {
     const Eigen::Vector3d centre = T_cam_board * Eigen::Vector3d(board.WidthM() / 2, board.HeightM() / 2, 0);

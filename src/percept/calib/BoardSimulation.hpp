@@ -29,6 +29,10 @@ Image<std::uint8_t> RenderBoardView(const BoardSpec& board, const Intrinsics& k,
 /// for a camera of intrinsics `k` that sees it at T_cam_board.
 DepthImage RenderBoardDepth(const BoardSpec& board, const Intrinsics& k, const Isometry3d& T_cam_board);
 
+/// Fills the pixels of `depth` that hold nothing (0) with the floor (world z = 0) out to 8 m,
+/// for a depth camera at T_world_cam with intrinsics `k`.
+void AddFloorDepth(const Intrinsics& k, const Isometry3d& T_world_cam, DepthImage& depth);
+
 /// True when every corner of the board projects inside the image with a margin, the board
 /// faces the camera (its normal within `max_angle_deg` of the line of sight) and its squares are
 /// at least `min_square_px` pixels.

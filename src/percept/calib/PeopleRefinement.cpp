@@ -1,5 +1,7 @@
 #include "percept/calib/PeopleRefinement.hpp"
 
+#include "percept/calib/Floor.hpp"
+
 #include "percept/core/Error.hpp"
 
 #include <Eigen/Geometry>
@@ -69,15 +71,6 @@ Planar Procrustes(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen
 
 }  // namespace
 
-Isometry3d LevelOnFloor(const Isometry3d& T_world_cam, const detect::Plane& floor_cam) {
-    const Eigen::Vector3d up = (T_world_cam.linear() * floor_cam.normal).normalized();
-    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ());
-    Isometry3d out = T_world_cam;
-    out.linear() = (q * Eigen::Quaterniond(T_world_cam.linear())).normalized().toRotationMatrix();
-    out.translation().z() = floor_cam.d;
-    return out;
-}
-
 RefinementResult RefineFromPeople(const NetworkInfo& network, const std::vector<PersonSighting>& sightings,
                                   const std::map<std::string, detect::Plane>& floors, const RefinementOptions& options) {
     RefinementResult result;
@@ -100,9 +93,9 @@ RefinementResult RefineFromPeople(const NetworkInfo& network, const std::vector<
         r.id = c->id;
         const auto it = floors.find(c->id);
         if (it != floors.end()) {
-            const detect::Plane calibrated = detect::Plane::FromCalibration(c->T_world_cam);
-            r.floor_tilt_deg = std::acos(std::clamp(calibrated.normal.dot(it->second.normal.normalized()), -1.0, 1.0)) * 180 / M_PI;
-            r.floor_height_mm = (it->second.d - calibrated.d) * 1000;
+            const FloorResidual residual = FloorResidualOf(c->T_world_cam, it->second);
+            r.floor_tilt_deg = residual.tilt_deg;
+            r.floor_height_mm = residual.height_mm;
             if (r.floor_tilt_deg <= options.max_tilt_deg && std::abs(r.floor_height_mm) <= options.max_height_m * 1000) {
                 c->T_world_cam = LevelOnFloor(c->T_world_cam, it->second);
                 r.floor_applied = true;

@@ -76,8 +76,4 @@ RefinementResult RefineFromPeople(const NetworkInfo& network, const std::vector<
                                   const std::map<std::string, detect::Plane>& floors,
                                   const RefinementOptions& options = {});
 
-/// The pose that puts the camera's measured floor at z = 0 of the world, keeping the camera's
-/// horizontal position and its heading (the smallest rotation of its up axis).
-Isometry3d LevelOnFloor(const Isometry3d& T_world_cam, const detect::Plane& floor_cam);
-
 }  // namespace percept::calib
