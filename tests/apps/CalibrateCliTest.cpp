@@ -141,12 +141,13 @@ TEST(CalibrateCli, RefineFromAWalkingPersonUndoes5cmAnd2Degrees) {
         EXPECT_LT(TranslationDistance(a, after), 0.02) << truth.cameras[c].id;
         EXPECT_LT(RotationDistance(a, after) * 180 / M_PI, 0.5) << truth.cameras[c].id;
     }
-    // A recording without people: nothing to refine from, a clear message, nothing written.
+    // A recording of boards, no person (at most a board taken for one by one camera): nothing
+    // to refine from, a clear message, nothing written.
     r = Percept(dir, "calibrate simulate --out boards --placements 3");
     ASSERT_EQ(r.code, 0) << r.err;
     r = Percept(dir, "calibrate refine --recording boards --out none.yaml --quiet");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("the person was seen by 0 camera(s)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("refinement needs two or more"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "none.yaml"));
 }
 
