@@ -46,7 +46,7 @@ struct BoardOptions {
 struct Common {
     std::string recording, board, out, report_dir, stream = "auto";
     int step = 1;
-    bool overwrite = false, quiet = false;
+    bool overwrite = false, quiet = false, no_sector_retry = false;
 };
 
 struct IntrinsicsCmd {
@@ -71,7 +71,7 @@ struct RefineCmd {
 };
 
 struct SimulateCmd {
-    std::string scenario = "office-4cam", board = "chessboard:8x5:0.15", out;
+    std::string scenario = "office-4cam", board = "chessboard:8x5:0.15", out, sweep;
     int placements = 30;
     std::uint64_t seed = 1;
     bool overwrite = false;
@@ -153,7 +153,9 @@ std::vector<Seen> DetectAll(const Common& o, const BoardSpec& board, const std::
     ro.skip_unreadable = true;
     ro.load_depth = keep_depth;
     io::RecordingReader reader(o.recording, ro);
-    const BoardDetector detector(board);
+    DetectorOptions detector_options;
+    detector_options.sector_retry = !o.no_sector_retry;
+    const BoardDetector detector(board, detector_options);
     std::map<std::string, std::int64_t> count;
     std::vector<Seen> out;
     std::size_t frames = 0;
@@ -496,7 +498,19 @@ int RunSimulate(const SimulateCmd& o) {
     if (!(o.placements >= 2 && o.placements <= 2000)) PERCEPT_THROW("--placements must be 2..2000, not {}", o.placements);
     sim::Simulator simulator(sim::LoadScenario(FindScenario(o.scenario)));
     const NetworkInfo& network = simulator.network();
-    const auto placements = PlaceBoards(network, board, o.placements, o.seed);
+    // Placements in the world: for the network (in view of pairs of cameras), or for one
+    // camera's intrinsics (--sweep: poses in front of it, only its frames written).
+    std::vector<BoardPlacement> placements;
+    const CameraInfo* swept = nullptr;
+    if (!o.sweep.empty()) {
+        swept = network.Find(o.sweep);
+        if (!swept) PERCEPT_THROW("--sweep {}: scenario '{}' has no such camera", o.sweep, o.scenario);
+        for (const Isometry3d& T : SweepBoard(BoardImager(*swept), board, o.placements, o.seed)) {
+            placements.push_back({BoardImagerPose(*swept) * T, false});
+        }
+    } else {
+        placements = PlaceBoards(network, board, o.placements, o.seed);
+    }
     io::RecordingWriterOptions wo;
     wo.overwrite = o.overwrite;
     io::RecordingWriter writer(o.out, network, wo);
@@ -504,7 +518,7 @@ int RunSimulate(const SimulateCmd& o) {
     std::size_t seen = 0;
     for (std::size_t p = 0; p < placements.size(); ++p) {
         for (const auto& cam : network.cameras) {
-            if (cam.mount != Mount::kFixed) continue;
+            if (cam.mount != Mount::kFixed || (swept && cam.id != swept->id)) continue;
             const Intrinsics& k = BoardImager(cam);
             const Isometry3d T = BoardImagerPose(cam).inverse() * placements[p].T_world_board;
             Frame f;
@@ -532,9 +546,15 @@ int RunSimulate(const SimulateCmd& o) {
         }
     }
     writer.Close();
-    std::cout << fmt::format("wrote {}: {} board placements ({}) in view of the {} cameras of '{}' ({} views in full; "
-                             "the first lies on the floor, at 0 s), one per second; network.yaml holds the true poses\n",
-                             o.out, placements.size(), board.ToString(), network.cameras.size(), o.scenario, seen);
+    if (swept) {
+        std::cout << fmt::format("wrote {}: {} views of {} by {} of '{}', one per second; network.yaml holds the true "
+                                 "intrinsics and poses\n",
+                                 o.out, placements.size(), board.ToString(), swept->id, o.scenario);
+    } else {
+        std::cout << fmt::format("wrote {}: {} board placements ({}) in view of the {} cameras of '{}' ({} views in full; "
+                                 "the first lies on the floor, at 0 s), one per second; network.yaml holds the true poses\n",
+                                 o.out, placements.size(), board.ToString(), network.cameras.size(), o.scenario, seen);
+    }
     return kOk;
 }
 
@@ -546,6 +566,9 @@ void AddCommon(CLI::App* cmd, Common& c) {
     cmd->add_option("--step", c.step, "search every N-th frame of each camera")->capture_default_str();
     cmd->add_option("--report-dir", c.report_dir, "folder for the report's pictures (and report.json)");
     cmd->add_flag("--overwrite", c.overwrite, "replace an existing --out");
+    cmd->add_flag("--no-sector-retry", c.no_sector_retry, "chessboards: no second search with OpenCV's sector-based "
+                                                          "detector (frames without a board 5 ms instead of 60 ms at "
+                                                          "640x480; small or steep boards may be missed)");
     cmd->add_flag("--quiet", c.quiet, "no progress on stderr");
 }
 
@@ -611,6 +634,8 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     simc->add_option("--board", s->board, kBoardHelp)->capture_default_str();
     simc->add_option("--placements", s->placements, "board placements (the first on the floor)")->capture_default_str();
     simc->add_option("--seed", s->seed, "random seed")->capture_default_str();
+    simc->add_option("--sweep", s->sweep, "views for one camera's intrinsics instead: the board moved through this "
+                                          "camera's view, tilted up to 45 degrees");
     simc->add_option("--out", s->out, "recording folder to write")->required();
     simc->add_flag("--overwrite", s->overwrite, "replace a recording already in --out");
     simc->callback([&run, s] { run = [s] { return RunSimulate(*s); }; });

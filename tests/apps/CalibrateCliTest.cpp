@@ -85,6 +85,30 @@ TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
     EXPECT_FALSE(std::filesystem::exists(dir / "none.yaml"));
 }
 
+TEST(CalibrateCli, IntrinsicsFromASimulatedSweep) {
+    test::TempDir dir;
+    Result r = Percept(dir, "calibrate simulate --sweep cam1 --placements 25 --board chessboard:9x6:0.04 --out sweep");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Percept(dir, "calibrate intrinsics --recording sweep --camera cam1 --board chessboard:9x6:0.04 --out k.yaml "
+                     "--report-dir report --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const NetworkInfo truth = io::ReadNetworkYaml(dir / "sweep/network.yaml");
+    const NetworkInfo ours = io::ReadNetworkYaml(dir / "k.yaml");
+    const Intrinsics& a = *truth.Find("cam1")->color;
+    const Intrinsics& b = *ours.Find("cam1")->color;
+    EXPECT_NEAR(b.fx(), a.fx(), 0.005 * a.fx());
+    EXPECT_NEAR(b.fy(), a.fy(), 0.005 * a.fy());
+    EXPECT_NEAR(b.cx(), a.cx(), 2.0);
+    EXPECT_NEAR(b.cy(), a.cy(), 2.0);
+    // The other cameras and cam1's depth intrinsics are untouched.
+    EXPECT_EQ(*ours.Find("cam1")->depth, *truth.Find("cam1")->depth);
+    EXPECT_EQ(*ours.Find("cam0")->color, *truth.Find("cam0")->color);
+    EXPECT_TRUE(std::filesystem::exists(dir / "report/cam1-coverage.png"));
+    r = Percept(dir, "calibrate intrinsics --recording sweep --camera cam7 --board chessboard:9x6:0.04 --out k2.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("has no camera 'cam7'"), std::string::npos) << r.err;
+}
+
 TEST(CalibrateCli, BoardIsWrittenAndBadSpecsAreRefused) {
     test::TempDir dir;
     Result r = Percept(dir, "calibrate board --board charuco:5x7:0.04:0.03 --out board.pdf");

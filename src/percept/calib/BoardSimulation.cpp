@@ -176,6 +176,29 @@ bool BoardVisible(const BoardSpec& board, const Intrinsics& k, const Isometry3d&
     return spacing >= min_square_px;
 }
 
+std::vector<Isometry3d> SweepBoard(const Intrinsics& k, const BoardSpec& board, int count, std::uint64_t seed) {
+    board.Validate();
+    Rng rng(SubSeed(seed, 0x5EE9));
+    std::vector<Isometry3d> out;
+    int attempts = 0;
+    while (static_cast<int>(out.size()) < count) {
+        PERCEPT_ENSURE(++attempts < 1000 * count, "only {} of {} board views fit the {} image", out.size(), count,
+                       k.ToString());
+        const double fill = rng.Uniform(0.25, 0.6);
+        const double z = k.fx() * board.WidthM() / (fill * k.width());
+        const Eigen::Vector2d pixel(rng.Uniform(0.15, 0.85) * k.width(), rng.Uniform(0.15, 0.85) * k.height());
+        const Eigen::Vector3d centre = k.Unproject(pixel, z);
+        const double tilt = rng.Uniform(0, 45) * M_PI / 180, direction = rng.Uniform(0, 2 * M_PI);
+        Isometry3d T = Isometry3d::Identity();
+        T.linear() = (Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(direction), std::sin(direction), 0)) *
+                      Eigen::AngleAxisd(rng.Uniform(-30, 30) * M_PI / 180, Eigen::Vector3d::UnitZ()))
+                         .toRotationMatrix();
+        T.translation() = centre - T.linear() * Eigen::Vector3d(board.WidthM() / 2, board.HeightM() / 2, 0);
+        if (BoardVisible(board, k, T)) out.push_back(T);
+    }
+    return out;
+}
+
 std::vector<BoardPlacement> PlaceBoards(const NetworkInfo& network, const BoardSpec& board, int count,
                                         std::uint64_t seed) {
     board.Validate();

@@ -53,6 +53,11 @@ struct BoardPlacement {
 std::vector<BoardPlacement> PlaceBoards(const NetworkInfo& network, const BoardSpec& board, int count,
                                         std::uint64_t seed);
 
+/// `count` board poses in one camera's frame (T_cam_board) for its intrinsics: the board
+/// filling 25-60 % of the image width, its centre spread over the image, tilted up to 45
+/// degrees in any direction and rolled up to 30; each fully in view.
+std::vector<Isometry3d> SweepBoard(const Intrinsics& k, const BoardSpec& board, int count, std::uint64_t seed);
+
 /// The camera's imager that sees the board (colour if it has one, else IR) and its pose in
 /// the world.
 const Intrinsics& BoardImager(const CameraInfo& camera);
