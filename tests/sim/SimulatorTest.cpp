@@ -65,7 +65,7 @@ TEST(Scenarios, EveryShippedScenarioLoadsAndItsCamerasSeeTheScene) {
         EXPECT_GT(sim.FrameCount(), 0u) << e.path();
         ++n;
     }
-    EXPECT_EQ(n, 6);
+    EXPECT_EQ(n, 7);
     const Scenario crowd = LoadScenario(kScenarios / "crowd-8cam.yaml");
     EXPECT_EQ(crowd.cameras.size(), 8u);
     EXPECT_EQ(crowd.people.size(), 12u);
