@@ -1,5 +1,6 @@
 // percept calibrate as a user runs it: a simulated board recording in, a network.yaml out that
 // matches the true poses; the bad cases end in one clear line and write nothing.
+#include "RunPercept.hpp"
 #include "TestSupport.hpp"
 
 #include "percept/core/Random.hpp"
@@ -14,20 +15,9 @@
 namespace percept {
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
+using Result = test::CommandResult;
 
-Result Percept(const test::TempDir& dir, const std::string& args) {
-    const std::string cmd = "cd " + dir.path().string() + " && " + std::string(PERCEPT_EXE) + " " + args + " >out.txt 2>err.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::ReadText(dir / "out.txt");
-    r.err = test::ReadText(dir / "err.txt");
-    return r;
-}
+Result Percept(const test::TempDir& dir, const std::string& args) { return test::RunPercept(args, dir.path()); }
 
 TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
     test::TempDir dir;

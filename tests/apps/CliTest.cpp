@@ -1,4 +1,5 @@
 // The percept command as a user runs it: exit codes, one-line errors, help texts.
+#include "RunPercept.hpp"
 #include "TestSupport.hpp"
 
 #include "percept/nn/ModelPath.hpp"
@@ -14,22 +15,9 @@
 namespace percept {
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
+using Result = test::CommandResult;
 
-Result Percept(const std::string& args) {
-    test::TempDir dir;
-    const std::string cmd = std::string(PERCEPT_EXE) + " " + args + " >" + (dir / "out").string() +
-                            " 2>" + (dir / "err").string();
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::ReadText(dir / "out");
-    r.err = test::ReadText(dir / "err");
-    return r;
-}
+Result Percept(const std::string& args) { return test::RunPercept(args); }
 
 int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 

@@ -1,5 +1,6 @@
 // Intrinsics from rendered views with a known lens, the bad cases (too few views, all
 // fronto-parallel), and OpenCV's stereo photos against OpenCV's own calibrateCamera.
+#include "StereoPhotos.hpp"
 #include "TestSupport.hpp"
 
 #include "percept/calib/BoardSimulation.hpp"
@@ -88,23 +89,6 @@ TEST(IntrinsicCalibration, DropsAViewThatDoesNotFit) {
     EXPECT_NE(r.views[3].why_not.find("outlier"), std::string::npos) << r.views[3].why_not;
     EXPECT_NEAR(r.intrinsics.fx(), kTruth.fx(), 0.01 * kTruth.fx());
 }
-
-// OpenCV's stereo photos (Debian's opencv-doc, fetched by scripts/fetch-calib-images.sh).
-std::vector<fs::path> StereoPhotos(const std::string& side) {
-    std::vector<fs::path> out;
-    const fs::path dir = fs::path(PERCEPT_SOURCE_DIR) / "models" / "opencv-doc";
-    for (int i : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14}) {
-        const fs::path p = dir / fmt::format("{}{:02d}.jpg", side, i);
-        if (!fs::exists(p)) return {};
-        out.push_back(p);
-    }
-    return out;
-}
-
-#define PERCEPT_REQUIRE_STEREO_PHOTOS(var, side)                                               \
-    const auto var = StereoPhotos(side);                                                       \
-    if (var.empty()) GTEST_SKIP() << "OpenCV's stereo photos not found in models/opencv-doc: " \
-                                     "run scripts/fetch-calib-images.sh"
 
 TEST(IntrinsicCalibration, OpenCvStereoPhotosAgreeWithOpenCvsCalibrateCamera) {
     PERCEPT_REQUIRE_STEREO_PHOTOS(photos, "left");

@@ -1,5 +1,6 @@
 // Camera poses from board placements: the simulated office (4 cameras, true poses known), the
 // bad cases, and OpenCV's stereo photos against OpenCV's stereo calibration sample.
+#include "StereoPhotos.hpp"
 #include "TestSupport.hpp"
 
 #include "percept/calib/BoardSimulation.hpp"
@@ -127,22 +128,9 @@ TEST(NetworkCalibration, RefusesPlacementsSeenByOneCameraAndUnknownCameras) {
                           "looks the same turned by 180 degrees");
 }
 
-std::vector<fs::path> StereoPhotos(const std::string& side) {
-    std::vector<fs::path> out;
-    const fs::path dir = fs::path(PERCEPT_SOURCE_DIR) / "models" / "opencv-doc";
-    for (int i : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14}) {
-        const fs::path p = dir / fmt::format("{}{:02d}.jpg", side, i);
-        if (!fs::exists(p)) return {};
-        out.push_back(p);
-    }
-    return out;
-}
-
 TEST(NetworkCalibration, OpenCvStereoPhotosAgreeWithOpenCvsStereoSample) {
-    const auto left = StereoPhotos("left"), right = StereoPhotos("right");
-    if (left.empty() || right.empty()) {
-        GTEST_SKIP() << "OpenCV's stereo photos not found in models/opencv-doc: run scripts/fetch-calib-images.sh";
-    }
+    PERCEPT_REQUIRE_STEREO_PHOTOS(left, "left");
+    PERCEPT_REQUIRE_STEREO_PHOTOS(right, "right");
     const BoardSpec board = ParseBoardSpec("chessboard:9x6:0.025");
     const BoardDetector detector(board);
     std::vector<BoardDetection> dl, dr;
