@@ -71,7 +71,7 @@ struct RefineCmd {
 };
 
 struct SimulateCmd {
-    std::string scenario = "office-4cam", board = "chessboard:8x5:0.15", out, sweep;
+    std::string scenario = "office-4cam", board = "chessboard:8x5:0.15", out, sweep, stream = "color";
     int placements = 30;
     std::uint64_t seed = 1;
     bool overwrite = false;
@@ -514,13 +514,17 @@ int RunSimulate(const SimulateCmd& o) {
     io::RecordingWriterOptions wo;
     wo.overwrite = o.overwrite;
     io::RecordingWriter writer(o.out, network, wo);
+    if (o.stream != "color" && o.stream != "ir") PERCEPT_THROW("--stream must be color or ir, not '{}'", o.stream);
     Rng rng(SubSeed(o.seed, 0xCA11B));
     std::size_t seen = 0;
     for (std::size_t p = 0; p < placements.size(); ++p) {
         for (const auto& cam : network.cameras) {
             if (cam.mount != Mount::kFixed || (swept && cam.id != swept->id)) continue;
-            const Intrinsics& k = BoardImager(cam);
-            const Isometry3d T = BoardImagerPose(cam).inverse() * placements[p].T_world_board;
+            const bool ir = o.stream == "ir" || !(cam.has_color && cam.color);
+            if (ir && !(cam.has_ir && cam.depth)) continue;  // neither colour nor IR: no image to show
+            const Intrinsics& k = ir ? *cam.depth : *cam.color;
+            const Isometry3d T_world_imager = ir ? cam.T_world_cam : cam.T_world_cam * cam.T_cam_color;
+            const Isometry3d T = T_world_imager.inverse() * placements[p].T_world_board;
             Frame f;
             f.camera = std::make_shared<CameraInfo>(cam);
             f.camera_id = cam.id;
@@ -529,17 +533,17 @@ int RunSimulate(const SimulateCmd& o) {
             f.T_world_cam = cam.T_world_cam;
             const auto gray = RenderBoardView(board, k, T, rng);
             seen += BoardVisible(board, k, T) ? 1 : 0;
-            if (cam.has_color && cam.color) {
+            if (!ir) {
                 f.color = ColorImage(gray.width(), gray.height(), 3);
                 for (std::size_t i = 0; i < gray.size(); ++i) {
                     for (int c = 0; c < 3; ++c) f.color.data()[i * 3 + static_cast<std::size_t>(c)] = gray.data()[i];
                 }
-            } else if (cam.has_ir) {
+            } else {
                 f.ir = IrImage(gray.width(), gray.height(), 1);
                 for (std::size_t i = 0; i < gray.size(); ++i) f.ir.data()[i] = static_cast<std::uint16_t>(gray.data()[i] * 16);
             }
             if (cam.has_depth && cam.depth) {
-                f.depth = RenderBoardDepth(board, *cam.depth, cam.has_color ? cam.T_cam_color * T : T);
+                f.depth = RenderBoardDepth(board, *cam.depth, ir ? T : cam.T_cam_color * T);
                 AddFloorDepth(*cam.depth, cam.T_world_cam, f.depth);
             }
             writer.Write(f);
@@ -634,6 +638,8 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     simc->add_option("--board", s->board, kBoardHelp)->capture_default_str();
     simc->add_option("--placements", s->placements, "board placements (the first on the floor)")->capture_default_str();
     simc->add_option("--seed", s->seed, "random seed")->capture_default_str();
+    simc->add_option("--stream", s->stream, "the image the board is drawn in: color (IR for cameras without colour) "
+                                            "or ir")->capture_default_str();
     simc->add_option("--sweep", s->sweep, "views for one camera's intrinsics instead: the board moved through this "
                                           "camera's view, tilted up to 45 degrees");
     simc->add_option("--out", s->out, "recording folder to write")->required();

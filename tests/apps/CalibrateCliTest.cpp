@@ -75,6 +75,27 @@ TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
     EXPECT_FALSE(std::filesystem::exists(dir / "none.yaml"));
 }
 
+// The board in the IR images (an RGB-D sensor calibrated on its depth camera directly).
+TEST(CalibrateCli, NetworkFromIrImages) {
+    test::TempDir dir;
+    Result r = Percept(dir, "calibrate simulate --out rec --placements 24 --seed 3 --stream ir");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --stream ir --floor-from-depth "
+                     "--out net.yaml --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const NetworkInfo truth = io::ReadNetworkYaml(dir / "rec/network.yaml");
+    const NetworkInfo ours = io::ReadNetworkYaml(dir / "net.yaml");
+    for (std::size_t c = 1; c < truth.cameras.size(); ++c) {
+        const Isometry3d a = truth.cameras[0].T_world_cam.inverse() * truth.cameras[c].T_world_cam;
+        const Isometry3d b = ours.cameras[0].T_world_cam.inverse() * ours.cameras[c].T_world_cam;
+        EXPECT_LT(TranslationDistance(a, b), 0.01) << truth.cameras[c].id;
+        EXPECT_LT(RotationDistance(a, b) * 180 / M_PI, 0.3) << truth.cameras[c].id;
+    }
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --stream color --out c.yaml --quiet");
+    EXPECT_EQ(r.code, 1);  // the recording holds IR images only
+    EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
+}
+
 TEST(CalibrateCli, IntrinsicsFromASimulatedSweep) {
     test::TempDir dir;
     Result r = Percept(dir, "calibrate simulate --sweep cam1 --placements 25 --board chessboard:9x6:0.04 --out sweep");

@@ -80,6 +80,21 @@ TEST(NetworkCalibration, RecoversTheSimulatedOfficeWithin1cmAnd03Degrees) {
     }
 }
 
+TEST(NetworkCalibration, ChArUcoInTwoKinectV1sWithin1cmAnd03Degrees) {
+    const NetworkInfo network =
+        sim::Simulator(sim::LoadScenario(fs::path(PERCEPT_SOURCE_DIR) / "config/scenarios/single-person-2kinect1.yaml")).network();
+    const BoardSpec board = ParseBoardSpec("charuco:5x4:0.14:0.1:DICT_4X4_50");
+    const Rendered r = Render(network, board, 24, 5);
+    const NetworkResult result = CalibrateNetwork(board, r.cameras, r.views);
+    ASSERT_TRUE(result.unconnected().empty());
+    const Isometry3d truth = BoardImagerPose(network.cameras[0]).inverse() * BoardImagerPose(network.cameras[1]);
+    const Isometry3d estimate = result.cameras[1].T_ref_cam;
+    std::printf("ChArUco, 2 Kinect v1: %zu views, RMS %.3f px, %.1f mm, %.3f deg from the truth\n", r.views.size(),
+                result.rms_px, TranslationDistance(estimate, truth) * 1000, RotationDistance(estimate, truth) * 180 / M_PI);
+    EXPECT_LT(TranslationDistance(estimate, truth), 0.01);
+    EXPECT_LT(RotationDistance(estimate, truth) * 180 / M_PI, 0.3);
+}
+
 TEST(NetworkCalibration, DropsAWrongViewAndReportsAnUnconnectedCamera) {
     NetworkInfo network = Office();
     const BoardSpec board = ParseBoardSpec("chessboard:8x5:0.15");

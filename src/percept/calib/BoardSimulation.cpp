@@ -209,6 +209,12 @@ std::vector<BoardPlacement> PlaceBoards(const NetworkInfo& network, const BoardS
         cams.push_back(&c);
         lo = lo.cwiseMin(c.T_world_cam.translation());
         hi = hi.cwiseMax(c.T_world_cam.translation());
+        // Where the camera looks: its optical axis at the floor (or 4 m out).
+        const Eigen::Vector3d axis = c.T_world_cam.linear().col(2);
+        const double reach = axis.z() < -0.05 ? std::min(4.0, c.T_world_cam.translation().z() / -axis.z()) : 4.0;
+        const Eigen::Vector3d seen = c.T_world_cam.translation() + reach * axis;
+        lo = lo.cwiseMin(seen);
+        hi = hi.cwiseMax(seen);
     }
     PERCEPT_ENSURE(cams.size() >= 2, "board placements need at least two fixed cameras");
     Rng rng(SubSeed(seed, 0xB0A4D));

@@ -54,16 +54,37 @@ ColorImage DrawCoverage(const BoardSpec& board, const Intrinsics& k, const std::
 }
 
 ColorImage DrawTopView(const NetworkInfo& network, double range_m) {
+    // Each fixed camera's field of view on the floor plane: rays through the image's left to
+    // right edge at mid-height, out to range_m (at most the cameras' extent).
     Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
     for (const auto& c : network.cameras) {
         if (c.mount != Mount::kFixed) continue;
-        const Eigen::Vector2d p = c.T_world_cam.translation().head<2>();
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
+        lo = lo.cwiseMin(c.T_world_cam.translation().head<2>());
+        hi = hi.cwiseMax(c.T_world_cam.translation().head<2>());
     }
     if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d::Zero();
-    lo -= Eigen::Vector2d::Constant(1.5);
-    hi += Eigen::Vector2d::Constant(1.5);
+    const double range = std::clamp((hi - lo).norm(), 1.0, range_m);
+    std::vector<std::pair<std::size_t, std::vector<Eigen::Vector2d>>> fans;
+    for (std::size_t i = 0; i < network.cameras.size(); ++i) {
+        const auto& c = network.cameras[i];
+        if (c.mount != Mount::kFixed || !(c.color || c.depth)) continue;
+        const Intrinsics& k = c.has_color && c.color ? *c.color : *c.depth;
+        const Isometry3d T = c.has_color && c.color ? c.T_world_cam * c.T_cam_color : c.T_world_cam;
+        std::vector<Eigen::Vector2d> fan{T.translation().head<2>()};
+        for (int s = 0; s <= 8; ++s) {
+            const Eigen::Vector2d n = k.Normalize({(k.width() - 1) * s / 8.0, (k.height() - 1) / 2.0});
+            const Eigen::Vector3d d = T.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+            if (d.head<2>().norm() < 1e-6) continue;
+            fan.push_back(fan.front() + d.head<2>().normalized() * range);
+        }
+        for (const auto& p : fan) {
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
+        }
+        fans.emplace_back(i, std::move(fan));
+    }
+    lo -= Eigen::Vector2d::Constant(0.5);
+    hi += Eigen::Vector2d::Constant(0.5);
     const double scale = 600.0 / std::max(hi.x() - lo.x(), hi.y() - lo.y());
     const int w = static_cast<int>((hi.x() - lo.x()) * scale) + 1, h = static_cast<int>((hi.y() - lo.y()) * scale) + 1;
     ColorImage out(w, h, 3, 255);
@@ -75,27 +96,15 @@ ColorImage DrawTopView(const NetworkInfo& network, double range_m) {
     for (double y = std::ceil(lo.y()); y <= hi.y(); y += 1) cv::line(m, px({lo.x(), y}), px({hi.x(), y}), {225, 225, 225});
     cv::line(m, px({0, 0}), px({1, 0}), {220, 40, 40}, 2);
     cv::line(m, px({0, 0}), px({0, 1}), {40, 160, 40}, 2);
-    for (std::size_t i = 0; i < network.cameras.size(); ++i) {
-        const auto& c = network.cameras[i];
-        if (c.mount != Mount::kFixed) continue;
-        const Intrinsics& k = c.has_color && c.color ? *c.color : c.depth ? *c.depth : Intrinsics(1, 1, 1, 1, 0, 0);
-        const Isometry3d T = c.has_color && c.color ? c.T_world_cam * c.T_cam_color : c.T_world_cam;
-        // The field of view: rays through the left and right image edges at mid-height, out to
-        // range_m, projected on the floor plane.
-        std::vector<cv::Point> fan{px(T.translation().head<2>())};
-        for (int s = 0; s <= 8; ++s) {
-            const Eigen::Vector2d n = k.Normalize({(k.width() - 1) * s / 8.0, (k.height() - 1) / 2.0});
-            Eigen::Vector3d d = T.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
-            if (d.head<2>().norm() < 1e-6) continue;
-            d /= d.head<2>().norm();
-            fan.push_back(px(T.translation().head<2>() + d.head<2>() * range_m));
-        }
+    for (const auto& [i, fan] : fans) {
+        std::vector<cv::Point> poly;
+        for (const auto& p : fan) poly.push_back(px(p));
         const cv::Scalar colour = Hue(i);
         cv::Mat overlay = m.clone();
-        cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{fan}, colour);
+        cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly}, colour);
         cv::addWeighted(overlay, 0.18, m, 0.82, 0, m);
-        cv::circle(m, fan.front(), 5, colour, cv::FILLED);
-        cv::putText(m, c.id, fan.front() + cv::Point(7, -7), cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 20});
+        cv::circle(m, poly.front(), 5, colour, cv::FILLED);
+        cv::putText(m, network.cameras[i].id, poly.front() + cv::Point(7, -7), cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 20});
     }
     cv::putText(m, "top view, 1 m grid; x red, y green", {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {60, 60, 60});
     return out;

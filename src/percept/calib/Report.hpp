@@ -19,7 +19,7 @@ ColorImage DrawCoverage(const BoardSpec& board, const Intrinsics& k, const std::
                         const std::vector<Isometry3d>& T_cam_board);
 
 /// The network from above: the floor grid (1 m), each fixed camera as a dot with its id and its
-/// field of view on the floor plane out to `range_m`.
+/// field of view on the floor plane out to `range_m` (at most the cameras' extent).
 ColorImage DrawTopView(const NetworkInfo& network, double range_m = 6.0);
 
 /// The median, over the board's corners, of the depth measured at each corner divided by the
