@@ -22,6 +22,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -45,6 +47,7 @@ struct BoardOptions {
 
 struct Common {
     std::string recording, board, out, report_dir, stream = "auto";
+    std::vector<std::string> images;  // ID=PATTERN (network) or PATTERN (intrinsics)
     int step = 1;
     bool overwrite = false, quiet = false, no_sector_retry = false;
 };
@@ -80,6 +83,29 @@ struct SimulateCmd {
 void RefuseOverwrite(const std::string& out, bool overwrite) {
     if (fs::exists(out) && !overwrite) {
         PERCEPT_THROW("{} exists; pass --overwrite to replace it", out);
+    }
+}
+
+// The files a pattern names: wildcards (* ? [..]) in the file name only, sorted by name.
+std::vector<fs::path> Glob(const std::string& pattern) {
+    const fs::path p(pattern);
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    const std::string name = p.filename().string();
+    std::vector<fs::path> out;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        if (e.is_regular_file() && fnmatch(name.c_str(), e.path().filename().c_str(), 0) == 0) out.push_back(e.path());
+    }
+    if (ec) PERCEPT_THROW("--images {}: cannot list {}: {}", pattern, dir.string(), ec.message());
+    std::sort(out.begin(), out.end());
+    if (out.empty()) PERCEPT_THROW("--images {}: no file matches", pattern);
+    return out;
+}
+
+// Checks that exactly one of --recording and --images is given.
+void RequireOneSource(const Common& o) {
+    if (o.recording.empty() == o.images.empty()) {
+        PERCEPT_THROW("give either --recording DIR or --images, not {}", o.recording.empty() ? "neither" : "both");
     }
 }
 
@@ -181,6 +207,47 @@ std::vector<Seen> DetectAll(const Common& o, const BoardSpec& board, const std::
     return out;
 }
 
+// The board in each of a camera's image files; file i is placement i (stamp i seconds).
+std::vector<Seen> DetectInFiles(const std::string& camera, const std::vector<fs::path>& files, const BoardSpec& board,
+                                const Common& o, int& width, int& height) {
+    DetectorOptions options;
+    options.sector_retry = !o.no_sector_retry;
+    const BoardDetector detector(board, options);
+    std::vector<Seen> out;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        const auto gray = io::ReadImage8(files[i], {width, height});  // every file of a camera: one size
+        width = gray.width();
+        height = gray.height();
+        Seen s{camera, static_cast<Stamp>(i) * 1'000'000'000LL, static_cast<std::int64_t>(i), detector.Detect(gray.View()), {}};
+        if (s.detection.empty() && !o.quiet) std::cerr << fmt::format("calibrate: {}: {}\n", files[i].string(), s.detection.reason);
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+void PrintIntrinsics(const std::string& camera, const char* stream, const IntrinsicsResult& r, std::size_t frames,
+                     DistortionModel model) {
+    const auto& k = r.intrinsics;
+    std::cout << fmt::format("{} {} intrinsics ({}): {} of {} frames used, RMS {:.3f} px, coverage {:.0f}% of the "
+                             "image, tilts up to {:.0f} deg\n",
+                             camera, stream, ToString(model), r.used_views, frames, r.rms_px, r.coverage * 100, r.max_tilt_deg);
+    std::cout << fmt::format("  fx {:.2f} +- {:.2f}  fy {:.2f} +- {:.2f}  cx {:.2f} +- {:.2f}  cy {:.2f} +- {:.2f}\n",
+                             k.fx(), r.sigmas[0], k.fy(), r.sigmas[1], k.cx(), r.sigmas[2], k.cy(), r.sigmas[3]);
+    std::cout << fmt::format("  distortion {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f}\n", k.distortion()[0],
+                             k.distortion()[1], k.distortion()[2], k.distortion()[3], k.distortion()[4], k.distortion()[5],
+                             k.distortion()[6], k.distortion()[7]);
+}
+
+// A camera of image files only: colour, no depth, at the world's origin until calibrated.
+CameraInfo ImageCamera(const std::string& id, const Intrinsics& k) {
+    CameraInfo c;
+    c.id = id;
+    c.has_depth = false;
+    c.has_color = true;
+    c.color = k;
+    return c;
+}
+
 int RunBoard(const BoardOptions& o) {
     const BoardSpec board = ParseBoardSpec(o.board);
     RefuseOverwrite(o.out, o.overwrite);
@@ -195,32 +262,39 @@ int RunBoard(const BoardOptions& o) {
 int RunIntrinsics(const IntrinsicsCmd& o) {
     const BoardSpec board = ParseBoardSpec(o.common.board);
     RefuseOverwrite(o.common.out, o.common.overwrite);
-    io::RecordingReader probe(o.common.recording);
-    NetworkInfo network = probe.network();
-    const CameraInfo* cam = network.Find(o.camera);
-    if (!(cam)) PERCEPT_THROW("recording {} has no camera '{}'", o.common.recording, o.camera);
-    const bool ir = UseIr(*cam, o.common.stream);
-    const Intrinsics& factory = ir ? *cam->depth : *cam->color;
-
-    const auto seen = DetectAll(o.common, board, {o.camera}, network, false);
-    std::vector<BoardDetection> views;
-    for (const auto& s : seen) views.push_back(s.detection);
+    RequireOneSource(o.common);
     IntrinsicsOptions options;
     options.model = ParseDistortionModel(o.model);
     options.max_views = o.max_views;
-    const IntrinsicsResult r = CalibrateIntrinsics(board, factory.width(), factory.height(), views, options);
-
+    NetworkInfo network;
+    bool ir = false;
+    std::vector<Seen> seen;
+    int width = 0, height = 0;
+    if (!o.common.images.empty()) {
+        if (o.common.images.size() != 1) PERCEPT_THROW("intrinsics take one --images PATTERN (one camera)");
+        seen = DetectInFiles(o.camera, Glob(o.common.images.front()), board, o.common, width, height);
+        network.name = "images";
+    } else {
+        io::RecordingReader probe(o.common.recording);
+        network = probe.network();
+        const CameraInfo* cam = network.Find(o.camera);
+        if (!(cam)) PERCEPT_THROW("recording {} has no camera '{}'", o.common.recording, o.camera);
+        ir = UseIr(*cam, o.common.stream);
+        const Intrinsics& factory = ir ? *cam->depth : *cam->color;
+        width = factory.width();
+        height = factory.height();
+        seen = DetectAll(o.common, board, {o.camera}, network, false);
+    }
+    std::vector<BoardDetection> views;
+    for (const auto& s : seen) views.push_back(s.detection);
+    const IntrinsicsResult r = CalibrateIntrinsics(board, width, height, views, options);
     const auto& k = r.intrinsics;
-    std::cout << fmt::format("{} {} intrinsics ({}): {} of {} frames used, RMS {:.3f} px, coverage {:.0f}% of the "
-                             "image, tilts up to {:.0f} deg\n",
-                             o.camera, ir ? "IR" : "colour", ToString(options.model), r.used_views, views.size(), r.rms_px,
-                             r.coverage * 100, r.max_tilt_deg);
-    std::cout << fmt::format("  fx {:.2f} +- {:.2f}  fy {:.2f} +- {:.2f}  cx {:.2f} +- {:.2f}  cy {:.2f} +- {:.2f}\n",
-                             k.fx(), r.sigmas[0], k.fy(), r.sigmas[1], k.cx(), r.sigmas[2], k.cy(), r.sigmas[3]);
-    std::cout << fmt::format("  distortion {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f}\n", k.distortion()[0],
-                             k.distortion()[1], k.distortion()[2], k.distortion()[3], k.distortion()[4], k.distortion()[5],
-                             k.distortion()[6], k.distortion()[7]);
-    std::cout << fmt::format("  was: {}\n", factory.ToString());
+    PrintIntrinsics(o.camera, ir ? "IR" : "colour", r, views.size(), options.model);
+    if (const CameraInfo* cam = network.Find(o.camera)) {
+        std::cout << fmt::format("  was: {}\n", (ir ? *cam->depth : *cam->color).ToString());
+    } else {
+        network.cameras.push_back(ImageCamera(o.camera, k));
+    }
     for (const auto& v : r.views) {
         if (v.used) {
             std::cout << fmt::format("  frame {:>5}: {:.3f} px, tilt {:.0f} deg\n", seen[v.index].index, v.rms_px, v.tilt_deg);
@@ -244,7 +318,7 @@ int RunIntrinsics(const IntrinsicsCmd& o) {
         }
         io::WriteColor(fs::path(o.common.report_dir) / (o.camera + "-coverage.png"), DrawCoverage(board, k, used, poses));
     }
-    std::cout << fmt::format("wrote {} (camera {}'s {} intrinsics replaced)\n", o.common.out, o.camera, ir ? "depth/IR" : "colour");
+    std::cout << fmt::format("wrote {} (camera {}'s {} intrinsics)\n", o.common.out, o.camera, ir ? "depth/IR" : "colour");
     return kOk;
 }
 
@@ -252,7 +326,33 @@ int RunNetwork(const NetworkCmd& o) {
     const BoardSpec board = ParseBoardSpec(o.common.board);
     RefuseOverwrite(o.common.out, o.common.overwrite);
     if (!(o.sync_ms > 0 && o.sync_ms < 1000)) PERCEPT_THROW("--sync-ms must be in (0, 1000), not {}", o.sync_ms);
-    NetworkInfo network = io::RecordingReader(o.common.recording).network();
+    RequireOneSource(o.common);
+    if (!(!(o.floor_from_depth && o.floor_at_s >= 0))) PERCEPT_THROW("--floor-at and --floor-from-depth exclude each other");
+    NetworkInfo network;
+    std::vector<Seen> seen;
+    std::map<std::string, detect::Plane> floors;
+    if (!o.common.images.empty()) {
+        // Cameras of image files (ID=PATTERN): file i of every camera is placement i; each
+        // camera's intrinsics from its own views first.
+        if (o.floor_from_depth || o.floor_at_s >= 0) PERCEPT_THROW("--images: no floor options (the world is the reference camera's frame)");
+        for (const std::string& spec : o.common.images) {
+            const auto eq = spec.find('=');
+            if (eq == std::string::npos || eq == 0) PERCEPT_THROW("--images {}: expected ID=PATTERN, e.g. left=photos/left*.jpg", spec);
+            const std::string id = spec.substr(0, eq);
+            int width = 0, height = 0;
+            auto mine = DetectInFiles(id, Glob(spec.substr(eq + 1)), board, o.common, width, height);
+            std::vector<BoardDetection> views;
+            for (const auto& v : mine) views.push_back(v.detection);
+            const IntrinsicsResult k = CalibrateIntrinsics(board, width, height, views);
+            PrintIntrinsics(id, "colour", k, views.size(), DistortionModel::kPlumbBob);
+            network.cameras.push_back(ImageCamera(id, k.intrinsics));
+            seen.insert(seen.end(), std::make_move_iterator(mine.begin()), std::make_move_iterator(mine.end()));
+        }
+        network.name = "images";
+        network.Validate();
+    } else {
+        network = io::RecordingReader(o.common.recording).network();
+    }
     std::vector<std::string> ids;
     std::vector<CameraToCalibrate> cameras;
     for (const auto& c : network.cameras) {
@@ -263,10 +363,11 @@ int RunNetwork(const NetworkCmd& o) {
     }
     if (!(cameras.size() >= 2)) PERCEPT_THROW("the network has {} fixed camera(s); a network calibration needs two or more",
                    cameras.size());
-    if (!(!(o.floor_from_depth && o.floor_at_s >= 0))) PERCEPT_THROW("--floor-at and --floor-from-depth exclude each other");
-    FloorCollector collector(network);
-    auto seen = DetectAll(o.common, board, ids, network, true, &collector);
-    const auto floors = collector.Floors();
+    if (o.common.images.empty()) {
+        FloorCollector collector(network);
+        seen = DetectAll(o.common, board, ids, network, true, &collector);
+        floors = collector.Floors();
+    }
 
     // Placements: detections of different cameras within --sync-ms of the first one (the board
     // held still), at most one per camera.
@@ -347,7 +448,10 @@ int RunNetwork(const NetworkCmd& o) {
         return UseIr(c, o.common.stream) ? Isometry3d::Identity() : c.T_cam_color;
     };
     Isometry3d T_world_ref = ref_cam.T_world_cam * imager_offset(ref_cam);
-    std::string world = fmt::format("the reference camera {} kept where the recording's network.yaml puts it", ref_cam.id);
+    std::string world = o.common.images.empty()
+                            ? fmt::format("the reference camera {} kept where the recording's network.yaml puts it", ref_cam.id)
+                            : fmt::format("the reference camera {} at the origin (its optical frame: x right, y down, z forward)",
+                                          ref_cam.id);
     if (o.floor_from_depth) {
         std::vector<CameraFloor> list;
         for (std::size_t c = 0; c < cameras.size(); ++c) {
@@ -563,7 +667,7 @@ int RunSimulate(const SimulateCmd& o) {
 }
 
 void AddCommon(CLI::App* cmd, Common& c) {
-    cmd->add_option("--recording", c.recording, "recording folder with the board's views")->required();
+    cmd->add_option("--recording", c.recording, "recording folder with the board's views (or --images)");
     cmd->add_option("--board", c.board, kBoardHelp)->required();
     cmd->add_option("--out", c.out, "network.yaml to write")->required();
     cmd->add_option("--stream", c.stream, "image to find the board in: auto (colour, else IR), color or ir")->capture_default_str();
@@ -594,7 +698,9 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     CLI::App* intr = cmd->add_subcommand("intrinsics", "One camera's intrinsics and lens distortion from a recording of "
                                                        "the board moved through its view; writes network.yaml with them.");
     AddCommon(intr, i->common);
-    intr->add_option("--camera", i->camera, "the camera to calibrate")->required();
+    intr->add_option("--camera", i->camera, "the camera to calibrate (with --images: its name in the network.yaml written)")->required();
+    intr->add_option("--images", i->common.images, "instead of --recording: the camera's photos of the board, e.g. "
+                                                   "'photos/left*.jpg' (wildcards in the file name)")->expected(1);
     intr->add_option("--model", i->model, "distortion model: plumb_bob, rational or none")->capture_default_str();
     intr->add_option("--max-views", i->max_views, "views chosen for the solve (coverage, tilt)")->capture_default_str();
     intr->callback([&run, i] { run = [i] { return RunIntrinsics(*i); }; });
@@ -603,6 +709,9 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     CLI::App* net = cmd->add_subcommand("network", "Every fixed camera's pose from a recording of the board held where "
                                                    "two or more cameras see it; writes network.yaml.");
     AddCommon(net, n->common);
+    net->add_option("--images", n->common.images, "instead of --recording, one per camera: ID=PATTERN, e.g. "
+                                                  "left=photos/left*.jpg; the i-th file of every camera is one board "
+                                                  "placement; intrinsics are calibrated from the same photos");
     net->add_option("--reference", n->reference, "the camera the solve starts from (default: the first)");
     net->add_option("--floor-at", n->floor_at_s, "seconds into the recording when the board lay face up on the floor: "
                                                  "it sets the world frame (z up, floor z = 0)");

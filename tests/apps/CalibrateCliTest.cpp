@@ -120,6 +120,38 @@ TEST(CalibrateCli, IntrinsicsFromASimulatedSweep) {
     EXPECT_NE(r.err.find("has no camera 'cam7'"), std::string::npos) << r.err;
 }
 
+// OpenCV's stereo photos as image folders: the numbers of docs/calibration.md through the
+// command (the bounds are a regression alarm set on these photos).
+TEST(CalibrateCli, StereoFromOpenCvsPhotos) {
+    const std::filesystem::path photos = std::filesystem::path(PERCEPT_SOURCE_DIR) / "models/opencv-doc";
+    if (!std::filesystem::exists(photos / "left01.jpg")) {
+        GTEST_SKIP() << "OpenCV's stereo photos not found in models/opencv-doc: run scripts/fetch-calib-images.sh";
+    }
+    test::TempDir dir;
+    const std::string images = " --images left=" + (photos / "left*.jpg").string() + " --images right=" +
+                               (photos / "right*.jpg").string() + " ";
+    Result r = Percept(dir, "calibrate network" + images + "--board chessboard:9x6:0.025 --out stereo.yaml");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const NetworkInfo n = io::ReadNetworkYaml(dir / "stereo.yaml");
+    ASSERT_EQ(n.cameras.size(), 2u);
+    const Isometry3d T = n.cameras[0].T_world_cam.inverse() * n.cameras[1].T_world_cam;
+    EXPECT_NEAR(T.translation().norm() * 1000, 83.32, 0.5);
+    EXPECT_NEAR(Eigen::AngleAxisd(T.linear()).angle() * 180 / M_PI, 0.436, 0.05);
+    EXPECT_NEAR(n.cameras[0].color->fx(), 533.38, 1.0);
+    EXPECT_FALSE(n.cameras[0].has_depth);
+    // Both sources, or a pattern that matches nothing: one clear line.
+    r = Percept(dir, "calibrate network --recording x" + images + "--board chessboard:9x6:0.025 --out a.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("not both"), std::string::npos) << r.err;
+    r = Percept(dir, "calibrate network --images left=nowhere/*.jpg --images right=nowhere/*.png --board chessboard:9x6:0.025 --out a.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("cannot list"), std::string::npos) << r.err;
+    r = Percept(dir, "calibrate network --images left=" + (photos / "*.png").string() + " --images right=" +
+                         (photos / "right*.jpg").string() + " --board chessboard:9x6:0.025 --out a.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("no file matches"), std::string::npos) << r.err;
+}
+
 TEST(CalibrateCli, BoardIsWrittenAndBadSpecsAreRefused) {
     test::TempDir dir;
     Result r = Percept(dir, "calibrate board --board charuco:5x7:0.04:0.03 --out board.pdf");
