@@ -83,8 +83,8 @@ ColorImage DrawTopView(const NetworkInfo& network, double range_m) {
         }
         fans.emplace_back(i, std::move(fan));
     }
-    lo -= Eigen::Vector2d::Constant(0.5);
-    hi += Eigen::Vector2d::Constant(0.5);
+    lo -= Eigen::Vector2d(0.5, 0.5);
+    hi += Eigen::Vector2d(1.2, 0.7);  // room for the labels on the right and the title on top
     const double scale = 600.0 / std::max(hi.x() - lo.x(), hi.y() - lo.y());
     const int w = static_cast<int>((hi.x() - lo.x()) * scale) + 1, h = static_cast<int>((hi.y() - lo.y()) * scale) + 1;
     ColorImage out(w, h, 3, 255);
