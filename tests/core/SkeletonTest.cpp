@@ -119,5 +119,18 @@ TEST(Skeleton, DropNonFiniteJointsCountsAndInvalidatesOnlyThose) {
     EXPECT_EQ(p.CountValid(), 1);
 }
 
+TEST(Skeleton, MeanPositionOfValidFiniteJoints) {
+    Skeleton3D s;
+    EXPECT_FALSE(s.MeanPosition().has_value());
+    s[Joint::kLeftEye] = {{1, 0, 2}, Eigen::Matrix3d::Identity(), 1.f, true};
+    s[Joint::kRightEye] = {{3, 0, 2}, Eigen::Matrix3d::Identity(), 1.f, true};
+    s[Joint::kLeftEar] = {{NAN, 0, 2}, Eigen::Matrix3d::Identity(), 1.f, true};     // not finite: left out
+    s[Joint::kRightEar] = {{100, 0, 2}, Eigen::Matrix3d::Identity(), 1.f, false};  // invalid: left out
+    s[Joint::kLeftHip] = {{0, 6, 0}, Eigen::Matrix3d::Identity(), 1.f, true};
+    EXPECT_TRUE(s.MeanPosition({Joint::kLeftEye, Joint::kRightEye, Joint::kLeftEar, Joint::kRightEar})->isApprox(Eigen::Vector3d(2, 0, 2)));
+    EXPECT_TRUE(s.MeanPosition()->isApprox(Eigen::Vector3d(4.0 / 3, 2, 4.0 / 3)));
+    EXPECT_FALSE(s.MeanPosition({Joint::kNose, Joint::kRightEar}).has_value());
+}
+
 }  // namespace
 }  // namespace percept

@@ -489,7 +489,7 @@ TEST(CameraNode, DepthlessJointsAreInTheColorIntrinsicsPixels) {
 
 // MoveNet, the face models and sample3.jpg, for the nodes' real faces.
 bool FaceModelsPresent() {
-    for (const std::filesystem::path m : {std::filesystem::path(nn::kMoveNetModel),
+    for (const std::filesystem::path& m : {std::filesystem::path(nn::kMoveNetModel),
                                           std::filesystem::path("face-api/face_recognition_model-weights_manifest.json"),
                                           std::filesystem::path("face-api/ssd_mobilenetv1_model-weights_manifest.json"),
                                           std::filesystem::path(nn::kSamplePhotosDir) / "sample3.jpg"})

@@ -64,4 +64,22 @@ int Skeleton3D::DropNonFiniteJoints(bool covariance_too) {
     return n;
 }
 
+std::optional<Eigen::Vector3d> Skeleton3D::MeanPosition(std::initializer_list<Joint> among) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    auto add = [&](const Joint3D& j) {
+        if (j.valid && j.position.allFinite()) {
+            sum += j.position;
+            ++n;
+        }
+    };
+    if (among.size() == 0) {
+        for (const Joint3D& j : joints) add(j);
+    } else {
+        for (const Joint j : among) add((*this)[j]);
+    }
+    if (n == 0) return std::nullopt;
+    return Eigen::Vector3d(sum / n);
+}
+
 }  // namespace percept

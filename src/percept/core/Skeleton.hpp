@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
+#include <optional>
 
 namespace percept {
 
@@ -58,6 +60,9 @@ struct Skeleton3D {
     /// Marks invalid every valid joint whose position (with `covariance_too`, or covariance) is
     /// not finite; returns how many.
     int DropNonFiniteJoints(bool covariance_too);
+    /// The mean position of the valid, finite joints among `among` (every joint when empty);
+    /// nullopt when there is none.
+    std::optional<Eigen::Vector3d> MeanPosition(std::initializer_list<Joint> among = {}) const;
 };
 
 }  // namespace percept

@@ -16,12 +16,7 @@ std::optional<Eigen::Vector3d> Chest(const Skeleton3D& s) {
     const auto& l = s[Joint::kLeftShoulder];
     const auto& r = s[Joint::kRightShoulder];
     if (l.valid && r.valid) return Eigen::Vector3d(0.5 * (l.position + r.position));
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (const auto& j : s.joints)
-        if (j.valid) sum += j.position, ++n;
-    if (n == 0) return std::nullopt;
-    return Eigen::Vector3d(sum / n);
+    return s.MeanPosition();
 }
 
 }  // namespace

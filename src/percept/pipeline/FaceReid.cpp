@@ -14,12 +14,7 @@ std::optional<Eigen::Vector3d> TrackHead(const Track& track) {
     if (!track.skeleton) return std::nullopt;
     const Skeleton3D& s = *track.skeleton;
     if (s[Joint::kNose].valid) return s[Joint::kNose].position;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (const Joint j : {Joint::kLeftEye, Joint::kRightEye, Joint::kLeftEar, Joint::kRightEar})
-        if (s[j].valid) sum += s[j].position, ++n;
-    if (n == 0) return std::nullopt;
-    return Eigen::Vector3d(sum / n);
+    return s.MeanPosition({Joint::kLeftEye, Joint::kRightEye, Joint::kLeftEar, Joint::kRightEar});
 }
 
 FaceReid::FaceReid(const FaceReidConfig& config) : config_(config), identifier_(config.identifier) {

@@ -16,24 +16,10 @@ namespace percept::track {
 
 std::optional<Eigen::Vector3d> Centroid(const Skeleton3D& s) {
     if (s[Joint::kChest].valid && s[Joint::kChest].position.allFinite()) return s[Joint::kChest].position;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (Joint j : {Joint::kLeftShoulder, Joint::kRightShoulder, Joint::kLeftHip, Joint::kRightHip}) {
-        if (s[j].valid && s[j].position.allFinite()) {
-            sum += s[j].position;
-            ++n;
-        }
+    if (auto torso = s.MeanPosition({Joint::kLeftShoulder, Joint::kRightShoulder, Joint::kLeftHip, Joint::kRightHip})) {
+        return torso;
     }
-    if (n == 0) {
-        for (const Joint3D& j : s.joints) {
-            if (j.valid && j.position.allFinite()) {
-                sum += j.position;
-                ++n;
-            }
-        }
-    }
-    if (n == 0) return std::nullopt;
-    return Eigen::Vector3d(sum / n);
+    return s.MeanPosition();
 }
 
 SkeletonTracker::SkeletonTracker(const SkeletonTrackerConfig& config) : config_(config) {}
