@@ -63,6 +63,7 @@ struct NetworkCmd {
     std::string reference, compare_to;
     double floor_at_s = -1, sync_ms = 20, max_view_rms_px = NetworkOptions{}.max_view_rms_px;
     bool floor_from_depth = false;
+    std::string floor_x = "columns";
     double size_tolerance = 0.05;
 };
 
@@ -328,6 +329,9 @@ int RunNetwork(const NetworkCmd& o) {
     if (!(o.sync_ms > 0 && o.sync_ms < 1000)) PERCEPT_THROW("--sync-ms must be in (0, 1000), not {}", o.sync_ms);
     RequireOneSource(o.common);
     if (!(!(o.floor_from_depth && o.floor_at_s >= 0))) PERCEPT_THROW("--floor-at and --floor-from-depth exclude each other");
+    if (o.floor_x != "columns" && o.floor_x != "rows" && o.floor_x != "-columns" && o.floor_x != "-rows") {
+        PERCEPT_THROW("--floor-x must be columns, rows, -columns or -rows, not '{}'", o.floor_x);
+    }
     NetworkInfo network;
     std::vector<Seen> seen;
     std::map<std::string, detect::Plane> floors;
@@ -479,9 +483,14 @@ int RunNetwork(const NetworkCmd& o) {
             }
         }
         if (!(best < r.placements.size() && best_dt < 1e9)) PERCEPT_THROW("no board placement within 1 s of --floor-at {} s", o.floor_at_s);
-        T_world_ref = (r.T_ref_board[best] * FloorBoardToWorld()).inverse();
-        world = fmt::format("the board on the floor at {:.2f} s (z up, x along the board's columns)",
-                            static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - reader.FirstStamp()) * 1e-9);
+        // x along the chosen edge of the board: its columns (board x) or rows (board y), either way.
+        Isometry3d turn = Isometry3d::Identity();
+        const double yaw = o.floor_x == "columns" ? 0 : o.floor_x == "rows" ? -M_PI / 2 : o.floor_x == "-columns" ? M_PI : M_PI / 2;
+        turn.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        T_world_ref = (r.T_ref_board[best] * FloorBoardToWorld() * turn).inverse();
+        world = fmt::format("the board on the floor at {:.2f} s (z up, x along the board's {})",
+                            static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - reader.FirstStamp()) * 1e-9,
+                            o.floor_x);
     }
 
     std::optional<NetworkInfo> previous;
@@ -715,6 +724,8 @@ void AddCalibrateCommand(CLI::App& app, Runner& run) {
     net->add_option("--reference", n->reference, "the camera the solve starts from (default: the first)");
     net->add_option("--floor-at", n->floor_at_s, "seconds into the recording when the board lay face up on the floor: "
                                                  "it sets the world frame (z up, floor z = 0)");
+    net->add_option("--floor-x", n->floor_x, "with --floor-at: the world's x along the board's columns, rows, "
+                                             "-columns or -rows")->capture_default_str();
     net->add_flag("--floor-from-depth", n->floor_from_depth, "set the world frame from the floor the cameras' depth sees "
                                                             "(z up, floor z = 0, x along the reference camera's view)");
     net->add_option("--sync-ms", n->sync_ms, "views of different cameras this close in time are one placement")->capture_default_str();

@@ -39,6 +39,17 @@ TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
         // The floor board sets z = 0: the cameras' heights come back.
         EXPECT_NEAR(ours.cameras[c].T_world_cam.translation().z(), truth.cameras[c].T_world_cam.translation().z(), 0.01);
     }
+    // x along the board's rows instead: the same cameras turned by 90 degrees about z.
+    r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --floor-at 0 --floor-x rows "
+                     "--out rows.yaml --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const NetworkInfo rows = io::ReadNetworkYaml(dir / "rows.yaml");
+    for (std::size_t c = 0; c < truth.cameras.size(); ++c) {
+        const Eigen::Vector3d a = ours.cameras[c].T_world_cam.translation(), b = rows.cameras[c].T_world_cam.translation();
+        EXPECT_NEAR(b.x(), -a.y(), 1e-6);
+        EXPECT_NEAR(b.y(), a.x(), 1e-6);
+        EXPECT_NEAR(b.z(), a.z(), 1e-6);
+    }
     // The world from the floor the depth sees instead: the same heights.
     r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --floor-from-depth --out depth.yaml --quiet");
     ASSERT_EQ(r.code, 0) << r.err;

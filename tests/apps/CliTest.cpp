@@ -28,7 +28,9 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
     EXPECT_NE(r.out.find("recording"), std::string::npos);
     for (const char* sub : {"info --help", "sim --help", "cloud --help", "record --help", "recording --help", "recording import --help",
                             "recording inspect --help", "pose --help", "demo --help", "run --help", "eval --help",
-                            "detect --help", "train --help", "train person-classifier --help"}) {
+                            "detect --help", "train --help", "train person-classifier --help", "calibrate --help",
+                            "calibrate board --help", "calibrate intrinsics --help", "calibrate network --help",
+                            "calibrate refine --help", "calibrate simulate --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
