@@ -9,6 +9,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn obj
 # Ceres: the calibration's joint pose-graph solve (percept::calib).
 find_package(Ceres 2.1 REQUIRED)
 find_package(ZLIB REQUIRED)
+# Cyclone DDS: the camera network's middleware (percept::net; idlc compiles its IDL).
+find_package(CycloneDDS REQUIRED)
 find_package(dlib REQUIRED)
 # PCL: the reference people detector (percept_detect_pcl) and comparison tests/benchmarks.
 find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree octree features filters sample_consensus segmentation people)

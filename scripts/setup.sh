@@ -9,6 +9,7 @@ packages=(
   # libraries
   libeigen3-dev libopencv-dev libopencv-contrib-dev libpcl-dev libdlib-dev libdlib-data libsqlite3-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libpng-dev libjpeg-dev zlib1g-dev libceres-dev libopenni2-dev
+  cyclonedds-dev cyclonedds-tools
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )
