@@ -27,5 +27,7 @@ void AddTrainCommand(CLI::App& app, Runner& run);
 void AddFallCommand(CLI::App& app, Runner& run);
 void AddFacesCommand(CLI::App& app, Runner& run);
 void AddCalibrateCommand(CLI::App& app, Runner& run);
+void AddNodeCommand(CLI::App& app, Runner& run);
+void AddMasterCommand(CLI::App& app, Runner& run);
 
 }  // namespace percept::apps

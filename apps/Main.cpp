@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
     apps::AddFallCommand(app, run);
     apps::AddFacesCommand(app, run);
     apps::AddCalibrateCommand(app, run);
+    apps::AddNodeCommand(app, run);
+    apps::AddMasterCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -30,7 +30,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
                             "recording inspect --help", "pose --help", "demo --help", "run --help", "eval --help",
                             "detect --help", "train --help", "train person-classifier --help", "calibrate --help",
                             "calibrate board --help", "calibrate intrinsics --help", "calibrate network --help",
-                            "calibrate refine --help", "calibrate simulate --help"}) {
+                            "calibrate refine --help", "calibrate simulate --help", "node --help", "master --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;

@@ -26,7 +26,7 @@ struct Traits<NodeOutput> {
     // Per-frame outputs: a late frame is worth less than the next one.
     static void Qos(dds_qos_t* q) {
         dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 16);
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);  // per camera (the key)
         dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
     }
 };
