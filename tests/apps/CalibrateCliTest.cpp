@@ -19,6 +19,17 @@ using Result = test::CommandResult;
 
 Result Percept(const test::TempDir& dir, const std::string& args) { return test::RunPercept(args, dir.path()); }
 
+// Every camera's pose relative to the first camera's, against the truth's.
+void ExpectRelativePosesWithin(const NetworkInfo& truth, const NetworkInfo& ours, double metres, double degrees) {
+    ASSERT_EQ(ours.cameras.size(), truth.cameras.size());
+    for (std::size_t c = 1; c < truth.cameras.size(); ++c) {
+        const Isometry3d a = truth.cameras[0].T_world_cam.inverse() * truth.cameras[c].T_world_cam;
+        const Isometry3d b = ours.cameras[0].T_world_cam.inverse() * ours.cameras[c].T_world_cam;
+        EXPECT_LT(TranslationDistance(a, b), metres) << truth.cameras[c].id;
+        EXPECT_LT(RotationDistance(a, b) * 180 / M_PI, degrees) << truth.cameras[c].id;
+    }
+}
+
 TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
     test::TempDir dir;
     Result r = Percept(dir, "calibrate simulate --out rec --placements 30 --seed 7");
@@ -29,13 +40,8 @@ TEST(CalibrateCli, SimulatedOfficeComesBackWithin1cmAnd03Degrees) {
     EXPECT_NE(r.out.find("board size against depth"), std::string::npos) << r.out;
     const NetworkInfo truth = io::ReadNetworkYaml(dir / "rec/network.yaml");
     const NetworkInfo ours = io::ReadNetworkYaml(dir / "net.yaml");
-    ASSERT_EQ(ours.cameras.size(), truth.cameras.size());
-    const Isometry3d truth_ref = truth.cameras[0].T_world_cam, ours_ref = ours.cameras[0].T_world_cam;
+    ExpectRelativePosesWithin(truth, ours, 0.01, 0.3);
     for (std::size_t c = 0; c < truth.cameras.size(); ++c) {
-        const Isometry3d a = truth_ref.inverse() * truth.cameras[c].T_world_cam;
-        const Isometry3d b = ours_ref.inverse() * ours.cameras[c].T_world_cam;
-        EXPECT_LT(TranslationDistance(a, b), 0.01) << truth.cameras[c].id;
-        EXPECT_LT(RotationDistance(a, b) * 180 / M_PI, 0.3) << truth.cameras[c].id;
         // The floor board sets z = 0: the cameras' heights come back.
         EXPECT_NEAR(ours.cameras[c].T_world_cam.translation().z(), truth.cameras[c].T_world_cam.translation().z(), 0.01);
     }
@@ -94,14 +100,7 @@ TEST(CalibrateCli, NetworkFromIrImages) {
     r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --stream ir --floor-from-depth "
                      "--out net.yaml --quiet");
     ASSERT_EQ(r.code, 0) << r.err;
-    const NetworkInfo truth = io::ReadNetworkYaml(dir / "rec/network.yaml");
-    const NetworkInfo ours = io::ReadNetworkYaml(dir / "net.yaml");
-    for (std::size_t c = 1; c < truth.cameras.size(); ++c) {
-        const Isometry3d a = truth.cameras[0].T_world_cam.inverse() * truth.cameras[c].T_world_cam;
-        const Isometry3d b = ours.cameras[0].T_world_cam.inverse() * ours.cameras[c].T_world_cam;
-        EXPECT_LT(TranslationDistance(a, b), 0.01) << truth.cameras[c].id;
-        EXPECT_LT(RotationDistance(a, b) * 180 / M_PI, 0.3) << truth.cameras[c].id;
-    }
+    ExpectRelativePosesWithin(io::ReadNetworkYaml(dir / "rec/network.yaml"), io::ReadNetworkYaml(dir / "net.yaml"), 0.01, 0.3);
     r = Percept(dir, "calibrate network --recording rec --board chessboard:8x5:0.15 --stream color --out c.yaml --quiet");
     EXPECT_EQ(r.code, 1);  // the recording holds IR images only
     EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));

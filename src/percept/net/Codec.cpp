@@ -98,10 +98,15 @@ void EncodeJoints(const Skeleton3D& s, std::vector<percept_msg_Joint3>& out) {
     }
 }
 
-Skeleton3D DecodeSkeleton(const percept_msg_Skeleton3& in, const std::string& what) {
-    if (in.joints._length != static_cast<std::uint32_t>(kNumJoints) || in.joints._buffer == nullptr) {
-        PERCEPT_THROW("message: {} has {} joints, not {}", what, in.joints._length, kNumJoints);
+template <typename Seq>
+void CheckJointCount(const Seq& joints, const std::string& what) {
+    if (joints._length != static_cast<std::uint32_t>(kNumJoints) || joints._buffer == nullptr) {
+        PERCEPT_THROW("message: {} has {} joints, not {}", what, joints._length, kNumJoints);
     }
+}
+
+Skeleton3D DecodeSkeleton(const percept_msg_Skeleton3& in, const std::string& what) {
+    CheckJointCount(in.joints, what);
     Skeleton3D s;
     s.score = in.score;
     s.id = in.id;
@@ -221,9 +226,7 @@ NodeOutput Decode(const percept_msg_NodeOutput& in) {
     for (std::uint32_t i = 0; i < in.skeletons_2d._length; ++i) {
         const auto& s = in.skeletons_2d._buffer[i];
         const std::string w = fmt::format("{} 2D skeleton {}", where, i);
-        if (s.joints._length != static_cast<std::uint32_t>(kNumJoints) || s.joints._buffer == nullptr) {
-            PERCEPT_THROW("message: {} has {} joints, not {}", w, s.joints._length, kNumJoints);
-        }
+        CheckJointCount(s.joints, w);
         Skeleton2D k;
         k.score = s.score;
         k.id = s.id;
