@@ -149,7 +149,7 @@ int RunNode(const NodeFlags& o) {
 struct MasterFlags {
     BusFlags bus;
     std::string network, config, estimator, out = "out/master";
-    double duration_s = 0, track_rate_hz = 30, idle_s = 0;
+    double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 3;
     bool quiet = false;
 };
 
@@ -184,7 +184,15 @@ int RunMaster(const MasterFlags& o) {
 
     std::set<std::string> expected, done;
     for (const auto& c : network.cameras) expected.insert(c.id);
-    std::map<std::string, net::NodeStatus> nodes;
+    // Each node's last heartbeat, when it came (this clock), and whether it is stale: no
+    // heartbeat for --stale seconds without a final "done".
+    struct NodeState {
+        net::NodeStatus status;
+        Clock::time_point heard;
+        bool stale = false;
+        int stale_events = 0;
+    };
+    std::map<std::string, NodeState> nodes;
     const Clock::time_point start = Clock::now();
     Clock::time_point last_data = start;
     if (!o.quiet) std::cerr << fmt::format("master: waiting for {} camera(s) in domain {} partition '{}'\n", expected.size(), o.bus.domain, o.bus.partition);
@@ -201,10 +209,25 @@ int RunMaster(const MasterFlags& o) {
         }
         for (const auto& s : statuses.Take()) {
             const bool first = !nodes.count(s.node);
-            nodes[s.node] = s;
+            NodeState& n = nodes[s.node];
+            if (n.stale) {
+                log::Warn("master: node {} is back after {:.1f} s", s.node, std::chrono::duration<double>(Clock::now() - n.heard).count());
+                n.stale = false;
+            }
+            n.status = s;
+            n.heard = Clock::now();
             if (first && !o.quiet) std::cerr << fmt::format("master: node {} ({})\n", s.node, fmt::join(s.cameras, ", "));
             if (s.message == "done" || s.message == "stopped") {
                 for (const auto& c : s.cameras) done.insert(c);
+            }
+        }
+        for (auto& [name, n] : nodes) {
+            const double silent = std::chrono::duration<double>(Clock::now() - n.heard).count();
+            if (!n.stale && silent >= o.stale_s && n.status.message != "done" && n.status.message != "stopped") {
+                n.stale = true;
+                ++n.stale_events;
+                log::Warn("master: node {} is stale: no heartbeat for {:.1f} s (cameras {})", name, silent,
+                          fmt::join(n.status.cameras, ", "));
             }
         }
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
@@ -224,8 +247,11 @@ int RunMaster(const MasterFlags& o) {
     tracks_file.Close();
     const auto& ms = master.stats();
     nlohmann::json m = {{"received", received}, {"rejected", outputs.rejected()}, {"unknown_camera", unknown},
-                        {"track_lines", lines}, {"nodes", nodes.size()}};
-    (void)ms;
+                        {"track_lines", lines}, {"nodes", nodes.size()}, {"master", {{"processed", ms.processed}, {"late", ms.late}, {"duplicates", ms.duplicates}, {"camera_stops", ms.camera_stops}}}};
+    for (const auto& [name, n] : nodes) {
+        m["node_status"][name] = {{"cameras", n.status.cameras}, {"frames", n.status.frames}, {"dropped", n.status.dropped},
+                                  {"last_message", n.status.message}, {"stale_events", n.stale_events}, {"stale_at_end", n.stale}};
+    }
     std::ofstream(fs::path(o.out) / "metrics.json") << m.dump(2) << '\n';
     if (!o.quiet) {
         std::cerr << fmt::format("master: {} outputs from {} node(s), {} rejected; wrote {}\n", received, nodes.size(),
@@ -267,6 +293,8 @@ void AddMasterCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--duration", o->duration_s, "stop after this many seconds (0: when every camera's node is done)")
         ->capture_default_str();
     cmd->add_option("--idle", o->idle_s, "stop when no output came for this many seconds (0: never)")->capture_default_str();
+    cmd->add_option("--stale", o->stale_s, "a node without a heartbeat for this many seconds is reported stale")
+        ->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
     AddBusFlags(cmd, o->bus);
     cmd->callback([&run, o] { run = [o] { return RunMaster(*o); }; });

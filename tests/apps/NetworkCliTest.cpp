@@ -66,6 +66,38 @@ TEST(NetworkCli, MasterAndTwoNodesGiveTheOneProcessTracks) {
     for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 0.05);
 }
 
+// kill -9 of one node mid-run: the master reports it stale 3 s after its last heartbeat and
+// goes on with the other node's cameras to the end.
+TEST(NetworkCli, AKilledNodeIsReportedStaleAndTheOthersGoOn) {
+    test::TempDir dir;
+    auto r = test::RunPercept("sim --scenario office-4cam --duration 8 --out rec --quiet", dir.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::random_device rd;
+    const std::string partition = " --partition test-" + std::to_string(rd()) + " ";
+    const std::string exe = PERCEPT_EXE;
+    const std::string cmd = "cd " + dir.path().string() + " && (" + exe +
+                            " master --network rec/network.yaml --estimator oracle --out net --duration 10" + partition +
+                            "--quiet 2>master.log & " + exe + " node --recording rec --cameras cam0,cam1 --estimator oracle" +
+                            partition + "--quiet & victim=$!; " + exe +
+                            " node --recording rec --cameras cam2,cam3 --estimator oracle" + partition +
+                            "--quiet & sleep 3; kill -9 $victim; wait) >net.log 2>&1";
+    std::system(cmd.c_str());  // the killed node makes the shell's status non-zero
+    const std::string log = test::ReadText(dir / "master.log");
+    EXPECT_NE(log.find("node node-cam0 is stale: no heartbeat for 3."), std::string::npos) << log;
+    std::ifstream metrics_file(dir / "net/metrics.json");
+    const auto metrics = nlohmann::json::parse(metrics_file);
+    EXPECT_EQ(metrics["node_status"]["node-cam0"]["stale_events"], 1);
+    EXPECT_EQ(metrics["node_status"]["node-cam0"]["stale_at_end"], true);
+    EXPECT_EQ(metrics["node_status"]["node-cam2"]["last_message"], "done");
+    EXPECT_EQ(metrics["node_status"]["node-cam2"]["stale_events"], 0);
+    // Tracks go on after the kill: lines from the last seconds, from cam2 and cam3.
+    const auto lines = Lines(dir / "net/tracks.jsonl");
+    ASSERT_FALSE(lines.empty());
+    const auto last = io::ParseTrackStreamLine(lines.back());
+    EXPECT_TRUE(last.camera_id == "cam2" || last.camera_id == "cam3") << last.camera_id;
+    EXPECT_FALSE(last.tracks.empty());
+}
+
 TEST(NetworkCli, BadBusSettingsAreOneLine) {
     test::TempDir dir;
     auto r = test::RunPercept("master --network nowhere.yaml", dir.path());
