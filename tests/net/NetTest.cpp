@@ -227,6 +227,19 @@ TEST(NetBus, DeliversNodeOutputsWithinAPartitionOnly) {
     EXPECT_TRUE(foreign.Take().empty());
 }
 
+// Two installations on different DDS domains, same partition name: nothing crosses.
+TEST(NetBus, DifferentDomainsDoNotSeeEachOther) {
+    const std::string partition = UniquePartition();
+    Bus one({7, partition}), two({8, partition});
+    Subscriber<NodeStatus> other(two), same(one);
+    Publisher<NodeStatus> pub(one);
+    pub.Publish({"node-a", {"cam0"}, 1, 30, 10, 0, 5, ""});
+    ASSERT_TRUE(same.Wait(std::chrono::milliseconds(2000)));
+    EXPECT_EQ(same.Take().size(), 1u);
+    EXPECT_FALSE(other.Wait(std::chrono::milliseconds(300)));
+    EXPECT_TRUE(other.Take().empty());
+}
+
 TEST(NetBus, ALateSubscriberGetsEveryNodesLastHeartbeat) {
     const std::string partition = UniquePartition();
     Bus bus({0, partition});
