@@ -335,6 +335,7 @@ int RunNetwork(const NetworkCmd& o) {
     NetworkInfo network;
     std::vector<Seen> seen;
     std::map<std::string, detect::Plane> floors;
+    Stamp first_stamp = 0;  // the recording's first frame (image files: 0)
     if (!o.common.images.empty()) {
         // Cameras of image files (ID=PATTERN): file i of every camera is placement i; each
         // camera's intrinsics from its own views first.
@@ -355,7 +356,9 @@ int RunNetwork(const NetworkCmd& o) {
         network.name = "images";
         network.Validate();
     } else {
-        network = io::RecordingReader(o.common.recording).network();
+        const io::RecordingReader reader(o.common.recording);
+        network = reader.network();
+        first_stamp = reader.FirstStamp();
     }
     std::vector<std::string> ids;
     std::vector<CameraToCalibrate> cameras;
@@ -377,6 +380,7 @@ int RunNetwork(const NetworkCmd& o) {
     // held still), at most one per camera.
     std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.stamp < b.stamp; });
     std::vector<BoardView> views;
+    std::vector<const Seen*> view_seen;  // the frame each view came from (its depth)
     std::vector<Stamp> placement_stamp;
     std::map<std::string, int> per_camera;
     std::vector<std::string> in_placement;
@@ -392,6 +396,7 @@ int RunNetwork(const NetworkCmd& o) {
         }
         in_placement.push_back(s.camera);
         views.push_back({s.camera, static_cast<std::int64_t>(placement_stamp.size() - 1), s.detection});
+        view_seen.push_back(&s);
     }
     for (const auto& id : ids) {
         if (!per_camera.count(id)) std::cerr << fmt::format("calibrate: camera {} never saw the board\n", id);
@@ -419,10 +424,9 @@ int RunNetwork(const NetworkCmd& o) {
         for (std::size_t c = 0; c < cameras.size(); ++c) index[cameras[c].id] = c;
         std::map<std::int64_t, std::size_t> placement;
         for (std::size_t p = 0; p < r.placements.size(); ++p) placement[r.placements[p]] = p;
-        std::size_t vi = 0;
-        for (const auto& s : seen) {
-            if (s.detection.empty()) continue;
-            const auto& v = views[vi++];
+        for (std::size_t vi = 0; vi < views.size(); ++vi) {
+            const Seen& s = *view_seen[vi];
+            const BoardView& v = views[vi];
             const CameraInfo& cam = *network.Find(s.camera);
             if (s.depth.empty() || !cam.depth || !placement.count(v.placement)) continue;
             const bool ir = UseIr(cam, o.common.stream);
@@ -444,10 +448,7 @@ int RunNetwork(const NetworkCmd& o) {
 
     // The world frame: the board laid on the floor, or the reference camera where the recording
     // put it.
-    const std::size_t ref = static_cast<std::size_t>(
-        std::find_if(r.cameras.begin(), r.cameras.end(), [&](const auto& c) { return c.T_ref_cam.isApprox(Isometry3d::Identity()); }) -
-        r.cameras.begin());
-    const CameraInfo& ref_cam = *network.Find(cameras[std::min(ref, cameras.size() - 1)].id);
+    const CameraInfo& ref_cam = *network.Find(o.reference.empty() ? cameras.front().id : o.reference);
     auto imager_offset = [&](const CameraInfo& c) {
         return UseIr(c, o.common.stream) ? Isometry3d::Identity() : c.T_cam_color;
     };
@@ -465,14 +466,13 @@ int RunNetwork(const NetworkCmd& o) {
             list.push_back({cam.id, r.cameras[c].T_ref_cam * imager_offset(cam).inverse(), f->second});
         }
         if (!(!list.empty())) PERCEPT_THROW("--floor-from-depth: no camera's depth showed the floor");
-        const Isometry3d T_world_refdepth = WorldFromFloors(list);
-        T_world_ref = T_world_refdepth;
+        // The solve's frame is the reference camera's imager: its depth camera sits at the offset's inverse.
+        T_world_ref = WorldFromFloors(list, imager_offset(ref_cam).inverse());
         world = fmt::format("the floor in the depth of {} camera(s) (z up; x along {}'s view, the origin below it)",
                             list.size(), ref_cam.id);
     }
     if (o.floor_at_s >= 0) {
-        io::RecordingReader reader(o.common.recording);
-        const Stamp at = reader.FirstStamp() + static_cast<Stamp>(o.floor_at_s * 1e9);
+        const Stamp at = first_stamp + static_cast<Stamp>(o.floor_at_s * 1e9);
         std::size_t best = r.placements.size();
         double best_dt = 1e300;
         for (std::size_t p = 0; p < r.placements.size(); ++p) {
@@ -489,7 +489,7 @@ int RunNetwork(const NetworkCmd& o) {
         turn.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         T_world_ref = (r.T_ref_board[best] * FloorBoardToWorld() * turn).inverse();
         world = fmt::format("the board on the floor at {:.2f} s (z up, x along the board's {})",
-                            static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - reader.FirstStamp()) * 1e-9,
+                            static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - first_stamp) * 1e-9,
                             o.floor_x);
     }
 

@@ -117,7 +117,10 @@ int RunNode(const NodeFlags& o) {
     const Clock::time_point start = Clock::now();
     Stamp first = 0;
     bool have_first = false;
-    const double period_s = 1.0 / std::max(1.0, reader.network().cameras.front().rate_hz);
+    // "Behind" is two frame periods of the fastest of this node's cameras.
+    double rate_hz = 1.0;
+    for (const auto& id : ids) rate_hz = std::max(rate_hz, reader.network().Find(id)->rate_hz);
+    const double period_s = 1.0 / rate_hz;
     auto sink = [&](NodeOutput out) {
         if (g_stop) return;
         if (!have_first) first = out.stamp_ns, have_first = true;

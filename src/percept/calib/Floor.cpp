@@ -9,7 +9,7 @@
 
 namespace percept::calib {
 
-Isometry3d WorldFromFloors(const std::vector<CameraFloor>& floors) {
+Isometry3d WorldFromFloors(const std::vector<CameraFloor>& floors, const Isometry3d& T_ref_reference) {
     PERCEPT_ENSURE(!floors.empty(), "no camera saw the floor in its depth");
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     for (const auto& f : floors) normal += f.T_ref_cam.linear() * f.floor_cam.normal.normalized();
@@ -20,12 +20,9 @@ Isometry3d WorldFromFloors(const std::vector<CameraFloor>& floors) {
         offset += -normal.dot(on_floor);
     }
     offset /= static_cast<double>(floors.size());
-    // The reference camera (T_ref_cam identity) is the first whose pose is the identity, else the first.
-    const auto ref = std::find_if(floors.begin(), floors.end(), [](const CameraFloor& f) { return f.T_ref_cam.isApprox(Isometry3d::Identity(), 1e-9); });
-    const Isometry3d& T_ref_refcam = ref != floors.end() ? ref->T_ref_cam : floors.front().T_ref_cam;
-    const Eigen::Vector3d centre = T_ref_refcam.translation();
+    const Eigen::Vector3d centre = T_ref_reference.translation();
     const Eigen::Vector3d origin = centre - (normal.dot(centre) + offset) * normal;
-    Eigen::Vector3d x = T_ref_refcam.linear().col(2);
+    Eigen::Vector3d x = T_ref_reference.linear().col(2);
     x -= x.dot(normal) * normal;
     PERCEPT_ENSURE(x.norm() > 1e-3, "the reference camera looks straight down: the floor gives the world no heading");
     x.normalize();

@@ -21,10 +21,10 @@ struct CameraFloor {
 };
 
 /// The world frame (T_world_ref) from the cameras' floors: z along their mean normal, z = 0 on
-/// their mean plane, the origin below the reference camera, x along the reference camera's
-/// optical axis projected on the floor. Throws percept::Error without floors, or when the
-/// reference camera looks straight down (no heading).
-Isometry3d WorldFromFloors(const std::vector<CameraFloor>& floors);
+/// their mean plane, the origin below the reference camera (at `T_ref_reference` in the solve's
+/// frame), x along its optical axis projected on the floor. Throws percept::Error without
+/// floors, or when the reference camera looks straight down (no heading).
+Isometry3d WorldFromFloors(const std::vector<CameraFloor>& floors, const Isometry3d& T_ref_reference);
 
 /// How far a camera's own floor is from the world's z = 0 for a camera at T_world_cam.
 struct FloorResidual {
