@@ -25,6 +25,7 @@ include(PerceptModule)
 
 add_subdirectory(src/percept)
 add_subdirectory(apps)
+add_subdirectory(examples)
 
 if(PERCEPT_BUILD_TESTS)
   enable_testing()

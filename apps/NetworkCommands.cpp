@@ -9,6 +9,9 @@
 #include "percept/io/Recording.hpp"
 #include "percept/io/TrackStream.hpp"
 #include "percept/net/Bus.hpp"
+#include "percept/net/ClockService.hpp"
+#include "percept/net/Faults.hpp"
+#include "percept/net/UdpStream.hpp"
 #include "percept/pipeline/Master.hpp"
 #include "percept/pipeline/Pipeline.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
@@ -19,6 +22,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <deque>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -59,6 +64,8 @@ struct NodeFlags {
     std::string recording, cameras, config, estimator, name;
     bool as_fast = false, quiet = false;
     double wait_s = 10;
+    double clock_offset_ms = 0, clock_drift_ppm = 0;  // a wrong clock, for tests
+    double start_at = 0;                              // epoch seconds; 0: now
 };
 
 int RunNode(const NodeFlags& o) {
@@ -81,6 +88,21 @@ int RunNode(const NodeFlags& o) {
     net::Bus bus({o.bus.domain, o.bus.partition});
     net::Publisher<NodeOutput> outputs(bus);
     net::Publisher<net::NodeStatus> status(bus);
+    // The node's clock: the system clock, plus --clock-offset and --clock-drift when a test
+    // wants a node whose clock is wrong. Its stamps and its clock replies use the same clock.
+    const Stamp system_start = net::SystemNowNs();
+    const auto clock_error = [&](Stamp system_ns) {
+        return static_cast<Stamp>(o.clock_offset_ms * 1e6 + o.clock_drift_ppm * 1e-6 * static_cast<double>(system_ns - system_start));
+    };
+    const net::ClockFn node_clock = [&] {
+        const Stamp now = net::SystemNowNs();
+        return now + clock_error(now);
+    };
+    net::ClockResponder clock(bus, name, node_clock);
+    const Stamp started_ns = node_clock();
+    std::vector<CameraInfo> node_cameras;
+    for (const auto& id : ids) node_cameras.push_back(*reader.network().Find(id));
+    const std::string calibration = net::CalibrationFingerprint(node_cameras);
     std::signal(SIGINT, OnStop);
     std::signal(SIGTERM, OnStop);
 
@@ -98,7 +120,9 @@ int RunNode(const NodeFlags& o) {
         net::NodeStatus s;
         s.node = name;
         s.cameras = ids;
-        s.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+        s.stamp_ns = node_clock();
+        s.started_ns = started_ns;
+        s.calibration = calibration;
         s.frames = published;
         s.dropped = late;
         s.latency_ms = latency_ms;
@@ -113,23 +137,35 @@ int RunNode(const NodeFlags& o) {
         }
     });
 
-    // At the recorded speed: each output waits for its stamp's time since the first.
-    const Clock::time_point start = Clock::now();
-    Stamp first = 0;
-    bool have_first = false;
+    // At the recorded speed: each output waits for its stamp's time since the first, counted
+    // from --start-at (so that several nodes replaying one recording keep its cameras together).
+    // At the recorded speed: each output waits for its stamp's time since the recording's first
+    // stamp (over all its cameras, so that nodes of one recording agree), counted from
+    // --start-at. A node started after that (e.g. restarted) joins the recording where it is:
+    // the frames due before it started are skipped unread, as a live camera's would be.
+    const Stamp first = io::RecordingReader(o.recording).FirstStamp();
+    Clock::time_point start = Clock::now();
+    std::size_t skipped = 0;
+    if (o.start_at > 0) {
+        const double ahead_s = o.start_at - static_cast<double>(net::SystemNowNs()) * 1e-9;
+        start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ahead_s));
+        if (ahead_s < 0 && !o.as_fast) skipped = reader.SkipUntil(first + static_cast<Stamp>(-ahead_s * 1e9));
+    }
     // "Behind" is two frame periods of the fastest of this node's cameras.
     double rate_hz = 1.0;
     for (const auto& id : ids) rate_hz = std::max(rate_hz, reader.network().Find(id)->rate_hz);
     const double period_s = 1.0 / rate_hz;
     auto sink = [&](NodeOutput out) {
         if (g_stop) return;
-        if (!have_first) first = out.stamp_ns, have_first = true;
         const auto due = start + std::chrono::nanoseconds(out.stamp_ns - first);
         const auto now = Clock::now();
         if (!o.as_fast) {
             if (now < due) std::this_thread::sleep_until(due);
             else if (now - due > std::chrono::duration<double>(2 * period_s)) ++late;  // behind the recording
         }
+        // A recording's stamps are taken as this node's clock (on one machine, the master's): a
+        // wrong clock moves them as it would move a live camera's.
+        out.stamp_ns += clock_error(net::SystemNowNs());
         const auto t0 = Clock::now();
         outputs.Publish(out);
         latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -141,8 +177,9 @@ int RunNode(const NodeFlags& o) {
     beats.join();
     heartbeat(g_stop ? "stopped" : "done");
     if (!o.quiet) {
-        std::cerr << fmt::format("node {}: {} outputs of {} published ({} frames failed, {} behind the recording)\n", name,
-                                 published.load(), fmt::join(ids, ", "), stats.failed_frames, late.load());
+        std::cerr << fmt::format("node {}: {} outputs of {} published ({} frames failed, {} behind the recording{})\n", name,
+                                 published.load(), fmt::join(ids, ", "), stats.failed_frames, late.load(),
+                                 skipped ? fmt::format(", {} due before the node started skipped", skipped) : "");
     }
     // Let the last samples and the final heartbeat leave before the participant goes.
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -153,18 +190,40 @@ struct MasterFlags {
     BusFlags bus;
     std::string network, config, estimator, out = "out/master";
     double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 3;
+    std::string clock_sync = "on";
+    std::vector<std::string> udp;
+    net::FaultOptions faults;
     bool quiet = false;
 };
+
+using Json = nlohmann::json;
+
+Json ClockJson(const net::ClockEstimate& c, Stamp now_ns) {
+    if (!c.valid) return nullptr;
+    return {{"offset_ms", c.OffsetAt(now_ns) * 1e-6}, {"offset_sigma_ms", c.offset_sigma_ms}, {"bound_ms", c.bound_ms},
+            {"drift_ppm", c.drift_estimated ? Json(c.drift_ppm) : Json(nullptr)},
+            {"drift_sigma_ppm", c.drift_estimated ? Json(c.drift_sigma_ppm) : Json(nullptr)},
+            {"round_trip_ms", c.round_trip_ms}, {"exchanges", c.samples}};
+}
 
 int RunMaster(const MasterFlags& o) {
     const NetworkInfo network = io::ReadNetworkYaml(o.network);
     const pipeline::PipelineConfig config = LoadConfig(o.config, o.estimator);
+    o.faults.Validate();
+    std::vector<net::UdpTarget> udp_targets;
+    for (const auto& t : o.udp) udp_targets.push_back(net::ParseUdpTarget(t));
     fs::create_directories(o.out);
     io::TrackStreamWriter tracks_file(fs::path(o.out) / "tracks.jsonl");
     net::Bus bus({o.bus.domain, o.bus.partition});
     net::Subscriber<NodeOutput> outputs(bus);
     net::Subscriber<net::NodeStatus> statuses(bus);
     net::Publisher<net::TracksMessage> tracks_out(bus);
+    const bool sync = o.clock_sync == "on";
+    std::optional<net::ClockMaster> clocks;
+    if (sync) clocks.emplace(bus);
+    std::optional<net::UdpStream> udp;
+    if (!udp_targets.empty()) udp.emplace(udp_targets);
+    net::FaultInjector<NodeOutput> faults(o.faults);
     std::signal(SIGINT, OnStop);
     std::signal(SIGTERM, OnStop);
 
@@ -172,14 +231,16 @@ int RunMaster(const MasterFlags& o) {
     track_options.joints = config.joint_output;
     const Stamp write_period = o.track_rate_hz > 0 ? static_cast<Stamp>(1e9 / o.track_rate_hz) : 0;
     Stamp last_written = 0;
-    std::size_t lines = 0, received = 0, unknown = 0;
+    std::size_t lines = 0, received = 0, unknown = 0, refused_calibration = 0, unsynced = 0;
     const pipeline::Master* master_ptr = nullptr;
     auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker&) {
         if (lines != 0 && out.stamp_ns - last_written < write_period) return;
         last_written = out.stamp_ns;
         net::TracksMessage msg{out.stamp_ns, master_ptr->Tracks(track_options)};
-        tracks_file.Write(out.stamp_ns, out.camera_id, msg.tracks, master_ptr->PeopleTracks(out.stamp_ns));
+        const auto people = master_ptr->PeopleTracks(out.stamp_ns);
+        tracks_file.Write(out.stamp_ns, out.camera_id, msg.tracks, people);
         tracks_out.Publish(msg);
+        if (udp) udp->Send(msg, people);
         ++lines;
     };
     pipeline::Master master(network, config, on_processed);
@@ -187,35 +248,108 @@ int RunMaster(const MasterFlags& o) {
 
     std::set<std::string> expected, done;
     for (const auto& c : network.cameras) expected.insert(c.id);
-    // Each node's last heartbeat, when it came (this clock), and whether it is stale: no
-    // heartbeat for --stale seconds without a final "done".
+    // Each node's last heartbeat, when it came (this clock), whether it is stale (no heartbeat
+    // for --stale seconds without a final "done"), and whether its calibration is the master's.
     struct NodeState {
         net::NodeStatus status;
         Clock::time_point heard;
-        bool stale = false;
-        int stale_events = 0;
+        bool stale = false, calibration_ok = false;
+        int stale_events = 0, restarts = 0;
+        std::size_t refused = 0;
     };
     std::map<std::string, NodeState> nodes;
-    const Clock::time_point start = Clock::now();
-    Clock::time_point last_data = start;
-    if (!o.quiet) std::cerr << fmt::format("master: waiting for {} camera(s) in domain {} partition '{}'\n", expected.size(), o.bus.domain, o.bus.partition);
-    while (!g_stop) {
-        outputs.Wait(std::chrono::milliseconds(100));
-        for (NodeOutput& out : outputs.Take(256)) {
+    std::map<std::string, std::string> node_of_camera;
+    // Outputs wait here (at most 2 s) until their node's heartbeat and first clock exchange.
+    std::deque<std::pair<Clock::time_point, NodeOutput>> waiting;
+    std::set<std::string> warned;
+    auto warn_once = [&](const std::string& key, const std::string& text) {
+        if (warned.insert(key).second) log::Warn("master: {}", text);
+    };
+    // Where an output goes: pushed (stamp on the master's clock), refused, or kept waiting.
+    enum class Route { kPush, kRefuse, kWait };
+    auto route = [&](NodeOutput& out, bool waited_enough) {
+        const auto n = node_of_camera.find(out.camera_id);
+        if (n == node_of_camera.end()) {
+            if (!waited_enough) return Route::kWait;
+            warn_once("nohb-" + out.camera_id, fmt::format("no heartbeat names camera {}: its calibration is not checked "
+                                                           "and its clock not corrected", out.camera_id));
+            ++unsynced;
+            return Route::kPush;
+        }
+        NodeState& node = nodes[n->second];
+        if (!node.calibration_ok) {
+            ++node.refused;
+            ++refused_calibration;
+            return Route::kRefuse;
+        }
+        if (!sync) return Route::kPush;
+        const net::ClockEstimate c = clocks->Estimate(n->second);
+        if (!c.valid) {
+            if (!waited_enough) return Route::kWait;
+            warn_once("noclock-" + n->second, fmt::format("node {} answers no clock request: its stamps are used as they are", n->second));
+            ++unsynced;
+            return Route::kPush;
+        }
+        out.stamp_ns = c.Correct(out.stamp_ns, net::SystemNowNs());
+        return Route::kPush;
+    };
+    auto deliver = [&](NodeOutput out, bool waited_enough, Clock::time_point arrived) {
+        switch (route(out, waited_enough)) {
+            case Route::kPush: master.Push(std::move(out)); break;
+            case Route::kRefuse: break;
+            case Route::kWait: waiting.emplace_back(arrived, std::move(out)); break;
+        }
+    };
+    auto take_outputs = [&](std::size_t max) {
+        for (NodeOutput& out : outputs.Take(max)) {
             if (!expected.count(out.camera_id)) {
                 if (unknown++ == 0) log::Warn("master: outputs of camera '{}', which {} does not hold, are ignored", out.camera_id, o.network);
                 continue;
             }
             ++received;
-            last_data = Clock::now();
-            master.Push(std::move(out));
+            faults.Push(std::move(out));
         }
+    };
+    auto drain = [&](bool final) {
+        // Those waiting first (oldest first), then what the network (and the injected faults) let through.
+        std::deque<std::pair<Clock::time_point, NodeOutput>> again;
+        again.swap(waiting);
+        for (auto& [arrived, out] : again) deliver(std::move(out), final || Clock::now() - arrived > std::chrono::seconds(2), arrived);
+        for (NodeOutput& out : final ? faults.Flush() : faults.Pop()) deliver(std::move(out), final, Clock::now());
+    };
+    const Clock::time_point start = Clock::now();
+    Clock::time_point last_data = start;
+    if (!o.quiet) std::cerr << fmt::format("master: waiting for {} camera(s) in domain {} partition '{}'\n", expected.size(), o.bus.domain, o.bus.partition);
+    while (!g_stop) {
+        outputs.Wait(std::chrono::milliseconds(faults.held() > 0 || !waiting.empty() ? 5 : 100));
+        const std::size_t before = received;
+        take_outputs(256);
+        if (received != before) last_data = Clock::now();
         for (const auto& s : statuses.Take()) {
             const bool first = !nodes.count(s.node);
             NodeState& n = nodes[s.node];
+            if (!first && s.started_ns != n.status.started_ns) {
+                ++n.restarts;
+                log::Warn("master: node {} restarted (cameras {})", s.node, fmt::join(s.cameras, ", "));
+                if (clocks) clocks->Reset(s.node);
+            }
             if (n.stale) {
                 log::Warn("master: node {} is back after {:.1f} s", s.node, std::chrono::duration<double>(Clock::now() - n.heard).count());
                 n.stale = false;
+            }
+            if (first || s.calibration != n.status.calibration || s.cameras != n.status.cameras) {
+                std::vector<CameraInfo> mine;
+                for (const auto& id : s.cameras)
+                    if (const CameraInfo* c = network.Find(id)) mine.push_back(*c);
+                n.calibration_ok = mine.size() == s.cameras.size() && net::CalibrationFingerprint(mine) == s.calibration;
+                if (!n.calibration_ok) {
+                    warn_once("calib-" + s.node + s.calibration,
+                              fmt::format("node {} holds another calibration of cameras {} than {} (fingerprint {}, here {}): "
+                                          "its outputs are refused until they agree",
+                                          s.node, fmt::join(s.cameras, ", "), o.network, s.calibration.empty() ? "none" : s.calibration,
+                                          net::CalibrationFingerprint(mine)));
+                }
+                for (const auto& c : s.cameras) node_of_camera[c] = s.node;
             }
             n.status = s;
             n.heard = Clock::now();
@@ -224,6 +358,7 @@ int RunMaster(const MasterFlags& o) {
                 for (const auto& c : s.cameras) done.insert(c);
             }
         }
+        drain(false);
         for (auto& [name, n] : nodes) {
             const double silent = std::chrono::duration<double>(Clock::now() - n.heard).count();
             if (!n.stale && silent >= o.stale_s && n.status.message != "done" && n.status.message != "stopped") {
@@ -240,25 +375,46 @@ int RunMaster(const MasterFlags& o) {
             std::all_of(expected.begin(), expected.end(), [&](const std::string& id) { return done.count(id) > 0; })) {
             // Every camera's node has finished: take what is still in flight, then stop.
             std::this_thread::sleep_for(std::chrono::milliseconds(200));
-            for (NodeOutput& out : outputs.Take(100000)) {
-                if (expected.count(out.camera_id)) master.Push(std::move(out)), ++received;
-            }
+            take_outputs(100000);
             break;
         }
     }
+    drain(true);
     master.Finish();
     tracks_file.Close();
     const auto& ms = master.stats();
-    nlohmann::json m = {{"received", received}, {"rejected", outputs.rejected()}, {"unknown_camera", unknown},
-                        {"track_lines", lines}, {"nodes", nodes.size()}, {"master", {{"processed", ms.processed}, {"late", ms.late}, {"duplicates", ms.duplicates}, {"camera_stops", ms.camera_stops}}}};
+    const Stamp now_ns = net::SystemNowNs();
+    const auto& fs_ = faults.stats();
+    Json m = {{"received", received}, {"rejected", outputs.rejected()}, {"unknown_camera", unknown},
+              {"refused_calibration", refused_calibration}, {"clock_sync", sync}, {"unsynced", unsynced},
+              {"track_lines", lines}, {"nodes", nodes.size()},
+              {"master", {{"processed", ms.processed}, {"late", ms.late}, {"duplicates", ms.duplicates}, {"camera_stops", ms.camera_stops}}}};
+    if (o.faults.any()) {
+        m["injected"] = {{"in", fs_.in}, {"lost", fs_.lost}, {"duplicated", fs_.duplicated}, {"reordered", fs_.reordered},
+                         {"delay_ms", o.faults.delay_ms}};
+    }
+    if (udp) m["udp"] = {{"packets", udp->packets()}, {"errors", udp->errors()}, {"largest_bytes", udp->largest()}};
     for (const auto& [name, n] : nodes) {
         m["node_status"][name] = {{"cameras", n.status.cameras}, {"frames", n.status.frames}, {"dropped", n.status.dropped},
-                                  {"last_message", n.status.message}, {"stale_events", n.stale_events}, {"stale_at_end", n.stale}};
+                                  {"last_message", n.status.message}, {"stale_events", n.stale_events}, {"stale_at_end", n.stale},
+                                  {"restarts", n.restarts}, {"calibration", n.calibration_ok ? "ok" : "mismatch"},
+                                  {"refused", n.refused}, {"clock", clocks ? ClockJson(clocks->Estimate(name), now_ns) : Json(nullptr)}};
     }
     std::ofstream(fs::path(o.out) / "metrics.json") << m.dump(2) << '\n';
     if (!o.quiet) {
-        std::cerr << fmt::format("master: {} outputs from {} node(s), {} rejected; wrote {}\n", received, nodes.size(),
-                                 outputs.rejected(), (fs::path(o.out) / "tracks.jsonl").string());
+        std::cerr << fmt::format("master: {} outputs from {} node(s), {} rejected, {} refused; wrote {}\n", received, nodes.size(),
+                                 outputs.rejected(), refused_calibration, (fs::path(o.out) / "tracks.jsonl").string());
+        if (clocks) {
+            for (const auto& [name, n] : nodes) {
+                const auto c = clocks->Estimate(name);
+                if (c.valid) {
+                    std::cerr << fmt::format("master: node {} clock {:+.3f} ms ± {:.3f} (bound {:.3f}), drift {}\n", name,
+                                             c.OffsetAt(now_ns) * 1e-6, c.offset_sigma_ms, c.bound_ms,
+                                             c.drift_estimated ? fmt::format("{:+.1f} ± {:.1f} ppm", c.drift_ppm, c.drift_sigma_ppm)
+                                                               : std::string("not yet estimated"));
+                }
+            }
+        }
     }
     return kOk;
 }
@@ -277,7 +433,15 @@ void AddNodeCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--name", o->name, "the node's name in heartbeats (default: node-<first camera>)");
     cmd->add_flag("--as-fast", o->as_fast, "as fast as it can (default: at the recorded speed)");
     cmd->add_option("--wait", o->wait_s, "seconds to wait for a master before publishing")->capture_default_str();
+    cmd->add_option("--start-at", o->start_at, "play the recording from this time (seconds since 1970, e.g. "
+                                               "$(($(date +%s) + 3))): nodes given the same time keep its cameras "
+                                               "together (default: when the master is found)")
+        ->check(CLI::PositiveNumber);
     cmd->add_flag("--quiet", o->quiet, "no summary on stderr");
+    cmd->add_option("--clock-offset", o->clock_offset_ms, "for tests: run the node's clock this many ms ahead of the system's")
+        ->check(CLI::Range(-1e6, 1e6))->group("Fault injection");
+    cmd->add_option("--clock-drift", o->clock_drift_ppm, "for tests: the node's clock gains this many ppm")
+        ->check(CLI::Range(-1e4, 1e4))->group("Fault injection");
     AddBusFlags(cmd, o->bus);
     cmd->callback([&run, o] { run = [o] { return RunNode(*o); }; });
 }
@@ -298,7 +462,19 @@ void AddMasterCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--idle", o->idle_s, "stop when no output came for this many seconds (0: never)")->capture_default_str();
     cmd->add_option("--stale", o->stale_s, "a node without a heartbeat for this many seconds is reported stale")
         ->capture_default_str();
+    cmd->add_option("--clock-sync", o->clock_sync, "estimate each node's clock offset and drift and put its stamps on "
+                                                   "the master's clock (off: when a recording is replayed on several "
+                                                   "machines, its stamps are already common)")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    cmd->add_option("--udp", o->udp, "also stream the tracks as JSON over UDP to HOST:PORT (repeatable; "
+                                     "OpenPTrack's layout, docs/network.md)");
     cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+    cmd->add_option("--inject-loss", o->faults.loss, "for tests: lose this share of node outputs")->group("Fault injection");
+    cmd->add_option("--inject-duplicate", o->faults.duplicate, "for tests: repeat this share of node outputs")->group("Fault injection");
+    cmd->add_option("--inject-reorder", o->faults.reorder, "for tests: hold this share of node outputs up to 70 ms more, "
+                                                           "so they come after newer ones")->group("Fault injection");
+    cmd->add_option("--inject-delay", o->faults.delay_ms, "for tests: hold every node output this many ms")->group("Fault injection");
+    cmd->add_option("--inject-seed", o->faults.seed, "seed of the injected faults")->group("Fault injection");
     AddBusFlags(cmd, o->bus);
     cmd->callback([&run, o] { run = [o] { return RunMaster(*o); }; });
 }

@@ -202,12 +202,22 @@ TEST(NetCodec, TracksAndStatusRoundTrip) {
     ASSERT_TRUE(back.tracks[0].skeleton.has_value());
     EXPECT_FALSE(back.tracks[1].skeleton.has_value());
 
-    NodeStatus s{"node-a", {"cam0", "cam1"}, 5, 29.5, 1000, 3, 12.5, "cam1: no frames for 5 s"};
+    NodeStatus s{"node-a", {"cam0", "cam1"}, 5, 29.5, 1000, 3, 12.5, "cam1: no frames for 5 s", 77, "0123456789abcdef"};
     internal::NodeStatusEncoder se;
     const NodeStatus sb = internal::Decode(se.Encode(s));
     EXPECT_EQ(sb.cameras, s.cameras);
     EXPECT_EQ(sb.message, s.message);
     EXPECT_EQ(sb.dropped, 3u);
+    EXPECT_EQ(sb.started_ns, 77);
+    EXPECT_EQ(sb.calibration, "0123456789abcdef");
+
+    internal::ClockReplyEncoder ce;
+    const ClockReply c = internal::Decode(ce.Encode({"node-a", 9, 100, 250, 260}));
+    EXPECT_EQ(c.node, "node-a");
+    EXPECT_EQ(c.seq, 9);
+    EXPECT_EQ(c.node_send_ns, 260);
+    // A reply sent before it was received is refused.
+    EXPECT_THROW(internal::Decode(ce.Encode({"node-a", 9, 100, 260, 250})), Error);
 }
 
 TEST(NetBus, DeliversNodeOutputsWithinAPartitionOnly) {
@@ -233,7 +243,7 @@ TEST(NetBus, DifferentDomainsDoNotSeeEachOther) {
     Bus one({7, partition}), two({8, partition});
     Subscriber<NodeStatus> other(two), same(one);
     Publisher<NodeStatus> pub(one);
-    pub.Publish({"node-a", {"cam0"}, 1, 30, 10, 0, 5, ""});
+    pub.Publish({"node-a", {"cam0"}, 1, 30, 10, 0, 5, "", 0, ""});
     ASSERT_TRUE(same.Wait(std::chrono::milliseconds(2000)));
     EXPECT_EQ(same.Take().size(), 1u);
     EXPECT_FALSE(other.Wait(std::chrono::milliseconds(300)));
@@ -244,9 +254,9 @@ TEST(NetBus, ALateSubscriberGetsEveryNodesLastHeartbeat) {
     const std::string partition = UniquePartition();
     Bus bus({0, partition});
     Publisher<NodeStatus> pub(bus);
-    pub.Publish({"node-a", {"cam0"}, 1, 30, 10, 0, 5, ""});
-    pub.Publish({"node-a", {"cam0"}, 2, 30, 20, 0, 5, ""});
-    pub.Publish({"node-b", {"cam1"}, 3, 15, 7, 1, 9, "slow"});
+    pub.Publish({"node-a", {"cam0"}, 1, 30, 10, 0, 5, "", 0, ""});
+    pub.Publish({"node-a", {"cam0"}, 2, 30, 20, 0, 5, "", 0, ""});
+    pub.Publish({"node-b", {"cam1"}, 3, 15, 7, 1, 9, "slow", 0, ""});
     Bus late({0, partition});
     Subscriber<NodeStatus> sub(late);
     std::vector<NodeStatus> got;

@@ -103,6 +103,9 @@ public:
     std::optional<Frame> Next();
     /// Starts again from the first frame.
     void Rewind();
+    /// Moves past every frame stamped before `stamp_ns` without loading it (a node that joins
+    /// a replay late); returns how many frames it passed.
+    std::size_t SkipUntil(Stamp stamp_ns);
 
     std::size_t FrameCount() const;
     std::size_t FrameCount(const std::string& camera_id) const;

@@ -132,6 +132,14 @@ std::optional<Frame> RecordingReader::Next() {
     }
 }
 
+std::size_t RecordingReader::SkipUntil(Stamp stamp_ns) {
+    std::size_t n = 0;
+    for (CameraCursor& c : cameras_) {
+        while (c.next < c.entries.size() && c.entries[c.next].stamp_ns < stamp_ns) ++c.next, ++n;
+    }
+    return n;
+}
+
 std::optional<Frame> RecordingReader::Load(const CameraCursor& cam, const IndexEntry& e) {
     const CameraInfo& info = *cam.info;
     const fs::path cdir = dir_ / info.id;

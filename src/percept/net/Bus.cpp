@@ -59,6 +59,33 @@ struct Traits<NodeStatus> {
     }
 };
 
+template <>
+struct Traits<ClockRequest> {
+    using Msg = percept_msg_ClockRequest;
+    using Encoder = internal::ClockRequestEncoder;
+    static constexpr const char* kTopic = "percept_clock_request";
+    static const dds_topic_descriptor_t* Descriptor() { return &percept_msg_ClockRequest_desc; }
+    // An exchange that is lost or slow is worth nothing: the next one replaces it.
+    static void Qos(dds_qos_t* q) {
+        dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+        dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    }
+};
+
+template <>
+struct Traits<ClockReply> {
+    using Msg = percept_msg_ClockReply;
+    using Encoder = internal::ClockReplyEncoder;
+    static constexpr const char* kTopic = "percept_clock_reply";
+    static const dds_topic_descriptor_t* Descriptor() { return &percept_msg_ClockReply_desc; }
+    static void Qos(dds_qos_t* q) {
+        dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 4);  // per node (the key)
+        dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    }
+};
+
 void Check(dds_return_t rc, const char* what) {
     if (rc < 0) PERCEPT_THROW("DDS: {} failed: {}", what, dds_strretcode(rc));
 }
@@ -208,5 +235,9 @@ template class Publisher<NodeStatus>;
 template class Subscriber<NodeOutput>;
 template class Subscriber<TracksMessage>;
 template class Subscriber<NodeStatus>;
+template class Publisher<ClockRequest>;
+template class Publisher<ClockReply>;
+template class Subscriber<ClockRequest>;
+template class Subscriber<ClockReply>;
 
 }  // namespace percept::net

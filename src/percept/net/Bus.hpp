@@ -38,7 +38,7 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// Publishes T (NodeOutput, TracksMessage or NodeStatus) on its topic.
+/// Publishes T (NodeOutput, TracksMessage, NodeStatus, ClockRequest or ClockReply) on its topic.
 template <typename T>
 class Publisher {
 public:

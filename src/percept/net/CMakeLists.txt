@@ -14,9 +14,9 @@ add_custom_command(
   COMMENT "idlc: src/percept/net/idl/Percept.idl"
   VERBATIM)
 percept_add_module(net
-  SOURCES Bus.cpp Codec.cpp ${gen}/Percept.c
+  SOURCES Bus.cpp ClockService.cpp ClockSync.cpp Codec.cpp Messages.cpp UdpStream.cpp ${gen}/Percept.c
   PUBLIC_DEPS percept::core
-  PRIVATE_DEPS CycloneDDS::ddsc)
+  PRIVATE_DEPS CycloneDDS::ddsc nlohmann_json::nlohmann_json)
 target_include_directories(percept_net PRIVATE $<BUILD_INTERFACE:${gen}>)
 # The generated C is not held to the project's warnings.
 set_source_files_properties(${gen}/Percept.c PROPERTIES COMPILE_OPTIONS "-w")

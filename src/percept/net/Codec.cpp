@@ -333,6 +333,8 @@ const percept_msg_NodeStatus& NodeStatusEncoder::Encode(const NodeStatus& in) {
     msg_.dropped = in.dropped;
     msg_.latency_ms = in.latency_ms;
     CopyString(in.message, msg_.message, "status message");
+    msg_.started_ns = in.started_ns;
+    CopyString(in.calibration, msg_.calibration, "calibration fingerprint");
     return msg_;
 }
 
@@ -351,7 +353,42 @@ NodeStatus Decode(const percept_msg_NodeStatus& in) {
     out.dropped = in.dropped;
     out.latency_ms = in.latency_ms;
     out.message = ReadString(in.message, "status message");
+    out.started_ns = in.started_ns;
+    out.calibration = ReadString(in.calibration, "calibration fingerprint");
+    return out;
+}
+
+const percept_msg_ClockRequest& ClockRequestEncoder::Encode(const ClockRequest& in) {
+    msg_.seq = in.seq;
+    msg_.master_send_ns = in.master_send_ns;
+    return msg_;
+}
+
+ClockRequest Decode(const percept_msg_ClockRequest& in) { return {in.seq, in.master_send_ns}; }
+
+const percept_msg_ClockReply& ClockReplyEncoder::Encode(const ClockReply& in) {
+    CopyString(in.node, msg_.node, "node name");
+    msg_.seq = in.seq;
+    msg_.master_send_ns = in.master_send_ns;
+    msg_.node_receive_ns = in.node_receive_ns;
+    msg_.node_send_ns = in.node_send_ns;
+    return msg_;
+}
+
+ClockReply Decode(const percept_msg_ClockReply& in) {
+    ClockReply out;
+    out.node = ReadString(in.node, "node name");
+    out.seq = in.seq;
+    out.master_send_ns = in.master_send_ns;
+    out.node_receive_ns = in.node_receive_ns;
+    out.node_send_ns = in.node_send_ns;
+    // A node answers after it received: t2 >= t1 on its own clock.
+    if (out.node_send_ns < out.node_receive_ns) {
+        PERCEPT_THROW("message: ClockReply of {} was sent before it was received ({} < {} ns)", out.node, out.node_send_ns,
+                      out.node_receive_ns);
+    }
     return out;
 }
 
 }  // namespace percept::net::internal
+

@@ -56,4 +56,24 @@ private:
 
 NodeStatus Decode(const percept_msg_NodeStatus& in);
 
+class ClockRequestEncoder {
+public:
+    const percept_msg_ClockRequest& Encode(const ClockRequest& in);
+
+private:
+    percept_msg_ClockRequest msg_{};
+};
+
+ClockRequest Decode(const percept_msg_ClockRequest& in);
+
+class ClockReplyEncoder {
+public:
+    const percept_msg_ClockReply& Encode(const ClockReply& in);
+
+private:
+    percept_msg_ClockReply msg_{};
+};
+
+ClockReply Decode(const percept_msg_ClockReply& in);
+
 }  // namespace percept::net::internal
