@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 
 namespace percept::apps {
 
@@ -29,5 +30,15 @@ void AddFacesCommand(CLI::App& app, Runner& run);
 void AddCalibrateCommand(CLI::App& app, Runner& run);
 void AddNodeCommand(CLI::App& app, Runner& run);
 void AddMasterCommand(CLI::App& app, Runner& run);
+
+/// `percept demo --network`: the scenario's camera network as one `percept node` process per
+/// camera and a `percept master`, on this machine over DDS loopback (NetworkCommands.cpp).
+struct NetworkDemo {
+    std::string scenario, config, estimator, out;
+    double duration_s = 0;
+    int domain = 0;
+    bool quiet = false;
+};
+int RunNetworkDemo(const NetworkDemo& demo);
 
 }  // namespace percept::apps

@@ -66,9 +66,14 @@ struct DemoFlags {
     JobFlags job;
     std::string scenario = "office-4cam";
     double duration_s = 0;
+    bool network = false;
 };
 
 int Demo(const DemoFlags& d) {
+    if (d.network) {
+        if (d.job.deterministic) PERCEPT_THROW("--deterministic is for the one-process run, not --network");
+        return RunNetworkDemo({d.scenario, d.job.config, d.job.estimator, d.job.out, d.duration_s, 0, d.job.quiet});
+    }
     sim::Scenario scenario = sim::LoadScenario(FindScenario(d.scenario));
     if (d.duration_s < 0) PERCEPT_THROW("--duration must be >= 0");
     if (d.duration_s > 0) scenario.duration_s = std::min(scenario.duration_s, d.duration_s);
@@ -135,6 +140,9 @@ void AddDemoCommand(CLI::App& app, Runner& run) {
                 "metrics.json (with accuracy against the ground truth), top_view.png and snapshots.png.");
     cmd->add_option("--scenario", d->scenario, "scenario name or YAML file")->capture_default_str();
     cmd->add_option("--duration", d->duration_s, "seconds to run (0: the whole scenario)")->capture_default_str();
+    cmd->add_flag("--network", d->network, "run it as a camera network on this machine: a 'percept master' and one "
+                                           "'percept node' process per camera over DDS loopback, in real time "
+                                           "(tracks.jsonl and metrics.json from the master; docs/network.md)");
     AddJobFlags(cmd, d->job);
     cmd->callback([&run, d] { run = [d] { return Demo(*d); }; });
 }

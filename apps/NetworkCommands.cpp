@@ -2,9 +2,12 @@
 // A node runs the camera nodes of `percept run` on some cameras and publishes their outputs and
 // its heartbeat; the master subscribes, runs the same Master and writes tracks.jsonl.
 #include "Commands.hpp"
+#include "Paths.hpp"
 
 #include "percept/core/Error.hpp"
 #include "percept/core/Log.hpp"
+#include "percept/eval/SimSource.hpp"
+#include "percept/sim/Simulator.hpp"
 #include "percept/io/Calibration.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/io/TrackStream.hpp"
@@ -19,9 +22,17 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
+#include <random>
 #include <deque>
 #include <optional>
 #include <filesystem>
@@ -61,28 +72,70 @@ pipeline::PipelineConfig LoadConfig(const std::string& file, const std::string& 
 
 struct NodeFlags {
     BusFlags bus;
-    std::string recording, cameras, config, estimator, name;
+    std::string recording, scenario, cameras, config, estimator, name;
+    double duration_s = 0;
     bool as_fast = false, quiet = false;
     double wait_s = 10;
     double clock_offset_ms = 0, clock_drift_ppm = 0;  // a wrong clock, for tests
     double start_at = 0;                              // epoch seconds; 0: now
 };
 
+std::vector<std::string> SplitIds(const std::string& text) {
+    std::vector<std::string> ids;
+    std::stringstream in(text);
+    for (std::string id; std::getline(in, id, ',');) ids.push_back(id);
+    return ids;
+}
+
 int RunNode(const NodeFlags& o) {
-    io::RecordingReaderOptions ro;
-    ro.skip_unreadable = true;
-    if (!o.cameras.empty()) {
-        std::stringstream in(o.cameras);
-        for (std::string id; std::getline(in, id, ',');) ro.cameras.push_back(id);
+    if (o.recording.empty() == o.scenario.empty()) PERCEPT_THROW("percept node needs --recording or --scenario (one of them)");
+    // The frames: a recording (its cameras chosen by the reader) or the simulator (its cameras
+    // chosen by a subset source); `first` is the stamp the replay's clock starts from.
+    std::optional<io::RecordingReader> reader;
+    std::optional<sim::Simulator> simulator;
+    std::optional<pipeline::RecordingSource> recording_source;
+    std::optional<eval::SimSource> sim_source;
+    std::optional<pipeline::CameraSubsetSource> subset;
+    pipeline::FrameSource* source = nullptr;
+    std::vector<std::string> ids = SplitIds(o.cameras);
+    Stamp first = 0;
+    if (!o.recording.empty()) {
+        io::RecordingReaderOptions ro;
+        ro.skip_unreadable = true;
+        ro.cameras = ids;
+        reader.emplace(o.recording, ro);
+        for (const auto& id : ids) {
+            if (!reader->network().Find(id)) PERCEPT_THROW("--cameras: recording {} has no camera '{}'", o.recording, id);
+        }
+        if (ids.empty())
+            for (const auto& c : reader->network().cameras) ids.push_back(c.id);
+        // Over all of the recording's cameras, so that the nodes of one recording agree.
+        first = io::RecordingReader(o.recording).FirstStamp();
+        recording_source.emplace(*reader);
+        source = &*recording_source;
+    } else {
+        sim::Scenario scenario = sim::LoadScenario(FindScenario(o.scenario));
+        if (o.duration_s > 0) scenario.duration_s = std::min(scenario.duration_s, o.duration_s);
+        sim::SimOptions so;
+        so.labels = false;
+        simulator.emplace(std::move(scenario), so);
+        for (const auto& id : ids) {
+            if (!simulator->network().Find(id)) PERCEPT_THROW("--cameras: scenario {} has no camera '{}'", o.scenario, id);
+        }
+        if (ids.empty())
+            for (const auto& c : simulator->network().cameras) ids.push_back(c.id);
+        std::size_t count = 0;
+        std::set<std::size_t> mine;
+        for (std::size_t i = 0; i < simulator->network().cameras.size(); ++i)
+            if (std::find(ids.begin(), ids.end(), simulator->network().cameras[i].id) != ids.end()) mine.insert(i);
+        while (const auto c = simulator->NextCapture()) count += mine.count(c->camera);
+        simulator->Rewind();
+        first = sim::kEpochNs;
+        sim_source.emplace(*simulator);
+        subset.emplace(*sim_source, ids, count);
+        source = &*subset;
     }
-    io::RecordingReader reader(o.recording, ro);
-    for (const auto& id : ro.cameras) {
-        if (!reader.network().Find(id)) PERCEPT_THROW("--cameras: recording {} has no camera '{}'", o.recording, id);
-    }
-    std::vector<std::string> ids = ro.cameras;
-    if (ids.empty()) {
-        for (const auto& c : reader.network().cameras) ids.push_back(c.id);
-    }
+    const NetworkInfo& source_network = source->network();
     const std::string name = o.name.empty() ? fmt::format("node-{}", ids.front()) : o.name;
     const pipeline::PipelineConfig config = LoadConfig(o.config, o.estimator);
     net::Bus bus({o.bus.domain, o.bus.partition});
@@ -101,7 +154,7 @@ int RunNode(const NodeFlags& o) {
     net::ClockResponder clock(bus, name, node_clock);
     const Stamp started_ns = node_clock();
     std::vector<CameraInfo> node_cameras;
-    for (const auto& id : ids) node_cameras.push_back(*reader.network().Find(id));
+    for (const auto& id : ids) node_cameras.push_back(*source_network.Find(id));
     const std::string calibration = net::CalibrationFingerprint(node_cameras);
     std::signal(SIGINT, OnStop);
     std::signal(SIGTERM, OnStop);
@@ -139,21 +192,20 @@ int RunNode(const NodeFlags& o) {
 
     // At the recorded speed: each output waits for its stamp's time since the first, counted
     // from --start-at (so that several nodes replaying one recording keep its cameras together).
-    // At the recorded speed: each output waits for its stamp's time since the recording's first
-    // stamp (over all its cameras, so that nodes of one recording agree), counted from
-    // --start-at. A node started after that (e.g. restarted) joins the recording where it is:
+    // At the recorded speed: each output waits for its stamp's time since `first`, counted from
+    // --start-at (so that several nodes of one recording or scenario keep its cameras
+    // together). A node started after that (e.g. restarted) joins the recording where it is:
     // the frames due before it started are skipped unread, as a live camera's would be.
-    const Stamp first = io::RecordingReader(o.recording).FirstStamp();
     Clock::time_point start = Clock::now();
     std::size_t skipped = 0;
     if (o.start_at > 0) {
         const double ahead_s = o.start_at - static_cast<double>(net::SystemNowNs()) * 1e-9;
         start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ahead_s));
-        if (ahead_s < 0 && !o.as_fast) skipped = reader.SkipUntil(first + static_cast<Stamp>(-ahead_s * 1e9));
+        if (ahead_s < 0 && !o.as_fast && reader) skipped = reader->SkipUntil(first + static_cast<Stamp>(-ahead_s * 1e9));
     }
     // "Behind" is two frame periods of the fastest of this node's cameras.
     double rate_hz = 1.0;
-    for (const auto& id : ids) rate_hz = std::max(rate_hz, reader.network().Find(id)->rate_hz);
+    for (const auto& id : ids) rate_hz = std::max(rate_hz, source_network.Find(id)->rate_hz);
     const double period_s = 1.0 / rate_hz;
     auto sink = [&](NodeOutput out) {
         if (g_stop) return;
@@ -171,8 +223,7 @@ int RunNode(const NodeFlags& o) {
         latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         ++published;
     };
-    pipeline::RecordingSource source(reader);
-    const pipeline::RunStats stats = pipeline::RunNodes(source, config, sink);
+    const pipeline::RunStats stats = pipeline::RunNodes(*source, config, sink);
     running = false;
     beats.join();
     heartbeat(g_stop ? "stopped" : "done");
@@ -421,11 +472,89 @@ int RunMaster(const MasterFlags& o) {
 
 }  // namespace
 
+int RunNetworkDemo(const NetworkDemo& d) {
+    sim::Scenario scenario = sim::LoadScenario(FindScenario(d.scenario));
+    if (d.duration_s > 0) scenario.duration_s = std::min(scenario.duration_s, d.duration_s);
+    const std::string name = scenario.name;
+    std::vector<std::string> cameras;
+    for (const auto& c : scenario.cameras) cameras.push_back(c.id);
+    fs::create_directories(d.out);
+    {
+        sim::SimOptions so;
+        so.labels = false;
+        const sim::Simulator simulator(std::move(scenario), so);
+        io::WriteNetworkYaml(fs::path(d.out) / "network.yaml", simulator.network());
+    }
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) PERCEPT_THROW("demo --network: cannot find the percept executable: {}", ec.message());
+    // A partition of its own: two demos on one machine (or a LAN) do not mix.
+    std::random_device rd;
+    const std::string partition = fmt::format("demo-{}-{:08x}", ::getpid(), rd());
+    // The nodes start the scenario together, once every process is up (models loaded).
+    const double lead_s = 3.0 + (d.estimator == "oracle" ? 0.0 : 0.5 * static_cast<double>(cameras.size()));
+    const std::string start_at = fmt::format("{:.3f}", static_cast<double>(net::SystemNowNs()) * 1e-9 + lead_s);
+    auto common = [&](std::vector<std::string> args) {
+        args.insert(args.end(), {"--domain", std::to_string(d.domain), "--partition", partition});
+        if (!d.config.empty()) args.insert(args.end(), {"--config", d.config});
+        if (!d.estimator.empty()) args.insert(args.end(), {"--estimator", d.estimator});
+        return args;
+    };
+    auto spawn = [&](const std::vector<std::string>& args, const fs::path& log) {
+        std::vector<char*> argv;
+        std::vector<std::string> all = {exe.string()};
+        all.insert(all.end(), args.begin(), args.end());
+        for (auto& a : all) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        posix_spawn_file_actions_t files;
+        posix_spawn_file_actions_init(&files);
+        if (!log.empty()) {
+            posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            posix_spawn_file_actions_adddup2(&files, 1, 2);
+        }
+        pid_t pid = 0;
+        const int rc = posix_spawn(&pid, exe.c_str(), &files, nullptr, argv.data(), environ);
+        posix_spawn_file_actions_destroy(&files);
+        if (rc != 0) PERCEPT_THROW("demo --network: cannot start {}: {}", all[1], std::strerror(rc));
+        return pid;
+    };
+    if (!d.quiet) {
+        std::cerr << fmt::format("demo --network: '{}', a master and {} node processes over DDS (domain {}, partition {}), "
+                                 "into {}; node logs in {}/node-*.log\n",
+                                 name, cameras.size(), d.domain, partition, d.out, d.out);
+    }
+    const fs::path master_log = fs::path(d.out) / "master.log";
+    const pid_t master = spawn(common({"master", "--network", (fs::path(d.out) / "network.yaml").string(), "--out", d.out, "--quiet"}),
+                               d.quiet ? master_log : fs::path());
+    std::vector<std::pair<std::string, pid_t>> nodes;
+    for (const auto& id : cameras) {
+        std::vector<std::string> args = {"node", "--scenario", d.scenario, "--cameras", id, "--start-at", start_at, "--quiet"};
+        if (d.duration_s > 0) args.insert(args.end(), {"--duration", fmt::format("{}", d.duration_s)});
+        nodes.emplace_back(id, spawn(common(args), fs::path(d.out) / fmt::format("node-{}.log", id)));
+    }
+    int failures = 0;
+    auto wait = [&](pid_t pid, const std::string& what) {
+        int status = 0;
+        while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+            ++failures;
+            log::Warn("demo --network: {} failed ({})", what,
+                      WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status)) : fmt::format("signal {}", WTERMSIG(status)));
+        }
+    };
+    for (const auto& [id, pid] : nodes) wait(pid, "the node of " + id);
+    wait(master, "the master");
+    if (!d.quiet) std::cerr << fmt::format("demo --network: wrote {}\n", (fs::path(d.out) / "tracks.jsonl").string());
+    return failures == 0 ? kOk : kFailure;
+}
+
 void AddNodeCommand(CLI::App& app, Runner& run) {
     auto o = std::make_shared<NodeFlags>();
-    CLI::App* cmd = app.add_subcommand("node", "Run camera nodes on a recording's cameras and publish their outputs "
+    CLI::App* cmd = app.add_subcommand("node", "Run camera nodes on a recording's or a simulated scenario's cameras and publish their outputs "
                                                "over DDS to a percept master (docs/network.md).");
-    cmd->add_option("--recording", o->recording, "recording folder")->required();
+    cmd->add_option("--recording", o->recording, "recording folder");
+    cmd->add_option("--scenario", o->scenario, "or a simulated scenario (name or YAML file), rendered by the node");
+    cmd->add_option("--duration", o->duration_s, "with --scenario: seconds of it (0: all)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--cameras", o->cameras, "comma-separated camera ids (default: all)");
     cmd->add_option("--config", o->config, "pipeline YAML (the same as the master's)");
     cmd->add_option("--estimator", o->estimator, "2D pose estimator: oracle, movenet or posenet")

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -179,6 +180,32 @@ TEST(NetworkCli, AKilledNodeIsReportedStaleAndTheOthersGoOn) {
     EXPECT_FALSE(last.tracks.empty());
 }
 
+// percept demo --network: a master and one node process per simulated camera over DDS loopback
+// give the tracks of the one-process demo (up to message timing).
+TEST(NetworkCli, DemoOverTheNetworkGivesTheOneProcessTracks) {
+    test::TempDir dir;
+    auto r = test::RunPercept("demo --duration 5 --estimator oracle --out one --snapshots 0 --quiet", dir.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = test::RunPercept("demo --network --duration 5 --estimator oracle --out net --quiet", dir.path());
+    ASSERT_EQ(r.code, 0) << r.err << test::ReadText(dir / "net/master.log");
+    const auto m = Metrics(dir / "net");
+    const auto one_metrics = Metrics(dir / "one");
+    EXPECT_EQ(m["nodes"], 4);
+    EXPECT_EQ(m["master"]["late"], 0) << m.dump(2);
+    EXPECT_EQ(m["rejected"], 0);
+    // Best effort over loopback: at most 1 % lost.
+    EXPECT_GE(m["master"]["processed"].get<double>(), 0.99 * one_metrics["master"]["processed"].get<double>()) << m.dump(2);
+    const auto one = Lines(dir / "one/tracks.jsonl"), net = Lines(dir / "net/tracks.jsonl");
+    ASSERT_FALSE(one.empty());
+    EXPECT_NEAR(static_cast<double>(net.size()), static_cast<double>(one.size()), 0.05 * static_cast<double>(one.size()));
+    const auto a = SortedX(one.back()), b = SortedX(net.back());
+    ASSERT_EQ(a.size(), b.size()) << one.back() << "\n" << net.back();
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 0.05);
+    r = test::RunPercept("demo --network --deterministic --out x", dir.path());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("--deterministic is for the one-process run"), std::string::npos) << r.err;
+}
+
 // Clocks without NTP: one node 200 ms ahead and gaining 50 ppm, the other 200 ms behind. The
 // master finds both offsets from the clock exchanges and tracks as well as with true clocks
 // (within 5 %); without the correction (--clock-sync off) it does clearly worse.
@@ -276,6 +303,46 @@ TEST(NetworkCli, ARestartedNodeIsReportedAndItsCamerasComeBack) {
     }
     EXPECT_TRUE(cam0_at_end) << test::ReadText(dir / "nodes.log");
     EXPECT_GT(m["master"]["processed"].get<int>(), 300);
+}
+
+// kill -9 of the master mid-run and a new master started: the nodes go on publishing (they do
+// not wait for it), and the new master has every person tracked again within 2 s of its
+// first output.
+TEST(NetworkCli, ARestartedMasterRebuildsTheTracksWithin2s) {
+    test::TempDir dir;
+    auto r = test::RunPercept("sim --scenario office-4cam --duration 9 --out rec --quiet", dir.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string exe = PERCEPT_EXE, partition = Partition();
+    const auto start = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count() + 2;
+    const std::string at = " --start-at " + std::to_string(start) + " ";
+    const std::string master = exe + " master --network rec/network.yaml --estimator oracle" + partition;
+    const std::string cmd = "cd " + dir.path().string() + " && (" + master + "--out first 2>first.log & victim=$!; " + exe +
+                            " node --recording rec --cameras cam0,cam1 --estimator oracle --quiet" + partition + at + "& " + exe +
+                            " node --recording rec --cameras cam2,cam3 --estimator oracle --quiet" + partition + at +
+                            "& sleep 5; kill -9 $victim; " + master + "--out second 2>second.log; wait) >nodes.log 2>&1";
+    std::system(cmd.c_str());  // the killed master makes the shell's status non-zero
+    const auto m = Metrics(dir / "second");
+    EXPECT_EQ(m["nodes"], 2) << m.dump(2);  // both heartbeats, kept for a late master
+    const auto lines = Lines(dir / "second/tracks.jsonl");
+    ASSERT_FALSE(lines.empty()) << test::ReadText(dir / "second.log");
+    io::RecordingReader reader(dir / "rec");
+    auto truth = reader.ReadGroundTruth();
+    const Stamp first = io::ParseTrackStreamLine(lines.front()).stamp_ns;
+    std::optional<Stamp> all_tracked;
+    for (const auto& line : lines) {
+        const auto rec = io::ParseTrackStreamLine(line);
+        const auto t = std::min_element(truth.begin(), truth.end(), [&](const auto& a, const auto& b) {
+            return std::llabs(a.stamp_ns - rec.stamp_ns) < std::llabs(b.stamp_ns - rec.stamp_ns);
+        });
+        if (t != truth.end() && !t->people.empty() && rec.tracks.size() >= t->people.size()) {
+            all_tracked = rec.stamp_ns;
+            break;
+        }
+    }
+    ASSERT_TRUE(all_tracked.has_value()) << lines.back();
+    EXPECT_LT(ToSeconds(*all_tracked - first), 2.0);
+    std::cout << fmt::format("every person tracked {:.2f} s after the new master's first output\n", ToSeconds(*all_tracked - first));
+    EXPECT_GT(ToSeconds(first - truth.front().stamp_ns), 2.5);  // the second master came in mid-run
 }
 
 // The faults of a LAN injected at the master's intake: 10 % loss, 10 % duplicates, 10 %

@@ -4,9 +4,13 @@
 
 #include "percept/core/Random.hpp"
 #include "percept/net/Bus.hpp"
+#include "percept/net/ClockService.hpp"
+#include "percept/net/Faults.hpp"
+#include "percept/net/UdpStream.hpp"
 #include "percept/net/internal/Codec.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -274,6 +278,113 @@ TEST(NetBus, RefusesABadDomainOrPartition) {
     EXPECT_ERROR_CONTAINS(Bus({999, "p"}), "domain id is 0..230");
     EXPECT_ERROR_CONTAINS(Bus({0, "two words"}), "partition 'two words'");
     EXPECT_ERROR_CONTAINS(Bus({0, ""}), "partition ''");
+}
+
+// The clock exchange over DDS between two participants of this process: a node clock 200 ms
+// ahead is found within a millisecond after a few exchanges, and a node restarted is forgotten.
+TEST(NetClock, TheMasterFindsANodesOffsetOverDds) {
+    const std::string partition = UniquePartition();
+    Bus master_bus({0, partition}), node_bus({0, partition});
+    ClockMaster master(master_bus, std::chrono::milliseconds(100));
+    ClockResponder node(node_bus, "node-a", [] { return SystemNowNs() + 200'000'000; });
+    ClockEstimate e;
+    for (int i = 0; i < 100 && e.samples < 5; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        e = master.Estimate("node-a");
+    }
+    ASSERT_TRUE(e.valid);
+    EXPECT_GE(node.answered(), 5u);
+    EXPECT_NEAR(e.OffsetAt(SystemNowNs()) * 1e-6, 200.0, 1.0);
+    EXPECT_LT(e.bound_ms, 20.0);
+    EXPECT_FALSE(master.Estimate("node-b").valid);
+    master.Reset("node-a");
+    EXPECT_LT(master.Estimate("node-a").samples, 2u);
+}
+
+TEST(NetFaults, LosesRepeatsAndReordersAsAsked) {
+    FaultOptions o;
+    o.loss = 0.1;
+    o.duplicate = 0.1;
+    o.reorder = 0.2;
+    o.delay_ms = 100;
+    o.seed = 3;
+    FaultInjector<int> f(o);
+    using C = std::chrono::steady_clock;
+    const C::time_point t0{};
+    for (int i = 0; i < 5000; ++i) f.Push(i, t0 + std::chrono::milliseconds(i));
+    EXPECT_TRUE(f.Pop(t0 + std::chrono::milliseconds(99)).empty());  // everything is 100 ms late
+    const auto out = f.Flush();
+    EXPECT_NEAR(f.stats().lost / 5000.0, 0.1, 0.02);
+    EXPECT_NEAR(f.stats().duplicated / 5000.0, 0.09, 0.02);
+    EXPECT_EQ(out.size(), 5000 - f.stats().lost + f.stats().duplicated);
+    std::size_t backwards = 0;
+    for (std::size_t i = 1; i < out.size(); ++i) backwards += out[i] < out[i - 1];
+    EXPECT_GT(backwards, 200u);
+    FaultInjector<int> clean(FaultOptions{});
+    for (int i = 0; i < 100; ++i) clean.Push(i);
+    const auto same = clean.Pop();
+    ASSERT_EQ(same.size(), 100u);
+    EXPECT_TRUE(std::is_sorted(same.begin(), same.end()));
+    FaultOptions bad;
+    bad.loss = 2;
+    EXPECT_ERROR_CONTAINS(FaultInjector<int>{bad}, "injected loss is a probability in [0, 1]");
+}
+
+// OpenPTrack's layout: a header {seq, stamp {sec, nsec}, frame_id}, "people_tracks" and
+// "pose_tracks"; an update too big for one datagram is split into whole JSON objects.
+TEST(NetUdp, PacketsFollowOpenPTracksLayoutAndSplitWhenLarge) {
+    TracksMessage m;
+    m.stamp_ns = 12'500'000'001;
+    for (int i = 0; i < 12; ++i) {
+        Track t;
+        t.id = i;
+        t.position = Eigen::Vector3d(i, -i, 0);
+        t.first_seen_ns = 10'000'000'000;
+        Skeleton3D s;
+        for (auto& j : s.joints) j.valid = true, j.position = Eigen::Vector3d(i, 1, 1.5), j.confidence = 0.5f;
+        t.skeleton = s;
+        if (i == 3) t.stable_id = 7, t.name = "ada";
+        m.tracks.push_back(t);
+    }
+    Track p;
+    p.id = 40;
+    p.height_m = 1.7;
+    p.first_seen_ns = 12'000'000'000;
+    const auto one = OpenPTrackPackets(m, {p}, 9);
+    ASSERT_EQ(one.size(), 2u);
+    const auto people = nlohmann::json::parse(one[0]);
+    EXPECT_EQ(people["header"]["seq"], 9);
+    EXPECT_EQ(people["header"]["stamp"]["sec"], 12);
+    EXPECT_EQ(people["header"]["stamp"]["nsec"], 500'000'001);
+    EXPECT_EQ(people["header"]["frame_id"], "world");
+    ASSERT_EQ(people["people_tracks"].size(), 1u);
+    EXPECT_DOUBLE_EQ(people["people_tracks"][0]["height"].get<double>(), 1.7);
+    EXPECT_NEAR(people["people_tracks"][0]["age"].get<double>(), 0.5, 1e-6);
+    const auto pose = nlohmann::json::parse(one[1]);
+    ASSERT_EQ(pose["pose_tracks"].size(), 12u);
+    EXPECT_EQ(pose["pose_tracks"][3]["face_name"], "ada");
+    EXPECT_EQ(pose["pose_tracks"][3]["stable_id"], 7);
+    EXPECT_FALSE(pose["pose_tracks"][2].contains("stable_id"));
+    EXPECT_EQ(pose["pose_tracks"][0]["joints"].size(), static_cast<std::size_t>(kNumJoints));
+    EXPECT_TRUE(pose["pose_tracks"][0]["joints"].contains("HEAD"));
+    EXPECT_TRUE(pose["pose_tracks"][0]["joints"].contains("LEFT_ANKLE"));
+    EXPECT_DOUBLE_EQ(pose["pose_tracks"][5]["joints"]["CHEST"]["z"].get<double>(), 1.5);
+    // 3000 bytes at most: several pose packets, every track once, each packet whole JSON.
+    const auto split = OpenPTrackPackets(m, {p}, 10, 3000);
+    ASSERT_GT(split.size(), 3u);
+    std::size_t tracks = 0;
+    for (std::size_t i = 1; i < split.size(); ++i) {
+        EXPECT_LE(split[i].size(), 3000u);
+        const auto j = nlohmann::json::parse(split[i]);
+        EXPECT_EQ(j["header"]["seq"], 10);
+        tracks += j["pose_tracks"].size();
+    }
+    EXPECT_EQ(tracks, 12u);
+    EXPECT_ERROR_CONTAINS(ParseUdpTarget("nohost"), "not HOST:PORT");
+    EXPECT_ERROR_CONTAINS(ParseUdpTarget("h:0"), "port is 1..65535");
+    EXPECT_ERROR_CONTAINS(ParseUdpTarget("h:12x"), "port is 1..65535");
+    EXPECT_EQ(ParseUdpTarget("[::1]:21234").host, "::1");
+    EXPECT_EQ(ParseUdpTarget("10.0.0.2:21234").port, 21234);
 }
 
 }  // namespace

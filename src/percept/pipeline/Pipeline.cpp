@@ -3,6 +3,7 @@
 #include "percept/core/Error.hpp"
 #include "percept/core/Log.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -36,6 +37,38 @@ void ColorOnlySource::Load(Ticket& ticket, SourceFrame& out) const {
     inner_.Load(ticket, out);
     out.frame.depth = DepthImage();
     out.frame.ir = IrImage();
+}
+
+CameraSubsetSource::CameraSubsetSource(FrameSource& inner, const std::vector<std::string>& camera_ids, std::size_t frame_count)
+    : inner_(inner), frame_count_(frame_count) {
+    const auto& all = inner.network().cameras;
+    network_.name = inner.network().name;
+    to_subset_.assign(all.size(), -1);
+    for (const std::string& id : camera_ids) {
+        const auto it = std::find_if(all.begin(), all.end(), [&](const CameraInfo& c) { return c.id == id; });
+        if (it == all.end()) PERCEPT_THROW("the network has no camera '{}'", id);
+        const auto i = static_cast<std::size_t>(it - all.begin());
+        if (to_subset_[i] >= 0) PERCEPT_THROW("camera '{}' is named twice", id);
+        to_subset_[i] = static_cast<int>(to_inner_.size());
+        to_inner_.push_back(i);
+        network_.cameras.push_back(*it);
+    }
+}
+
+std::optional<FrameSource::Ticket> CameraSubsetSource::Next() {
+    while (auto t = inner_.Next()) {
+        const int i = t->camera < to_subset_.size() ? to_subset_[t->camera] : -1;
+        if (i < 0) continue;
+        t->camera = static_cast<std::size_t>(i);
+        return t;
+    }
+    return std::nullopt;
+}
+
+void CameraSubsetSource::Load(Ticket& ticket, SourceFrame& out) const {
+    Ticket inner = std::move(ticket);
+    inner.camera = to_inner_.at(inner.camera);
+    inner_.Load(inner, out);
 }
 
 RecordingSource::RecordingSource(io::RecordingReader& reader) : reader_(reader) {

@@ -63,6 +63,27 @@ private:
 /// The network as ColorOnlySource presents it.
 NetworkInfo ColorOnly(const NetworkInfo& network);
 
+/// Another source restricted to some of its cameras (in the order given): a node of a camera
+/// network that runs only its own cameras. Frames of the other cameras are passed over
+/// without being loaded. `frame_count` is the subset's frame count (the caller knows it).
+class CameraSubsetSource final : public FrameSource {
+public:
+    /// Throws percept::Error naming an id that `inner` does not have.
+    CameraSubsetSource(FrameSource& inner, const std::vector<std::string>& camera_ids, std::size_t frame_count);
+    const NetworkInfo& network() const override { return network_; }
+    std::optional<Ticket> Next() override;
+    void Load(Ticket& ticket, SourceFrame& out) const override;
+    std::size_t FrameCount() const override { return frame_count_; }
+    std::size_t SkippedFrames() const override { return inner_.SkippedFrames(); }
+
+private:
+    FrameSource& inner_;
+    NetworkInfo network_;
+    std::vector<int> to_subset_;          // inner camera index -> subset index (-1: not in it)
+    std::vector<std::size_t> to_inner_;   // subset index -> inner camera index
+    std::size_t frame_count_;
+};
+
 /// A recording as a source, with its per-camera ground truth when present.
 class RecordingSource final : public FrameSource {
 public:
