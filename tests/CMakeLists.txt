@@ -7,12 +7,17 @@ target_link_libraries(percept_test_support PUBLIC GTest::gtest percept::core)
 target_compile_definitions(percept_test_support PUBLIC PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # percept_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable per module.
+# SERIAL: the tests run alone (real-time multi-process runs, which a parallel test would slow).
 function(percept_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE percept_test_support GTest::gtest_main ${T_LIBS})
   target_compile_options(${name} PRIVATE ${PERCEPT_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  if(T_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -117,14 +117,7 @@ TEST(NetworkCli, MasterAndTwoNodesGiveTheOneProcessTracks) {
     ASSERT_EQ(r.code, 0) << r.err;
     r = test::RunPercept("run --recording rec --estimator oracle --out one --snapshots 0 --quiet", dir.path());
     ASSERT_EQ(r.code, 0) << r.err;
-    std::random_device rd;
-    const std::string partition = " --partition test-" + std::to_string(rd()) + " ";
-    const std::string exe = PERCEPT_EXE;
-    const std::string cmd = "cd " + dir.path().string() + " && (" + exe + " master --network rec/network.yaml --estimator oracle --out net" +
-                            partition + "--quiet & " + exe + " node --recording rec --cameras cam0,cam1 --estimator oracle" +
-                            partition + "--quiet & " + exe + " node --recording rec --cameras cam2,cam3 --estimator oracle" +
-                            partition + "--quiet; wait) >net.log 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << test::ReadText(dir / "net.log");
+    ASSERT_EQ(RunNetwork(dir.path(), "net", "", {}), 0) << test::ReadText(dir / "net.log");
     std::ifstream metrics_file(dir / "net/metrics.json");
     const auto metrics = nlohmann::json::parse(metrics_file);
     EXPECT_EQ(metrics["nodes"], 2);
@@ -132,14 +125,15 @@ TEST(NetworkCli, MasterAndTwoNodesGiveTheOneProcessTracks) {
     const auto one = Lines(dir / "one/tracks.jsonl"), net = Lines(dir / "net/tracks.jsonl");
     ASSERT_FALSE(one.empty());
     ASSERT_FALSE(net.empty());
-    // The outputs arrive over loopback (best effort: the test allows 2 % lost under load; a few
-    // may come after newer ones at the start and be dropped by the master's reordering).
+    // The outputs arrive over loopback (best effort: the test allows 2 % lost under load), and
+    // none after newer ones (the nodes start the recording together).
     std::size_t frames = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) {
         if (e.is_directory() && std::filesystem::exists(e.path() / "index.csv")) frames += Lines(e.path() / "index.csv").size() - 1;
     }
     EXPECT_GE(static_cast<double>(metrics["received"].get<std::size_t>()), 0.98 * static_cast<double>(frames))
         << test::ReadText(dir / "net.log");
+    EXPECT_EQ(metrics["master"]["late"], 0) << metrics.dump(2);
     EXPECT_LE(metrics["received"].get<std::size_t>(), frames);
     EXPECT_NEAR(static_cast<double>(net.size()), static_cast<double>(one.size()), 0.1 * static_cast<double>(one.size()));
     // The same people at the end, within 5 cm.
