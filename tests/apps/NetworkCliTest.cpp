@@ -407,24 +407,22 @@ TEST(NetworkCli, BadBusSettingsAreOneLine) {
     EXPECT_EQ(r.err.rfind("percept: ", 0), 0u) << r.err;
     r = test::RunPercept("sim --scenario office-4cam --duration 1 --out rec --quiet", dir.path());
     ASSERT_EQ(r.code, 0) << r.err;
-    r = test::RunPercept("node --recording rec --domain 500 --wait 0", dir.path());
-    EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("domain id is 0..230"), std::string::npos) << r.err;
-    r = test::RunPercept("master --network rec/network.yaml --partition 'a b'", dir.path());
-    EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("partition 'a b'"), std::string::npos) << r.err;
-    r = test::RunPercept("node --recording rec --cameras cam9 --wait 0", dir.path());
-    EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("no camera 'cam9'"), std::string::npos) << r.err;
-    r = test::RunPercept("master --network rec/network.yaml --udp localhost:99999", dir.path());
-    EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("port is 1..65535"), std::string::npos) << r.err;
-    r = test::RunPercept("master --network rec/network.yaml --udp no-such-host.invalid:9000", dir.path());
-    EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("UDP target no-such-host.invalid:9000"), std::string::npos) << r.err;
-    r = test::RunPercept("master --network rec/network.yaml --inject-loss 1.5", dir.path());
-    EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("injected loss is a probability"), std::string::npos) << r.err;
+    // Each a one-line error naming the problem, exit 1.
+    const std::pair<const char*, const char*> cases[] = {
+        {"node --recording rec --domain 500 --wait 0", "domain id is 0..230"},
+        {"master --network rec/network.yaml --partition 'a b'", "partition 'a b'"},
+        {"node --recording rec --cameras cam9 --wait 0", "no camera 'cam9'"},
+        {"node --wait 0", "needs --recording or --scenario"},
+        {"node --scenario office-4cam --cameras cam9 --wait 0", "scenario office-4cam has no camera 'cam9'"},
+        {"master --network rec/network.yaml --udp localhost:99999", "port is 1..65535"},
+        {"master --network rec/network.yaml --udp no-such-host.invalid:9000", "UDP target no-such-host.invalid:9000"},
+        {"master --network rec/network.yaml --inject-loss 1.5", "injected loss is a probability"},
+    };
+    for (const auto& [args, said] : cases) {
+        r = test::RunPercept(args, dir.path());
+        EXPECT_EQ(r.code, 1) << args;
+        EXPECT_NE(r.err.find(said), std::string::npos) << args << ": " << r.err;
+    }
 }
 
 }  // namespace
