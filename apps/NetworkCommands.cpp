@@ -243,6 +243,7 @@ struct MasterFlags {
     double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 3;
     std::string clock_sync = "on";
     std::vector<std::string> udp;
+    bool ros2 = false;
     net::FaultOptions faults;
     bool quiet = false;
 };
@@ -265,7 +266,7 @@ int RunMaster(const MasterFlags& o) {
     for (const auto& t : o.udp) udp_targets.push_back(net::ParseUdpTarget(t));
     fs::create_directories(o.out);
     io::TrackStreamWriter tracks_file(fs::path(o.out) / "tracks.jsonl");
-    net::Bus bus({o.bus.domain, o.bus.partition});
+    net::Bus bus({o.bus.domain, o.bus.partition, o.ros2});
     net::Subscriber<NodeOutput> outputs(bus);
     net::Subscriber<net::NodeStatus> statuses(bus);
     net::Publisher<net::TracksMessage> tracks_out(bus);
@@ -597,6 +598,8 @@ void AddMasterCommand(CLI::App& app, Runner& run) {
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     cmd->add_option("--udp", o->udp, "also stream the tracks as JSON over UDP to HOST:PORT (repeatable; "
                                      "OpenPTrack's layout, docs/network.md)");
+    cmd->add_flag("--ros2", o->ros2, "publish the tracks where ROS 2 nodes of the same domain read them: "
+                                     "/percept/tracks, percept_msgs/msg/Tracks (ros/percept_msgs), outside the partition");
     cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
     cmd->add_option("--inject-loss", o->faults.loss, "for tests: lose this share of node outputs")->group("Fault injection");
     cmd->add_option("--inject-duplicate", o->faults.duplicate, "for tests: repeat this share of node outputs")->group("Fault injection");

@@ -48,3 +48,8 @@ add_executable(bench_calib calib/CalibBench.cpp)
 target_link_libraries(bench_calib PRIVATE percept::calib percept::io benchmark::benchmark opencv_core opencv_calib3d opencv_imgproc)
 target_compile_definitions(bench_calib PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_calib PRIVATE ${PERCEPT_WARNINGS})
+
+add_executable(bench_net_load net/NetLoadMain.cpp net/NetLoad.cpp)
+target_link_libraries(bench_net_load PRIVATE percept::net percept::pipeline percept::sim CLI11::CLI11)
+target_compile_definitions(bench_net_load PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_net_load PRIVATE ${PERCEPT_WARNINGS})

@@ -150,7 +150,7 @@ TEST(NetCodec, RandomMutationsNeverCrashOrPassNonFiniteValues) {
         std::vector<std::pair<unsigned char*, std::size_t>> regions = {
             {reinterpret_cast<unsigned char*>(&m.T_world_cam), sizeof(m.T_world_cam)},
             {reinterpret_cast<unsigned char*>(m.detections._buffer), sizeof(percept_msg_Detection) * m.detections._length},
-            {reinterpret_cast<unsigned char*>(m.skeletons._buffer[0].joints._buffer), sizeof(percept_msg_Joint3) * kNumJoints},
+            {reinterpret_cast<unsigned char*>(m.skeletons._buffer[0].joints._buffer), sizeof(percept_msgs_msg_dds__Joint3_) * kNumJoints},
             {reinterpret_cast<unsigned char*>(m.skeletons_2d._buffer[0].joints._buffer), sizeof(percept_msg_Joint2) * kNumJoints},
             {reinterpret_cast<unsigned char*>(m.faces._buffer[0].descriptor._buffer), sizeof(float) * 128},
             {reinterpret_cast<unsigned char*>(m.camera_id), sizeof(m.camera_id)},
@@ -278,6 +278,27 @@ TEST(NetBus, RefusesABadDomainOrPartition) {
     EXPECT_ERROR_CONTAINS(Bus({999, "p"}), "domain id is 0..230");
     EXPECT_ERROR_CONTAINS(Bus({0, "two words"}), "partition 'two words'");
     EXPECT_ERROR_CONTAINS(Bus({0, ""}), "partition ''");
+}
+
+// ROS 2's names: the type as rosidl registers percept_msgs/msg/Tracks on DDS, the topic
+// /percept/tracks as "rt/percept/tracks", outside any partition with BusConfig::ros2 (a
+// subscriber in another partition gets it; without ros2 it does not).
+TEST(NetBus, TracksFollowRos2NamingOutsideThePartition) {
+    EXPECT_STREQ(percept_msgs_msg_dds__Tracks__desc.m_typename, "percept_msgs::msg::dds_::Tracks_");
+    const std::string partition = UniquePartition();
+    Bus master({0, partition, true}), ros({0, partition + "-ros", true}), other({0, partition + "-other"});
+    Publisher<TracksMessage> pub(master);
+    Subscriber<TracksMessage> ros_sub(ros), other_sub(other);
+    for (int i = 0; i < 100 && pub.Matched() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    TracksMessage m;
+    m.stamp_ns = 5;
+    m.tracks.emplace_back().id = 3;
+    pub.Publish(m);
+    ASSERT_TRUE(ros_sub.Wait(std::chrono::milliseconds(2000)));
+    const auto got = ros_sub.Take();
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].tracks.at(0).id, 3);
+    EXPECT_FALSE(other_sub.Wait(std::chrono::milliseconds(200)));
 }
 
 // The clock exchange over DDS between two participants of this process: a node clock 200 ms

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <type_traits>
 
 namespace percept::net {
 namespace {
@@ -33,10 +34,12 @@ struct Traits<NodeOutput> {
 
 template <>
 struct Traits<TracksMessage> {
-    using Msg = percept_msg_Tracks;
+    using Msg = percept_msgs_msg_dds__Tracks_;
     using Encoder = internal::TracksEncoder;
-    static constexpr const char* kTopic = "percept_tracks";
-    static const dds_topic_descriptor_t* Descriptor() { return &percept_msg_Tracks_desc; }
+    // ROS 2's name for the topic /percept/tracks (docs/network.md).
+    static constexpr const char* kTopic = "rt/percept/tracks";
+    static constexpr bool kOpenToRos2 = true;
+    static const dds_topic_descriptor_t* Descriptor() { return &percept_msgs_msg_dds__Tracks__desc; }
     // Clients want the newest state.
     static void Qos(dds_qos_t* q) {
         dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
@@ -86,6 +89,11 @@ struct Traits<ClockReply> {
     }
 };
 
+template <typename T, typename = void>
+struct OpenToRos2 : std::false_type {};
+template <typename T>
+struct OpenToRos2<T, std::void_t<decltype(Traits<T>::kOpenToRos2)>> : std::bool_constant<Traits<T>::kOpenToRos2> {};
+
 void Check(dds_return_t rc, const char* what) {
     if (rc < 0) PERCEPT_THROW("DDS: {} failed: {}", what, dds_strretcode(rc));
 }
@@ -100,6 +108,16 @@ struct QosPtr {
 struct Bus::Impl {
     dds_entity_t participant = 0;
     dds_entity_t publisher = 0, subscriber = 0;
+    // Without a partition, for the topics ROS 2 reads (BusConfig::ros2): made when first used.
+    dds_entity_t open_publisher = 0, open_subscriber = 0;
+    dds_entity_t OpenPublisher() {
+        if (open_publisher <= 0) Check(open_publisher = dds_create_publisher(participant, nullptr, nullptr), "creating a publisher");
+        return open_publisher;
+    }
+    dds_entity_t OpenSubscriber() {
+        if (open_subscriber <= 0) Check(open_subscriber = dds_create_subscriber(participant, nullptr, nullptr), "creating a subscriber");
+        return open_subscriber;
+    }
     std::map<std::string, dds_entity_t> topics;
 
     dds_entity_t Topic(const char* name, const dds_topic_descriptor_t* desc) {
@@ -146,7 +164,8 @@ Publisher<T>::Publisher(Bus& bus) : impl_(std::make_unique<Impl>()) {
     QosPtr qos;
     Traits<T>::Qos(qos.q);
     const dds_entity_t topic = bus.impl().Topic(Traits<T>::kTopic, Traits<T>::Descriptor());
-    impl_->writer = dds_create_writer(bus.impl().publisher, topic, qos.q, nullptr);
+    const bool open = OpenToRos2<T>::value && bus.config().ros2;
+    impl_->writer = dds_create_writer(open ? bus.impl().OpenPublisher() : bus.impl().publisher, topic, qos.q, nullptr);
     Check(impl_->writer, "creating a writer");
 }
 
@@ -179,7 +198,8 @@ Subscriber<T>::Subscriber(Bus& bus) : impl_(std::make_unique<Impl>()) {
     QosPtr qos;
     Traits<T>::Qos(qos.q);
     const dds_entity_t topic = bus.impl().Topic(Traits<T>::kTopic, Traits<T>::Descriptor());
-    impl_->reader = dds_create_reader(bus.impl().subscriber, topic, qos.q, nullptr);
+    const bool open = OpenToRos2<T>::value && bus.config().ros2;
+    impl_->reader = dds_create_reader(open ? bus.impl().OpenSubscriber() : bus.impl().subscriber, topic, qos.q, nullptr);
     Check(impl_->reader, "creating a reader");
     Check(dds_set_status_mask(impl_->reader, DDS_DATA_AVAILABLE_STATUS), "setting the reader's status mask");
     impl_->waitset = dds_create_waitset(bus.impl().participant);

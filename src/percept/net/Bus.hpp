@@ -19,6 +19,9 @@ namespace percept::net {
 struct BusConfig {
     int domain = 0;                   ///< DDS domain id (0..230)
     std::string partition = "percept";  ///< installations on one LAN use different partitions
+    /// Tracks on ROS 2's terms: outside the partition (ROS 2 uses none), so that ROS 2 nodes of
+    /// the same domain subscribe to /percept/tracks; the domain alone then keeps installations apart.
+    bool ros2 = false;
 };
 
 class Bus {

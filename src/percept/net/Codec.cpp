@@ -84,11 +84,11 @@ Isometry3d DecodePose(const percept_msg_Pose& p, const std::string& what) {
     return T;
 }
 
-void EncodeJoints(const Skeleton3D& s, std::vector<percept_msg_Joint3>& out) {
+void EncodeJoints(const Skeleton3D& s, std::vector<percept_msgs_msg_dds__Joint3_>& out) {
     out.resize(static_cast<std::size_t>(kNumJoints));
     for (int j = 0; j < kNumJoints; ++j) {
         const Joint3D& in = s.joints[static_cast<std::size_t>(j)];
-        percept_msg_Joint3& o = out[static_cast<std::size_t>(j)];
+        percept_msgs_msg_dds__Joint3_& o = out[static_cast<std::size_t>(j)];
         Put(in.position, o.p);
         const Eigen::Matrix3d& c = in.covariance;
         const double cov[6] = {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)};
@@ -105,13 +105,13 @@ void CheckJointCount(const Seq& joints, const std::string& what) {
     }
 }
 
-Skeleton3D DecodeSkeleton(const percept_msg_Skeleton3& in, const std::string& what) {
+Skeleton3D DecodeSkeleton(const percept_msgs_msg_dds__Skeleton3_& in, const std::string& what) {
     CheckJointCount(in.joints, what);
     Skeleton3D s;
     s.score = in.score;
     s.id = in.id;
     for (int j = 0; j < kNumJoints; ++j) {
-        const percept_msg_Joint3& o = in.joints._buffer[j];
+        const percept_msgs_msg_dds__Joint3_& o = in.joints._buffer[j];
         Joint3D& out = s.joints[static_cast<std::size_t>(j)];
         out.valid = o.valid;
         out.confidence = o.confidence;
@@ -257,14 +257,14 @@ NodeOutput Decode(const percept_msg_NodeOutput& in) {
     return out;
 }
 
-const percept_msg_Tracks& TracksEncoder::Encode(const TracksMessage& in) {
+const percept_msgs_msg_dds__Tracks_& TracksEncoder::Encode(const TracksMessage& in) {
     Bound(in.tracks.size(), 512, "tracks");
     msg_.stamp_ns = in.stamp_ns;
-    tracks_.assign(in.tracks.size(), percept_msg_Track{});
+    tracks_.assign(in.tracks.size(), percept_msgs_msg_dds__Track_{});
     joints_.resize(in.tracks.size());
     for (std::size_t i = 0; i < in.tracks.size(); ++i) {
         const Track& t = in.tracks[i];
-        percept_msg_Track& o = tracks_[i];
+        percept_msgs_msg_dds__Track_& o = tracks_[i];
         o.id = t.id;
         o.stable_id = t.stable_id;
         CopyString(t.name, o.name, "track name");
@@ -288,14 +288,14 @@ const percept_msg_Tracks& TracksEncoder::Encode(const TracksMessage& in) {
     return msg_;
 }
 
-TracksMessage Decode(const percept_msg_Tracks& in) {
+TracksMessage Decode(const percept_msgs_msg_dds__Tracks_& in) {
     TracksMessage out;
     out.stamp_ns = in.stamp_ns;
     if (in.items._length > 512 || (in.items._length > 0 && in.items._buffer == nullptr)) {
         PERCEPT_THROW("message: Tracks has {} tracks (at most 512)", in.items._length);
     }
     for (std::uint32_t i = 0; i < in.items._length; ++i) {
-        const percept_msg_Track& o = in.items._buffer[i];
+        const percept_msgs_msg_dds__Track_& o = in.items._buffer[i];
         const std::string w = fmt::format("Tracks track {}", i);
         Track t;
         t.id = o.id;

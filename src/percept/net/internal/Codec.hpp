@@ -23,10 +23,10 @@ public:
 private:
     percept_msg_NodeOutput msg_{};
     std::vector<percept_msg_Detection> detections_;
-    std::vector<percept_msg_Skeleton3> skeletons_;
+    std::vector<percept_msgs_msg_dds__Skeleton3_> skeletons_;
     std::vector<percept_msg_Skeleton2> skeletons_2d_;
     std::vector<percept_msg_Face> faces_;
-    std::vector<std::vector<percept_msg_Joint3>> joints3_;
+    std::vector<std::vector<percept_msgs_msg_dds__Joint3_>> joints3_;
     std::vector<std::vector<percept_msg_Joint2>> joints2_;
     std::vector<std::vector<float>> descriptors_;
 };
@@ -35,15 +35,15 @@ NodeOutput Decode(const percept_msg_NodeOutput& in);
 
 class TracksEncoder {
 public:
-    const percept_msg_Tracks& Encode(const TracksMessage& in);
+    const percept_msgs_msg_dds__Tracks_& Encode(const TracksMessage& in);
 
 private:
-    percept_msg_Tracks msg_{};
-    std::vector<percept_msg_Track> tracks_;
-    std::vector<std::vector<percept_msg_Joint3>> joints_;
+    percept_msgs_msg_dds__Tracks_ msg_{};
+    std::vector<percept_msgs_msg_dds__Track_> tracks_;
+    std::vector<std::vector<percept_msgs_msg_dds__Joint3_>> joints_;
 };
 
-TracksMessage Decode(const percept_msg_Tracks& in);
+TracksMessage Decode(const percept_msgs_msg_dds__Tracks_& in);
 
 class NodeStatusEncoder {
 public:
