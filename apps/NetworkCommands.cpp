@@ -405,6 +405,7 @@ int RunMaster(const MasterFlags& o) {
             }
             n.status = s;
             n.heard = Clock::now();
+            if (first && clocks) clocks->Poke();  // its outputs wait for a first exchange
             if (first && !o.quiet) std::cerr << fmt::format("master: node {} ({})\n", s.node, fmt::join(s.cameras, ", "));
             if (s.message == "done" || s.message == "stopped") {
                 for (const auto& c : s.cameras) done.insert(c);

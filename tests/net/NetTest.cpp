@@ -318,8 +318,16 @@ TEST(NetClock, TheMasterFindsANodesOffsetOverDds) {
     EXPECT_NEAR(e.OffsetAt(SystemNowNs()) * 1e-6, 200.0, 1.0);
     EXPECT_LT(e.bound_ms, 20.0);
     EXPECT_FALSE(master.Estimate("node-b").valid);
+    // A restart: the old estimate stands until the node's next reply, then starts over.
+    const std::size_t before = master.Estimate("node-a").samples;
     master.Reset("node-a");
-    EXPECT_LT(master.Estimate("node-a").samples, 2u);
+    EXPECT_TRUE(master.Estimate("node-a").valid);
+    std::size_t after = before;
+    for (int i = 0; i < 100 && after >= before; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        after = master.Estimate("node-a").samples;
+    }
+    EXPECT_LT(after, before);
 }
 
 TEST(NetFaults, LosesRepeatsAndReordersAsAsked) {

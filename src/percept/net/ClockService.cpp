@@ -24,19 +24,20 @@ void ClockMaster::Loop() {
     auto next = std::chrono::steady_clock::now();
     while (running_) {
         try {
-            if (std::chrono::steady_clock::now() >= next) {
+            if (std::chrono::steady_clock::now() >= next || poke_.exchange(false)) {
                 requests_.Publish({++seq, now_()});
                 next += period_;
                 if (next < std::chrono::steady_clock::now()) next = std::chrono::steady_clock::now() + period_;
             }
             const auto wait = std::min(std::chrono::duration_cast<std::chrono::milliseconds>(next - std::chrono::steady_clock::now()),
-                                       std::chrono::milliseconds(50));
+                                       std::chrono::milliseconds(10));
             if (!replies_.Wait(std::max(wait, std::chrono::milliseconds(1)))) continue;
             const Stamp t3 = now_();
             for (const ClockReply& r : replies_.Take()) {
                 // Only answers to the newest request: an older one waited in a queue somewhere.
                 if (r.seq != seq) continue;
                 std::lock_guard<std::mutex> lock(mutex_);
+                if (reset_.erase(r.node)) nodes_.erase(r.node);
                 auto it = nodes_.try_emplace(r.node, options_).first;
                 it->second.Add({r.master_send_ns, r.node_receive_ns, r.node_send_ns, t3});
             }
@@ -54,8 +55,11 @@ ClockEstimate ClockMaster::Estimate(const std::string& node) const {
 }
 
 void ClockMaster::Reset(const std::string& node) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    nodes_.erase(node);
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        reset_.insert(node);
+    }
+    Poke();
 }
 
 std::size_t ClockMaster::refused() const {

@@ -12,6 +12,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -30,8 +31,11 @@ public:
     ClockMaster& operator=(const ClockMaster&) = delete;
     /// The node's current estimate (invalid when none of its replies came yet).
     ClockEstimate Estimate(const std::string& node) const;
-    /// Forgets a node's exchanges (it restarted).
+    /// Forgets a node's exchanges (it restarted), once its next reply comes: until then the old
+    /// estimate stands (most often the same clock), so its outputs need not wait.
     void Reset(const std::string& node);
+    /// Sends a request now rather than at the next period (a node just appeared).
+    void Poke() { poke_ = true; }
     /// Replies refused as impossible, over all nodes.
     std::size_t refused() const;
 
@@ -44,7 +48,8 @@ private:
     ClockFn now_;
     mutable std::mutex mutex_;
     std::map<std::string, ClockEstimator> nodes_;
-    std::atomic<bool> running_{true};
+    std::set<std::string> reset_;
+    std::atomic<bool> running_{true}, poke_{false};
     std::thread thread_;
 };
 
