@@ -4,6 +4,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/BuildInfo.hpp"
+#include "percept/io/RosbagImport.hpp"
 #include "percept/io/Versions.hpp"
 
 #include <Eigen/Core>
@@ -62,6 +63,7 @@ int Run(const Options& o) {
     j["cuda_device"] = cloud::CudaStatus();
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
     j["sensors"] = {{"openni2", build::kWithOpenNI2}, {"libfreenect2", false}};
+    j["rosbag"] = io::RosbagSupported();
     j["sanitizers"] = build::kWithSanitizers;
     j["libraries"] = {
         {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
@@ -98,6 +100,7 @@ int Run(const Options& o) {
               << '\n';
     std::cout << "sensors:   OpenNI2 " << (build::kWithOpenNI2 ? "built" : "not built (PERCEPT_WITH_OPENNI2)")
               << "; libfreenect2 (Kinect v2) not supported yet\n";
+    std::cout << "ROS bags:  " << (io::RosbagSupported() ? "import built" : "not built (PERCEPT_WITH_ROSBAG)") << '\n';
     std::cout << fmt::format("libraries: Eigen {}, OpenCV {}, yaml-cpp {}, fmt {}\n",
                              j["libraries"]["eigen"].get<std::string>(), io::OpenCvVersion(),
                              io::YamlCppVersion(), j["libraries"]["fmt"].get<std::string>());

@@ -9,6 +9,7 @@
 #include "percept/eval/SimSource.hpp"
 #include "percept/sim/Simulator.hpp"
 #include "percept/io/Calibration.hpp"
+#include "percept/io/LiveSource.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/io/TrackStream.hpp"
 #include "percept/net/Bus.hpp"
@@ -28,6 +29,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <chrono>
 #include <cerrno>
 #include <csignal>
@@ -73,11 +76,92 @@ pipeline::PipelineConfig LoadConfig(const std::string& file, const std::string& 
 struct NodeFlags {
     BusFlags bus;
     std::string recording, scenario, cameras, config, estimator, name;
+    std::string live, uri, network;  // a live sensor (openni2), its device URI, the calibrated network.yaml
     double duration_s = 0;
     bool as_fast = false, quiet = false;
     double wait_s = 10;
     double clock_offset_ms = 0, clock_drift_ppm = 0;  // a wrong clock, for tests
     double start_at = 0;                              // epoch seconds; 0: now
+};
+
+// A live sensor as the camera nodes' source: a reader thread takes every frame from the device
+// and keeps only the newest, so that a node that cannot keep up drops frames (counted) rather
+// than falling behind; each frame is stamped with the node's clock when it arrives (OpenNI2's
+// own stamps count from the device's start) and given the calibrated camera and pose.
+class LiveFrames final : public pipeline::FrameSource {
+public:
+    LiveFrames(std::unique_ptr<io::FrameSource> device, const CameraInfo& calibrated, net::ClockFn clock)
+        : device_(std::move(device)), clock_(std::move(clock)) {
+        network_.cameras.push_back(calibrated);
+        camera_ = std::make_shared<const CameraInfo>(calibrated);
+        reader_ = std::thread([this] { Read(); });
+    }
+    ~LiveFrames() override {
+        stop_ = true;
+        ready_.notify_all();
+        if (reader_.joinable()) reader_.join();
+    }
+    const NetworkInfo& network() const override { return network_; }
+    std::optional<Ticket> Next() override {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [&] { return newest_.has_value() || stop_ || g_stop || !error_.empty(); });
+        if (!error_.empty()) PERCEPT_THROW("{}", error_);
+        if (!newest_ || g_stop) return std::nullopt;
+        Ticket t;
+        t.camera = 0;
+        t.index = newest_->index;
+        pipeline::SourceFrame sf;
+        sf.frame = std::move(*newest_);
+        newest_.reset();
+        t.ready = std::move(sf);
+        return t;
+    }
+    void Load(Ticket& ticket, pipeline::SourceFrame& out) const override { out = std::move(*ticket.ready); }
+    std::size_t FrameCount() const override { return 0; }  // unknown: live
+    std::uint64_t dropped() const { return dropped_; }
+
+private:
+    void Read() {
+        std::int64_t index = 0;
+        auto silent_since = Clock::now();
+        while (!stop_ && !g_stop) {
+            try {
+                auto f = device_->Next(200);
+                if (!f) {
+                    if (Clock::now() - silent_since > std::chrono::seconds(3))
+                        log::WarnLimited("live-silent", 5.0, "node: camera {} sent no frame for 3 s", camera_->id);
+                    continue;
+                }
+                silent_since = Clock::now();
+                f->stamp_ns = clock_();
+                f->camera = camera_;
+                f->camera_id = camera_->id;
+                f->T_world_cam = camera_->T_world_cam;
+                f->index = index++;
+                std::lock_guard<std::mutex> lock(mutex_);
+                if (newest_) ++dropped_;
+                newest_ = std::move(*f);
+                ready_.notify_one();
+            } catch (const std::exception& e) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                error_ = fmt::format("camera {}: {}", camera_->id, e.what());
+                ready_.notify_one();
+                return;
+            }
+        }
+        ready_.notify_all();
+    }
+    std::unique_ptr<io::FrameSource> device_;
+    net::ClockFn clock_;
+    NetworkInfo network_;
+    std::shared_ptr<const CameraInfo> camera_;
+    std::mutex mutex_;
+    std::condition_variable ready_;
+    std::optional<Frame> newest_;
+    std::string error_;
+    std::atomic<bool> stop_{false};
+    std::atomic<std::uint64_t> dropped_{0};
+    std::thread reader_;
 };
 
 std::vector<std::string> SplitIds(const std::string& text) {
@@ -88,7 +172,18 @@ std::vector<std::string> SplitIds(const std::string& text) {
 }
 
 int RunNode(const NodeFlags& o) {
-    if (o.recording.empty() == o.scenario.empty()) PERCEPT_THROW("percept node needs --recording or --scenario (one of them)");
+    const int sources = !o.recording.empty() + !o.scenario.empty() + !o.live.empty();
+    if (sources != 1) PERCEPT_THROW("percept node needs one of --recording, --scenario or --live");
+    // The node's clock: the system clock, plus --clock-offset and --clock-drift when a test
+    // wants a node whose clock is wrong. Its stamps and its clock replies use the same clock.
+    const Stamp system_start = net::SystemNowNs();
+    const auto clock_error = [&](Stamp system_ns) {
+        return static_cast<Stamp>(o.clock_offset_ms * 1e6 + o.clock_drift_ppm * 1e-6 * static_cast<double>(system_ns - system_start));
+    };
+    const net::ClockFn node_clock = [&] {
+        const Stamp now = net::SystemNowNs();
+        return now + clock_error(now);
+    };
     // The frames: a recording (its cameras chosen by the reader) or the simulator (its cameras
     // chosen by a subset source); `first` is the stamp the replay's clock starts from.
     std::optional<io::RecordingReader> reader;
@@ -96,10 +191,26 @@ int RunNode(const NodeFlags& o) {
     std::optional<pipeline::RecordingSource> recording_source;
     std::optional<eval::SimSource> sim_source;
     std::optional<pipeline::CameraSubsetSource> subset;
+    std::optional<LiveFrames> live;
     pipeline::FrameSource* source = nullptr;
     std::vector<std::string> ids = SplitIds(o.cameras);
     Stamp first = 0;
-    if (!o.recording.empty()) {
+    if (!o.live.empty()) {
+        // A live sensor: its calibration (intrinsics and pose) from --network, as the master's.
+        if (o.network.empty()) PERCEPT_THROW("--live needs --network (the calibrated network.yaml, as the master's)");
+        if (ids.size() != 1) PERCEPT_THROW("--live runs one camera: give its id with --cameras");
+        const NetworkInfo network = io::ReadNetworkYaml(o.network);
+        const CameraInfo* calibrated = network.Find(ids.front());
+        if (!calibrated) PERCEPT_THROW("--cameras: {} has no camera '{}'", o.network, ids.front());
+        io::LiveSourceConfig lc;
+        lc.uri = o.uri;
+        lc.camera_id = calibrated->id;
+        lc.fps = static_cast<int>(std::lround(calibrated->rate_hz));
+        lc.color = calibrated->has_color;
+        if (calibrated->depth) lc.width = calibrated->depth->width(), lc.height = calibrated->depth->height();
+        live.emplace(io::OpenOpenNI2(lc), *calibrated, node_clock);
+        source = &*live;
+    } else if (!o.recording.empty()) {
         io::RecordingReaderOptions ro;
         ro.skip_unreadable = true;
         ro.cameras = ids;
@@ -141,16 +252,6 @@ int RunNode(const NodeFlags& o) {
     net::Bus bus({o.bus.domain, o.bus.partition});
     net::Publisher<NodeOutput> outputs(bus);
     net::Publisher<net::NodeStatus> status(bus);
-    // The node's clock: the system clock, plus --clock-offset and --clock-drift when a test
-    // wants a node whose clock is wrong. Its stamps and its clock replies use the same clock.
-    const Stamp system_start = net::SystemNowNs();
-    const auto clock_error = [&](Stamp system_ns) {
-        return static_cast<Stamp>(o.clock_offset_ms * 1e6 + o.clock_drift_ppm * 1e-6 * static_cast<double>(system_ns - system_start));
-    };
-    const net::ClockFn node_clock = [&] {
-        const Stamp now = net::SystemNowNs();
-        return now + clock_error(now);
-    };
     net::ClockResponder clock(bus, name, node_clock);
     const Stamp started_ns = node_clock();
     std::vector<CameraInfo> node_cameras;
@@ -209,6 +310,12 @@ int RunNode(const NodeFlags& o) {
     const double period_s = 1.0 / rate_hz;
     auto sink = [&](NodeOutput out) {
         if (g_stop) return;
+        if (live) {  // stamped on this node's clock already; published as soon as processed
+            outputs.Publish(out);
+            ++published;
+            late = live->dropped();
+            return;
+        }
         const auto due = start + std::chrono::nanoseconds(out.stamp_ns - first);
         const auto now = Clock::now();
         if (!o.as_fast) {
@@ -555,6 +662,10 @@ void AddNodeCommand(CLI::App& app, Runner& run) {
     CLI::App* cmd = app.add_subcommand("node", "Run camera nodes on a recording's or a simulated scenario's cameras and publish their outputs "
                                                "over DDS to a percept master (docs/network.md).");
     cmd->add_option("--recording", o->recording, "recording folder");
+    cmd->add_option("--live", o->live, "or a live sensor: openni2 (one camera, --cameras ID, with --network)")
+        ->check(CLI::IsMember({"openni2"}));
+    cmd->add_option("--uri", o->uri, "with --live: the device URI or an .oni file (default: the first device)");
+    cmd->add_option("--network", o->network, "with --live: the calibrated network.yaml (the camera's intrinsics and pose)");
     cmd->add_option("--scenario", o->scenario, "or a simulated scenario (name or YAML file), rendered by the node");
     cmd->add_option("--duration", o->duration_s, "with --scenario: seconds of it (0: all)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--cameras", o->cameras, "comma-separated camera ids (default: all)");

@@ -7,6 +7,7 @@
 #include "percept/io/ImageIo.hpp"
 #include "percept/io/Import.hpp"
 #include "percept/io/Recording.hpp"
+#include "percept/io/RosbagImport.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -28,6 +29,8 @@ struct InspectOptions {
 
 struct ImportOptions {
     std::string depth, color, ir, intrinsics, color_intrinsics, out;
+    std::string rosbag, world_frame = "world";
+    std::size_t max_frames = 0;
     std::string camera = "cam0";
     std::string sensor = "generic";
     std::string section = "depth";
@@ -93,7 +96,26 @@ int Inspect(const InspectOptions& o) {
     return kOk;
 }
 
+int ImportBag(const ImportOptions& o) {
+    io::RosbagImportOptions bo;
+    bo.world_frame = o.world_frame;
+    bo.max_frames = o.max_frames;
+    bo.overwrite = o.overwrite;
+    const io::RosbagImportStats s = io::ImportRosbag(o.rosbag, o.out, bo);
+    std::cout << fmt::format("wrote {}: {} camera(s) from {} ({} messages)\n", o.out, s.network.cameras.size(), o.rosbag, s.messages);
+    for (std::size_t i = 0; i < s.network.cameras.size(); ++i) {
+        const CameraInfo& c = s.network.cameras[i];
+        const Eigen::Vector3d t = c.T_world_cam.translation();
+        std::cout << fmt::format("  {} [{}] {} frames at {:.2f} Hz, at ({:.3f}, {:.3f}, {:.3f}) m\n", c.id, Streams(c), s.frames[i],
+                                 c.rate_hz, t.x(), t.y(), t.z());
+    }
+    for (const auto& note : s.notes) std::cout << "  note: " << note << '\n';
+    return kOk;
+}
+
 int Import(const ImportOptions& o) {
+    if (!o.rosbag.empty()) return ImportBag(o);
+    if (o.depth.empty() || o.intrinsics.empty()) PERCEPT_THROW("recording import needs --depth and --intrinsics (or --rosbag)");
     Frame frame;
     frame.depth = io::ReadImage16(o.depth);
     const io::ExpectedSize depth_size{frame.depth.width(), frame.depth.height()};
@@ -225,10 +247,15 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     CLI::App* import = cmd->add_subcommand(
         "import", "Make a one-frame recording from a depth image (16-bit PNG or TIFF), optional "
                   "color and IR images, and an intrinsics file (percept YAML, ROS camera_info "
-                  "YAML or PCL grabber XML). The camera pose is the identity.");
-    import->add_option("--depth", im->depth, "16-bit depth image")->required()->check(CLI::ExistingFile);
-    import->add_option("--intrinsics", im->intrinsics, "depth intrinsics file")
-        ->required()->check(CLI::ExistingFile);
+                  "YAML or PCL grabber XML); the camera pose is the identity. Or a whole recording from a "
+                  "ROS 1 bag (--rosbag): sensor_msgs/Image depth and color, their camera_info, /tf for the poses.");
+    import->add_option("--rosbag", im->rosbag, "a ROS 1 bag to import (docs/recording.md)")->check(CLI::ExistingFile);
+    import->add_option("--world-frame", im->world_frame, "with --rosbag: the tf frame that is the world (z up)")
+        ->capture_default_str();
+    import->add_option("--frames", im->max_frames, "with --rosbag: at most this many frames per camera (0: all)")
+        ->capture_default_str();
+    import->add_option("--depth", im->depth, "16-bit depth image")->check(CLI::ExistingFile);
+    import->add_option("--intrinsics", im->intrinsics, "depth intrinsics file")->check(CLI::ExistingFile);
     import->add_option("--color", im->color, "8-bit color image")->check(CLI::ExistingFile);
     import->add_option("--color-intrinsics", im->color_intrinsics,
                        "color intrinsics (default: the depth intrinsics, scaled)")

@@ -124,10 +124,14 @@ std::size_t TracksBytes(const std::vector<Track>& tracks) {
     return 8 + 4 + tracks.size() * (16 + 4 + 16 + 48 + 1 + 7 + SkeletonBytes() + 8 + 1 + 7 + 16 + 8);
 }
 
+std::size_t Expected(const LoadOptions& o) {
+    return static_cast<std::size_t>(static_cast<double>(o.nodes) * o.rate_hz * (o.seconds + 1));
+}
+
 // The master's side, shared by both modes: Push, latency per processed output, Tracks at 30 Hz.
 class MasterSide {
 public:
-    MasterSide(const NetworkInfo& network, std::function<void(const net::TracksMessage&)> publish)
+    MasterSide(const NetworkInfo& network, std::size_t expected_outputs, std::function<void(const net::TracksMessage&)> publish)
         : publish_(std::move(publish)),
           master_(network, pipeline::PipelineConfig{}, [this](const NodeOutput& out, const track::SkeletonTracker&) {
               // Not the outputs the end of the run flushes (nothing newer came to release them).
@@ -140,7 +144,9 @@ public:
                   publish_(m);
                   ++tracks_published_;
               }
-          }) {}
+          }) {
+        latencies_ms_.reserve(expected_outputs + 1024);  // so that the bench's own record is not "growth"
+    }
     void Push(NodeOutput out) {
         ++received_;
         people_ += out.skeletons.size();
@@ -215,7 +221,7 @@ LoadResult RunInProcess(const LoadOptions& o) {
     std::atomic<int> running{o.nodes};
     std::atomic<std::size_t> sent{0};
     net::TracksMessage last;
-    MasterSide master(sim.network(), [&](const net::TracksMessage& m) { last = m; });
+    MasterSide master(sim.network(), Expected(o), [&](const net::TracksMessage& m) { last = m; });
     const Clock::time_point t0 = Clock::now() + std::chrono::milliseconds(200);
     std::vector<std::thread> nodes;
     for (int c = 0; c < o.nodes; ++c) {
@@ -294,7 +300,7 @@ LoadResult RunDds(const LoadOptions& o) {
     net::Subscriber<NodeOutput> outputs(bus);
     net::Subscriber<net::NodeStatus> statuses(bus);
     net::Publisher<net::TracksMessage> tracks(bus);
-    MasterSide master(sim.network(), [&](const net::TracksMessage& m) { tracks.Publish(m); });
+    MasterSide master(sim.network(), Expected(o), [&](const net::TracksMessage& m) { tracks.Publish(m); });
     std::size_t sent = 0;
     int done = 0;
     const double cpu0 = ProcessCpuS();

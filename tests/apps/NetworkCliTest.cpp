@@ -412,7 +412,11 @@ TEST(NetworkCli, BadBusSettingsAreOneLine) {
         {"node --recording rec --domain 500 --wait 0", "domain id is 0..230"},
         {"master --network rec/network.yaml --partition 'a b'", "partition 'a b'"},
         {"node --recording rec --cameras cam9 --wait 0", "no camera 'cam9'"},
-        {"node --wait 0", "needs --recording or --scenario"},
+        {"node --wait 0", "needs one of --recording, --scenario or --live"},
+        {"node --live openni2 --cameras cam0 --wait 0", "--live needs --network"},
+        {"node --live openni2 --network rec/network.yaml --cameras cam0,cam1 --wait 0", "--live runs one camera"},
+        // No sensor on a test machine: OpenNI2 finds none (or the build has no OpenNI2).
+        {"node --live openni2 --network rec/network.yaml --cameras cam0 --wait 0", "OpenNI2"},
         {"node --scenario office-4cam --cameras cam9 --wait 0", "scenario office-4cam has no camera 'cam9'"},
         {"master --network rec/network.yaml --udp localhost:99999", "port is 1..65535"},
         {"master --network rec/network.yaml --udp no-such-host.invalid:9000", "UDP target no-such-host.invalid:9000"},

@@ -22,3 +22,12 @@ if(PCL_FOUND)
 else()
   message(STATUS "percept: PCL not found, the PCD compatibility test is not built")
 endif()
+
+# ROS 1 bags in: the test writes its bags with Debian's own rosbag library.
+if(PERCEPT_ROSBAG_ENABLED)
+  percept_add_test(test_io_rosbag SOURCES RosbagImportTest.cpp RosbagTestBags.cpp LIBS percept::io ${PERCEPT_ROSBAG_LIBRARIES})
+  target_include_directories(test_io_rosbag SYSTEM PRIVATE ${PERCEPT_ROSBAG_INCLUDE_DIRS})
+  set_source_files_properties(RosbagTestBags.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")
+else()
+  message(STATUS "percept: the ROS bag library was not found, the rosbag import test is not built")
+endif()

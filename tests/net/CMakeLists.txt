@@ -5,3 +5,11 @@ percept_add_test(test_net_load SERIAL SOURCES NetLoadTest.cpp ${PROJECT_SOURCE_D
                  LIBS percept::net percept::pipeline percept::sim)
 target_include_directories(test_net_load PRIVATE ${PROJECT_SOURCE_DIR}/bench/net)
 target_compile_definitions(test_net_load PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Interoperability with eProsima Fast DDS (ROS 2's default middleware), when it is installed.
+find_package(fastrtps QUIET)
+find_package(fastcdr QUIET)
+if(fastrtps_FOUND AND fastcdr_FOUND)
+  percept_add_test(test_net_fastdds SOURCES FastDdsInteropTest.cpp LIBS percept::net fastrtps fastcdr)
+else()
+  message(STATUS "percept: Fast DDS (libfastrtps-dev) not found, the DDS interoperability test is not built")
+endif()

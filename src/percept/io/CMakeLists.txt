@@ -14,6 +14,7 @@ percept_add_module(io
     Ply.cpp
     RecordingReader.cpp
     RecordingWriter.cpp
+    RosbagImport.cpp
     Versions.cpp
     internal/Csv.cpp
     internal/Decode.cpp
@@ -31,4 +32,17 @@ if(PERCEPT_OPENNI2_ENABLED)
   set_source_files_properties(OpenNI2Source.cpp PROPERTIES COMPILE_DEFINITIONS PERCEPT_WITH_OPENNI2=1)
 else()
   set_source_files_properties(OpenNI2Source.cpp PROPERTIES COMPILE_DEFINITIONS PERCEPT_WITH_OPENNI2=0)
+endif()
+
+# ROS 1 bags in (PERCEPT_WITH_ROSBAG: AUTO finds Debian's librosbag-storage-dev).
+if(PERCEPT_ROSBAG_ENABLED)
+  # ROS 1's message headers are C++17 (they rebind std::allocator<void>): the one file that
+  # includes them is compiled so, behind a header of standard types.
+  target_sources(percept_io PRIVATE internal/RosbagReader.cpp)
+  set_source_files_properties(internal/RosbagReader.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")
+  target_include_directories(percept_io SYSTEM PRIVATE ${PERCEPT_ROSBAG_INCLUDE_DIRS})
+  target_link_libraries(percept_io PRIVATE ${PERCEPT_ROSBAG_LIBRARIES})
+  set_source_files_properties(RosbagImport.cpp PROPERTIES COMPILE_DEFINITIONS PERCEPT_WITH_ROSBAG=1)
+else()
+  set_source_files_properties(RosbagImport.cpp PROPERTIES COMPILE_DEFINITIONS PERCEPT_WITH_ROSBAG=0)
 endif()
