@@ -659,7 +659,7 @@ int RunNetworkDemo(const NetworkDemo& d) {
 
 void AddNodeCommand(CLI::App& app, Runner& run) {
     auto o = std::make_shared<NodeFlags>();
-    CLI::App* cmd = app.add_subcommand("node", "Run camera nodes on a recording's or a simulated scenario's cameras and publish their outputs "
+    CLI::App* cmd = app.add_subcommand("node", "Run camera nodes on a recording's, a simulated scenario's or a live sensor's cameras and publish their outputs "
                                                "over DDS to a percept master (docs/network.md).");
     cmd->add_option("--recording", o->recording, "recording folder");
     cmd->add_option("--live", o->live, "or a live sensor: openni2 (one camera, --cameras ID, with --network)")

@@ -94,18 +94,24 @@ std::string Partition() {
     return " --partition test-" + std::to_string(rd()) + " ";
 }
 
+// " --start-at T ": 2 s from now, for nodes that are to play a recording together.
+std::string StartAt() {
+    const auto now = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    return " --start-at " + std::to_string(now + 2) + " ";
+}
+
 // A master and one node per camera pair of `rec`, the nodes starting the recording together
 // 2 s from now; extra flags for the master and for each node (by index).
 int RunNetwork(const std::filesystem::path& dir, const std::string& out, const std::string& master_flags,
                const std::vector<std::string>& node_flags) {
     const std::string exe = PERCEPT_EXE, partition = Partition();
-    const auto start = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count() + 2;
+    const std::string at = StartAt();
     const std::vector<std::string> cameras = {"cam0,cam1", "cam2,cam3"};
     std::string cmd = "cd " + dir.string() + " && (" + exe + " master --network rec/network.yaml --estimator oracle --out " + out +
                       partition + master_flags + " 2>" + out + ".log & ";
     for (std::size_t i = 0; i < cameras.size(); ++i) {
-        cmd += exe + " node --recording rec --estimator oracle --quiet --cameras " + cameras[i] + " --start-at " +
-               std::to_string(start) + partition + (i < node_flags.size() ? node_flags[i] : "") + " & ";
+        cmd += exe + " node --recording rec --estimator oracle --quiet --cameras " + cameras[i] + at + partition +
+               (i < node_flags.size() ? node_flags[i] : "") + " & ";
     }
     cmd += "wait) >" + out + ".nodes.log 2>&1";
     return std::system(cmd.c_str());
@@ -270,8 +276,7 @@ TEST(NetworkCli, ARestartedNodeIsReportedAndItsCamerasComeBack) {
     auto r = test::RunPercept("sim --scenario office-4cam --duration 8 --out rec --quiet", dir.path());
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string exe = PERCEPT_EXE, partition = Partition();
-    const auto start = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count() + 2;
-    const std::string at = " --start-at " + std::to_string(start) + " ";
+    const std::string at = StartAt();
     const std::string node0 = exe + " node --recording rec --cameras cam0,cam1 --estimator oracle --quiet" + partition + at;
     const std::string cmd = "cd " + dir.path().string() + " && (" + exe +
                             " master --network rec/network.yaml --estimator oracle --out net --duration 14" + partition +
@@ -307,8 +312,7 @@ TEST(NetworkCli, ARestartedMasterRebuildsTheTracksWithin2s) {
     auto r = test::RunPercept("sim --scenario office-4cam --duration 9 --out rec --quiet", dir.path());
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string exe = PERCEPT_EXE, partition = Partition();
-    const auto start = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count() + 2;
-    const std::string at = " --start-at " + std::to_string(start) + " ";
+    const std::string at = StartAt();
     const std::string master = exe + " master --network rec/network.yaml --estimator oracle" + partition;
     const std::string cmd = "cd " + dir.path().string() + " && (" + master + "--out first 2>first.log & victim=$!; " + exe +
                             " node --recording rec --cameras cam0,cam1 --estimator oracle --quiet" + partition + at + "& " + exe +
