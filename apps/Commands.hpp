@@ -2,6 +2,8 @@
 // The percept subcommands. Each Add*Command registers its options on the CLI11 app and sets
 // `run` to the function that executes it; that function returns the process exit code.
 
+#include "View.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -30,6 +32,9 @@ void AddFacesCommand(CLI::App& app, Runner& run);
 void AddCalibrateCommand(CLI::App& app, Runner& run);
 void AddNodeCommand(CLI::App& app, Runner& run);
 void AddMasterCommand(CLI::App& app, Runner& run);
+void AddViewCommand(CLI::App& app, Runner& run);
+/// `percept view --recording DIR`: the main job on the recording, watched live in the viewer.
+int RunRecordingView(const std::string& recording, const ViewFlags& view);
 
 /// `percept demo --network`: the scenario's camera network as one `percept node` process per
 /// camera and a `percept master`, on this machine over DDS loopback (NetworkCommands.cpp).
@@ -38,6 +43,7 @@ struct NetworkDemo {
     double duration_s = 0;
     int domain = 0;
     bool quiet = false;
+    ViewFlags view;  ///< --view: the master serves the viewer
 };
 int RunNetworkDemo(const NetworkDemo& demo);
 

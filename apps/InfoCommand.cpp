@@ -4,6 +4,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/BuildInfo.hpp"
+#include "percept/view/ViewServer.hpp"
 #include "percept/io/RosbagImport.hpp"
 #include "percept/io/Versions.hpp"
 
@@ -64,6 +65,8 @@ int Run(const Options& o) {
     j["cuda"] = build::kWithCuda ? nlohmann::json(build::kCudaCompiler) : nlohmann::json(nullptr);
     j["sensors"] = {{"openni2", build::kWithOpenNI2}, {"libfreenect2", false}};
     j["rosbag"] = io::RosbagSupported();
+    const view::WebRootStatus web = view::FindWebRoot();
+    j["viewer"] = {{"page", web.folder.empty() ? nlohmann::json(nullptr) : nlohmann::json(web.folder.string())}, {"three_js", web.three}};
     j["sanitizers"] = build::kWithSanitizers;
     j["libraries"] = {
         {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
@@ -101,6 +104,10 @@ int Run(const Options& o) {
     std::cout << "sensors:   OpenNI2 " << (build::kWithOpenNI2 ? "built" : "not built (PERCEPT_WITH_OPENNI2)")
               << "; libfreenect2 (Kinect v2) not supported yet\n";
     std::cout << "ROS bags:  " << (io::RosbagSupported() ? "import built" : "not built (PERCEPT_WITH_ROSBAG)") << '\n';
+    std::cout << "viewer:    "
+              << (web.folder.empty() ? std::string("no page found (set PERCEPT_WEB_DIR)")
+                                     : web.folder.string() + (web.three ? ", three.js fetched" : ", three.js missing: run scripts/fetch-web.sh"))
+              << '\n';
     std::cout << fmt::format("libraries: Eigen {}, OpenCV {}, yaml-cpp {}, fmt {}\n",
                              j["libraries"]["eigen"].get<std::string>(), io::OpenCvVersion(),
                              io::YamlCppVersion(), j["libraries"]["fmt"].get<std::string>());

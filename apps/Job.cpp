@@ -4,6 +4,7 @@
 #include "JsonStats.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/io/Calibration.hpp"
 #include "percept/eval/Metrics.hpp"
 #include "percept/io/TrackStream.hpp"
 #include "percept/io/ImageIo.hpp"
@@ -13,16 +14,24 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <thread>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 
 namespace percept::apps {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::atomic<bool> g_job_stop{false};
+void OnJobStop(int) { g_job_stop = true; }
 
 // One camera's frame at a snapshot moment, and the fused tracks when the master processed it.
 struct Shot {
@@ -54,6 +63,14 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     fs::create_directories(options.out_dir, ec);
     if (ec) PERCEPT_THROW("cannot create the output folder {}: {}", options.out_dir.string(), ec.message());
     io::TrackStreamWriter tracks_file(options.out_dir / "tracks.jsonl");
+    // The cameras beside the tracks: `percept view --tracks` draws them.
+    io::WriteNetworkYaml(options.out_dir / "network.yaml", network);
+    std::unique_ptr<LiveView> live;
+    std::optional<CameraRows> rows;
+    if (options.view.on) {
+        live = std::make_unique<LiveView>(options.view, network, options.name, options.quiet);
+        rows.emplace(network);
+    }
 
     const std::string ref_id = network.cameras[options.reference_camera].id;
     eval::TruthLog truth_log(ref_id, eval::EvalConfig{}.min_visible_joints, 10.0);
@@ -71,7 +88,20 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     for (std::size_t i = 0; i < network.cameras.size(); ++i) camera_index[network.cameras[i].id] = i;
 
     pipeline::RunHooks hooks;
+    // With the viewer, at the recorded speed: each frame waits for its stamp's time since the first.
+    std::optional<std::chrono::steady_clock::time_point> paced_start;
+    Stamp paced_first = 0;
+    std::mutex pace_mutex;
     hooks.on_frame = [&](const pipeline::SourceFrame& f) {
+        if (live) {
+            std::chrono::steady_clock::time_point due;
+            {
+                std::lock_guard lock(pace_mutex);
+                if (!paced_start) paced_start = std::chrono::steady_clock::now(), paced_first = f.frame.stamp_ns;
+                due = *paced_start + std::chrono::nanoseconds(std::max<Stamp>(0, f.frame.stamp_ns - paced_first));
+            }
+            std::this_thread::sleep_until(due);
+        }
         if (f.truth) truth_log.Add(f.frame.camera_id, *f.truth);
         const auto ci = camera_index.find(f.frame.camera_id);
         if (ci == camera_index.end()) return;
@@ -118,10 +148,12 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
             if (!have) tracks = master_ptr ? master_ptr->Tracks(track_options) : tracker.Tracks(track_options), have = true;
             return tracks;
         };
+        if (rows) rows->Count(out.camera_id);
         if (lines == 0 || out.stamp_ns - last_written >= write_period) {
             last_written = out.stamp_ns;
-            tracks_file.Write(out.stamp_ns, out.camera_id, get(),
-                              master_ptr ? master_ptr->PeopleTracks(out.stamp_ns) : std::vector<Track>{});
+            const auto people = master_ptr ? master_ptr->PeopleTracks(out.stamp_ns) : std::vector<Track>{};
+            tracks_file.Write(out.stamp_ns, out.camera_id, get(), people);
+            if (live) live->Publish(out.stamp_ns, get(), people, rows->Rows());
             ++lines;
             for (const Track& t : get()) paths[t.id].push_back(t.position.head<2>());
             if (world_truth)
@@ -211,8 +243,14 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     if (config.people_detection)
         std::cout << fmt::format("people tracker: {} detections, {} track(s) confirmed\n",
                                  master.people_tracker().stats().detections, master.people_tracker().stats().confirmed);
-    std::cout << "wrote " << (options.out_dir / "tracks.jsonl").string() << ", metrics.json, top_view.png"
+    std::cout << "wrote " << (options.out_dir / "tracks.jsonl").string() << ", network.yaml, metrics.json, top_view.png"
               << (n_shots > 0 ? ", snapshots.png" : "") << "\n";
+    if (live) {
+        std::cout << std::flush;
+        std::signal(SIGINT, OnJobStop);
+        std::signal(SIGTERM, OnJobStop);
+        live->Hold(g_job_stop);
+    }
     return kOk;
 }
 

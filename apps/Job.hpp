@@ -6,6 +6,8 @@
 #include "percept/eval/Metrics.hpp"
 #include "percept/pipeline/Pipeline.hpp"
 
+#include "View.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -20,6 +22,8 @@ struct JobOptions {
     std::size_t reference_camera = 0;  ///< scored (when ground truth exists) on this camera
     bool quiet = false;          ///< no progress on stderr
     std::string name;            ///< what runs (scenario or recording), for metrics.json
+    /// --view: serve the live viewer; the frames then come at the recorded speed (a watchable run).
+    ViewFlags view;
 };
 
 /// The world ground truth at a true time (simulation clock), when the source has it.

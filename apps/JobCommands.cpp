@@ -26,6 +26,7 @@ struct JobFlags {
     double track_rate_hz = 30;
     int snapshots = 3, reference = 0;
     bool deterministic = false, quiet = false;
+    ViewFlags view;
 };
 
 void AddJobFlags(CLI::App* cmd, JobFlags& f) {
@@ -40,6 +41,7 @@ void AddJobFlags(CLI::App* cmd, JobFlags& f) {
         ->capture_default_str();
     cmd->add_flag("--deterministic", f.deterministic, "one thread, frames in order (identical runs)");
     cmd->add_flag("--quiet", f.quiet, "no progress");
+    AddViewFlags(cmd, f.view);
 }
 
 pipeline::PipelineConfig Config(const JobFlags& f) {
@@ -59,6 +61,7 @@ JobOptions Options(const JobFlags& f, const std::string& name) {
     o.reference_camera = static_cast<std::size_t>(f.reference);
     o.quiet = f.quiet;
     o.name = name;
+    o.view = f.view;
     return o;
 }
 
@@ -72,7 +75,7 @@ struct DemoFlags {
 int Demo(const DemoFlags& d) {
     if (d.network) {
         if (d.job.deterministic) PERCEPT_THROW("--deterministic is for the one-process run, not --network");
-        return RunNetworkDemo({d.scenario, d.job.config, d.job.estimator, d.job.out, d.duration_s, 0, d.job.quiet});
+        return RunNetworkDemo({d.scenario, d.job.config, d.job.estimator, d.job.out, d.duration_s, 0, d.job.quiet, d.job.view});
     }
     sim::Scenario scenario = sim::LoadScenario(FindScenario(d.scenario));
     if (d.duration_s < 0) PERCEPT_THROW("--duration must be >= 0");
@@ -130,6 +133,15 @@ int Run(const RunFlags& r) {
 }
 
 }  // namespace
+
+int RunRecordingView(const std::string& recording, const ViewFlags& view) {
+    RunFlags r;
+    r.recording = recording;
+    r.job.out = "out/view";
+    r.job.view = view;
+    r.job.view.on = true;
+    return Run(r);
+}
 
 void AddDemoCommand(CLI::App& app, Runner& run) {
     auto d = std::make_shared<DemoFlags>();

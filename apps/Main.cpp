@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
     apps::AddCalibrateCommand(app, run);
     apps::AddNodeCommand(app, run);
     apps::AddMasterCommand(app, run);
+    apps::AddViewCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -19,6 +19,7 @@
 #include "percept/pipeline/Master.hpp"
 #include "percept/pipeline/Pipeline.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
+#include "percept/view/ViewServer.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -253,6 +254,7 @@ int RunNode(const NodeFlags& o) {
     net::Publisher<NodeOutput> outputs(bus);
     net::Publisher<net::NodeStatus> status(bus);
     net::ClockResponder clock(bus, name, node_clock);
+    net::Subscriber<net::NetworkCalibrationMessage> master_calibration(bus);
     const Stamp started_ns = node_clock();
     std::vector<CameraInfo> node_cameras;
     for (const auto& id : ids) node_cameras.push_back(*source_network.Find(id));
@@ -283,11 +285,33 @@ int RunNode(const NodeFlags& o) {
         s.message = message;
         status.Publish(s);
     };
+    // The master's calibration (kept for late joiners): this node's cameras checked against it,
+    // so that a node with the wrong network.yaml says so itself (the master refuses its outputs).
+    std::string calibration_problem;
+    auto check_calibration = [&] {
+        for (const auto& m : master_calibration.Take(4)) {
+            std::vector<std::string> differ;
+            for (const CameraInfo& mine : node_cameras) {
+                const CameraInfo* theirs = m.network.Find(mine.id);
+                if (!theirs || net::CalibrationFingerprint({*theirs}) != net::CalibrationFingerprint({mine})) differ.push_back(mine.id);
+            }
+            const std::string problem = differ.empty() ? "" : fmt::format("calibration of {} differs from the master's", fmt::join(differ, ", "));
+            if (problem != calibration_problem) {
+                if (!problem.empty())
+                    log::Warn("node {}: the master holds another calibration of camera(s) {} than this node: its outputs "
+                              "are refused until they agree (docs/network.md)", name, fmt::join(differ, ", "));
+                else if (!calibration_problem.empty())
+                    log::Info("node {}: the master's calibration now agrees with this node's", name);
+                calibration_problem = problem;
+            }
+        }
+    };
     std::atomic<bool> running{true};
     std::thread beats([&] {
         while (running) {
-            heartbeat("");
-            for (int i = 0; i < 10 && running; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            check_calibration();
+            heartbeat(calibration_problem);
+            for (int i = 0; i < 5 && running; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
         }
     });
 
@@ -347,12 +371,13 @@ int RunNode(const NodeFlags& o) {
 struct MasterFlags {
     BusFlags bus;
     std::string network, config, estimator, out = "out/master";
-    double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 3;
+    double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 2.5;
     std::string clock_sync = "on";
     std::vector<std::string> udp;
     bool ros2 = false;
     net::FaultOptions faults;
     bool quiet = false;
+    ViewFlags view;
 };
 
 using Json = nlohmann::json;
@@ -373,10 +398,40 @@ int RunMaster(const MasterFlags& o) {
     for (const auto& t : o.udp) udp_targets.push_back(net::ParseUdpTarget(t));
     fs::create_directories(o.out);
     io::TrackStreamWriter tracks_file(fs::path(o.out) / "tracks.jsonl");
+    // The cameras beside the tracks (percept view --tracks draws them).
+    {
+        std::error_code ec;
+        if (!fs::equivalent(o.network, fs::path(o.out) / "network.yaml", ec)) io::WriteNetworkYaml(fs::path(o.out) / "network.yaml", network);
+    }
+    std::unique_ptr<LiveView> live;
+    if (o.view.on) live = std::make_unique<LiveView>(o.view, network, fmt::format("master, partition '{}'", o.bus.partition), o.quiet);
+    std::function<std::vector<view::NodeRow>()> node_rows;  // set below, once the node table exists
+    // The newest tracks, from the Master's thread; the main loop shows them with the node table.
+    std::mutex view_mutex;
+    std::vector<Track> last_tracks, last_people;
+    Stamp last_stamp = 0;
+    bool view_dirty = false;
+    Clock::time_point last_view = Clock::now();
+    auto show = [&] {
+        if (!live) return;
+        std::vector<Track> tracks, people;
+        Stamp stamp;
+        {
+            std::lock_guard lock(view_mutex);
+            tracks = last_tracks;
+            people = last_people;
+            stamp = last_stamp;  // 0 before the first output
+            view_dirty = false;
+        }
+        live->Publish(stamp, tracks, people, node_rows ? node_rows() : std::vector<view::NodeRow>{});
+        last_view = Clock::now();
+    };
     net::Bus bus({o.bus.domain, o.bus.partition, o.ros2});
     net::Subscriber<NodeOutput> outputs(bus);
     net::Subscriber<net::NodeStatus> statuses(bus);
     net::Publisher<net::TracksMessage> tracks_out(bus);
+    net::Publisher<net::NetworkCalibrationMessage> calibration_out(bus);
+    calibration_out.Publish({network, net::SystemNowNs(), net::CalibrationFingerprint(network.cameras)});
     const bool sync = o.clock_sync == "on";
     std::optional<net::ClockMaster> clocks;
     if (sync) clocks.emplace(bus);
@@ -401,6 +456,13 @@ int RunMaster(const MasterFlags& o) {
         tracks_out.Publish(msg);
         if (udp) udp->Send(msg, people);
         ++lines;
+        if (live) {
+            std::lock_guard lock(view_mutex);
+            last_tracks = msg.tracks;
+            last_people = people;
+            last_stamp = out.stamp_ns;
+            view_dirty = true;
+        }
     };
     pipeline::Master master(network, config, on_processed);
     master_ptr = &master;
@@ -415,8 +477,31 @@ int RunMaster(const MasterFlags& o) {
         bool stale = false, calibration_ok = false;
         int stale_events = 0, restarts = 0;
         std::size_t refused = 0;
+        double rate_hz = 0;  // outputs per second, from the frame counts of its heartbeats
     };
     std::map<std::string, NodeState> nodes;
+    node_rows = [&] {
+        std::vector<view::NodeRow> rows;
+        const Stamp now_ns = net::SystemNowNs();
+        for (const auto& [name, n] : nodes) {
+            view::NodeRow r;
+            r.name = name;
+            r.cameras = n.status.cameras;
+            r.rate_hz = n.rate_hz;
+            r.frames = n.status.frames;
+            r.dropped = n.status.dropped;
+            r.latency_ms = n.status.latency_ms;
+            if (clocks) {
+                const auto c = clocks->Estimate(name);
+                r.clock_valid = c.valid;
+                if (c.valid) r.clock_offset_ms = c.OffsetAt(now_ns) * 1e-6, r.clock_sigma_ms = c.offset_sigma_ms;
+            }
+            r.stale = n.stale;
+            r.message = !n.calibration_ok ? "calibration differs: refused" : n.status.message;
+            rows.push_back(std::move(r));
+        }
+        return rows;
+    };
     std::map<std::string, std::string> node_of_camera;
     // Outputs wait here (at most 2 s) until their node's heartbeat and first clock exchange.
     std::deque<std::pair<Clock::time_point, NodeOutput>> waiting;
@@ -480,7 +565,7 @@ int RunMaster(const MasterFlags& o) {
     Clock::time_point last_data = start;
     if (!o.quiet) std::cerr << fmt::format("master: waiting for {} camera(s) in domain {} partition '{}'\n", expected.size(), o.bus.domain, o.bus.partition);
     while (!g_stop) {
-        outputs.Wait(std::chrono::milliseconds(faults.held() > 0 || !waiting.empty() ? 5 : 100));
+        outputs.Wait(std::chrono::milliseconds(faults.held() > 0 || !waiting.empty() ? 5 : live ? 20 : 100));
         const std::size_t before = received;
         take_outputs(256);
         if (received != before) last_data = Clock::now();
@@ -510,6 +595,11 @@ int RunMaster(const MasterFlags& o) {
                 }
                 for (const auto& c : s.cameras) node_of_camera[c] = s.node;
             }
+            {
+                const double dt = std::chrono::duration<double>(Clock::now() - n.heard).count();
+                if (!first && dt > 0.2 && s.frames >= n.status.frames && s.started_ns == n.status.started_ns)
+                    n.rate_hz = static_cast<double>(s.frames - n.status.frames) / dt;
+            }
             n.status = s;
             n.heard = Clock::now();
             if (first && clocks) clocks->Poke();  // its outputs wait for a first exchange
@@ -528,6 +618,13 @@ int RunMaster(const MasterFlags& o) {
                           fmt::join(n.status.cameras, ", "));
             }
         }
+        // The viewer sees stale nodes even when no output comes.
+        bool dirty = false;
+        if (live) {
+            std::lock_guard lock(view_mutex);
+            dirty = view_dirty;
+        }
+        if (live && (dirty || Clock::now() - last_view > std::chrono::milliseconds(500))) show();
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
         if (o.duration_s > 0 && elapsed >= o.duration_s) break;
         if (o.idle_s > 0 && received > 0 && std::chrono::duration<double>(Clock::now() - last_data).count() >= o.idle_s) break;
@@ -575,6 +672,10 @@ int RunMaster(const MasterFlags& o) {
                 }
             }
         }
+    }
+    if (live) {
+        show();
+        live->Hold(g_stop);
     }
     return kOk;
 }
@@ -633,18 +734,39 @@ int RunNetworkDemo(const NetworkDemo& d) {
                                  name, cameras.size(), d.domain, partition, d.out, d.out);
     }
     const fs::path master_log = fs::path(d.out) / "master.log";
-    const pid_t master = spawn(common({"master", "--network", (fs::path(d.out) / "network.yaml").string(), "--out", d.out, "--quiet"}),
-                               d.quiet ? master_log : fs::path());
+    std::vector<std::string> master_args = {"master", "--network", (fs::path(d.out) / "network.yaml").string(), "--out", d.out, "--quiet"};
+    for (const auto& a : ViewArgs(d.view)) master_args.push_back(a);
+    std::signal(SIGINT, OnStop);
+    std::signal(SIGTERM, OnStop);
+    const pid_t master = spawn(common(master_args), d.quiet ? master_log : fs::path());
     std::vector<std::pair<std::string, pid_t>> nodes;
     for (const auto& id : cameras) {
         std::vector<std::string> args = {"node", "--scenario", d.scenario, "--cameras", id, "--start-at", start_at, "--quiet"};
         if (d.duration_s > 0) args.insert(args.end(), {"--duration", fmt::format("{}", d.duration_s)});
         nodes.emplace_back(id, spawn(common(args), fs::path(d.out) / fmt::format("node-{}.log", id)));
     }
+    {
+        // Who is who, for tools and tests that stop one of them.
+        Json pids = {{"master", master}, {"nodes", Json::object()}};
+        for (const auto& [id, pid] : nodes) pids["nodes"][id] = pid;
+        std::ofstream(fs::path(d.out) / "pids.json") << pids.dump() << '\n';
+    }
     int failures = 0;
+    bool forwarded = false;
     auto wait = [&](pid_t pid, const std::string& what) {
         int status = 0;
-        while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+        // Ctrl-C (or SIGTERM) stops the children too, which then write their outputs.
+        for (;;) {
+            const pid_t r = ::waitpid(pid, &status, WNOHANG);
+            if (r == pid || (r < 0 && errno != EINTR)) break;
+            if (g_stop && !forwarded) {
+                forwarded = true;
+                ::kill(master, SIGTERM);
+                for (const auto& [id, p] : nodes) ::kill(p, SIGTERM);
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        if (g_stop && WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) return;  // stopped as asked
         if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
             ++failures;
             log::Warn("demo --network: {} failed ({})", what,
@@ -713,6 +835,7 @@ void AddMasterCommand(CLI::App& app, Runner& run) {
     cmd->add_flag("--ros2", o->ros2, "publish the tracks where ROS 2 nodes of the same domain read them: "
                                      "/percept/tracks, percept_msgs/msg/Tracks (ros/percept_msgs), outside the partition");
     cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+    AddViewFlags(cmd, o->view);
     cmd->add_option("--inject-loss", o->faults.loss, "for tests: lose this share of node outputs")->group("Fault injection");
     cmd->add_option("--inject-duplicate", o->faults.duplicate, "for tests: repeat this share of node outputs")->group("Fault injection");
     cmd->add_option("--inject-reorder", o->faults.reorder, "for tests: hold this share of node outputs up to 70 ms more, "

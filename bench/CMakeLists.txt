@@ -50,6 +50,14 @@ target_compile_definitions(bench_calib PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOU
 target_compile_options(bench_calib PRIVATE ${PERCEPT_WARNINGS})
 
 add_executable(bench_net_load net/NetLoadMain.cpp net/NetLoad.cpp)
-target_link_libraries(bench_net_load PRIVATE percept::net percept::pipeline percept::sim CLI11::CLI11)
+target_link_libraries(bench_net_load PRIVATE percept::net percept::view percept::pipeline percept::sim CLI11::CLI11)
+target_include_directories(bench_net_load PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_compile_definitions(bench_net_load PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_net_load PRIVATE ${PERCEPT_WARNINGS})
+
+# The viewer's load: the master's latency with 0 and 100 pages connected, side by side.
+add_executable(bench_view_load view/ViewLoadMain.cpp net/NetLoad.cpp)
+target_link_libraries(bench_view_load PRIVATE percept::net percept::view percept::pipeline percept::sim CLI11::CLI11)
+target_include_directories(bench_view_load PRIVATE ${PROJECT_SOURCE_DIR}/tests/common ${CMAKE_CURRENT_SOURCE_DIR}/net)
+target_compile_definitions(bench_view_load PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_view_load PRIVATE ${PERCEPT_WARNINGS})

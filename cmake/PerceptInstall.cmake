@@ -12,6 +12,13 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/percept DESTINATION ${CMAKE_INSTALL_
 install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/percept DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS percept RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/percept)
+# The viewer's page, and the two three.js files it uses (web/node_modules, scripts/fetch-web.sh).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/percept/web
+        PATTERN "tests" EXCLUDE PATTERN "node_modules" EXCLUDE PATTERN "package*.json" EXCLUDE)
+install(FILES ${PROJECT_SOURCE_DIR}/web/node_modules/three/build/three.module.js
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/percept/web/node_modules/three/build OPTIONAL)
+install(FILES ${PROJECT_SOURCE_DIR}/web/node_modules/three/examples/jsm/controls/OrbitControls.js
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/percept/web/node_modules/three/examples/jsm/controls OPTIONAL)
 # percept's own trained models (the person classifiers), found like the fetched ones.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/percept DESTINATION ${CMAKE_INSTALL_DATADIR}/percept/models)
 

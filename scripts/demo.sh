@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/fetch-models.sh
+bash scripts/fetch-web.sh
 bash scripts/build.sh
 ./build/bin/percept info
 ./build/bin/percept demo --out out/demo "$@"

@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev libopencv-dev libopencv-contrib-dev libpcl-dev libdlib-dev libdlib-data libsqlite3-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libpng-dev libjpeg-dev zlib1g-dev libceres-dev libopenni2-dev
   cyclonedds-dev cyclonedds-tools
+  # the live viewer's server (CivetWeb) and the headless browser of its test
+  libcivetweb-dev chromium-headless-shell
   # ROS 1 bags in (percept recording import --rosbag); Fast DDS, the other vendor in a test
   librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev libfastrtps-dev
   # tests and benchmarks

@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/fetch-models.sh
+bash scripts/fetch-web.sh
 bash scripts/fetch-calib-images.sh
 bash scripts/build.sh
 cd "${PERCEPT_BUILD_DIR:-build}"

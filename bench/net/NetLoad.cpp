@@ -5,6 +5,10 @@
 #include "percept/net/ClockService.hpp"
 #include "percept/pipeline/Master.hpp"
 #include "percept/sim/Simulator.hpp"
+#include "percept/view/ViewServer.hpp"
+#include "percept/view/ViewState.hpp"
+
+#include "WsClient.hpp"
 
 #include <fmt/format.h>
 
@@ -221,7 +225,33 @@ LoadResult RunInProcess(const LoadOptions& o) {
     std::atomic<int> running{o.nodes};
     std::atomic<std::size_t> sent{0};
     net::TracksMessage last;
-    MasterSide master(sim.network(), Expected(o), [&](const net::TracksMessage& m) { last = m; });
+    // The viewer: its server in the master, N pages on this machine reading every state.
+    std::unique_ptr<view::ViewServer> viewer;
+    std::vector<std::unique_ptr<test::WsClient>> pages;
+    std::vector<std::thread> readers;
+    std::atomic<bool> reading{true};
+    if (o.viewers >= 0) {
+        view::ViewServerOptions vo;
+        vo.listen = "127.0.0.1:0";
+        vo.web_root = o.web_root;
+        vo.max_clients = static_cast<std::size_t>(std::max(128, o.viewers + 8));
+        viewer = std::make_unique<view::ViewServer>(vo);
+        view::SceneInfo scene;
+        scene.network = sim.network();
+        viewer->SetScene(view::SceneJson(scene));
+        for (int i = 0; i < o.viewers; ++i) {
+            pages.push_back(std::make_unique<test::WsClient>());
+            if (!pages.back()->Connect(viewer->port())) PERCEPT_THROW("load: viewer page {} could not connect", i);
+        }
+        for (auto& p : pages)
+            readers.emplace_back([&reading, c = p.get()] {
+                while (reading) c->Receive(100);
+            });
+    }
+    MasterSide master(sim.network(), Expected(o), [&](const net::TracksMessage& m) {
+        last = m;
+        if (viewer) viewer->Publish(view::StateJson(m.stamp_ns, 0.0, m.tracks, {}, {}));
+    });
     const Clock::time_point t0 = Clock::now() + std::chrono::milliseconds(200);
     std::vector<std::thread> nodes;
     for (int c = 0; c < o.nodes; ++c) {
@@ -258,6 +288,16 @@ LoadResult RunInProcess(const LoadOptions& o) {
     LoadResult r = master.Finish("in-process");
     r.sent = sent;
     r.master_cpu_percent = 100.0 * cpu / wall;
+    if (viewer) {
+        const auto vs = viewer->stats();
+        r.viewer_pages = vs.clients;
+        r.viewer_states = vs.states;
+        r.viewer_sent = vs.sent;
+        r.viewer_skipped = vs.skipped;
+        r.viewer_dropped = vs.dropped_slow + vs.dropped_bad;
+        reading = false;
+        for (auto& t : readers) t.join();
+    }
     return r;
 }
 

@@ -19,6 +19,10 @@ struct LoadOptions {
     double seconds = 30;
     std::string partition = "percept-load";
     int domain = 0;
+    /// In-process only: -1, no viewer; N >= 0, the live viewer's server in the master with N
+    /// pages connected and reading (bench_view_load compares 0 and 100).
+    int viewers = -1;
+    std::string web_root;  ///< the viewer's page folder (web/)
 };
 
 struct LoadResult {
@@ -30,6 +34,7 @@ struct LoadResult {
     double people_per_output = 0;
     std::size_t node_output_bytes = 0, tracks_bytes = 0;  ///< typical CDR payload sizes
     double max_tracks = 0;
+    std::size_t viewer_pages = 0, viewer_states = 0, viewer_sent = 0, viewer_skipped = 0, viewer_dropped = 0;
 };
 
 /// Runs one mode ("dds" or "in-process"). Throws percept::Error on a setup failure.

@@ -30,7 +30,8 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
                             "recording inspect --help", "pose --help", "demo --help", "run --help", "eval --help",
                             "detect --help", "train --help", "train person-classifier --help", "calibrate --help",
                             "calibrate board --help", "calibrate intrinsics --help", "calibrate network --help",
-                            "calibrate refine --help", "calibrate simulate --help", "node --help", "master --help"}) {
+                            "calibrate refine --help", "calibrate simulate --help", "node --help", "master --help",
+                            "view --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
@@ -495,6 +496,44 @@ TEST(Cli, DetectOnCloudsAndImportsSaysWhatItUses) {
     const Result ir = Percept("detect --recording " + imp + " --image ir");
     EXPECT_EQ(ir.code, 1);
     EXPECT_NE(ir.err.find("has no ir image"), std::string::npos) << ir.err;
+}
+
+// percept view: a finished run's tracks replayed; what it cannot replay is one line naming it.
+TEST(Cli, ViewRefusesWhatItCannotReplayInOneLine) {
+    test::TempDir dir;
+    std::ofstream(dir / "bad.jsonl") << R"({"stamp_ns": 1, "camera": "a", "tracks": [], "people": []})" << "\n{not json\n";
+    std::ofstream(dir / "back.jsonl") << R"({"stamp_ns": 5, "camera": "a", "tracks": [], "people": []})" << "\n"
+                                      << R"({"stamp_ns": 4, "camera": "a", "tracks": [], "people": []})" << "\n";
+    std::ofstream(dir / "empty.jsonl") << "";
+    struct Case {
+        std::string args, said;
+    };
+    const std::vector<Case> cases = {
+        {"view", "give --tracks FILE"},
+        {"view --tracks " + (dir / "none.jsonl").string(), "is not a file"},
+        {"view --tracks " + (dir / "bad.jsonl").string(), "bad.jsonl:2: not a track stream line"},
+        {"view --tracks " + (dir / "back.jsonl").string(), "back.jsonl:2: stamps go back in time"},
+        {"view --tracks " + (dir / "empty.jsonl").string(), "holds no track stream line"},
+        {"view --tracks " + (dir / "back.jsonl").string() + " --speed 0", "--speed must be in 0.1..16"},
+        {"view --tracks " + (dir / "bad.jsonl").string() + " --listen nowhere", "bad.jsonl:2"},
+    };
+    for (const Case& c : cases) {
+        const Result r = Percept(c.args);
+        EXPECT_EQ(r.code, 1) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.said), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(Lines(r.err), 1) << c.args << "\n" << r.err;
+    }
+    std::ofstream(dir / "ok.jsonl") << R"({"stamp_ns": 1, "camera": "a", "tracks": [], "people": []})" << "\n";
+    const Result r = Percept("view --tracks " + (dir / "ok.jsonl").string() + " --listen 300.0.0.1:80");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("300.0.0.1 is not an IPv4 address"), std::string::npos) << r.err;
+    // A run's outputs replay as they are: cameras from the network.yaml beside its tracks.
+    const Result run = test::RunPercept("demo --duration 1 --estimator oracle --out run --snapshots 0 --quiet", dir.path());
+    ASSERT_EQ(run.code, 0) << run.err;
+    ASSERT_TRUE(std::filesystem::exists(dir / "run/network.yaml"));
+    const Result view = Percept("view --tracks " + (dir / "run/tracks.jsonl").string() + " --listen 127.0.0.1:0 --duration 0.5 --quiet");
+    EXPECT_EQ(view.code, 0) << view.err;
+    EXPECT_NE(view.err.find("4 camera(s)"), std::string::npos) << view.err;
 }
 
 TEST(Cli, TrainWritesAClassifierThatDetectLoads) {

@@ -165,7 +165,7 @@ TEST(NetworkCli, AKilledNodeIsReportedStaleAndTheOthersGoOn) {
                             "--quiet & sleep 3; kill -9 $victim; wait) >net.log 2>&1";
     std::system(cmd.c_str());  // the killed node makes the shell's status non-zero
     const std::string log = test::ReadText(dir / "master.log");
-    EXPECT_NE(log.find("node node-cam0 is stale: no heartbeat for 3."), std::string::npos) << log;
+    EXPECT_NE(log.find("node node-cam0 is stale: no heartbeat for 2."), std::string::npos) << log;
     std::ifstream metrics_file(dir / "net/metrics.json");
     const auto metrics = nlohmann::json::parse(metrics_file);
     EXPECT_EQ(metrics["node_status"]["node-cam0"]["stale_events"], 1);
@@ -258,6 +258,11 @@ TEST(NetworkCli, ANodeWithAnotherCalibrationIsRefusedAndLoggedOnce) {
     ASSERT_NE(at, std::string::npos) << log;
     EXPECT_EQ(log.find(said, at + 1), std::string::npos) << "said twice:\n" << log;
     EXPECT_EQ(log.find("node node-cam0 holds another"), std::string::npos) << log;
+    // The node says so itself, from the master's calibration topic.
+    const std::string nodes = test::ReadText(dir / "nodes.log");
+    EXPECT_NE(nodes.find("node node-cam2: the master holds another calibration of camera(s) cam2 than this node"), std::string::npos)
+        << nodes;
+    EXPECT_EQ(nodes.find("node node-cam0: the master holds another"), std::string::npos) << nodes;
     const auto m = Metrics(dir / "net");
     EXPECT_EQ(m["node_status"]["node-cam2"]["calibration"], "mismatch");
     EXPECT_EQ(m["node_status"]["node-cam0"]["calibration"], "ok");

@@ -74,6 +74,21 @@ TEST(TrackStream, StableIdsAndNamesAreWrittenOnlyWhenKnown) {
     EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine(head + R"("name": 5}]})"), "name is not a string");
 }
 
+TEST(TrackStream, FallenIsWrittenOnlyWhenTrueAndReadBack) {
+    Track down, up;
+    down.id = 1, down.fallen = true;
+    up.id = 2;
+    const std::string line = io::TrackStreamLine(1, "a", {down, up}, {});
+    EXPECT_EQ(line.find("\"fallen\":false"), std::string::npos) << line;
+    const auto r = io::ParseTrackStreamLine(line);
+    ASSERT_EQ(r.tracks.size(), 2u);
+    EXPECT_TRUE(r.tracks[0].fallen);
+    EXPECT_FALSE(r.tracks[1].fallen);
+    const std::string head = R"({"stamp_ns": 1, "camera": "a", "people": [], "tracks": [{"id": 1, "confidence": 1, )"
+                             R"("position": [0, 0, 0], "velocity": [0, 0, 0], )";
+    EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine(head + R"("fallen": 1}]})"), "fallen is not true or false");
+}
+
 TEST(TrackStream, MalformedLinesAreErrorsNamingTheProblem) {
     EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine("{\"stamp_ns\": 1"), "not a track stream line");
     EXPECT_ERROR_CONTAINS(io::ParseTrackStreamLine("[1, 2]"), "must be a JSON object");

@@ -274,6 +274,55 @@ TEST(NetBus, ALateSubscriberGetsEveryNodesLastHeartbeat) {
     EXPECT_EQ(got[1].message, "slow");
 }
 
+// The master's calibration is kept for nodes and clients that join later, decoded whole (the
+// fingerprints agree), and one whose fingerprint does not match what it holds is refused.
+TEST(NetBus, TheNetworkCalibrationReachesLateJoinersWhole) {
+    const std::string partition = UniquePartition();
+    NetworkInfo net;
+    net.name = "lab";
+    CameraInfo a;
+    a.id = "cam0";
+    a.sensor = "kinect2";
+    a.depth = Intrinsics(512, 424, 365.1, 365.2, 255.9, 211.8, {0.09, -0.27, 0.001, -0.002, 0.1, 0, 0, 0});
+    a.color = Intrinsics(1920, 1080, 1060, 1061, 960, 540);
+    a.T_cam_color.translation() = Eigen::Vector3d(0.052, 0, 0);
+    a.T_world_cam = Isometry3d(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()));
+    a.T_world_cam.translation() = Eigen::Vector3d(0.2, 0.3, 2.6);
+    CameraInfo b = a;
+    b.id = "cam1";
+    b.has_color = false;
+    b.color.reset();
+    b.mount = Mount::kRobot;
+    b.rate_hz = 15;
+    net.cameras = {a, b};
+    Bus bus({0, partition});
+    Publisher<NetworkCalibrationMessage> pub(bus);
+    pub.Publish({net, 42, CalibrationFingerprint(net.cameras)});
+    Bus late({0, partition});
+    Subscriber<NetworkCalibrationMessage> sub(late);
+    std::vector<NetworkCalibrationMessage> got;
+    for (int i = 0; i < 50 && got.empty(); ++i) {
+        sub.Wait(std::chrono::milliseconds(100));
+        got = sub.Take();
+    }
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].network.name, "lab");
+    EXPECT_EQ(got[0].stamp_ns, 42);
+    ASSERT_EQ(got[0].network.cameras.size(), 2u);
+    EXPECT_EQ(CalibrationFingerprint(got[0].network.cameras), CalibrationFingerprint(net.cameras));
+    EXPECT_EQ(got[0].network.cameras[1].mount, Mount::kRobot);
+    EXPECT_FALSE(got[0].network.cameras[1].color.has_value());
+    EXPECT_DOUBLE_EQ(got[0].network.cameras[0].depth->distortion()[1], -0.27);
+
+    pub.Publish({net, 43, "0123456789abcdef"});  // a fingerprint that is not its cameras'
+    for (int i = 0; i < 20 && sub.rejected() == 0; ++i) {
+        sub.Wait(std::chrono::milliseconds(100));
+        EXPECT_TRUE(sub.Take().empty());
+    }
+    EXPECT_EQ(sub.rejected(), 1u);
+    EXPECT_NE(sub.last_rejection().find("fingerprint"), std::string::npos) << sub.last_rejection();
+}
+
 TEST(NetBus, RefusesABadDomainOrPartition) {
     EXPECT_ERROR_CONTAINS(Bus({999, "p"}), "domain id is 0..230");
     EXPECT_ERROR_CONTAINS(Bus({0, "two words"}), "partition 'two words'");

@@ -301,6 +301,33 @@ TEST(SkeletonTracker, RepeatedRejectionsRestartTheJointFilter) {
     EXPECT_EQ(tracker.stats().reinitialized_joints, 1u);
 }
 
+// A person lying on the floor (every joint below fallen_height_m) is flagged fallen; standing up
+// clears it; fallen_height_m 0 turns the flag off.
+TEST(SkeletonTracker, APersonOnTheFloorIsFlaggedFallen) {
+    auto lying = [](double x, double y) {
+        Skeleton3D s = PersonAt(x, y);
+        for (int j = 0; j < kNumJoints; ++j) {  // stretched along x, 0.1-0.3 m up
+            auto& p = s.joints[static_cast<std::size_t>(j)].position;
+            p = {x + 0.09 * j - 0.8, y, 0.1 + 0.01 * j};
+        }
+        return s;
+    };
+    for (double height : {0.6, 0.0}) {
+        SkeletonTrackerConfig cfg;
+        cfg.fallen_height_m = height;
+        cfg.min_joints_to_start = 1;
+        SkeletonTracker tracker(cfg);
+        Stamp t = 1'000'000'000;
+        for (int i = 0; i < 10; ++i, t += 33'000'000) tracker.Process(Input(t, {PersonAt(1, 1)}));
+        ASSERT_EQ(tracker.Tracks().size(), 1u);
+        EXPECT_FALSE(tracker.Tracks()[0].fallen) << "standing";
+        SkeletonTracker floor(cfg);
+        for (int i = 0; i < 10; ++i, t += 33'000'000) floor.Process(Input(t, {lying(1, 1)}));
+        ASSERT_EQ(floor.Tracks().size(), 1u);
+        EXPECT_EQ(floor.Tracks()[0].fallen, height > 0) << "lying, fallen_height_m " << height;
+    }
+}
+
 // A skeleton triangulated from 3 views is confirmed at once; from 2 views, or from a camera
 // with depth, it waits for confirm_hits detections.
 TEST(SkeletonTracker, ThreeAgreeingViewsConfirmATrackAtOnce) {

@@ -52,6 +52,7 @@ std::string TrackStreamLine(Stamp stamp_ns, const std::string& camera_id, const 
                    {"velocity", Vec(t.velocity)}, {"joints", json::object()}};
         if (t.stable_id >= 0) jt["stable_id"] = t.stable_id;  // face re-identification
         if (!t.name.empty()) jt["name"] = t.name;
+        if (t.fallen) jt["fallen"] = true;
         if (t.skeleton)
             for (int j = 0; j < kNumJoints; ++j)
                 if (t.skeleton->joints[j].valid)
@@ -97,6 +98,10 @@ TrackStreamRecord ParseTrackStreamLine(const std::string& text) {
             if (jt.contains("name")) {
                 if (!jt["name"].is_string()) PERCEPT_THROW("track {}: name is not a string", t.id);
                 t.name = jt["name"].get<std::string>();
+            }
+            if (jt.contains("fallen")) {
+                if (!jt["fallen"].is_boolean()) PERCEPT_THROW("track {}: fallen is not true or false", t.id);
+                t.fallen = jt["fallen"].get<bool>();
             }
             const json joints = jt.value("joints", json::object());
             if (!joints.is_object()) PERCEPT_THROW("track {}: joints is not an object", t.id);

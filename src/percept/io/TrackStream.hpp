@@ -4,7 +4,7 @@
 ///
 ///   {"stamp_ns": int, "camera": str,
 ///    "tracks": [{"id", "confidence", "position": [x, y, z], "velocity": [x, y, z],
-///                "joints": {"nose": [x, y, z], ...}}],
+///                "joints": {"nose": [x, y, z], ...}, "stable_id"?, "name"?, "fallen"?: true}],
 ///    "people": [{"id", "x", "y", "height", "velocity": [vx, vy], "age_s", "confidence"}]}
 ///
 /// World frame, metres; `tracks` are the skeleton tracker's (only reported joints), `people`

@@ -63,6 +63,20 @@ struct Traits<NodeStatus> {
 };
 
 template <>
+struct Traits<NetworkCalibrationMessage> {
+    using Msg = percept_msg_NetworkCalibration;
+    using Encoder = internal::NetworkCalibrationEncoder;
+    static constexpr const char* kTopic = "percept_network_calibration";
+    static const dds_topic_descriptor_t* Descriptor() { return &percept_msg_NetworkCalibration_desc; }
+    // The master's one current calibration, also for nodes and clients that join later.
+    static void Qos(dds_qos_t* q) {
+        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(500));
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+        dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    }
+};
+
+template <>
 struct Traits<ClockRequest> {
     using Msg = percept_msg_ClockRequest;
     using Encoder = internal::ClockRequestEncoder;
@@ -252,9 +266,11 @@ std::vector<T> Subscriber<T>::Take(std::size_t max) {
 template class Publisher<NodeOutput>;
 template class Publisher<TracksMessage>;
 template class Publisher<NodeStatus>;
+template class Publisher<NetworkCalibrationMessage>;
 template class Subscriber<NodeOutput>;
 template class Subscriber<TracksMessage>;
 template class Subscriber<NodeStatus>;
+template class Subscriber<NetworkCalibrationMessage>;
 template class Publisher<ClockRequest>;
 template class Publisher<ClockReply>;
 template class Subscriber<ClockRequest>;

@@ -41,7 +41,8 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// Publishes T (NodeOutput, TracksMessage, NodeStatus, ClockRequest or ClockReply) on its topic.
+/// Publishes T (NodeOutput, TracksMessage, NodeStatus, NetworkCalibrationMessage, ClockRequest or
+/// ClockReply) on its topic.
 template <typename T>
 class Publisher {
 public:

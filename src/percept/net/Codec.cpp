@@ -358,6 +358,110 @@ NodeStatus Decode(const percept_msg_NodeStatus& in) {
     return out;
 }
 
+namespace {
+
+percept_msg_Intrinsics EncodeIntrinsics(const std::optional<Intrinsics>& k) {
+    percept_msg_Intrinsics o{};
+    if (!k) return o;
+    o.width = k->width();
+    o.height = k->height();
+    o.fx = k->fx();
+    o.fy = k->fy();
+    o.cx = k->cx();
+    o.cy = k->cy();
+    for (std::size_t i = 0; i < 8; ++i) o.distortion[i] = k->distortion()[i];
+    return o;
+}
+
+std::optional<Intrinsics> DecodeIntrinsics(const percept_msg_Intrinsics& o, const std::string& what) {
+    if (o.width == 0 && o.height == 0) return std::nullopt;
+    Intrinsics::Distortion d{};
+    for (std::size_t i = 0; i < 8; ++i) {
+        Finite(o.distortion[i], what + " distortion");
+        d[i] = o.distortion[i];
+    }
+    try {
+        return Intrinsics(o.width, o.height, o.fx, o.fy, o.cx, o.cy, d);
+    } catch (const Error& e) {
+        PERCEPT_THROW("message: {}: {}", what, e.what());
+    }
+}
+
+}  // namespace
+
+const percept_msg_NetworkCalibration& NetworkCalibrationEncoder::Encode(const NetworkCalibrationMessage& in) {
+    Bound(in.network.cameras.size(), 64, "calibrated cameras");
+    CopyString(in.network.name, msg_.name, "network name");
+    msg_.stamp_ns = in.stamp_ns;
+    CopyString(in.fingerprint, msg_.fingerprint, "calibration fingerprint");
+    cameras_.assign(in.network.cameras.size(), percept_msg_CameraCalibration{});
+    for (std::size_t i = 0; i < in.network.cameras.size(); ++i) {
+        const CameraInfo& c = in.network.cameras[i];
+        percept_msg_CameraCalibration& o = cameras_[i];
+        CopyString(c.id, o.id, "camera id");
+        CopyString(c.sensor, o.sensor, "sensor");
+        o.rate_hz = c.rate_hz;
+        o.has_depth = c.has_depth;
+        o.has_color = c.has_color;
+        o.has_ir = c.has_ir;
+        o.robot_mount = c.mount == Mount::kRobot;
+        o.depth = EncodeIntrinsics(c.depth);
+        o.color = EncodeIntrinsics(c.color);
+        o.T_cam_color = EncodePose(c.T_cam_color);
+        o.T_world_cam = EncodePose(c.T_world_cam);
+        o.depth_unit_m = c.depth_unit_m;
+        CopyString(CalibrationFingerprint({c}), o.fingerprint, "calibration fingerprint");
+    }
+    msg_.cameras._maximum = msg_.cameras._length = static_cast<std::uint32_t>(cameras_.size());
+    msg_.cameras._buffer = cameras_.empty() ? nullptr : cameras_.data();
+    msg_.cameras._release = false;
+    return msg_;
+}
+
+NetworkCalibrationMessage Decode(const percept_msg_NetworkCalibration& in) {
+    NetworkCalibrationMessage out;
+    out.network.name = ReadString(in.name, "network name");
+    out.stamp_ns = in.stamp_ns;
+    out.fingerprint = ReadString(in.fingerprint, "calibration fingerprint");
+    if (in.cameras._length > 64 || (in.cameras._length > 0 && in.cameras._buffer == nullptr))
+        PERCEPT_THROW("message: NetworkCalibration lists {} cameras (at most 64)", in.cameras._length);
+    for (std::uint32_t i = 0; i < in.cameras._length; ++i) {
+        const percept_msg_CameraCalibration& o = in.cameras._buffer[i];
+        CameraInfo c;
+        c.id = ReadString(o.id, "camera id");
+        const std::string w = "NetworkCalibration camera " + c.id;
+        c.sensor = ReadString(o.sensor, "sensor");
+        Finite(o.rate_hz, w + " rate");
+        Finite(o.depth_unit_m, w + " depth unit");
+        c.rate_hz = o.rate_hz;
+        c.has_depth = o.has_depth;
+        c.has_color = o.has_color;
+        c.has_ir = o.has_ir;
+        c.mount = o.robot_mount ? Mount::kRobot : Mount::kFixed;
+        c.depth = DecodeIntrinsics(o.depth, w + " depth intrinsics");
+        c.color = DecodeIntrinsics(o.color, w + " color intrinsics");
+        c.T_cam_color = DecodePose(o.T_cam_color, w + " T_cam_color");
+        c.T_world_cam = DecodePose(o.T_world_cam, w + " T_world_cam");
+        c.depth_unit_m = o.depth_unit_m;
+        try {
+            c.Validate();
+        } catch (const Error& e) {
+            PERCEPT_THROW("message: {}: {}", w, e.what());
+        }
+        if (ReadString(o.fingerprint, "calibration fingerprint") != CalibrationFingerprint({c}))
+            PERCEPT_THROW("message: {}: its fingerprint is not the one of the calibration it holds", w);
+        out.network.cameras.push_back(std::move(c));
+    }
+    try {
+        out.network.Validate();
+    } catch (const Error& e) {
+        PERCEPT_THROW("message: NetworkCalibration: {}", e.what());
+    }
+    if (out.fingerprint != CalibrationFingerprint(out.network.cameras))
+        PERCEPT_THROW("message: NetworkCalibration: its fingerprint is not the one of the cameras it holds");
+    return out;
+}
+
 const percept_msg_ClockRequest& ClockRequestEncoder::Encode(const ClockRequest& in) {
     msg_.seq = in.seq;
     msg_.master_send_ns = in.master_send_ns;

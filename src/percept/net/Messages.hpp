@@ -45,6 +45,14 @@ struct ClockReply {
     Stamp master_send_ns = 0, node_receive_ns = 0, node_send_ns = 0;
 };
 
+/// The master's network calibration (every camera with its intrinsics and pose), published
+/// reliably and kept for late joiners; a node checks its own cameras against it.
+struct NetworkCalibrationMessage {
+    NetworkInfo network;
+    Stamp stamp_ns = 0;
+    std::string fingerprint;  ///< CalibrationFingerprint(network.cameras)
+};
+
 /// A 16-hex-digit fingerprint of the calibration of `cameras` (id, intrinsics, poses, depth
 /// unit; order does not matter), equal on two machines exactly when they hold the same
 /// calibration for those cameras (rotations to 1e-9, translations to a micrometre, intrinsics

@@ -195,7 +195,7 @@ void ParseTracker(const YamlMap& t, PipelineConfig& c) {
                  "reinit_after_rejections", "reacquire_timeout_s", "reacquire_distance_m",
                  "centroid_accel_variance", "joint_accel_variance", "joint_output", "alpha", "beta",
                  "bearing_update", "bearing_pixel_sigma_px", "bearing_gate_chi2", "bearing_single_view_s",
-                 "confirm_views", "extremity_accel_scale"});
+                 "confirm_views", "extremity_accel_scale", "fallen_height_m"});
     auto& q = c.tracker;
     auto count = [&](const char* key, int fallback, int min) {
         const auto v = t.GetInt(key, fallback);
@@ -215,6 +215,7 @@ void ParseTracker(const YamlMap& t, PipelineConfig& c) {
     q.merge_distance_m = NonNegative(t, "merge_distance_m", q.merge_distance_m);
     q.joint_report_timeout_s = Positive(t, "joint_report_timeout_s", q.joint_report_timeout_s);
     q.min_reported_joints = count("min_reported_joints", q.min_reported_joints, 1);
+    q.fallen_height_m = NonNegative(t, "fallen_height_m", q.fallen_height_m);
     q.min_measurement_sigma_m = NonNegative(t, "min_measurement_sigma_m", q.min_measurement_sigma_m);
     q.joint_gate_chi2 = Positive(t, "joint_gate_chi2", q.joint_gate_chi2);
     q.reinit_after_rejections = count("reinit_after_rejections", q.reinit_after_rejections, 1);

@@ -480,6 +480,10 @@ std::vector<Track> SkeletonTracker::Tracks(const TrackOutputOptions& options) co
             o.confidence = 1.0f;
         }
         if (s.CountValid() < config_.min_reported_joints) continue;  // coasting, nothing current to show
+        double top = -std::numeric_limits<double>::infinity();
+        for (const Joint3D& o : s.joints)
+            if (o.valid) top = std::max(top, o.position.z());
+        t.fallen = config_.fallen_height_m > 0 && top < config_.fallen_height_m;
         const Eigen::Vector3d c = tr.centroid.position();
         t.position = Eigen::Vector3d(c.x(), c.y(), 0.0);
         t.skeleton = s;

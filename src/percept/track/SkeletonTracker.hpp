@@ -66,6 +66,11 @@ struct SkeletonTrackerConfig {
     double joint_report_timeout_s = 0.3;
     /// A confirmed track with fewer current joints is kept but not reported (it coasts).
     int min_reported_joints = 4;
+    /// A reported track whose highest current joint is below this height (m above the floor,
+    /// world z) is flagged fallen (Track::fallen): a person lying on the floor. A standing
+    /// adult's head is at 1.5-1.9 m, a seated one's at 1.1-1.4 m, a kneeling one's near 1 m.
+    /// 0 turns the flag off.
+    double fallen_height_m = 0.6;
     /// Added (as sigma², isotropic) to every joint's measurement covariance: what the node's
     /// covariance leaves out (the surface-to-joint offset, 2D estimator bias).
     double min_measurement_sigma_m = 0.02;

@@ -56,6 +56,19 @@ private:
 
 NodeStatus Decode(const percept_msg_NodeStatus& in);
 
+class NetworkCalibrationEncoder {
+public:
+    const percept_msg_NetworkCalibration& Encode(const NetworkCalibrationMessage& in);
+
+private:
+    percept_msg_NetworkCalibration msg_{};
+    std::vector<percept_msg_CameraCalibration> cameras_;
+};
+
+/// Also checks that the fingerprints are the cameras' own (a message that says one thing and
+/// holds another is refused).
+NetworkCalibrationMessage Decode(const percept_msg_NetworkCalibration& in);
+
 class ClockRequestEncoder {
 public:
     const percept_msg_ClockRequest& Encode(const ClockRequest& in);
