@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
@@ -534,6 +535,25 @@ TEST(Cli, ViewRefusesWhatItCannotReplayInOneLine) {
     const Result view = Percept("view --tracks " + (dir / "run/tracks.jsonl").string() + " --listen 127.0.0.1:0 --duration 0.5 --quiet");
     EXPECT_EQ(view.code, 0) << view.err;
     EXPECT_NE(view.err.find("4 camera(s)"), std::string::npos) << view.err;
+}
+
+// percept demo --view: the one-process run serves the viewer, goes at the recorded speed and,
+// with --view-hold 0, ends with the run.
+TEST(Cli, DemoWithTheViewerServesItAndRunsInRealTime) {
+    test::TempDir dir;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = test::RunPercept("demo --view --listen 127.0.0.1:0 --view-hold 0 --duration 2 --estimator oracle "
+                                      "--out v --snapshots 0 --quiet",
+                                      dir.path());
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("viewer: http://127.0.0.1:"), std::string::npos) << r.err;
+    EXPECT_GE(took, 1.9) << "not at the recorded speed";
+    EXPECT_TRUE(std::filesystem::exists(dir / "v/tracks.jsonl"));
+    // An address that cannot be served is one line.
+    const Result bad = test::RunPercept("demo --view --listen 127.0.0.1:99999 --duration 1 --out w --quiet", dir.path());
+    EXPECT_EQ(bad.code, 1) << bad.err;
+    EXPECT_NE(bad.err.find("port 99999 is over 65535"), std::string::npos) << bad.err;
 }
 
 TEST(Cli, TrainWritesAClassifierThatDetectLoads) {
