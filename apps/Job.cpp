@@ -65,12 +65,6 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     io::TrackStreamWriter tracks_file(options.out_dir / "tracks.jsonl");
     // The cameras beside the tracks: `percept view --tracks` draws them.
     io::WriteNetworkYaml(options.out_dir / "network.yaml", network);
-    std::unique_ptr<LiveView> live;
-    std::optional<CameraRows> rows;
-    if (options.view.on) {
-        live = std::make_unique<LiveView>(options.view, network, options.name, options.quiet);
-        rows.emplace(network);
-    }
 
     const std::string ref_id = network.cameras[options.reference_camera].id;
     eval::TruthLog truth_log(ref_id, eval::EvalConfig{}.min_visible_joints, 10.0);
@@ -81,6 +75,16 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     double rate_sum = 0;
     for (const auto& c : network.cameras) rate_sum += c.rate_hz;
     const double length_s = rate_sum > 0 ? static_cast<double>(source.FrameCount()) / rate_sum : 0;
+    // The viewer: the run at the recorded speed, with the page's play, pause, speed and seek.
+    std::unique_ptr<LivePlayback> playback;
+    std::unique_ptr<LiveView> live;
+    std::optional<CameraRows> camera_rows;
+    if (options.view.on) {
+        playback = std::make_unique<LivePlayback>();
+        live = std::make_unique<LiveView>(options.view, network, options.name, options.quiet,
+                                          [p = playback.get()](const std::string& cmd, double v) { p->Command(cmd, v); }, length_s);
+        camera_rows.emplace(network);
+    }
     const int n_shots = std::max(0, options.snapshots);
     std::vector<std::vector<Shot>> shots(static_cast<std::size_t>(n_shots), std::vector<Shot>(network.cameras.size()));
     std::mutex shot_mutex;
@@ -88,19 +92,18 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
     for (std::size_t i = 0; i < network.cameras.size(); ++i) camera_index[network.cameras[i].id] = i;
 
     pipeline::RunHooks hooks;
-    // With the viewer, at the recorded speed: each frame waits for its stamp's time since the first.
-    std::optional<std::chrono::steady_clock::time_point> paced_start;
-    Stamp paced_first = 0;
+    // With the viewer, each frame waits for its stamp's time since the first, on the playback's clock.
+    std::optional<Stamp> paced_first;
     std::mutex pace_mutex;
     hooks.on_frame = [&](const pipeline::SourceFrame& f) {
-        if (live) {
-            std::chrono::steady_clock::time_point due;
+        if (playback) {
+            Stamp first;
             {
                 std::lock_guard lock(pace_mutex);
-                if (!paced_start) paced_start = std::chrono::steady_clock::now(), paced_first = f.frame.stamp_ns;
-                due = *paced_start + std::chrono::nanoseconds(std::max<Stamp>(0, f.frame.stamp_ns - paced_first));
+                if (!paced_first) paced_first = f.frame.stamp_ns;
+                first = *paced_first;
             }
-            std::this_thread::sleep_until(due);
+            playback->WaitFor(ToSeconds(std::max<Stamp>(0, f.frame.stamp_ns - first)));
         }
         if (f.truth) truth_log.Add(f.frame.camera_id, *f.truth);
         const auto ci = camera_index.find(f.frame.camera_id);
@@ -148,12 +151,12 @@ int RunJob(pipeline::FrameSource& source, const pipeline::PipelineConfig& config
             if (!have) tracks = master_ptr ? master_ptr->Tracks(track_options) : tracker.Tracks(track_options), have = true;
             return tracks;
         };
-        if (rows) rows->Count(out.camera_id);
+        if (camera_rows) camera_rows->Count(out.camera_id);
         if (lines == 0 || out.stamp_ns - last_written >= write_period) {
             last_written = out.stamp_ns;
             const auto people = master_ptr ? master_ptr->PeopleTracks(out.stamp_ns) : std::vector<Track>{};
             tracks_file.Write(out.stamp_ns, out.camera_id, get(), people);
-            if (live) live->Publish(out.stamp_ns, get(), people, rows->Rows());
+            if (live) live->Publish(out.stamp_ns, get(), people, camera_rows->Rows(), playback->playing());
             ++lines;
             for (const Track& t : get()) paths[t.id].push_back(t.position.head<2>());
             if (world_truth)

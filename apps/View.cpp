@@ -4,6 +4,7 @@
 #include "Paths.hpp"
 
 #include "percept/core/Error.hpp"
+#include "percept/core/Log.hpp"
 #include "percept/io/Calibration.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/io/TrackStream.hpp"
@@ -39,14 +40,17 @@ std::vector<std::string> ViewArgs(const ViewFlags& f) {
     return {"--view", "--listen", f.listen, "--view-hold", fmt::format("{}", f.hold_s)};
 }
 
-LiveView::LiveView(const ViewFlags& flags, const NetworkInfo& network, const std::string& title, bool quiet)
+LiveView::LiveView(const ViewFlags& flags, const NetworkInfo& network, const std::string& title, bool quiet,
+                   view::CommandFn on_command, double duration_s)
     : flags_(flags), quiet_(quiet) {
     view::ViewServerOptions o;
     o.listen = flags.listen;
-    server_ = std::make_unique<view::ViewServer>(o);
     view::SceneInfo scene;
     scene.network = network;
     scene.title = title;
+    scene.replay = static_cast<bool>(on_command);
+    scene.duration_s = duration_s;
+    server_ = std::make_unique<view::ViewServer>(o, std::move(on_command));
     server_->SetScene(view::SceneJson(scene));
     // Always said (also with --quiet): the address is what the user needs.
     std::cerr << fmt::format("viewer: {} (open it in a browser)\n", server_->url());
@@ -55,10 +59,10 @@ LiveView::LiveView(const ViewFlags& flags, const NetworkInfo& network, const std
 LiveView::~LiveView() = default;
 
 void LiveView::Publish(Stamp stamp_ns, const std::vector<Track>& tracks, const std::vector<Track>& people,
-                       const std::vector<view::NodeRow>& nodes) {
+                       const std::vector<view::NodeRow>& nodes, bool playing) {
     // Stamp 0: a state before any output (the node table only).
     if (!any_ && stamp_ns != 0) first_ = stamp_ns, any_ = true;
-    server_->Publish(view::StateJson(stamp_ns, any_ ? ToSeconds(stamp_ns - first_) : 0.0, tracks, people, nodes));
+    server_->Publish(view::StateJson(stamp_ns, any_ ? ToSeconds(stamp_ns - first_) : 0.0, tracks, people, nodes, playing));
 }
 
 void LiveView::Hold(const std::atomic<bool>& stop) const {
@@ -69,6 +73,47 @@ void LiveView::Hold(const std::atomic<bool>& stop) const {
     }
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, flags_.hold_s)));
     while (!stop && (flags_.hold_s < 0 || Clock::now() < until)) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+}
+
+void LivePlayback::Advance() {
+    const auto now = Clock::now();
+    if (!started_) started_ = true, last_ = now;
+    if (playing_) position_s_ += speed_ * std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+}
+
+void LivePlayback::WaitFor(double t_s) {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        Advance();
+        if (position_s_ >= t_s) return;
+        const double wait_s = playing_ ? (t_s - position_s_) / speed_ : 0.1;
+        changed_.wait_for(lock, std::chrono::duration<double>(std::min(wait_s, 0.1)));
+    }
+}
+
+void LivePlayback::Command(const std::string& command, double value) {
+    {
+        std::lock_guard lock(mutex_);
+        Advance();
+        if (command == "play") {
+            playing_ = true;
+        } else if (command == "pause") {
+            playing_ = false;
+        } else if (command == "speed") {
+            speed_ = std::clamp(value, 0.1, 16.0);
+        } else if (command == "seek") {
+            if (value > position_s_) position_s_ = value;
+            else log::WarnLimited("view-seek-back", 5.0, "viewer: a run watched live cannot go back (to {:.1f} s); "
+                                                        "replay its tracks.jsonl with percept view for that", value);
+        }
+    }
+    changed_.notify_all();
+}
+
+bool LivePlayback::playing() const {
+    std::lock_guard lock(mutex_);
+    return playing_;
 }
 
 CameraRows::CameraRows(const NetworkInfo& network) {

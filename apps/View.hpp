@@ -4,20 +4,19 @@
 
 #include "percept/core/Camera.hpp"
 #include "percept/core/Track.hpp"
+#include "percept/view/ViewServer.hpp"
 #include "percept/view/ViewState.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
-
-namespace percept::view {
-class ViewServer;
-}
 
 namespace percept::apps {
 
@@ -37,10 +36,13 @@ class LiveView {
 public:
     /// Starts the server (prints its address on stderr unless quiet). Throws percept::Error
     /// when it cannot (address in use, page or three.js missing).
-    LiveView(const ViewFlags& flags, const NetworkInfo& network, const std::string& title, bool quiet);
+    /// With `on_command`, the page shows play / pause / seek / speed (a run replayed live,
+    /// `duration_s` long) and its commands come there.
+    LiveView(const ViewFlags& flags, const NetworkInfo& network, const std::string& title, bool quiet,
+             view::CommandFn on_command = {}, double duration_s = 0);
     ~LiveView();
     void Publish(Stamp stamp_ns, const std::vector<Track>& tracks, const std::vector<Track>& people,
-                 const std::vector<view::NodeRow>& nodes);
+                 const std::vector<view::NodeRow>& nodes, bool playing = true);
     /// After the run: keeps serving for --view-hold seconds, or until `stop` (Ctrl-C).
     void Hold(const std::atomic<bool>& stop) const;
     view::ViewServer& server() { return *server_; }
@@ -51,6 +53,24 @@ private:
     std::unique_ptr<view::ViewServer> server_;
     Stamp first_ = 0;
     bool any_ = false;
+};
+
+/// The recorded speed of a run watched live, with the page's play, pause, speed and seek (a
+/// seek forward runs the frames in between as fast as they go; a run cannot go back).
+class LivePlayback {
+public:
+    /// Blocks until the frame `t_s` seconds after the first is due (any thread).
+    void WaitFor(double t_s);
+    void Command(const std::string& command, double value);
+    bool playing() const;
+
+private:
+    void Advance();  // with mutex_ held
+    mutable std::mutex mutex_;
+    std::condition_variable changed_;
+    bool started_ = false, playing_ = true;
+    double speed_ = 1, position_s_ = 0;
+    std::chrono::steady_clock::time_point last_{};
 };
 
 /// Node rows for a one-process run: one "node" per camera, from the outputs the master

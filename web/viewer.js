@@ -91,85 +91,90 @@ function buildCameras(cams) {
   controls.update();
 }
 
-// One skeleton per track: bones as line segments, joints as points, a floor trail, a label.
-const tracks3 = new Map();
+// Every track's skeleton in three draw calls: all bones in one set of line segments, all joints
+// in one set of points, all trails in one set of segments (vertex colours); a label per track.
+const MAX_TRACKS = 64, NB = 17, NJ = 18;
+function batch(kind, vertices, material) {
+  const geo = new THREE.BufferGeometry();
+  geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(vertices * 3), 3));
+  geo.setAttribute('color', new THREE.BufferAttribute(new Float32Array(vertices * 3), 3));
+  geo.setDrawRange(0, 0);
+  const obj = new kind(geo, material);
+  obj.frustumCulled = false;
+  scene3.add(obj);
+  return obj;
+}
+const allBones = batch(THREE.LineSegments, MAX_TRACKS * NB * 2, new THREE.LineBasicMaterial({ vertexColors: true }));
+const allJoints = batch(THREE.Points, MAX_TRACKS * NJ, new THREE.PointsMaterial({ vertexColors: true, size: 0.06 }));
+const allTrails = batch(THREE.LineSegments, MAX_TRACKS * (TRAIL - 1) * 2,
+                        new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.6 }));
+const tracks3 = new Map();  // id -> { color, drawn (the colour used now), history, el, head }
 function trackObject(id) {
   let o = tracks3.get(id);
   if (o) return o;
   const color = palette(id);
-  const nb = viewer.scene ? viewer.scene.bones.length : 17;
-  const nj = viewer.scene ? viewer.scene.joints.length : 18;
-  const bones = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color }));
-  bones.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(nb * 6), 3));
-  bones.frustumCulled = false;
-  const joints = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ color, size: 0.06 }));
-  joints.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(nj * 3), 3));
-  joints.frustumCulled = false;
-  const trail = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.6 }));
-  trail.geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(TRAIL * 3), 3));
-  trail.geometry.setDrawRange(0, 0);
-  trail.frustumCulled = false;
-  scene3.add(bones, joints, trail);
   const el = document.createElement('div');
   el.className = 'label';
   el.style.color = '#' + color.getHexString();
   labels.appendChild(el);
-  o = { id, color, bones, joints, trail, el, history: [], head: new THREE.Vector3(), fallen: false, seen: 0 };
+  o = { id, color, drawn: color, el, history: [], head: new THREE.Vector3(), fallen: false };
   tracks3.set(id, o);
   return o;
 }
 function dropTrack(o) {
-  scene3.remove(o.bones, o.joints, o.trail);
-  o.bones.geometry.dispose(); o.joints.geometry.dispose(); o.trail.geometry.dispose();
   o.el.remove();
   tracks3.delete(o.id);
 }
+const red = new THREE.Color(FALLEN);
 
 // Applies a state to the 3D objects (called once per new state, from the animation frame).
 let applied = null;
 function applyState(st) {
   const bones = viewer.scene.bones;
+  const bp = allBones.geometry.attributes.position.array, bc = allBones.geometry.attributes.color.array;
+  const jp = allJoints.geometry.attributes.position.array, jc = allJoints.geometry.attributes.color.array;
+  const tp = allTrails.geometry.attributes.position.array, tc = allTrails.geometry.attributes.color.array;
+  let nb = 0, nj = 0, nt = 0;
+  const put = (arr, i, p, z) => { arr[3 * i] = p[0]; arr[3 * i + 1] = p[1]; arr[3 * i + 2] = z === undefined ? p[2] : z; };
+  const paint = (arr, i, c) => { arr[3 * i] = c.r; arr[3 * i + 1] = c.g; arr[3 * i + 2] = c.b; };
   const seen = new Set();
-  for (const t of st.tracks) {
+  for (const t of st.tracks.slice(0, MAX_TRACKS)) {
     const o = trackObject(t.id);
     seen.add(t.id);
+    const c = t.fallen ? red : o.color;
+    o.drawn = c;
     const J = t.joints;
-    let any = null;
-    for (const p of J) if (p) { any = p; break; }
-    const jp = o.joints.geometry.attributes.position.array;
     let top = null;
-    for (let i = 0; i < J.length; i++) {
-      const p = J[i] || any || t.position;
-      jp[3 * i] = p[0]; jp[3 * i + 1] = p[1]; jp[3 * i + 2] = J[i] ? p[2] : -100;
-      if (J[i] && (!top || p[2] > top[2])) top = p;
+    for (let i = 0; i < J.length && i < NJ; i++) {
+      if (!J[i]) continue;
+      put(jp, nj, J[i]); paint(jc, nj, c); nj++;
+      if (!top || J[i][2] > top[2]) top = J[i];
     }
-    o.joints.geometry.attributes.position.needsUpdate = true;
-    const bp = o.bones.geometry.attributes.position.array;
-    for (let b = 0; b < bones.length; b++) {
-      const a = J[bones[b][0]], c = J[bones[b][1]];
-      const pa = a && c ? a : (any || t.position), pc = a && c ? c : pa;
-      bp.set([pa[0], pa[1], pa[2], pc[0], pc[1], pc[2]], 6 * b);
+    for (const [a, b] of bones) {
+      if (!J[a] || !J[b]) continue;
+      put(bp, nb, J[a]); paint(bc, nb, c); nb++;
+      put(bp, nb, J[b]); paint(bc, nb, c); nb++;
     }
-    o.bones.geometry.attributes.position.needsUpdate = true;
     // The trail: floor positions, newest last.
     o.history.push(t.position[0], t.position[1]);
     if (o.history.length > 2 * TRAIL) o.history.splice(0, o.history.length - 2 * TRAIL);
-    const tp = o.trail.geometry.attributes.position.array;
-    const n = o.history.length / 2;
-    for (let i = 0; i < n; i++) { tp[3 * i] = o.history[2 * i]; tp[3 * i + 1] = o.history[2 * i + 1]; tp[3 * i + 2] = 0.02; }
-    o.trail.geometry.attributes.position.needsUpdate = true;
-    o.trail.geometry.setDrawRange(0, n);
-    // Fallen people in red.
+    for (let i = 2; i < o.history.length; i += 2) {
+      put(tp, nt, [o.history[i - 2], o.history[i - 1]], 0.02); paint(tc, nt, c); nt++;
+      put(tp, nt, [o.history[i], o.history[i + 1]], 0.02); paint(tc, nt, c); nt++;
+    }
     if (t.fallen !== o.fallen) {
       o.fallen = t.fallen;
-      const c = t.fallen ? new THREE.Color(FALLEN) : o.color;
-      o.bones.material.color.copy(c); o.joints.material.color.copy(c); o.trail.material.color.copy(c);
       o.el.classList.toggle('fallen', t.fallen);
     }
     const name = t.name ? ` ${t.name}` : (t.stable_id >= 0 ? ` #${t.stable_id}` : '');
     const text = `${t.id}${name}${t.fallen ? ' FALLEN' : ''}`;
     if (o.el.textContent !== text) o.el.textContent = text;
     o.head.set(top ? top[0] : t.position[0], top ? top[1] : t.position[1], (top ? top[2] : 1.7) + 0.15);
+  }
+  for (const [obj, n] of [[allBones, nb], [allJoints, nj], [allTrails, nt]]) {
+    obj.geometry.attributes.position.needsUpdate = true;
+    obj.geometry.attributes.color.needsUpdate = true;
+    obj.geometry.setDrawRange(0, n);
   }
   for (const o of [...tracks3.values()]) if (!seen.has(o.id)) dropTrack(o);
   applied = st;
@@ -355,7 +360,7 @@ viewer.snapshot = () => viewer.state && {
 // The colour a track's skeleton is drawn in now (hex), and whether its label is marked fallen.
 viewer.trackLook = (id) => {
   const o = tracks3.get(id);
-  return o && { color: o.bones.material.color.getHexString(), label_fallen: o.el.classList.contains('fallen') };
+  return o && { color: o.drawn.getHexString(), label_fallen: o.el.classList.contains('fallen') };
 };
 viewer.nodeRowStale = (name) => {
   const r = document.querySelector(`#nodes tr[data-key="${CSS.escape(name)}"]`);

@@ -2,8 +2,9 @@
 // --network --view on a short scenario with a fall; the page's own state is checked against
 // the master's tracks.jsonl, a fallen person must turn red and a killed node go stale within
 // 3 s; then percept view replays 12 people on 8 cameras and the page's work per frame is
-// measured. Writes the screenshots (docs/images) and perf.json. Exit 77: skipped (no Chromium
-// or playwright-core), 1: a check failed.
+// measured; last, the one-process demo --view is paused and sought forward. Writes the
+// screenshots (docs/images) and perf.json. Exit 77: skipped (no Chromium or playwright-core),
+// 1: a check failed.
 //
 // node web/tests/viewer-test.mjs --percept build/bin/percept --out DIR [--screenshots DIR]
 import { spawn } from 'node:child_process';
@@ -99,7 +100,7 @@ async function notBlank(page, file) {
   }, png.toString('base64'));
 }
 
-let demo = null, replay = null;
+let demo = null, replay = null, live = null;
 try {
   // ---- 1. the live demo over the network
   const port = await freePort();
@@ -206,12 +207,37 @@ try {
   await rp.close();
   await stop(replay);
   replay = null;
+
+  // ---- 3. the one-process demo watched live: pause holds the run, seek forward skips ahead
+  const port3 = await freePort();
+  live = start(['demo', '--view', '--listen', `127.0.0.1:${port3}`, '--view-hold', '0', '--scenario', 'fall-3cam',
+                '--out', path.join(out, 'one'), '--snapshots', '0', '--quiet'], path.join(out, 'one.log'));
+  check(await waitHttp(`http://127.0.0.1:${port3}/`, 30000), 'percept demo --view serves the page');
+  const lp = await open(`http://127.0.0.1:${port3}/`);
+  await lp.waitForFunction(() => window.perceptViewer.scene && window.perceptViewer.scene.replay &&
+                                 window.perceptViewer.state && window.perceptViewer.state.t > 1, null, { timeout: 30000 });
+  await lp.evaluate(() => window.perceptViewer.send('pause'));
+  await sleep(500);
+  const lA = await lp.evaluate(() => window.perceptViewer.state.t);
+  await sleep(1500);
+  const lB = await lp.evaluate(() => window.perceptViewer.state.t);
+  check(lB - lA < 0.2, `pause holds the live run (t ${lA.toFixed(2)} then ${lB.toFixed(2)} s)`);
+  await lp.evaluate(() => window.perceptViewer.send('play'));
+  await lp.evaluate(() => window.perceptViewer.send('seek', 9));
+  const jumped = await lp.waitForFunction(() => window.perceptViewer.state.t >= 8.5, null, { timeout: 8000 })
+    .then(() => true).catch(() => false);
+  const lC = await lp.evaluate(() => window.perceptViewer.state.t);
+  check(jumped, `seek forward skips ahead in the live run (t ${lC.toFixed(2)} s, asked 9)`);
+  await lp.close();
+  await stop(live);
+  live = null;
   check(errors.length === 0, `no error in the pages${errors.length ? ': ' + errors.slice(0, 3).join(' | ') : ''}`);
 } catch (e) {
   check(false, `unexpected: ${e && e.stack ? e.stack : e}`);
 } finally {
   if (demo) await stop(demo);
   if (replay) await stop(replay);
+  if (live) await stop(live);
   await browser.close();
 }
 if (failures.length) { console.log(`${failures.length} check(s) failed; logs in ${out}`); process.exit(1); }
