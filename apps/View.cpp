@@ -6,6 +6,7 @@
 #include "percept/core/Error.hpp"
 #include "percept/core/Log.hpp"
 #include "percept/io/Calibration.hpp"
+#include "percept/io/OccupancyMapIo.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/io/TrackStream.hpp"
 #include "percept/sim/Simulator.hpp"
@@ -33,11 +34,14 @@ void AddViewFlags(CLI::App* cmd, ViewFlags& f) {
         ->capture_default_str()->group("Viewer");
     cmd->add_option("--view-hold", f.hold_s, "with --view: after the run, keep serving this many seconds (-1: until Ctrl-C)")
         ->capture_default_str()->group("Viewer");
+    cmd->add_option("--map", f.map, "with --view: an occupancy map (map_server YAML) drawn on the floor")->group("Viewer");
 }
 
 std::vector<std::string> ViewArgs(const ViewFlags& f) {
     if (!f.on) return {};
-    return {"--view", "--listen", f.listen, "--view-hold", fmt::format("{}", f.hold_s)};
+    std::vector<std::string> args = {"--view", "--listen", f.listen, "--view-hold", fmt::format("{}", f.hold_s)};
+    if (!f.map.empty()) args.insert(args.end(), {"--map", fs::absolute(f.map).string()});
+    return args;
 }
 
 LiveView::LiveView(const ViewFlags& flags, const NetworkInfo& network, const std::string& title, bool quiet,
@@ -50,6 +54,7 @@ LiveView::LiveView(const ViewFlags& flags, const NetworkInfo& network, const std
     scene.title = title;
     scene.replay = static_cast<bool>(on_command);
     scene.duration_s = duration_s;
+    if (!flags.map.empty()) scene.map = io::ReadOccupancyMap(flags.map);
     server_ = std::make_unique<view::ViewServer>(o, std::move(on_command));
     server_->SetScene(view::SceneJson(scene));
     // Always said (also with --quiet): the address is what the user needs.
@@ -159,7 +164,7 @@ std::atomic<bool> g_view_stop{false};
 void OnViewStop(int) { g_view_stop = true; }
 
 struct ViewCommandFlags {
-    std::string tracks, network, scenario, recording, listen = "127.0.0.1:8090";
+    std::string tracks, network, scenario, recording, map, listen = "127.0.0.1:8090";
     double speed = 1.0;
     bool paused = false, quiet = false;
     double duration_s = 0;  // stop after this many seconds (0: until Ctrl-C); for tests
@@ -273,6 +278,7 @@ int RunViewCommand(const ViewCommandFlags& o) {
     if (o.tracks.empty() && !o.recording.empty()) {  // the main job on the recording, watched live
         ViewFlags v;
         v.listen = o.listen;
+        v.map = o.map;
         v.hold_s = o.duration_s > 0 ? 0 : -1;
         return RunRecordingView(o.recording, v);
     }
@@ -284,6 +290,7 @@ int RunViewCommand(const ViewCommandFlags& o) {
     scene.replay = true;
     scene.duration_s = replay.duration_s();
     scene.title = fmt::format("replay of {}", o.tracks);
+    if (!o.map.empty()) scene.map = io::ReadOccupancyMap(o.map);
     view::ViewServerOptions vo;
     vo.listen = o.listen;
     view::ViewServer server(vo, [&](const std::string& cmd, double value) { replay.Command(cmd, value); });
@@ -313,6 +320,7 @@ void AddViewCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--recording", o->recording, "a recording: with --tracks, its cameras; alone, the main job runs on it "
                                                  "at the recorded speed, watched live (outputs in out/view)");
     cmd->add_option("--listen", o->listen, "HOST:PORT to serve on (0.0.0.0:PORT opens it to the LAN)")->capture_default_str();
+    cmd->add_option("--map", o->map, "an occupancy map (map_server YAML) drawn on the floor");
     cmd->add_option("--speed", o->speed, "playback rate")->capture_default_str();
     cmd->add_flag("--paused", o->paused, "start paused");
     cmd->add_option("--duration", o->duration_s, "stop serving after this many seconds (0: until Ctrl-C)")->capture_default_str();

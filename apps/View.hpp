@@ -24,6 +24,7 @@ struct ViewFlags {
     bool on = false;
     std::string listen = "127.0.0.1:8090";
     double hold_s = -1;  ///< after the run: serve this many more seconds (-1: until Ctrl-C)
+    std::string map;     ///< an occupancy map (map_server YAML) drawn on the floor
 };
 
 /// --view, --listen, --view-hold.

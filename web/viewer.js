@@ -91,6 +91,37 @@ function buildCameras(cams) {
   controls.update();
 }
 
+// The occupancy map on the floor: occupied cells light, free cells faint, unknown ones clear.
+let mapMesh = null, mapImage = null;
+function buildMap(m) {
+  if (mapMesh) { scene3.remove(mapMesh); mapMesh.geometry.dispose(); mapMesh.material.map.dispose(); mapMesh.material.dispose(); }
+  mapMesh = null; mapImage = null; viewer.mapDrawn = false;
+  if (!m || m.cells.length !== m.width * m.height) return;
+  const rgba = new Uint8Array(m.width * m.height * 4);
+  for (let i = 0; i < m.cells.length; i++) {
+    const c = m.cells[i];
+    const v = c === '#' ? [200, 208, 216, 230] : c === '.' ? [60, 70, 80, 90] : [0, 0, 0, 0];
+    rgba.set(v, 4 * i);
+  }
+  const tex = new THREE.DataTexture(rgba, m.width, m.height, THREE.RGBAFormat);
+  tex.magFilter = THREE.NearestFilter;
+  tex.needsUpdate = true;
+  const w = m.width * m.resolution, h = m.height * m.resolution;
+  mapMesh = new THREE.Mesh(new THREE.PlaneGeometry(w, h),
+                           new THREE.MeshBasicMaterial({ map: tex, transparent: true, depthWrite: false }));
+  // The plane's centre, from the origin (cell (0, 0)'s outer corner) and the map's yaw.
+  const [ox, oy, yaw] = m.origin, cy = Math.cos(yaw), sy = Math.sin(yaw);
+  mapMesh.position.set(ox + cy * w / 2 - sy * h / 2, oy + sy * w / 2 + cy * h / 2, 0.001);
+  mapMesh.rotation.z = yaw;
+  scene3.add(mapMesh);
+  // The same image for the top view (drawn rotated and scaled there).
+  mapImage = document.createElement('canvas');
+  mapImage.width = m.width; mapImage.height = m.height;
+  const id = new ImageData(new Uint8ClampedArray(rgba.buffer), m.width, m.height);
+  mapImage.getContext('2d').putImageData(id, 0, 0);
+  viewer.mapDrawn = true;
+}
+
 // Every track's skeleton in three draw calls: all bones in one set of line segments, all joints
 // in one set of points, all trails in one set of segments (vertex colours); a label per track.
 const MAX_TRACKS = 64, NB = 17, NJ = 18;
@@ -205,6 +236,17 @@ function drawTop(st) {
   for (let x = Math.floor(lo[0] - pad); x <= hi[0] + pad; x++) { g.moveTo(X(x), Y(lo[1] - pad)); g.lineTo(X(x), Y(hi[1] + pad)); }
   for (let y = Math.floor(lo[1] - pad); y <= hi[1] + pad; y++) { g.moveTo(X(lo[0] - pad), Y(y)); g.lineTo(X(hi[0] + pad), Y(y)); }
   g.stroke();
+  if (mapImage && viewer.scene.map) {
+    // Map rows go up in y from the origin; the canvas's rows go down: flip while drawing.
+    const m = viewer.scene.map, [ox, oy, yaw] = m.origin;
+    g.save();
+    g.translate(X(ox), Y(oy));
+    g.rotate(-yaw);
+    g.scale(m.resolution * s, -m.resolution * s);
+    g.imageSmoothingEnabled = false;
+    g.drawImage(mapImage, 0, 0);
+    g.restore();
+  }
   const staleCams = new Set();
   for (const n of (st ? st.nodes : [])) if (n.stale) for (const c of n.cameras) staleCams.add(c);
   g.font = '11px system-ui';
@@ -313,6 +355,7 @@ function connect() {
       applied = null;
       $('title').textContent = m.title || '';
       buildCameras(m.cameras);
+      buildMap(m.map);
       $('replay').hidden = !m.replay;
       $('seek').max = String(m.duration_s || 1);
       resize();

@@ -528,6 +528,10 @@ TEST(Cli, ViewRefusesWhatItCannotReplayInOneLine) {
     const Result r = Percept("view --tracks " + (dir / "ok.jsonl").string() + " --listen 300.0.0.1:80");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("300.0.0.1 is not an IPv4 address"), std::string::npos) << r.err;
+    const Result nomap = Percept("view --tracks " + (dir / "ok.jsonl").string() + " --map " + (dir / "none.yaml").string());
+    EXPECT_EQ(nomap.code, 1) << nomap.err;
+    EXPECT_NE(nomap.err.find("none.yaml"), std::string::npos) << nomap.err;
+    EXPECT_EQ(Lines(nomap.err), 1) << nomap.err;
     // A run's outputs replay as they are: cameras from the network.yaml beside its tracks.
     const Result run = test::RunPercept("demo --duration 1 --estimator oracle --out run --snapshots 0 --quiet", dir.path());
     ASSERT_EQ(run.code, 0) << run.err;

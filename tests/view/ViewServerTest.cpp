@@ -263,6 +263,36 @@ TEST(ViewServer, PagesOverTheLimitAreRefused) {
     EXPECT_TRUE(d.Connect(s.port()));
 }
 
+// The occupancy map travels as one character per cell; a map over 1024 cells a side is reduced,
+// each cell the most occupied of its block (a wall never disappears).
+TEST(ViewState, TheMapTravelsAsCellsAndALargeOneIsReducedKeepingWalls) {
+    OccupancyGrid small(3, 2, 0.05, {1, 2, 0.1});
+    small.at(0, 0) = 100;
+    small.at(1, 0) = 0;
+    small.at(2, 1) = 49;
+    MapCells m = EncodeMap(small);
+    EXPECT_EQ(m.width, 3);
+    EXPECT_EQ(m.height, 2);
+    EXPECT_EQ(m.cells, "#.???.");
+    SceneInfo scene;
+    scene.map = small;
+    const auto j = nlohmann::json::parse(SceneJson(scene));
+    EXPECT_EQ(j["map"]["cells"], "#.???.");
+    EXPECT_DOUBLE_EQ(j["map"]["origin"][2].get<double>(), 0.1);
+    EXPECT_FALSE(nlohmann::json::parse(SceneJson({})).contains("map"));
+
+    OccupancyGrid big(3000, 1000, 0.01, {0, 0, 0});
+    for (int y = 0; y < 1000; ++y) big.at(1500, y) = 100;  // a one-cell wall
+    for (int x = 0; x < 3000; ++x) big.at(x, 10) = 0;
+    m = EncodeMap(big);
+    EXPECT_EQ(m.width, 1000);  // reduced by 3
+    EXPECT_EQ(m.height, 334);
+    EXPECT_DOUBLE_EQ(m.resolution_m, 0.03);
+    for (int y = 0; y < m.height; ++y) EXPECT_EQ(m.cells[static_cast<std::size_t>(y * m.width + 500)], '#') << y;
+    EXPECT_EQ(m.cells[static_cast<std::size_t>(3 * m.width + 10)], '.');
+    EXPECT_EQ(m.cells[static_cast<std::size_t>(100 * m.width + 10)], '?');
+}
+
 TEST(ViewServer, FiftyPagesAtOnceAllGetTheScene) {
     WebRoot root;
     ViewServer s(Options(root));

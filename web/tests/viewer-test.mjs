@@ -170,12 +170,16 @@ try {
   const crowd = path.join(out, 'crowd.jsonl');
   fs.writeFileSync(crowd, syntheticCrowd(12, 20, 30));
   const port2 = await freePort();
-  replay = start(['view', '--tracks', crowd, '--scenario', 'crowd-8cam', '--listen', `127.0.0.1:${port2}`, '--duration', '120'],
+  const map = writeMap(path.join(out, 'hall'));
+  replay = start(['view', '--tracks', crowd, '--scenario', 'crowd-8cam', '--map', map, '--listen', `127.0.0.1:${port2}`,
+                  '--duration', '120'],
                  path.join(out, 'view.log'));
   check(await waitHttp(`http://127.0.0.1:${port2}/`, 30000), 'percept view serves the replay');
   const rp = await open(`http://127.0.0.1:${port2}/`);
   await rp.waitForFunction(() => window.perceptViewer.scene && window.perceptViewer.scene.cameras.length === 8 &&
                                  window.perceptViewer.state && window.perceptViewer.state.tracks.length === 12, null, { timeout: 30000 });
+  const mapShown = await rp.evaluate(() => window.perceptViewer.mapDrawn && window.perceptViewer.scene.map.width);
+  check(mapShown === 240, `the occupancy map is drawn (${mapShown} cells wide, 240 in the file)`);
   await sleep(1000);
   const f0 = await rp.evaluate(() => window.perceptViewer.perf.frames);
   await sleep(5000);
@@ -242,6 +246,20 @@ try {
 }
 if (failures.length) { console.log(`${failures.length} check(s) failed; logs in ${out}`); process.exit(1); }
 console.log('all viewer checks passed');
+
+// A 12 x 10 m hall as a map_server map (5 cm cells): walls around, two pillars, unknown outside.
+function writeMap(base) {
+  const w = 240, h = 200, px = Buffer.alloc(w * h, 254);
+  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+    const wall = x < 2 || y < 2 || x >= w - 2 || y >= h - 2;
+    const pillar = (Math.abs(x - 80) < 4 || Math.abs(x - 160) < 4) && Math.abs(y - 100) < 4;
+    if (wall || pillar) px[(h - 1 - y) * w + x] = 0;  // PGM rows from the top
+  }
+  fs.writeFileSync(base + '.pgm', Buffer.concat([Buffer.from(`P5\n${w} ${h}\n255\n`), px]));
+  fs.writeFileSync(base + '.yaml', `image: ${path.basename(base)}.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n` +
+                                   'negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n');
+  return base + '.yaml';
+}
 
 // n people walking circles for s seconds at r lines per second, in tracks.jsonl's layout.
 function syntheticCrowd(n, s, r) {

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace percept::view {
@@ -35,12 +36,36 @@ json CameraJson(const CameraInfo& c) {
 
 }  // namespace
 
+MapCells EncodeMap(const OccupancyGrid& map) {
+    constexpr int kMaxSide = 1024;
+    const int k = std::max(1, (std::max(map.width(), map.height()) + kMaxSide - 1) / kMaxSide);
+    MapCells m;
+    m.width = (map.width() + k - 1) / k;
+    m.height = (map.height() + k - 1) / k;
+    m.resolution_m = map.resolution_m() * k;
+    m.cells.reserve(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height));
+    for (int by = 0; by < m.height; ++by)
+        for (int bx = 0; bx < m.width; ++bx) {
+            int most = OccupancyGrid::kUnknown;
+            for (int y = by * k; y < std::min(map.height(), (by + 1) * k); ++y)
+                for (int x = bx * k; x < std::min(map.width(), (bx + 1) * k); ++x) most = std::max<int>(most, map.at(x, y));
+            m.cells.push_back(most < 0 ? '?' : most >= 50 ? '#' : '.');
+        }
+    return m;
+}
+
 std::string SceneJson(const SceneInfo& scene) {
     json j = {{"type", "scene"}, {"title", scene.title}, {"replay", scene.replay}, {"duration_s", Num(scene.duration_s)},
               {"images", false}, {"cameras", json::array()}, {"joints", json::array()}, {"bones", json::array()}};
     for (const auto& c : scene.network.cameras) j["cameras"].push_back(CameraJson(c));
     for (int i = 0; i < kNumJoints; ++i) j["joints"].push_back(std::string(JointName(static_cast<Joint>(i))));
     for (const auto& [a, b] : Bones()) j["bones"].push_back({Index(a), Index(b)});
+    if (scene.map && !scene.map->empty()) {
+        const MapCells m = EncodeMap(*scene.map);
+        const auto& o = scene.map->origin();
+        j["map"] = {{"width", m.width}, {"height", m.height}, {"resolution", m.resolution_m},
+                    {"origin", {o.x(), o.y(), o.z()}}, {"cells", m.cells}};
+    }
     return j.dump();
 }
 

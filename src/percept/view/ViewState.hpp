@@ -5,9 +5,11 @@
 /// people, node status). Both are JSON text; the format is documented in docs/viewer.md.
 
 #include "percept/core/Camera.hpp"
+#include "percept/core/OccupancyGrid.hpp"
 #include "percept/core/Time.hpp"
 #include "percept/core/Track.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +34,19 @@ struct SceneInfo {
     bool replay = false;      ///< a finished run played back (play, pause and seek work)
     double duration_s = 0;    ///< with replay: its length
     std::string title;        ///< shown in the page's header
+    /// The occupancy map drawn on the floor (--map), when there is one.
+    std::optional<OccupancyGrid> map;
 };
+
+/// The map as the scene message carries it: at most 1024 cells a side (a larger map is
+/// reduced, each cell the most occupied of its block), one character per cell, rows from the
+/// origin's: '#' occupied (>= 50 %), '.' free, '?' unknown.
+struct MapCells {
+    int width = 0, height = 0;
+    double resolution_m = 0;
+    std::string cells;
+};
+MapCells EncodeMap(const OccupancyGrid& map);
 
 /// The "scene" message.
 std::string SceneJson(const SceneInfo& scene);
