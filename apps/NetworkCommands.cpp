@@ -371,7 +371,7 @@ int RunNode(const NodeFlags& o) {
 struct MasterFlags {
     BusFlags bus;
     std::string network, config, estimator, out = "out/master";
-    double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 2.5;
+    double duration_s = 0, track_rate_hz = 30, idle_s = 0, stale_s = 2.0;
     std::string clock_sync = "on";
     std::vector<std::string> udp;
     bool ros2 = false;
