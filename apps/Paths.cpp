@@ -2,6 +2,7 @@
 
 #include "percept/core/BuildInfo.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 
 #include <cstdlib>
 #include <system_error>
@@ -23,13 +24,7 @@ std::vector<fs::path> DataSearchPath() {
     return out;
 }
 
-std::vector<fs::path> ScenarioDirs() {
-    std::vector<fs::path> dirs;
-    if (const char* env = std::getenv("PERCEPT_SCENARIOS_DIR"); env && *env) dirs.emplace_back(env);
-    dirs.push_back(ExecutableDir().parent_path() / "share" / "percept" / "scenarios");
-    dirs.push_back(fs::path(build::kSourceDir) / "config" / "scenarios");
-    return dirs;
-}
+std::vector<fs::path> ScenarioDirs() { return FileSearchPath("PERCEPT_SCENARIOS_DIR", "scenarios", "config/scenarios"); }
 
 fs::path FindScenario(const std::string& name) {
     if (fs::is_regular_file(name)) return name;

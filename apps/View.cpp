@@ -267,7 +267,7 @@ std::vector<io::TrackStreamRecord> ReadTracks(const fs::path& file) {
         } catch (const Error& e) {
             PERCEPT_THROW("{}:{}: {}", file.string(), n, e.what());
         }
-        if (!out.empty() && out.size() > 1 && out.back().stamp_ns < out[out.size() - 2].stamp_ns)
+        if (out.size() > 1 && out.back().stamp_ns < out[out.size() - 2].stamp_ns)
             PERCEPT_THROW("{}:{}: stamps go back in time (a track stream is in stamp order)", file.string(), n);
     }
     if (out.empty()) PERCEPT_THROW("{} holds no track stream line", file.string());

@@ -1,24 +1,15 @@
 #include "percept/nn/ModelPath.hpp"
 
-#include "percept/core/BuildInfo.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 
-#include <cstdlib>
 #include <system_error>
 
 namespace percept::nn {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> ModelSearchPath() {
-    std::vector<fs::path> out;
-    if (const char* env = std::getenv("PERCEPT_MODELS_DIR"); env && *env) out.emplace_back(env);
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) out.push_back(exe.parent_path().parent_path() / "share" / "percept" / "models");
-    out.push_back(fs::path(build::kSourceDir) / "models");
-    return out;
-}
+std::vector<fs::path> ModelSearchPath() { return FileSearchPath("PERCEPT_MODELS_DIR", "models", "models"); }
 
 fs::path TryFindModelFile(const fs::path& relative) {
     std::error_code ec;

@@ -1,7 +1,7 @@
 #include "percept/view/ViewServer.hpp"
 
-#include "percept/core/BuildInfo.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/core/Files.hpp"
 #include "percept/core/Log.hpp"
 
 #include <civetweb.h>
@@ -15,7 +15,6 @@
 #include <cerrno>
 #include <cmath>
 #include <condition_variable>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -97,15 +96,7 @@ void ViewServerOptions::Validate() const {
     if (!(send_timeout_s > 0 && send_timeout_s <= 60)) PERCEPT_THROW("viewer: send_timeout_s must be in (0, 60], not {}", send_timeout_s);
 }
 
-std::vector<fs::path> WebRootSearchPath() {
-    std::vector<fs::path> out;
-    if (const char* env = std::getenv("PERCEPT_WEB_DIR"); env && *env) out.emplace_back(env);
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) out.push_back(exe.parent_path().parent_path() / "share" / "percept" / "web");
-    out.push_back(fs::path(build::kSourceDir) / "web");
-    return out;
-}
+std::vector<fs::path> WebRootSearchPath() { return FileSearchPath("PERCEPT_WEB_DIR", "web", "web"); }
 
 WebRootStatus FindWebRoot() {
     WebRootStatus s;
