@@ -7,6 +7,7 @@ add_executable(percept
   RecordCommand.cpp
   PoseCommand.cpp
   EvalCommand.cpp
+  SkeletonCommand.cpp
   Job.cpp
   JobCommands.cpp
   DetectCommand.cpp

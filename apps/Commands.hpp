@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace percept::apps {
 
@@ -33,6 +34,7 @@ void AddCalibrateCommand(CLI::App& app, Runner& run);
 void AddNodeCommand(CLI::App& app, Runner& run);
 void AddMasterCommand(CLI::App& app, Runner& run);
 void AddViewCommand(CLI::App& app, Runner& run);
+void AddSkeletonCommand(CLI::App& app, Runner& run);
 /// `percept view --recording DIR`: the main job on the recording, watched live in the viewer.
 int RunRecordingView(const std::string& recording, const ViewFlags& view);
 
@@ -46,5 +48,15 @@ struct NetworkDemo {
     ViewFlags view;  ///< --view: the master serves the viewer
 };
 int RunNetworkDemo(const NetworkDemo& demo);
+
+/// `percept eval --skeleton-depth` (SkeletonCommand.cpp).
+struct SkeletonDepthEvalOptions {
+    std::vector<std::string> scenarios = {"office-4cam", "dark-2cam", "single-person-2kinect1"};
+    std::string forest, out;
+    double duration_s = 0, step_s = 0.5;
+    int stride = 1;
+    bool camera_counts = true;
+};
+int RunSkeletonDepthEval(const SkeletonDepthEvalOptions& options);
 
 }  // namespace percept::apps

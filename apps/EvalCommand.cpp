@@ -58,6 +58,9 @@ struct Options {
     std::string estimator2d = "movenet";
     float pose_threshold = -1, duplicate_oks = -1;  // < 0: the estimator's default
     bool squash = false;
+    // eval --skeleton-depth
+    bool skeleton_depth = false;
+    SkeletonDepthEvalOptions skeleton;
     // eval person-classifier
     std::vector<std::string> classifiers, people_free;
     std::string pcl_classifier;
@@ -519,6 +522,16 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
                   "score people detection (precision, recall per camera) and the people tracker (CLEAR MOT) "
                   "instead, on --people-scenario");
     cmd->add_option("--people-scenario", o->people_scenarios, "scenarios for --people (repeatable)")->capture_default_str();
+    cmd->add_flag("--skeleton-depth", o->skeleton_depth,
+                  "score the depth-only skeleton instead (seed thesis Table 3.1's rows, per person and joint, with 1, 2 and "
+                  "4 cameras of the first scenario with four) on --skeleton-scenario; --out writes the report "
+                  "(docs/results-skeleton.md)");
+    cmd->add_option("--skeleton-scenario", o->skeleton.scenarios, "scenarios for --skeleton-depth (repeatable)")
+        ->capture_default_str();
+    cmd->add_option("--forest", o->skeleton.forest, "body-part forest (default: models/percept/body_parts_forest.bpf)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--step", o->skeleton.step_s, "--skeleton-depth: one instant every this many seconds")
+        ->capture_default_str()->check(CLI::Range(0.02, 60.0));
     CLI::App* shelf = cmd->add_subcommand(
         "shelf", "Score the master on the Shelf benchmark's real OpenPose detections (5 RGB cameras, 3D ground truth): "
                  "PCP per actor beside the published results, MPJPE, CLEAR MOT, speed after the CNN (docs/shelf.md).");
@@ -589,7 +602,11 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
         } else if (pc->parsed()) run = [o] { return RunPersonClassifierEval(*o); };
         else if (p2d->parsed()) run = [o] { return RunPose2dEval(*o); };
         else if (shelf->parsed()) run = [o] { return RunShelfEval(*o); };
-        else run = [o] { return o->people ? RunPeople(*o) : Run(*o); };
+        else if (o->skeleton_depth) {
+            o->skeleton.out = o->out;
+            o->skeleton.duration_s = o->duration_s;
+            run = [o] { return RunSkeletonDepthEval(o->skeleton); };
+        } else run = [o] { return o->people ? RunPeople(*o) : Run(*o); };
     });
 }
 

@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
     apps::AddNodeCommand(app, run);
     apps::AddMasterCommand(app, run);
     apps::AddViewCommand(app, run);
+    apps::AddSkeletonCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -5,10 +5,12 @@
 
 #include "percept/core/Error.hpp"
 #include "percept/pose/MoveNet.hpp"
+#include "percept/train/BodyPartTraining.hpp"
 #include "percept/train/PersonTraining.hpp"
 
 #include <fmt/format.h>
 
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -57,6 +59,49 @@ int Train(const Options& o) {
     return kOk;
 }
 
+struct BodyPartOptions {
+    std::vector<std::string> scenarios = {"office-4cam", "crowd-8cam", "dark-2cam", "calib-walk-4cam"};
+    std::string out, confusion, report;
+    train::BodyPartDataConfig data;
+    fusion::ForestTrainingConfig forest;
+};
+
+int TrainBodyParts(BodyPartOptions o) {
+    for (const auto& s : o.scenarios) o.data.scenarios.push_back(FindScenario(s));
+    const auto say = [](const std::string& s) { std::cout << s << std::endl; };
+    const train::BodyPartData data = train::MakeBodyPartData(o.data, say);
+    std::cout << fmt::format("{} training images, {} held out, from {} instants\n", data.train.size(), data.holdout.size(),
+                             data.instants);
+    fusion::ForestTrainingStats st;
+    auto forest = fusion::BodyPartForest::Train(data.train, o.forest, &st, say);
+    forest.set_joint_offsets(data.offsets);
+    forest.Save(o.out);
+    const train::PartScores scores = train::ScoreForest(forest, data.holdout);
+    std::string report = fmt::format(
+        "{} images ({} pixels sampled), {} trees, {} nodes, {} leaves, depth {}, {:.0f} s; {:.2f} MB in memory\n"
+        "held out: {} images, pixel accuracy {:.4f}, mean per-part accuracy {:.4f}\n",
+        st.images, st.pixels, forest.trees(), st.nodes, st.leaves, st.depth, st.seconds, forest.MemoryBytes() / 1e6,
+        data.holdout.size(), scores.Accuracy(), scores.MeanPartAccuracy());
+    for (int l = 1; l < fusion::kNumLabels; ++l)
+        report += fmt::format("  {:<16} {:.3f}\n", fusion::PartName(l), scores.PartAccuracy(l));
+    report += "joint offsets (m along the horizontal viewing ray, m up; from the true labels):\n";
+    for (int j = 0; j < kNumJoints; ++j)
+        if (data.offset_samples[static_cast<std::size_t>(j)] > 0)
+            report += fmt::format("  {:<16} {:+.3f} {:+.3f} ({} samples)\n", JointName(static_cast<Joint>(j)),
+                                  data.offsets[static_cast<std::size_t>(j)][0], data.offsets[static_cast<std::size_t>(j)][1],
+                                  data.offset_samples[static_cast<std::size_t>(j)]);
+    std::cout << report << "wrote " << o.out << '\n';
+    if (!o.confusion.empty()) {
+        train::WriteConfusionImage(scores, o.confusion);
+        std::cout << "wrote " << o.confusion << '\n';
+    }
+    if (!o.report.empty()) {
+        std::ofstream(o.report) << report;
+        std::cout << "wrote " << o.report << '\n';
+    }
+    return kOk;
+}
+
 }  // namespace
 
 void AddTrainCommand(CLI::App& app, Runner& run) {
@@ -97,6 +142,29 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
         ->capture_default_str();
     cmd->add_option("--out", o->out, "classifier file to write (.yaml)")->required();
     cmd->callback([&run, o] { run = [o] { return Train(*o); }; });
+
+    auto b = std::make_shared<BodyPartOptions>();
+    CLI::App* bp = train->add_subcommand(
+        "body-parts",
+        "Train the depth-only skeleton's body-part forest (Shotton et al. 2011) on simulated people: each camera's "
+        "masked depth image and the fused frontal virtual image of every person, mirrored too; every 5th instant is "
+        "held out and scored (docs/skeleton-depth.md).");
+    bp->add_option("--scenario", b->scenarios, "scenario names or files (repeatable)")->capture_default_str();
+    bp->add_option("--duration", b->data.duration_s, "seconds per scenario (0: the scenario's own)")->capture_default_str();
+    bp->add_option("--step", b->data.step_s, "one instant every this many seconds")->capture_default_str();
+    bp->add_option("--seed-offset", b->data.seed_offset, "added to every scenario's seed")->capture_default_str();
+    bp->add_option("--trees", b->forest.trees, "trees")->capture_default_str()->check(CLI::Range(1, 64));
+    bp->add_option("--depth", b->forest.max_depth, "largest tree depth")->capture_default_str()->check(CLI::Range(1, 30));
+    bp->add_option("--candidates", b->forest.candidates, "split candidates per node")->capture_default_str();
+    bp->add_option("--node-samples", b->forest.node_samples, "pixels a split is chosen on")->capture_default_str();
+    bp->add_option("--pixels-per-image", b->forest.pixels_per_image, "pixels sampled per image")->capture_default_str();
+    bp->add_option("--min-leaf", b->forest.min_leaf, "fewest pixels of a node that is split")->capture_default_str();
+    bp->add_option("--seed", b->forest.seed, "training seed")->capture_default_str();
+    bp->add_option("--threads", b->forest.threads, "trees trained in parallel (0: one per core)")->capture_default_str();
+    bp->add_option("--confusion", b->confusion, "write the held-out confusion matrix as a PNG here");
+    bp->add_option("--report", b->report, "write the training summary here");
+    bp->add_option("--out", b->out, "forest file to write")->required();
+    bp->callback([&run, b] { run = [b] { return TrainBodyParts(*b); }; });
 }
 
 }  // namespace percept::apps

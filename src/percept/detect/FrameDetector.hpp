@@ -32,6 +32,8 @@ public:
     /// intrinsics). `ground` as PeopleDetector::Detect (nullopt: estimated). A depth image of
     /// another size than the intrinsics is status kNoDepth.
     DetectResult Detect(const Frame& frame, const std::optional<Plane>& ground, const PointCloud* cloud = nullptr);
+    /// The cloud the last Detect made from the frame's depth (empty when a cloud was given).
+    const PointCloud& cloud() const { return cloud_; }
     /// The classifier's image of the last frame (empty without one).
     const ByteImage& image() const { return image_; }
     ImageKind image_kind() const { return kind_; }

@@ -68,6 +68,8 @@ struct PeopleDetector::Impl {
     std::vector<std::uint64_t> tall;  // (ix, iy) columns reaching above people
     std::vector<Voxel> scratch;       // the voxels kept by the density filter, before re-hashing
     std::vector<SubCluster> subs;     // per head of the cluster at hand
+    std::vector<int> voxel_candidate;  // person_mask: each voxel's candidate (-1: none)
+    std::vector<int> sub_candidate;    // per head of the cluster at hand: its candidate (-1: none)
     std::vector<int> sample_rows;
 
     explicit Impl(const GroundPlaneConfig& g) : ground(g) {}
@@ -285,6 +287,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
     const auto to_cam = [&](double gx, double gy, double h) { return T_cam_ground * Eigen::Vector3d(gx, gy, h); };
     std::vector<std::pair<float, int>> columns;  // (height of its highest point, voxel) of every voxel of a cluster
     std::vector<int> heads;
+    if (c.person_mask) m.voxel_candidate.assign(static_cast<std::size_t>(nv), -1);
     for (int s = 0; s < nv;) {
         int e = s;
         const int root = m.parent[static_cast<std::size_t>(m.order[static_cast<std::size_t>(s)])];
@@ -338,6 +341,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
                 }
             }
             SubCluster& sc = m.subs[best];
+            if (c.person_mask) m.voxel_candidate[static_cast<std::size_t>(m.order[static_cast<std::size_t>(k)])] = static_cast<int>(best);
             const Eigen::Vector3d sums(v.sx, v.sy, v.sz);
             const Eigen::Vector2d q = cv.head<2>().cast<double>();
             sc.sum += sums;
@@ -352,6 +356,7 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
                 sc.head_points += v.n;
             }
         }
+        m.sub_candidate.assign(nh, -1);
         for (std::size_t h = 0; h < nh; ++h) {
             const SubCluster& sc = m.subs[h];
             const double top = m.voxels[static_cast<std::size_t>(heads[h])].top;
@@ -383,8 +388,14 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
             cand.window.top = intrinsics_.Project(cand.detection.top_cam);
             cand.window.bottom = intrinsics_.Project(bottom);
             cand.window.centre = intrinsics_.Project(cand.detection.centroid_cam);
+            m.sub_candidate[h] = static_cast<int>(r.candidates.size());
             r.candidates.push_back(cand);
         }
+        if (c.person_mask)  // head index -> candidate index, for this cluster's voxels
+            for (int k = first; k < e; ++k) {
+                int& vc = m.voxel_candidate[static_cast<std::size_t>(m.order[static_cast<std::size_t>(k)])];
+                vc = vc >= 0 ? m.sub_candidate[static_cast<std::size_t>(vc)] : -1;
+            }
     }
 
     // 6. The person classifier on each candidate's window.
@@ -409,6 +420,31 @@ DetectResult PeopleDetector::Detect(const PointCloud& cloud, const ByteImage* im
         }
         cand.detection.confidence = cand.confidence;
         if (cand.accepted) r.people.push_back(cand.detection);
+    }
+    if (c.person_mask) {
+        // Candidate -> 1 + index among the accepted people; then every point through its voxel.
+        std::vector<std::uint8_t> person_of(r.candidates.size(), 0);
+        std::uint8_t next = 0;
+        for (std::size_t k = 0; k < r.candidates.size(); ++k)
+            if (r.candidates[k].accepted && next < 255) person_of[k] = ++next;
+        r.mask.Resize(cloud.width(), std::max(1, cloud.height()));
+        r.mask.Fill(0);
+        const int iz_low = static_cast<int>(std::floor(low * inv_voxel));
+        for (std::size_t i = 0; i < n && i < r.mask.size(); ++i) {
+            const float z = Z[i];
+            if (!(z > 0 && z < max_range) || !std::isfinite(X[i]) || !std::isfinite(Y[i])) continue;
+            const Eigen::Vector3f p(X[i], Y[i], z);
+            const float h = R.row(2).dot(p) + d;
+            if (h > high || h < 0.02f) continue;  // the floor itself stays out
+            const float gx = R.row(0).dot(p), gy = R.row(1).dot(p);
+            const int ix = static_cast<int>(std::floor(gx * inv_voxel)), iy = static_cast<int>(std::floor(gy * inv_voxel));
+            // Below the floor margin (feet): the lowest kept voxel of the same column.
+            const int iz = h < low ? iz_low : static_cast<int>(std::floor(h * inv_voxel));
+            const int v = m.Lookup(Key(ix, iy, iz));
+            if (v < 0) continue;
+            const int cand = m.voxel_candidate[static_cast<std::size_t>(v)];
+            if (cand >= 0) r.mask.data()[i] = person_of[static_cast<std::size_t>(cand)];
+        }
     }
     return r;
 }

@@ -54,6 +54,10 @@ struct PeopleDetectorConfig {
     /// Fewer valid points than this fraction of the image: status kNoDepth.
     double min_valid_fraction = 0.01;
     GroundPlaneConfig ground;  ///< used when no calibrated plane is given
+    /// Fill DetectResult::mask: which pixels belong to which accepted person (the depth-only
+    /// skeleton's background removal, seed thesis Sec. 3.3.1). The person's points below the
+    /// floor margin (the feet) are included when their voxel column belongs to the person.
+    bool person_mask = false;
 };
 
 enum class DetectStatus {
@@ -78,6 +82,9 @@ struct DetectResult {
     std::optional<Plane> plane;
     std::vector<PersonDetection> people;  ///< accepted candidates
     std::vector<Candidate> candidates;    ///< every person-sized cluster
+    /// With config.person_mask: per point of the cloud (organized: per pixel), 1 + the index in
+    /// `people` of the person it belongs to, 0 elsewhere; empty otherwise (and when no plane).
+    LabelImage mask;
     std::size_t valid_points = 0, kept_points = 0, voxels = 0, clusters = 0;
     std::size_t rejected_size = 0, rejected_classifier = 0;
 };

@@ -1,0 +1,96 @@
+#pragma once
+/// The frontal view and the virtual depth image of a person (seed thesis Sec. 3.3.3 and 3.4.1).
+///
+/// Frontal view (Eq. 3.4–3.8): the principal axis v̂ of the person's points projected on the
+/// floor is the shoulder line; the person is rotated about the world z axis and centred (the
+/// centroid's x, y to 0) so that they face a virtual camera on the −y side. The seed's
+/// θ = arccos(v̂·u_x) loses the sign of the rotation and which of the two normals of v̂ the
+/// person faces: here θ = atan2 of the facing direction, and the facing is chosen by a cue
+/// (FacingCue): the track's velocity, the side the feet point to, or the previous frame's.
+///
+/// Virtual depth image (Eq. 3.9–3.10): the frontal points projected into a pinhole camera with
+/// the reference camera's intrinsics, `distance_m` in front of the person at `height_m`, looking
+/// horizontally; z-buffered; empty pixels between valid ones within `hole_fill_px` take the
+/// nearest valid pixel's depth (and label), the rest the far value.
+
+#include "percept/core/Image.hpp"
+#include "percept/core/Intrinsics.hpp"
+#include "percept/core/Transform.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace percept::fusion {
+
+struct VirtualViewConfig {
+    double distance_m = 3.0;  ///< virtual camera's distance in front of the person
+    double height_m = 1.0;    ///< its height above the floor (it looks horizontally)
+    int hole_fill_px = 3;     ///< t of Eq. 3.10
+    float far_m = 10.0f;      ///< the far value of Eq. 3.10 (the seed's 10000 mm)
+    /// Fewer points than this: no frontal view (the PCA of a handful of points is noise).
+    int min_points = 50;
+};
+
+/// How the side a person faces was chosen.
+enum class FacingCue : std::uint8_t { kVelocity, kFeet, kPrevious, kHint, kNone };
+std::string_view ToString(FacingCue cue);
+
+struct FrontalFrame {
+    Isometry3d T_frontal_world = Isometry3d::Identity();  ///< M of Eq. 3.4
+    Eigen::Vector2d facing = Eigen::Vector2d::UnitX();    ///< world x, y unit vector the person faces
+    Eigen::Vector2d axis = Eigen::Vector2d::UnitY();      ///< v̂, the shoulder line
+    double theta = 0;                                     ///< rotation about world z (rad)
+    double elongation = 1;  ///< major / minor standard deviation of the footprint (1: round)
+    double major_sigma_m = 0;  ///< standard deviation of the footprint along v̂
+    FacingCue cue = FacingCue::kNone;
+};
+
+/// What the facing may be decided by, best first: a velocity (world x, y, m/s) above
+/// `min_speed_mps`, the feet, the previous facing, a hint (e.g. towards the reference camera).
+struct FacingHints {
+    std::optional<Eigen::Vector2d> velocity;
+    double min_speed_mps = 0.3;
+    std::optional<Eigen::Vector2d> previous;
+    std::optional<Eigen::Vector2d> hint;
+    bool use_feet = true;
+};
+
+/// Eq. 3.4–3.8 on world-frame points (floor at z = 0). nullopt with fewer than
+/// config.min_points finite points.
+std::optional<FrontalFrame> FrontalTransform(std::span<const Eigen::Vector3f> points_world, const FacingHints& hints,
+                                             const VirtualViewConfig& config = {});
+
+/// True when a person at `position` (world) facing `facing` (world x, y) shows their back to a
+/// camera at `camera` (world): the single-view images are then flipped left-right before the
+/// forest sees them, so that the person's left is always on the image's right (the frontal
+/// convention the forest is trained on).
+bool SeenFromBehind(const Eigen::Vector2d& facing, const Eigen::Vector3d& position, const Eigen::Vector3d& camera);
+/// Mirrors an image left-right in place.
+void FlipHorizontal(LabelImage& image);
+void FlipHorizontal(Image<float>& image);
+
+/// The virtual camera's pose in the frontal frame: at (0, −distance, height), optical axis +y.
+Isometry3d VirtualCameraPose(const VirtualViewConfig& config);
+
+/// A rendered depth image (metres; far_m on the background) and, when the points carried labels,
+/// the label of the point each pixel shows.
+struct VirtualImage {
+    DepthImageF depth;
+    LabelImage labels;
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  ///< bounding box of the foreground (x1 < x0: empty)
+    std::size_t points = 0, filled = 0;    ///< pixels set by points, and by the hole filling
+    bool empty() const { return x1 < x0; }
+};
+
+/// Renders points (in the frame T_cam_points maps from) into a camera with `intrinsics` (its
+/// distortion is ignored: a virtual camera is a pinhole). `labels`, when not empty, has one label
+/// per point. Reuses `out`'s buffers.
+void RenderDepth(std::span<const Eigen::Vector3f> points, std::span<const std::uint8_t> labels, const Intrinsics& intrinsics,
+                 const Isometry3d& T_cam_points, const VirtualViewConfig& config, VirtualImage& out);
+
+}  // namespace percept::fusion
