@@ -94,6 +94,10 @@ inline nlohmann::json ToJson(const pipeline::NodeStats& n) {
             {"detect_no_floor", n.detect_no_floor},
             {"detect_clutter", n.detect_clutter},
             {"detect_ms_per_frame", n.frames ? 1000.0 * n.detect_seconds / static_cast<double>(n.frames) : 0.0},
+            {"depth_skeletons", n.depth_skeletons},
+            {"depth_skeleton_failed", n.depth_skeleton_failed},
+            {"depth_skeleton_covered", n.depth_skeleton_covered},
+            {"depth_skeleton_ms_per_frame", n.frames ? 1000.0 * n.depth_skeleton_seconds / static_cast<double>(n.frames) : 0.0},
             {"seconds", n.seconds},
             {"ms_per_frame", n.frames ? 1000.0 * n.seconds / static_cast<double>(n.frames) : 0.0}};
 }

@@ -44,6 +44,14 @@ add_executable(bench_reid_identifier reid/IdentifierBench.cpp)
 target_link_libraries(bench_reid_identifier PRIVATE percept::reid benchmark::benchmark)
 target_compile_options(bench_reid_identifier PRIVATE ${PERCEPT_WARNINGS})
 
+find_package(PCL 1.10 QUIET COMPONENTS common kdtree search registration)
+add_executable(bench_fusion fusion/FusionBench.cpp)
+target_link_libraries(bench_fusion PRIVATE percept::fusion percept::train percept::sim percept::nn benchmark::benchmark ${PCL_LIBRARIES})
+target_include_directories(bench_fusion SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_fusion PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${PCL_DEFINITIONS})
+# -Wno-array-bounds: GCC 12 warns inside PCL's registration templates (Eigen SSE loads), not in this file.
+target_compile_options(bench_fusion PRIVATE ${PERCEPT_WARNINGS} -Wno-array-bounds)
+
 add_executable(bench_calib calib/CalibBench.cpp)
 target_link_libraries(bench_calib PRIVATE percept::calib percept::io benchmark::benchmark opencv_core opencv_calib3d opencv_imgproc)
 target_compile_definitions(bench_calib PRIVATE PERCEPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -84,6 +84,17 @@ detect:                            # people detection in each depth camera's clo
   classifier_color: percept/person_hog_color.yaml  # model folders; "" for no classifier
   classifier_ir: percept/person_hog_ir.yaml        # for cameras with depth + IR and no color
 
+skeleton:                          # where skeletons come from (docs/skeleton-depth.md)
+  source: rgb                      # rgb: the 2D estimator, lifted; depth: the depth-only skeleton of
+                                   # every detected person (no 2D estimator); both: depth skeletons
+                                   # where no RGB skeleton covers a detected person (the dark)
+  forest: percept/body_parts_forest.bpf  # the body-part forest, in the model folders
+  stride: 1                        # the forest labels every n-th pixel
+  min_joints: 6                    # fewer joints found: no depth skeleton
+  hole_fill_px: 3                  # virtual image holes filled from valid pixels this close
+  icp: true                        # fused views are registered by ICP (multi-view path)
+  max_footprint_sigma_m: 0.45      # a wider footprint is not one person: refused
+
 people_tracker:                    # the master's people tracker (GNN + constant-velocity Kalman)
   gate_probability: 0.999          # chi-square gate (2 dof) on the Mahalanobis distance
   acceleration_sigma: 1.5          # m/s^2, white-noise acceleration

@@ -50,6 +50,13 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.faces.detect_rate_hz, d.faces.detect_rate_hz);
     EXPECT_EQ(shipped.faces.detector, d.faces.detector);
     EXPECT_EQ(shipped.faces.save_gallery, d.faces.save_gallery);
+    EXPECT_EQ(shipped.skeleton_source, d.skeleton_source);
+    EXPECT_EQ(shipped.body_part_forest, d.body_part_forest);
+    EXPECT_EQ(shipped.depth_skeleton.stride, d.depth_skeleton.stride);
+    EXPECT_EQ(shipped.depth_skeleton.min_joints, d.depth_skeleton.min_joints);
+    EXPECT_EQ(shipped.depth_skeleton.view.hole_fill_px, d.depth_skeleton.view.hole_fill_px);
+    EXPECT_EQ(shipped.depth_skeleton.icp_enabled, d.depth_skeleton.icp_enabled);
+    EXPECT_EQ(shipped.depth_skeleton.max_footprint_sigma_m, d.depth_skeleton.max_footprint_sigma_m);
     const auto& t = shipped.tracker;
     const track::SkeletonTrackerConfig dt;
     EXPECT_EQ(t.gate_chi2, dt.gate_chi2);
@@ -148,6 +155,11 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("posenet: {duplicate_oks: 2}\n").find("duplicate_oks"), std::string::npos);
     EXPECT_NE(ErrorOf("movenet: {input_size: 250}\n").find("multiple of 32"), std::string::npos);
     EXPECT_NE(ErrorOf("oracle: {false_detections_per_frame: 1e9}\n").find("at most 100"), std::string::npos);
+    EXPECT_NE(ErrorOf("skeleton: {source: infrared}\n").find("rgb, depth or both"), std::string::npos);
+    EXPECT_NE(ErrorOf("skeleton: {stride: 0}\n").find("stride"), std::string::npos);
+    EXPECT_NE(ErrorOf("skeleton: {min_joints: 40}\n").find("min_joints"), std::string::npos);
+    EXPECT_NE(ErrorOf("skeleton: {max_footprint_sigma_m: -1}\n").find("max_footprint_sigma_m"), std::string::npos);
+    EXPECT_EQ(ParsePipelineConfig("skeleton: {source: both, stride: 2}\n", "x").skeleton_source, "both");
     // Duplicate keys (the last silently won), absurd nesting, alias bombs.
     EXPECT_NE(ErrorOf("tracker:\n  timeout_s: 1\n  timeout_s: 2\n").find("net.yaml:3: duplicate key 'timeout_s'"),
               std::string::npos);

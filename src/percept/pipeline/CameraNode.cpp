@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 namespace percept::pipeline {
 
@@ -26,9 +28,21 @@ struct CameraNode::Impl {
     bool faces_unavailable = false;  // the face models failed to load: no faces, the run goes on
     Stamp last_faces_ns = 0;
     bool looked_for_faces = false;
+    std::optional<fusion::DepthSkeletonEstimator> depth_skeleton;  // skeleton.source depth or both
 };
 
 namespace {
+// One forest per file for all the nodes of a process (10 MB each).
+std::shared_ptr<const fusion::BodyPartForest> SharedForest(const std::filesystem::path& file) {
+    static std::mutex mutex;
+    static std::map<std::filesystem::path, std::weak_ptr<const fusion::BodyPartForest>> cache;
+    std::lock_guard lock(mutex);
+    if (auto f = cache[file].lock()) return f;
+    auto f = std::make_shared<const fusion::BodyPartForest>(fusion::BodyPartForest::Load(file));
+    cache[file] = f;
+    return f;
+}
+
 // Whether a node should look for real faces in this frame (rate limit).
 bool FaceFrameDue(Stamp now, Stamp last, bool looked, double rate_hz) {
     return rate_hz > 0 && (!looked || ToSeconds(now - last) >= 1.0 / rate_hz);
@@ -57,7 +71,10 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
                       "ratio, focal length or principal point than the depth intrinsics scaled to its size); "
                       "percept's node lifts 2D joints from registered color",
                       camera_.id);
-    if (config_.estimator == "oracle") {
+    const bool depth_skeleton = config_.skeleton_source != "rgb" && camera_.has_depth && camera_.depth;
+    if (config_.skeleton_source == "depth") {
+        // Skeletons from depth alone: no 2D estimator.
+    } else if (config_.estimator == "oracle") {
         pose::OracleConfig oc = config_.oracle;
         oc.seed = config_.oracle.seed * 1000003u + camera_index;  // independent errors per camera
         impl_->oracle = std::make_unique<pose::OracleEstimator>(oc);
@@ -76,7 +93,11 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
     } else {
         PERCEPT_THROW("unknown pose estimator '{}' (oracle, posenet or movenet)", config_.estimator);
     }
-    if (config_.people_detection && camera_.has_depth && camera_.depth) {
+    if (depth_skeleton) {
+        config_.detector.person_mask = true;
+        impl_->depth_skeleton.emplace(SharedForest(nn::FindModelFile(config_.body_part_forest)), config_.depth_skeleton);
+    }
+    if ((config_.people_detection || depth_skeleton) && camera_.has_depth && camera_.depth) {
         const detect::ImageKind kind = camera_.has_color ? detect::ImageKind::kColor
                                        : camera_.has_ir  ? detect::ImageKind::kIr
                                                          : detect::ImageKind::kNone;
@@ -191,9 +212,45 @@ void CameraNode::Detect(const Frame& frame, NodeOutput& out) {
                              "cluttered, no people reported", camera_.id, r.candidates.size(), frame.index);
             break;
     }
-    out.detections = r.people;
-    stats_.people_detected += r.people.size();
+    if (config_.people_detection) {
+        out.detections = r.people;
+        stats_.people_detected += r.people.size();
+    }
     stats_.detect_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    if (impl_->depth_skeleton) DepthSkeletons(frame, r, out);
+}
+
+void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& r, NodeOutput& out) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t rgb = out.skeletons.size();
+    for (std::size_t p = 0; p < r.people.size(); ++p) {
+        if (config_.skeleton_source == "both") {  // an RGB skeleton near this person: it stands
+            bool covered = false;
+            for (std::size_t s = 0; s < rgb && !covered; ++s) {
+                const auto m = out.skeletons[s].MeanPosition();
+                covered = m && (m->head<2>() - r.people[p].centroid_cam.head<2>()).norm() < 0.5;
+            }
+            if (covered) {
+                ++stats_.depth_skeleton_covered;
+                continue;
+            }
+        }
+        fusion::PersonView v{camera_.id, frame.T_world_cam, *camera_.depth,
+                             fusion::MaskedPoints(impl_->detector->cloud(), r.mask, static_cast<int>(p + 1))};
+        const auto res = impl_->depth_skeleton->EstimateSingle(v, fusion::FacingHints{});
+        if (!res.ok()) {
+            ++stats_.depth_skeleton_failed;
+            continue;
+        }
+        Skeleton3D cam = res.skeleton.Transformed(frame.T_world_cam.inverse());
+        if (cam.CountValid() < config_.min_joints) {
+            ++stats_.depth_skeleton_failed;
+            continue;
+        }
+        out.skeletons.push_back(std::move(cam));
+        ++stats_.depth_skeletons;
+    }
+    stats_.depth_skeleton_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth) {
@@ -224,7 +281,7 @@ NodeOutput CameraNode::Process(const Frame& frame, const CameraTruthFrame* truth
                 stats_.faces += out.faces.size();
             }
         }
-    } else {
+    } else if (impl_->cnn) {
         if (frame.color.empty()) {
             ++stats_.no_image;
             log::WarnLimited("node-no-color", 10.0, "camera '{}': frame {} has no color image", camera_.id, frame.index);

@@ -7,6 +7,7 @@
 #include "percept/core/Frame.hpp"
 #include "percept/core/GroundTruth.hpp"
 #include "percept/core/Track.hpp"
+#include "percept/detect/PeopleDetector.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
 
 #include <cstddef>
@@ -27,6 +28,11 @@ struct NodeStats {
     std::size_t people_detected = 0;     ///< accepted detections
     std::size_t detect_no_depth = 0, detect_no_floor = 0, detect_clutter = 0;  ///< frames by status
     double detect_seconds = 0;           ///< of `seconds`: cloud + people detection
+    // the depth-only skeleton (skeleton.source depth or both)
+    std::size_t depth_skeletons = 0;      ///< sent to the master
+    std::size_t depth_skeleton_failed = 0;  ///< detected people without one (too few points or joints, ...)
+    std::size_t depth_skeleton_covered = 0;  ///< "both": people an RGB skeleton already covered
+    double depth_skeleton_seconds = 0;    ///< of `seconds`
     double seconds = 0;                  ///< time spent in Process
 };
 
@@ -65,8 +71,10 @@ private:
     // index there (-1: too few joints).
     std::vector<int> Lift(const Frame& frame, const std::vector<Skeleton2D>& people, const Intrinsics& image_k,
                           NodeOutput& out);
-    // The depth people detector on the frame, into out.detections.
+    // The depth people detector on the frame, into out.detections; then, with skeleton.source
+    // depth or both, the depth-only skeletons of the detected people into out.skeletons.
     void Detect(const Frame& frame, NodeOutput& out);
+    void DepthSkeletons(const Frame& frame, const detect::DetectResult& r, NodeOutput& out);
     struct Impl;
     CameraInfo camera_;
     PipelineConfig config_;

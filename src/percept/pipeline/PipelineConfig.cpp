@@ -32,6 +32,24 @@ double Probability(const YamlMap& m, const std::string& key, double fallback) {
     return v;
 }
 
+// The `skeleton` section: where skeletons come from, and the depth-only skeleton's settings.
+void ParseSkeleton(const YamlMap& m, PipelineConfig& c) {
+    m.AllowOnly({"source", "forest", "stride", "min_joints", "hole_fill_px", "icp", "max_footprint_sigma_m"});
+    c.skeleton_source = m.GetString("source", c.skeleton_source);
+    if (c.skeleton_source != "rgb" && c.skeleton_source != "depth" && c.skeleton_source != "both")
+        m.Fail("source", "must be rgb, depth or both");
+    c.body_part_forest = m.GetString("forest", c.body_part_forest);
+    auto& d = c.depth_skeleton;
+    d.stride = static_cast<int>(m.GetInt("stride", d.stride));
+    if (d.stride < 1 || d.stride > 8) m.Fail("stride", "must be in [1, 8]");
+    d.min_joints = static_cast<int>(m.GetInt("min_joints", d.min_joints));
+    if (d.min_joints < 1 || d.min_joints > kNumJoints) m.Fail("min_joints", fmt::format("must be in [1, {}]", kNumJoints));
+    d.view.hole_fill_px = static_cast<int>(m.GetInt("hole_fill_px", d.view.hole_fill_px));
+    if (d.view.hole_fill_px < 0 || d.view.hole_fill_px > 20) m.Fail("hole_fill_px", "must be in [0, 20]");
+    d.icp_enabled = m.GetBool("icp", d.icp_enabled);
+    d.max_footprint_sigma_m = Positive(m, "max_footprint_sigma_m", d.max_footprint_sigma_m);
+}
+
 // The `oracle` section.
 void ParseOracle(const YamlMap& o, PipelineConfig& c) {
     o.AllowOnly({"pixel_sigma_px", "miss_probability", "occluded_report_probability", "occluded_sigma_px",
@@ -284,7 +302,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     PipelineConfig c;
     const YamlMap root(io::internal::LoadYamlString(text, source), source, "");
     root.AllowOnly({"estimator", "oracle", "posenet", "movenet", "lift", "triangulation", "node", "detect", "people_tracker",
-                    "tracker", "master", "faces"});
+                    "tracker", "master", "faces", "skeleton"});
     c.estimator = root.GetString("estimator", c.estimator);
     if (c.estimator != "oracle" && c.estimator != "posenet" && c.estimator != "movenet")
         root.Fail("estimator", "must be 'oracle', 'movenet' or 'posenet'");
@@ -295,6 +313,7 @@ PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& s
     if (root.Has("triangulation")) ParseTriangulation(root.GetMap("triangulation"), c);
     if (root.Has("node")) ParseNode(root.GetMap("node"), c);
     if (root.Has("detect")) ParseDetect(root.GetMap("detect"), c);
+    if (root.Has("skeleton")) ParseSkeleton(root.GetMap("skeleton"), c);
     if (root.Has("people_tracker")) ParsePeopleTracker(root.GetMap("people_tracker"), c);
     if (root.Has("tracker")) ParseTracker(root.GetMap("tracker"), c);
     if (root.Has("faces")) ParseFaces(root.GetMap("faces"), c);

@@ -13,6 +13,8 @@
 #include "percept/pose/Triangulation.hpp"
 #include "percept/track/SkeletonTracker.hpp"
 
+#include "percept/fusion/DepthSkeleton.hpp"
+
 #include <filesystem>
 #include <string>
 
@@ -38,6 +40,14 @@ struct PipelineConfig {
     std::string person_classifier_color = "percept/person_hog_color.yaml";
     std::string person_classifier_ir = "percept/person_hog_ir.yaml";
     track::PeopleTrackerConfig people_tracker;
+
+    /// Where skeletons come from (docs/skeleton-depth.md): "rgb" (the 2D estimator, lifted with
+    /// the depth), "depth" (the depth-only skeleton of every person the depth people detector
+    /// finds, from each node's own depth image; no 2D estimator runs), or "both" (depth skeletons
+    /// for the detected people no RGB skeleton covers: the dark, people the CNN misses).
+    std::string skeleton_source = "rgb";
+    std::string body_part_forest = "percept/body_parts_forest.bpf";  ///< in the model folders
+    fusion::DepthSkeletonConfig depth_skeleton;
 
     track::SkeletonTrackerConfig tracker;
     /// What the outputs (tracks.jsonl) report of each joint: the UKF, or the alpha-beta filter.
