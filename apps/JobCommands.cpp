@@ -81,13 +81,17 @@ int Demo(const DemoFlags& d) {
     if (d.duration_s < 0) PERCEPT_THROW("--duration must be >= 0");
     if (d.duration_s > 0) scenario.duration_s = std::min(scenario.duration_s, d.duration_s);
     const pipeline::PipelineConfig config = Config(d.job);
-    if (config.estimator == "posenet" && !scenario.lights)
-        PERCEPT_THROW("scenario '{}' is dark (no color images): PoseNet cannot run on it; use --estimator oracle",
-                      scenario.name);
+    if ((config.estimator == "posenet" || config.estimator == "movenet") && !scenario.lights && config.skeleton_source == "rgb")
+        PERCEPT_THROW("scenario '{}' is dark (no color images): {} cannot run on it; use --estimator oracle, or skeletons "
+                      "from depth (skeleton: {{source: depth}} in --config, e.g. config/skeleton-depth.yaml)",
+                      scenario.name, config.estimator);
     const std::string name = scenario.name;
+    const std::string skeletons = config.skeleton_source == "depth" ? "skeletons from depth (no 2D estimator)"
+                                  : config.skeleton_source == "both" ? "estimator " + config.estimator + " and skeletons from depth"
+                                                                     : "estimator " + config.estimator;
     if (!d.job.quiet)
-        std::cerr << fmt::format("demo: '{}', {} cameras, {:.0f} s, estimator {}, into {}\n", name,
-                                 scenario.cameras.size(), scenario.duration_s, config.estimator, d.job.out);
+        std::cerr << fmt::format("demo: '{}', {} cameras, {:.0f} s, {}, into {}\n", name, scenario.cameras.size(),
+                                 scenario.duration_s, skeletons, d.job.out);
     sim::SimOptions so;
     so.labels = false;
     sim::Simulator simulator(std::move(scenario), so);

@@ -186,7 +186,8 @@ int RunSkeletonDepthEval(const SkeletonDepthEvalOptions& o) {
         c.step_s = o.step_s;
         c.skeleton.stride = o.stride;
         results.push_back(eval::RunDepthSkeletonEval(c, forest, say));
-        // 1, 2 and 4 cameras of the first scenario with four or more, fused path only.
+        // 1, 2 and 4 cameras of the first scenario with four or more, fused path only; and that
+        // scenario with a calibration error, with and without ICP.
         if (o.camera_counts && results.back().cameras >= 4 && results.size() == 1) {
             for (int n : {1, 2}) {
                 eval::DepthSkeletonEvalConfig cn = c;
@@ -194,6 +195,12 @@ int RunSkeletonDepthEval(const SkeletonDepthEvalOptions& o) {
                 cn.rows_single = false;
                 results.push_back(eval::RunDepthSkeletonEval(cn, forest, say));
             }
+            eval::DepthSkeletonEvalConfig ce = c;
+            ce.rows_single = false;
+            ce.calibration_error_m = 0.03;
+            ce.calibration_error_deg = 1.5;
+            ce.compare_icp = true;
+            results.push_back(eval::RunDepthSkeletonEval(ce, forest, say));
         }
     }
     std::string command = "percept eval --skeleton-depth";

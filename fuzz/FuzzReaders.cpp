@@ -4,6 +4,7 @@
 
 #include "percept/detect/PersonClassifier.hpp"
 #include "percept/fall/FallModel.hpp"
+#include "percept/fusion/BodyPartForest.hpp"
 #include "percept/io/Calibration.hpp"
 #include "percept/io/CalibrationFormats.hpp"
 #include "percept/io/OccupancyMapIo.hpp"
@@ -46,6 +47,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return fuzz::Expect([&] { nn::DecodeTfjsWeights(manifest, bytes, "fuzz"); });
     }
     if (target == "tfjs_model") return fuzz::Expect([&] { nn::ReadTfjsGraph(fuzz::AsFile(data, size, "model.json")); });
+    if (target == "body_part_forest")
+        return fuzz::Expect([&] { fusion::BodyPartForest::Load(fuzz::AsFile(data, size, "forest.bpf")); });
     if (target == "fall_model")
         return fuzz::Expect([&] { fall::FallModel::Load(fuzz::AsFile(data, size, "model.yaml"), fall::ModelKind::kPatch); });
     if (target == "person_classifier")

@@ -32,7 +32,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
                             "detect --help", "train --help", "train person-classifier --help", "calibrate --help",
                             "calibrate board --help", "calibrate intrinsics --help", "calibrate network --help",
                             "calibrate refine --help", "calibrate simulate --help", "node --help", "master --help",
-                            "view --help"}) {
+                            "view --help", "skeleton --help", "train body-parts --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
@@ -734,6 +734,29 @@ TEST(Cli, FacesGalleryEnrolsIdentifiesNamesAndForgetsAndRefusesBadInput) {
     EXPECT_EQ(bad.code, 1);
     EXPECT_EQ(Lines(bad.err), 1) << bad.err;
     EXPECT_NE(bad.err.find(junk), std::string::npos) << bad.err;
+}
+
+TEST(Cli, DemoWithDepthSkeletonsTracksPeopleInTheDark) {
+    test::TempDir dir;
+    const std::string config = std::string(PERCEPT_SOURCE_DIR) + "/config/skeleton-depth.yaml";
+    const Result r = test::RunPercept("demo --scenario dark-2cam --duration 3 --snapshots 0 --out d --config " + config, dir.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("skeletons from depth (no 2D estimator)"), std::string::npos) << r.err;
+    const std::string metrics = test::ReadText(dir / "d/metrics.json");
+    EXPECT_NE(metrics.find("\"depth_skeletons\""), std::string::npos);
+    EXPECT_EQ(metrics.find("\"depth_skeletons\": 0,"), std::string::npos) << "no depth skeleton was sent";
+    EXPECT_NE(test::ReadText(dir / "d/tracks.jsonl").find("\"left_knee\""), std::string::npos);
+    // percept skeleton draws them on a recording's frame; a bad input is one line.
+    ASSERT_EQ(test::RunPercept("sim --scenario dark-2cam --duration 0.5 --quiet --out rec", dir.path()).code, 0);
+    const Result sk = test::RunPercept("skeleton --recording rec --frame 5 --out pics", dir.path());
+    ASSERT_EQ(sk.code, 0) << sk.err;
+    EXPECT_NE(sk.out.find("fused person"), std::string::npos) << sk.out;
+    EXPECT_TRUE(std::filesystem::exists(dir / "pics/fused-person0.png"));
+    const Result bad = test::RunPercept("skeleton --recording rec --forest rec/network.yaml --out pics", dir.path());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("not a percept body-part forest"), std::string::npos) << bad.err;
+    EXPECT_EQ(test::RunPercept("skeleton --out pics", dir.path()).code, 2);
 }
 
 }  // namespace

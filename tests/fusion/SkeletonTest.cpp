@@ -151,7 +151,7 @@ TEST(DepthSkeleton, BadInputGivesAStatusNotACrash) {
     EXPECT_EQ(est.EstimateSingle(nan, FacingHints{}).status, DepthSkeletonStatus::kNoPoints);
     // A person behind the camera or outside the image renders nothing.
     PersonView behind{"c", Isometry3d::Identity(), K, {}};
-    for (int i = 0; i < 2000; ++i) behind.points_cam.emplace_back(0.001f * i, 0.0f, -2.0f);
+    for (int i = 0; i < 2000; ++i) behind.points_cam.emplace_back(0.005f * (i % 40), 0.005f * (i / 40), -2.0f);
     EXPECT_EQ(est.EstimateSingle(behind, FacingHints{}).status, DepthSkeletonStatus::kEmptyImage);
     EXPECT_ERROR_CONTAINS(DepthSkeletonEstimator(nullptr), "needs a body-part forest");
 }
@@ -219,7 +219,8 @@ TEST(DepthSkeleton, ShippedForestFusedSkeletonsNearTheTruth) {
             hints.previous = train::TruthFacing(person.skeleton);
             const auto r = est.EstimateFused(views, hints);
             ASSERT_TRUE(r.ok()) << ToString(r.status);
-            EXPECT_EQ(r.cameras, static_cast<int>(views.size()));
+            EXPECT_EQ(r.cameras + r.views_left_out, static_cast<int>(views.size()));  // or too few points of a view
+            EXPECT_GE(r.cameras, 1);
             EXPECT_GE(r.skeleton.CountValid(), 8);
             sum += MeanJointError(r.skeleton, person.skeleton);
             ++n;

@@ -2,6 +2,7 @@
 
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
+#include "percept/core/Random.hpp"
 #include "percept/detect/GroundPlane.hpp"
 #include "percept/detect/PeopleDetector.hpp"
 #include "percept/pose/Lifting.hpp"
@@ -116,9 +117,15 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
     if (c.cameras > 0 && static_cast<std::size_t>(c.cameras) < scenario.cameras.size()) scenario.cameras.resize(static_cast<std::size_t>(c.cameras));
     const sim::Simulator sim(scenario);
     const fusion::DepthSkeletonEstimator estimator(forest, c.skeleton);
+    fusion::DepthSkeletonConfig no_icp_config = c.skeleton;
+    no_icp_config.icp_enabled = false;
+    const fusion::DepthSkeletonEstimator no_icp(forest, no_icp_config);
     const std::size_t ncam = sim.network().cameras.size();
     DepthSkeletonEvalResult res;
     res.scenario = scenario.name;
+    if (c.calibration_error_m > 0 || c.calibration_error_deg > 0)
+        res.scenario += fmt::format(", calibration off by {:.0f} cm and {:.1f}° per camera", 100 * c.calibration_error_m,
+                                    c.calibration_error_deg);
     res.cameras = static_cast<int>(ncam);
 
     std::vector<cloud::CloudGenerator> clouds;
@@ -132,7 +139,18 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
         detectors.emplace_back(*cam.depth, dc);
     }
     pose::OracleEstimator oracle;
-    RowAcc acc_a, acc_b, acc_c, acc_d, acc_e, acc_f;
+    RowAcc acc_a, acc_b, acc_c, acc_d, acc_e, acc_e0, acc_f;
+    // The calibration error of each camera (world-side: T_err * T_world_cam).
+    std::vector<Isometry3d> T_err(ncam, Isometry3d::Identity());
+    Rng err_rng(SubSeed(scenario.seed, 0xca1b));
+    for (auto& T : T_err) {
+        const auto unit = [&] {
+            Eigen::Vector3d v(err_rng.Gaussian(), err_rng.Gaussian(), err_rng.Gaussian());
+            return Eigen::Vector3d(v.normalized());
+        };
+        T.linear() = Eigen::AngleAxisd(c.calibration_error_deg * M_PI / 180, unit()).toRotationMatrix();
+        T.translation() = c.calibration_error_m * unit();
+    }
     std::map<std::pair<std::size_t, std::int64_t>, AlphaBetaSkeleton> ab;  // (camera, person)
     std::map<std::int64_t, std::pair<Eigen::Vector2d, double>> last_centroid;  // person -> (xy, t)
     std::map<std::int64_t, Eigen::Vector2d> last_facing;
@@ -162,7 +180,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
             for (std::size_t p = 0; p < det.people.size(); ++p) {
                 Seen s{k, {}, {K.width(), K.height(), -1, -1}};
                 s.view.camera_id = f.frame.camera_id;
-                s.view.T_world_cam = f.frame.T_world_cam;
+                s.view.T_world_cam = T_err[k] * f.frame.T_world_cam;
                 s.view.intrinsics = K;
                 for (int y = 0; y < pc.height(); ++y)
                     for (int x = 0; x < pc.width(); ++x) {
@@ -224,8 +242,13 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
                     last_facing[g->id] = r.frontal.facing;
                 }
                 acc_e.Add(g->id, r.ok() ? &r.skeleton : nullptr, g->skeleton);
+                if (c.compare_icp) {
+                    const auto r0 = no_icp.EstimateFused(pv, hints);
+                    acc_e0.Add(g->id, r0.ok() ? &r0.skeleton : nullptr, g->skeleton);
+                }
             } else {
                 acc_e.Add(g->id, nullptr, g->skeleton);
+                if (c.compare_icp) acc_e0.Add(g->id, nullptr, g->skeleton);
             }
             if (!c.rows_single) continue;
             // (b), (c), (d), (a), (f) per camera that saw the person.
@@ -315,6 +338,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
         res.rows.push_back(acc_d.Score("d", "multi-view at the skeleton level (average of single views)"));
     }
     res.rows.push_back(acc_e.Score("e", "multi-view at the depth level (fusion, frontal view)"));
+    if (c.compare_icp) res.rows.push_back(acc_e0.Score("e0", "(e) without ICP"));
     if (c.row_oracle && c.rows_single) res.rows.push_back(acc_f.Score("f", "RGB reference: 2D oracle lifted, averaged over views"));
     if (!fused_ms.empty()) {
         double s = 0;

@@ -40,6 +40,11 @@ struct DepthSkeletonEvalConfig {
     double alpha = 0.5, beta = 0.25 / 1.5, hand_alpha = 0.8, hand_beta = 0.64 / 1.2;
     double match_m = 0.5;   ///< a detection farther from every true person is unmatched
     bool rows_single = true, row_whole = true, row_oracle = true;
+    /// A calibration error: each camera's pose as the skeleton sees it is off by this much (a
+    /// fixed random direction per camera), the detection keeps the true floor.
+    double calibration_error_m = 0, calibration_error_deg = 0;
+    /// Also row (e0): (e) without ICP.
+    bool compare_icp = false;
 };
 
 struct RowScore {

@@ -72,8 +72,9 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
                       "percept's node lifts 2D joints from registered color",
                       camera_.id);
     const bool depth_skeleton = config_.skeleton_source != "rgb" && camera_.has_depth && camera_.depth;
-    if (config_.skeleton_source == "depth") {
-        // Skeletons from depth alone: no 2D estimator.
+    if (config_.skeleton_source == "depth" ||
+        (config_.skeleton_source == "both" && depth_skeleton && !camera_.has_color && config_.estimator != "oracle")) {
+        // Skeletons from depth alone: no 2D estimator (a camera without color, in "both").
     } else if (config_.estimator == "oracle") {
         pose::OracleConfig oc = config_.oracle;
         oc.seed = config_.oracle.seed * 1000003u + camera_index;  // independent errors per camera
