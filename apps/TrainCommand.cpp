@@ -61,7 +61,7 @@ int Train(const Options& o) {
 
 struct BodyPartOptions {
     std::vector<std::string> scenarios = {"office-4cam", "crowd-8cam", "dark-2cam", "calib-walk-4cam"};
-    std::string out, confusion, report;
+    std::string out, confusion, report, offsets_from;
     train::BodyPartDataConfig data;
     fusion::ForestTrainingConfig forest;
 };
@@ -73,7 +73,15 @@ int TrainBodyParts(BodyPartOptions o) {
     std::cout << fmt::format("{} training images, {} held out, from {} instants\n", data.train.size(), data.holdout.size(),
                              data.instants);
     fusion::ForestTrainingStats st;
-    auto forest = fusion::BodyPartForest::Train(data.train, o.forest, &st, say);
+    // --offsets-from: the trees of an existing forest, only the joint offsets measured again.
+    auto forest = o.offsets_from.empty() ? fusion::BodyPartForest::Train(data.train, o.forest, &st, say)
+                                         : fusion::BodyPartForest::Load(o.offsets_from);
+    if (!o.offsets_from.empty()) {
+        st.images = data.train.size();
+        st.nodes = forest.NodeCount();
+        for (const auto& t : forest.tree_data()) st.leaves += t.leaves.size() / fusion::kNumLabels;
+        std::cout << "trees from " << o.offsets_from << "; only the joint offsets are measured again\n";
+    }
     forest.set_joint_offsets(data.offsets);
     forest.Save(o.out);
     const train::PartScores scores = train::ScoreForest(forest, data.holdout);
@@ -161,6 +169,9 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
     bp->add_option("--min-leaf", b->forest.min_leaf, "fewest pixels of a node that is split")->capture_default_str();
     bp->add_option("--seed", b->forest.seed, "training seed")->capture_default_str();
     bp->add_option("--threads", b->forest.threads, "trees trained in parallel (0: one per core)")->capture_default_str();
+    bp->add_option("--offsets-from", b->offsets_from,
+                   "keep this forest's trees and measure only the joint offsets again (after a change of the joint "
+                   "rules; the same data options as the forest's training)")->check(CLI::ExistingFile);
     bp->add_option("--confusion", b->confusion, "write the held-out confusion matrix as a PNG here");
     bp->add_option("--report", b->report, "write the training summary here");
     bp->add_option("--out", b->out, "forest file to write")->required();

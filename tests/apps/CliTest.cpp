@@ -751,7 +751,10 @@ TEST(Cli, DemoWithDepthSkeletonsTracksPeopleInTheDark) {
     const Result sk = test::RunPercept("skeleton --recording rec --frame 5 --out pics", dir.path());
     ASSERT_EQ(sk.code, 0) << sk.err;
     EXPECT_NE(sk.out.find("fused person"), std::string::npos) << sk.out;
-    EXPECT_TRUE(std::filesystem::exists(dir / "pics/fused-person0.png"));
+    int fused = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "pics"))
+        fused += e.path().filename().string().rfind("fused-person", 0) == 0 && std::filesystem::file_size(e.path()) > 1000;
+    EXPECT_GE(fused, 1);
     const Result bad = test::RunPercept("skeleton --recording rec --forest rec/network.yaml --out pics", dir.path());
     EXPECT_EQ(bad.code, 1);
     EXPECT_EQ(Lines(bad.err), 1) << bad.err;

@@ -64,7 +64,7 @@ TEST(FrontalView, TheFeetTellTheFrontWhenThePersonStandsStill) {
         EXPECT_EQ(f->cue, FacingCue::kFeet);
         EXPECT_LT(AngleDeg(f->facing, {std::cos(facing * M_PI / 180), std::sin(facing * M_PI / 180)}), 1.0);
     }
-    // Slow velocity is ignored; without feet the previous facing decides.
+    // Slow velocity is ignored; the previous facing comes before the feet.
     auto pts = Body(0.0, 0.0, 90, 0, -0.04);  // no toes: the feet cue stays silent
     FacingHints hints;
     hints.velocity = Eigen::Vector2d(-0.1, 0);

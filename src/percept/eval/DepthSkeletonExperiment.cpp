@@ -1,5 +1,7 @@
 #include "percept/eval/DepthSkeletonExperiment.hpp"
 
+#include "percept/fusion/Joints.hpp"
+
 #include "percept/cloud/CloudGenerator.hpp"
 #include "percept/core/Error.hpp"
 #include "percept/core/Random.hpp"
@@ -139,7 +141,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
         detectors.emplace_back(*cam.depth, dc);
     }
     pose::OracleEstimator oracle;
-    RowAcc acc_a, acc_b, acc_c, acc_d, acc_e, acc_e0, acc_f;
+    RowAcc acc_a, acc_b, acc_c, acc_d, acc_e, acc_e0, acc_f, acc_g;
     // The calibration error of each camera (world-side: T_err * T_world_cam).
     std::vector<Isometry3d> T_err(ncam, Isometry3d::Identity());
     Rng err_rng(SubSeed(scenario.seed, 0xca1b));
@@ -169,6 +171,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
             std::size_t camera;
             fusion::PersonView view;
             std::array<int, 4> box;
+            std::vector<std::uint8_t> parts;  // the true part of each point (row g)
         };
         std::map<std::int64_t, std::vector<Seen>> seen;
         for (std::size_t k = 0; k < ncam; ++k) {
@@ -178,7 +181,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
             const auto det = detectors[k].Detect(pc, nullptr, detect::Plane::FromCalibration(f.frame.T_world_cam));
             if (det.mask.empty()) continue;
             for (std::size_t p = 0; p < det.people.size(); ++p) {
-                Seen s{k, {}, {K.width(), K.height(), -1, -1}};
+                Seen s{k, {}, {K.width(), K.height(), -1, -1}, {}};
                 s.view.camera_id = f.frame.camera_id;
                 s.view.T_world_cam = T_err[k] * f.frame.T_world_cam;
                 s.view.intrinsics = K;
@@ -187,6 +190,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
                         const std::size_t i = static_cast<std::size_t>(y) * pc.width() + x;
                         if (det.mask.data()[i] != p + 1) continue;
                         s.view.points_cam.push_back(pc.Point(i));
+                        s.parts.push_back(f.truth.parts.empty() ? 0 : f.truth.parts.data()[i]);
                         s.box = {std::min(s.box[0], x), std::min(s.box[1], y), std::max(s.box[2], x), std::max(s.box[3], y)};
                     }
                 const Eigen::Vector3d centroid = f.frame.T_world_cam * det.people[p].centroid_cam;
@@ -242,12 +246,31 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
                     last_facing[g->id] = r.frontal.facing;
                 }
                 acc_e.Add(g->id, r.ok() ? &r.skeleton : nullptr, g->skeleton);
+                if (r.status != fusion::DepthSkeletonStatus::kNoPoints && r.status != fusion::DepthSkeletonStatus::kNoFrontalView &&
+                    r.status != fusion::DepthSkeletonStatus::kNotOnePerson) {
+                    // (g): the same virtual view with the true part labels instead of the forest's.
+                    std::vector<Eigen::Vector3f> world;
+                    std::vector<std::uint8_t> parts;
+                    for (const auto& sv : *views)
+                        for (std::size_t i = 0; i < sv.view.points_cam.size(); ++i) {
+                            world.push_back((sv.view.T_world_cam * sv.view.points_cam[i].cast<double>()).cast<float>());
+                            parts.push_back(sv.parts[i]);
+                        }
+                    fusion::VirtualImage img;
+                    fusion::RenderDepth(world, parts, r.intrinsics, r.T_world_image.inverse(), estimator.config().view, img);
+                    const Skeleton3D sg = fusion::EstimateJoints(img.depth, img.labels, nullptr, r.intrinsics, r.T_world_image,
+                                                                 forest->far_m(), estimator.config().joints);
+                    acc_g.Add(g->id, sg.CountValid() >= c.skeleton.min_joints ? &sg : nullptr, g->skeleton);
+                } else {
+                    acc_g.Add(g->id, nullptr, g->skeleton);
+                }
                 if (c.compare_icp) {
                     const auto r0 = no_icp.EstimateFused(pv, hints);
                     acc_e0.Add(g->id, r0.ok() ? &r0.skeleton : nullptr, g->skeleton);
                 }
             } else {
                 acc_e.Add(g->id, nullptr, g->skeleton);
+                acc_g.Add(g->id, nullptr, g->skeleton);
                 if (c.compare_icp) acc_e0.Add(g->id, nullptr, g->skeleton);
             }
             if (!c.rows_single) continue;
@@ -340,6 +363,7 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
     res.rows.push_back(acc_e.Score("e", "multi-view at the depth level (fusion, frontal view)"));
     if (c.compare_icp) res.rows.push_back(acc_e0.Score("e0", "(e) without ICP"));
     if (c.row_oracle && c.rows_single) res.rows.push_back(acc_f.Score("f", "RGB reference: 2D oracle lifted, averaged over views"));
+    if (c.rows_single) res.rows.push_back(acc_g.Score("g", "(e) with the true part labels: what the joint step alone loses"));
     if (!fused_ms.empty()) {
         double s = 0;
         for (double v : fused_ms) s += v;

@@ -30,13 +30,16 @@ inline float Probe(const DepthImageF& d, int x, int y, float far) {
     return (v > 0.0f && v < far) ? v : far;
 }
 
+// Rounds half away from zero, as std::lround, without the library call (the forest's hot path).
+inline int Round(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f : -0.5f)); }
+
 // Shotton Eq. 1 at pixel (x, y) of depth d0 there.
 inline float Response(const DepthImageF& d, int x, int y, float d0, float fx, float fy, float ux, float uy,
                       float vx, float vy, float far) {
     const float sx = fx / d0, sy = fy / d0;
-    const float a = Probe(d, x + static_cast<int>(std::lround(ux * sx)), y + static_cast<int>(std::lround(uy * sy)), far);
+    const float a = Probe(d, x + Round(ux * sx), y + Round(uy * sy), far);
     if (vx == 0.0f && vy == 0.0f) return a - d0;
-    const float b = Probe(d, x + static_cast<int>(std::lround(vx * sx)), y + static_cast<int>(std::lround(vy * sy)), far);
+    const float b = Probe(d, x + Round(vx * sx), y + Round(vy * sy), far);
     return a - b;
 }
 
@@ -453,7 +456,7 @@ void BodyPartForest::Distribution(const DepthImageF& depth, float fx, float fy, 
 }
 
 void BodyPartForest::Classify(const DepthImageF& depth, float fx, float fy, LabelImage& labels, Image<float>* confidence,
-                              int stride) const {
+                              int stride, const std::array<int, 4>* window) const {
     PERCEPT_ENSURE(!trees_.empty(), "the body-part forest is empty");
     PERCEPT_ENSURE(stride >= 1 && stride <= 16, "stride must be in [1, 16], not {}", stride);
     labels.Resize(depth.width(), depth.height());
@@ -464,14 +467,17 @@ void BodyPartForest::Classify(const DepthImageF& depth, float fx, float fy, Labe
     }
     std::array<int, kNumLabels> sums{};
     const float norm = 1.0f / (255.0f * static_cast<float>(trees_.size()));
-    for (int y = 0; y < depth.height(); y += stride)
-        for (int x = 0; x < depth.width(); x += stride) {
+    const int wx0 = window ? std::max(0, (*window)[0]) : 0, wy0 = window ? std::max(0, (*window)[1]) : 0;
+    const int wx1 = window ? std::min(depth.width() - 1, (*window)[2]) : depth.width() - 1;
+    const int wy1 = window ? std::min(depth.height() - 1, (*window)[3]) : depth.height() - 1;
+    for (int y = wy0; y <= wy1; y += stride)
+        for (int x = wx0; x <= wx1; x += stride) {
             const float d0 = depth(x, y);
             if (!(d0 > 0 && d0 < far_m_)) continue;
             Distribution(depth, fx, fy, x, y, sums);
             const int best = static_cast<int>(std::max_element(sums.begin() + 1, sums.end()) - sums.begin());
-            for (int yy = y; yy < std::min(y + stride, depth.height()); ++yy)
-                for (int xx = x; xx < std::min(x + stride, depth.width()); ++xx) {
+            for (int yy = y; yy < std::min(y + stride, wy1 + 1); ++yy)
+                for (int xx = x; xx < std::min(x + stride, wx1 + 1); ++xx) {
                     const float d = depth(xx, yy);
                     if (!(d > 0 && d < far_m_)) continue;
                     labels(xx, yy) = static_cast<std::uint8_t>(best);

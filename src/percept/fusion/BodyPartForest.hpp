@@ -104,8 +104,10 @@ public:
     /// focal lengths fx, fy). `labels` gets the most probable label (0 on the background);
     /// `confidence`, when given, that label's mean probability. With `stride` > 1 only every
     /// stride-th pixel of every stride-th row is classified and the rest copy their block's.
+    /// `window` (x0, y0, x1, y1, inclusive), when given, limits the labelled pixels (the features
+    /// still read the whole image); the rest are 0.
     void Classify(const DepthImageF& depth, float fx, float fy, LabelImage& labels,
-                  Image<float>* confidence = nullptr, int stride = 1) const;
+                  Image<float>* confidence = nullptr, int stride = 1, const std::array<int, 4>* window = nullptr) const;
     /// The summed leaf distributions of the trees at one pixel (kNumLabels values; for tests and
     /// the naive baseline). Precondition: the pixel is inside the image.
     void Distribution(const DepthImageF& depth, float fx, float fy, int x, int y,

@@ -3,6 +3,7 @@
 #include "percept/core/Error.hpp"
 
 #include <algorithm>
+#include <optional>
 
 namespace percept::fusion {
 
@@ -42,14 +43,17 @@ void DepthSkeletonEstimator::LabelAndJoints(DepthSkeletonResult& r) const {
         return;
     }
     const float fx = static_cast<float>(r.intrinsics.fx()), fy = static_cast<float>(r.intrinsics.fy());
+    const int w = r.image.depth.width();
     if (r.flipped) {  // seen from behind: the forest sees the mirror image, the labels come back
         FlipHorizontal(r.image.depth);
-        forest_->Classify(r.image.depth, fx, fy, r.labels, &r.confidence, config_.stride);
+        const std::array<int, 4> mirrored{w - 1 - r.image.x1, r.image.y0, w - 1 - r.image.x0, r.image.y1};
+        forest_->Classify(r.image.depth, fx, fy, r.labels, &r.confidence, config_.stride, &mirrored);
         FlipHorizontal(r.image.depth);
         FlipHorizontal(r.labels);
         FlipHorizontal(r.confidence);
     } else {
-        forest_->Classify(r.image.depth, fx, fy, r.labels, &r.confidence, config_.stride);
+        const std::array<int, 4> box{r.image.x0, r.image.y0, r.image.x1, r.image.y1};
+        forest_->Classify(r.image.depth, fx, fy, r.labels, &r.confidence, config_.stride, &box);
     }
     r.skeleton = EstimateJoints(r.image.depth, r.labels, &r.confidence, r.intrinsics, r.T_world_image, forest_->far_m(),
                                 config_.joints, &r.joints);
@@ -97,6 +101,7 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
             median[a] = v[v.size() / 2];
         }
     std::vector<Eigen::Vector3f> fused;
+    std::optional<IcpTarget> target;  // Eq. 3.3: the first view used is the target of the others
     for (std::size_t k = 0; k < order.size(); ++k) {
         auto& w = world[k];
         if (static_cast<int>(w.size()) < config_.min_points / 4) continue;  // this view barely sees the person
@@ -107,8 +112,9 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
             continue;
         }
         ++r.cameras;
-        if (!fused.empty() && config_.icp_enabled) {  // Eq. 3.3: T_ICP onto what is fused so far
-            IcpResult icp = AlignIcp(w, fused, config_.icp);
+        if (!fused.empty() && config_.icp_enabled) {  // Eq. 3.3: T_ICP onto the reference view
+            if (!target) target.emplace(fused, config_.icp);
+            IcpResult icp = AlignIcp(w, *target, config_.icp);
             if (icp.accepted()) {
                 ++r.icp_accepted;
                 const Eigen::Matrix3f Ri = icp.T_target_source.linear().cast<float>();
@@ -203,12 +209,11 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateWholeImage(const DepthImageF
         r.status = DepthSkeletonStatus::kEmptyImage;
         return r;
     }
+    // The forest sees the whole image (no background removal); joints come from the window only,
+    // so only the window's pixels are labelled.
+    const std::array<int, 4> win{r.image.x0, r.image.y0, r.image.x1, r.image.y1};
     forest_->Classify(r.image.depth, static_cast<float>(K.fx()), static_cast<float>(K.fy()), r.labels, &r.confidence,
-                      config_.stride);
-    // Joints only from the window.
-    for (int y = 0; y < depth.height(); ++y)
-        for (int x = 0; x < depth.width(); ++x)
-            if (x < r.image.x0 || x > r.image.x1 || y < r.image.y0 || y > r.image.y1) r.labels(x, y) = 0;
+                      config_.stride, &win);
     std::vector<Eigen::Vector3f> w;
     for (int y = r.image.y0; y <= r.image.y1; ++y)
         for (int x = r.image.x0; x <= r.image.x1; ++x) {

@@ -60,6 +60,10 @@ std::optional<FrontalFrame> FrontalTransform(std::span<const Eigen::Vector3f> po
         side = normal.dot(*hints.velocity);
         f.cue = FacingCue::kVelocity;
     }
+    if (side == 0 && hints.previous && hints.previous->norm() > 0) {
+        side = normal.dot(*hints.previous);
+        f.cue = FacingCue::kPrevious;
+    }
     if (side == 0 && hints.use_feet && n_feet >= 10 && n_shins >= 10) {
         // The feet reach forward of the shins (toes), barely behind them (heels).
         const double d = normal.dot(feet / n_feet - shins / n_shins);
@@ -67,10 +71,6 @@ std::optional<FrontalFrame> FrontalTransform(std::span<const Eigen::Vector3f> po
             side = d;
             f.cue = FacingCue::kFeet;
         }
-    }
-    if (side == 0 && hints.previous && hints.previous->norm() > 0) {
-        side = normal.dot(*hints.previous);
-        f.cue = FacingCue::kPrevious;
     }
     if (side == 0 && hints.hint && hints.hint->norm() > 0) {
         side = normal.dot(*hints.hint);

@@ -6,7 +6,7 @@
 /// centroid's x, y to 0) so that they face a virtual camera on the −y side. The seed's
 /// θ = arccos(v̂·u_x) loses the sign of the rotation and which of the two normals of v̂ the
 /// person faces: here θ = atan2 of the facing direction, and the facing is chosen by a cue
-/// (FacingCue): the track's velocity, the side the feet point to, or the previous frame's.
+/// (FacingCue): the track's velocity, the previous frame's facing, or the side the feet point to.
 ///
 /// Virtual depth image (Eq. 3.9–3.10): the frontal points projected into a pinhole camera with
 /// the reference camera's intrinsics, `distance_m` in front of the person at `height_m`, looking
@@ -51,7 +51,7 @@ struct FrontalFrame {
 };
 
 /// What the facing may be decided by, best first: a velocity (world x, y, m/s) above
-/// `min_speed_mps`, the feet, the previous facing, a hint (e.g. towards the reference camera).
+/// `min_speed_mps`, the previous facing, the feet, a hint (e.g. towards the reference camera).
 struct FacingHints {
     std::optional<Eigen::Vector2d> velocity;
     double min_speed_mps = 0.3;

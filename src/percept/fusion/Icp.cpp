@@ -2,14 +2,72 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <unordered_map>
 
 namespace percept::fusion {
+namespace {
+
+// A hash grid over the target points for fixed-radius neighbour queries. (PCL's KdTreeFLANN was
+// the first choice: its FLANN search opens an OpenMP region per query, which cost ~170 ms per
+// registration of 7,000 points on 2 cores, 20x the search itself.)
+class Grid {
+public:
+    Grid(const std::vector<Eigen::Vector3f>& pts, double cell) : pts_(pts), inv_(1.0 / cell) {
+        cells_.reserve(pts.size());
+        for (std::size_t i = 0; i < pts.size(); ++i) cells_[Key(Cell(pts[i]))].push_back(static_cast<int>(i));
+    }
+    // The nearest point within `radius` (at most half the cell size) of p, or -1; d2 its squared
+    // distance. The ball lies in the 2x2x2 cells nearest p's corner of its cell.
+    int Nearest(const Eigen::Vector3f& p, float radius, float& d2) const {
+        int best = -1;
+        d2 = radius * radius;
+        ForBlock(p, [&](int i) {
+            const float d = (pts_[static_cast<std::size_t>(i)] - p).squaredNorm();
+            if (d <= d2) d2 = d, best = i;
+        });
+        return best;
+    }
+    // Every point within `radius` (at most half the cell size) of p.
+    void Within(const Eigen::Vector3f& p, float radius, std::vector<int>& out) const {
+        out.clear();
+        ForBlock(p, [&](int i) {
+            if ((pts_[static_cast<std::size_t>(i)] - p).squaredNorm() <= radius * radius) out.push_back(i);
+        });
+    }
+
+private:
+    template <typename F>
+    void ForBlock(const Eigen::Vector3f& p, F&& f) const {
+        const Eigen::Vector3f q = p * static_cast<float>(inv_);
+        const Eigen::Vector3i c(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), static_cast<int>(std::floor(q.z())));
+        // The lower corner of the 2x2x2 block: this cell, or the one below where p sits in its lower half.
+        const Eigen::Vector3i lo(c.x() - (q.x() - c.x() < 0.5f), c.y() - (q.y() - c.y() < 0.5f), c.z() - (q.z() - c.z() < 0.5f));
+        for (int dx = 0; dx <= 1; ++dx)
+            for (int dy = 0; dy <= 1; ++dy)
+                for (int dz = 0; dz <= 1; ++dz) {
+                    const auto it = cells_.find(Key(lo + Eigen::Vector3i(dx, dy, dz)));
+                    if (it == cells_.end()) continue;
+                    for (int i : it->second) f(i);
+                }
+    }
+    Eigen::Vector3i Cell(const Eigen::Vector3f& p) const {
+        return {static_cast<int>(std::floor(p.x() * inv_)), static_cast<int>(std::floor(p.y() * inv_)),
+                static_cast<int>(std::floor(p.z() * inv_))};
+    }
+    static std::uint64_t Key(const Eigen::Vector3i& c) {
+        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) | std::uint64_t(c.z() + (1 << 20));
+    }
+    const std::vector<Eigen::Vector3f>& pts_;
+    double inv_;
+    std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+}  // namespace
 
 std::string_view ToString(IcpStatus s) {
     switch (s) {
@@ -50,28 +108,34 @@ std::vector<Eigen::Vector3f> VoxelDownsample(std::span<const Eigen::Vector3f> po
     return out;
 }
 
-IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, std::span<const Eigen::Vector3f> target_in, const IcpConfig& c) {
-    IcpResult r;
-    const auto src = VoxelDownsample(source_in, c.voxel_m);
-    const auto tgt = VoxelDownsample(target_in, c.voxel_m);
-    if (static_cast<int>(src.size()) < c.min_correspondences || static_cast<int>(tgt.size()) < c.min_correspondences) {
-        r.status = IcpStatus::kTooFewPoints;
-        return r;
-    }
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    cloud->resize(tgt.size());
-    for (std::size_t i = 0; i < tgt.size(); ++i) (*cloud)[i] = pcl::PointXYZ(tgt[i].x(), tgt[i].y(), tgt[i].z());
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(cloud);
-    std::vector<int> idx;
-    std::vector<float> d2;
-    // Target normals by PCA of the nearest neighbours.
+struct IcpTarget::Impl {
+    std::vector<Eigen::Vector3f> tgt;
     std::vector<Eigen::Vector3d> normals;
+    std::unique_ptr<Grid> grid;
+};
+
+IcpTarget::IcpTarget(std::span<const Eigen::Vector3f> target_in, const IcpConfig& c) : impl_(std::make_unique<Impl>()) {
+    auto& tgt = impl_->tgt;
+    tgt = VoxelDownsample(target_in, c.voxel_m);
+    // Cells of twice the correspondence distance; the normals' radius is at most that distance.
+    const float normal_radius = static_cast<float>(std::min(2.5 * c.voxel_m, c.max_correspondence_m));
+    impl_->grid = std::make_unique<Grid>(tgt, 2 * c.max_correspondence_m);
+    const Grid& grid = *impl_->grid;
+    std::vector<int> idx;
+    // Target normals by PCA of the neighbours within 2.5 voxels (at most normal_neighbours nearest).
+    auto& normals = impl_->normals;
     if (c.point_to_plane) {
         normals.resize(tgt.size(), Eigen::Vector3d::Zero());
-        const int k = std::max(3, c.normal_neighbours);
+        const std::size_t k = static_cast<std::size_t>(std::max(3, c.normal_neighbours));
         for (std::size_t i = 0; i < tgt.size(); ++i) {
-            if (tree.nearestKSearch((*cloud)[i], k, idx, d2) < 3) continue;
+            grid.Within(tgt[i], normal_radius, idx);
+            if (idx.size() < 3) continue;
+            if (idx.size() > k) {
+                std::nth_element(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(k), idx.end(), [&](int a, int b) {
+                    return (tgt[static_cast<std::size_t>(a)] - tgt[i]).squaredNorm() < (tgt[static_cast<std::size_t>(b)] - tgt[i]).squaredNorm();
+                });
+                idx.resize(k);
+            }
             Eigen::Vector3d mean = Eigen::Vector3d::Zero();
             for (int j : idx) mean += tgt[static_cast<std::size_t>(j)].cast<double>();
             mean /= static_cast<double>(idx.size());
@@ -84,8 +148,29 @@ IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, std::span<const E
             normals[i] = eig.eigenvectors().col(0);
         }
     }
+}
+
+IcpTarget::~IcpTarget() = default;
+IcpTarget::IcpTarget(IcpTarget&&) noexcept = default;
+std::size_t IcpTarget::size() const { return impl_->tgt.size(); }
+
+IcpResult AlignIcp(std::span<const Eigen::Vector3f> source, std::span<const Eigen::Vector3f> target, const IcpConfig& c) {
+    return AlignIcp(source, IcpTarget(target, c), c);
+}
+
+IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, const IcpTarget& target, const IcpConfig& c) {
+    IcpResult r;
+    const auto src = VoxelDownsample(source_in, c.voxel_m);
+    const auto& tgt = target.impl_->tgt;
+    const auto& normals = target.impl_->normals;
+    const Grid& grid = *target.impl_->grid;
+    if (static_cast<int>(src.size()) < c.min_correspondences || static_cast<int>(tgt.size()) < c.min_correspondences) {
+        r.status = IcpStatus::kTooFewPoints;
+        return r;
+    }
+    const float max_r = static_cast<float>(c.max_correspondence_m);
+    float d2f = 0;
     Isometry3d T = Isometry3d::Identity();
-    const double max_d2 = c.max_correspondence_m * c.max_correspondence_m;
     int pairs = 0;
     double sse = 0;
     for (int it = 0; it < c.max_iterations; ++it) {
@@ -98,9 +183,9 @@ IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, std::span<const E
         sse = 0;
         for (const auto& s : src) {
             const Eigen::Vector3d p = T * s.cast<double>();
-            if (tree.nearestKSearch(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())), 1, idx, d2) < 1) continue;
-            if (d2[0] > max_d2) continue;
-            const std::size_t j = static_cast<std::size_t>(idx[0]);
+            const int nearest = grid.Nearest(p.cast<float>(), max_r, d2f);
+            if (nearest < 0) continue;
+            const std::size_t j = static_cast<std::size_t>(nearest);
             const Eigen::Vector3d q = tgt[j].cast<double>();
             ++pairs;
             if (c.point_to_plane) {
@@ -162,11 +247,11 @@ IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, std::span<const E
     sse = 0;
     for (const auto& s : src) {
         const Eigen::Vector3d p = T * s.cast<double>();
-        if (tree.nearestKSearch(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())), 1, idx, d2) < 1 || d2[0] > max_d2) continue;
-        const Eigen::Vector3d q = tgt[static_cast<std::size_t>(idx[0])].cast<double>();
-        const double e = c.point_to_plane && normals[static_cast<std::size_t>(idx[0])].squaredNorm() > 0.5
-                             ? (p - q).dot(normals[static_cast<std::size_t>(idx[0])])
-                             : (p - q).norm();
+        const int nearest = grid.Nearest(p.cast<float>(), max_r, d2f);
+        if (nearest < 0) continue;
+        const std::size_t j = static_cast<std::size_t>(nearest);
+        const Eigen::Vector3d q = tgt[j].cast<double>();
+        const double e = c.point_to_plane && normals[j].squaredNorm() > 0.5 ? (p - q).dot(normals[j]) : (p - q).norm();
         sse += e * e;
         ++pairs;
     }

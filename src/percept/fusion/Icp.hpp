@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -25,7 +26,7 @@ struct IcpConfig {
     double max_correspondence_m = 0.05;  ///< farther nearest neighbours are not pairs
     bool point_to_plane = true;
     int normal_neighbours = 10;         ///< for the target's normals (point-to-plane)
-    double converged_m = 1e-4;          ///< stop when an update moves less than this
+    double converged_m = 5e-4;          ///< stop when an update moves less than this
     int min_correspondences = 30;       ///< fewer pairs: refused (too little overlap)
     double max_translation_m = 0.10;    ///< guard: the calibration error could not be more
     double max_rotation_deg = 5.0;
@@ -49,7 +50,24 @@ struct IcpResult {
 /// Voxel-grid downsampling: the centroid of the finite points of each occupied voxel.
 std::vector<Eigen::Vector3f> VoxelDownsample(std::span<const Eigen::Vector3f> points, double voxel_m);
 
+/// A registration target prepared once (downsampled, a neighbour grid, normals), for several
+/// sources registered onto it. Built with the config the registrations use.
+class IcpTarget {
+public:
+    IcpTarget(std::span<const Eigen::Vector3f> points, const IcpConfig& config);
+    ~IcpTarget();
+    IcpTarget(IcpTarget&&) noexcept;
+    std::size_t size() const;  ///< points after downsampling
+
+private:
+    friend IcpResult AlignIcp(std::span<const Eigen::Vector3f>, const IcpTarget&, const IcpConfig&);
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
 /// Registers `source` onto `target` (same frame). See the file comment.
+IcpResult AlignIcp(std::span<const Eigen::Vector3f> source, const IcpTarget& target, const IcpConfig& config = {});
+/// The same, preparing the target for this one registration.
 IcpResult AlignIcp(std::span<const Eigen::Vector3f> source, std::span<const Eigen::Vector3f> target, const IcpConfig& config = {});
 
 }  // namespace percept::fusion

@@ -63,6 +63,26 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
         if (stats) *stats = st;
         return sk;
     }
+    // A majority filter over (2 smooth_px + 1)² first: the forest's labels are speckled, and a
+    // speckle splits blobs and moves limb ends.
+    LabelImage smoothed;
+    const LabelImage* lab = &labels;
+    if (c.smooth_px > 0) {
+        smoothed = labels;
+        const int r = c.smooth_px;
+        std::array<int, kNumLabels> votes{};
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                if (labels(x, y) == 0) continue;
+                votes.fill(0);
+                for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+                    for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) ++votes[labels(xx, yy)];
+                votes[0] = 0;
+                smoothed(x, y) = static_cast<std::uint8_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+            }
+        lab = &smoothed;
+    }
+    const LabelImage& L_ = *lab;
     // Foreground pixels as world points.
     std::vector<int> pixel_point(static_cast<std::size_t>(w) * h, -1);
     std::vector<Eigen::Vector3d> pts;
@@ -71,7 +91,7 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const float d = depth(x, y);
-            const int l = labels(x, y);
+            const int l = L_(x, y);
             if (!(d > 0 && d < far_m) || l <= 0 || l >= kNumLabels) continue;
             pixel_point[static_cast<std::size_t>(y) * w + x] = static_cast<int>(pts.size());
             const Eigen::Vector3d pc((x - K.cx()) * d / K.fx(), (y - K.cy()) * d / K.fy(), d);
@@ -93,7 +113,7 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
             const int nx = x + dx[k], ny = y + dy[k];
             if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
             const int j = pixel_point[static_cast<std::size_t>(ny) * w + nx];
-            if (j < 0 || labels(nx, ny) != labels(x, y)) continue;
+            if (j < 0 || L_(nx, ny) != L_(x, y)) continue;
             if (std::abs(cam_z[i] - cam_z[static_cast<std::size_t>(j)]) > c.neighbour_step_m) continue;
             uf.Unite(static_cast<int>(i), j);
         }
@@ -106,7 +126,7 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
         if (root_blob[r] < 0) {
             root_blob[r] = static_cast<int>(blobs.size());
             blobs.emplace_back();
-            blobs.back().label = labels.data()[pt_pixel[i]];
+            blobs.back().label = L_.data()[pt_pixel[i]];
         }
         Blob& b = blobs[static_cast<std::size_t>(root_blob[r])];
         b.points.push_back(static_cast<int>(i));
@@ -200,6 +220,16 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
         }
         return out;
     };
+    // A limb's end away from `from`: its points within limb_end_m of its point farthest from it.
+    const auto end_of = [&](const Blob* b, const Eigen::Vector3d& from) {
+        std::vector<int> out;
+        const std::vector<int> far = farthest(b, from);
+        if (far.empty()) return out;
+        const Eigen::Vector3d e = pts[static_cast<std::size_t>(far[0])];
+        for (int i : b->points)
+            if ((pts[static_cast<std::size_t>(i)] - e).norm() < c.limb_end_m) out.push_back(i);
+        return out;
+    };
     for (int side = 0; side < 2; ++side) {
         const bool left = side == 0;
         const auto pick = [&](Part lp, Part rp) { return left ? lp : rp; };
@@ -209,8 +239,18 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
         const Joint hip = left ? Joint::kLeftHip : Joint::kRightHip;
         const Joint knee = left ? Joint::kLeftKnee : Joint::kRightKnee;
         const Joint ankle = left ? Joint::kLeftAnkle : Joint::kRightAnkle;
-        // Shoulder: the chest blob's highest point and its sub-blob within shoulder_radius_m.
-        if (const Blob* chest = blob(pick(Part::kChestLeft, Part::kChestRight))) {
+        const Blob* upper = blob(pick(Part::kUpperArmLeft, Part::kUpperArmRight));
+        const Blob* eb = blob(pick(Part::kElbowLeft, Part::kElbowRight));
+        const Blob* fore = blob(pick(Part::kForearmLeft, Part::kForearmRight));
+        const Blob* thigh = blob(pick(Part::kThighLeft, Part::kThighRight));
+        const Blob* kb = blob(pick(Part::kKneeLeft, Part::kKneeRight));
+        const Blob* shin = blob(pick(Part::kShinLeft, Part::kShinRight));
+        // Shoulder: the upper end of the upper arm (its points near the one farthest from the
+        // elbow side) where the arm is seen; else the seed's rule, the chest blob's highest point
+        // and its sub-blob within shoulder_radius_m.
+        if (upper && (eb || fore)) {
+            set(shoulder, end_of(upper, (eb ? eb : fore)->centroid), upper->confidence, false);
+        } else if (const Blob* chest = blob(pick(Part::kChestLeft, Part::kChestRight))) {
             int hi = chest->points.front();
             for (int i : chest->points)
                 if (pts[static_cast<std::size_t>(i)].z() > pts[static_cast<std::size_t>(hi)].z()) hi = i;
@@ -220,20 +260,21 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
             set(shoulder, sub, chest->confidence, false);
         }
         // Elbow: its blob, else the upper-arm point farthest from the shoulder.
-        const Blob* upper = blob(pick(Part::kUpperArmLeft, Part::kUpperArmRight));
-        if (const Blob* e = blob(pick(Part::kElbowLeft, Part::kElbowRight))) {
-            set(elbow, e->points, e->confidence, false);
+        if (eb) {
+            set(elbow, eb->points, eb->confidence, false);
         } else if (upper && sk[shoulder].valid) {
             set(elbow, farthest(upper, sk[shoulder].position), upper->confidence, true);
         }
-        const Blob* fore = blob(pick(Part::kForearmLeft, Part::kForearmRight));
         if (const Blob* hd = blob(pick(Part::kHandLeft, Part::kHandRight))) {
             set(wrist, hd->points, hd->confidence, false);
         } else if (fore && sk[elbow].valid) {
             set(wrist, farthest(fore, sk[elbow].position), fore->confidence, true);
         }
-        // Hip: the lowest part of the hip blob (the blob holds much of the lower torso).
-        if (const Blob* hb = blob(pick(Part::kHipLeft, Part::kHipRight))) {
+        // Hip: the upper end of the thigh where the leg is seen; else the seed's rule, the lowest
+        // part of the hip blob (the blob holds much of the lower torso).
+        if (thigh && (kb || shin)) {
+            set(hip, end_of(thigh, (kb ? kb : shin)->centroid), thigh->confidence, false);
+        } else if (const Blob* hb = blob(pick(Part::kHipLeft, Part::kHipRight))) {
             double lo = 1e9, hi = -1e9;
             for (int i : hb->points) lo = std::min(lo, pts[static_cast<std::size_t>(i)].z()), hi = std::max(hi, pts[static_cast<std::size_t>(i)].z());
             std::vector<int> sub;
@@ -241,17 +282,16 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
                 if (pts[static_cast<std::size_t>(i)].z() <= lo + c.hip_lower_fraction * (hi - lo)) sub.push_back(i);
             set(hip, sub, hb->confidence, false);
         }
-        const Blob* thigh = blob(pick(Part::kThighLeft, Part::kThighRight));
-        if (const Blob* kb = blob(pick(Part::kKneeLeft, Part::kKneeRight))) {
+        if (kb) {
             set(knee, kb->points, kb->confidence, false);
         } else if (thigh && sk[hip].valid) {
             set(knee, farthest(thigh, sk[hip].position), thigh->confidence, true);
         }
-        const Blob* shin = blob(pick(Part::kShinLeft, Part::kShinRight));
-        if (const Blob* fb = blob(pick(Part::kFootLeft, Part::kFootRight))) {
-            set(ankle, fb->points, fb->confidence, false);
-        } else if (shin && sk[knee].valid) {
-            set(ankle, farthest(shin, sk[knee].position), shin->confidence, true);
+        // Ankle: the lower end of the shin; else the foot blob.
+        if (shin && sk[knee].valid) {
+            set(ankle, end_of(shin, sk[knee].position), shin->confidence, false);
+        } else if (const Blob* fb = blob(pick(Part::kFootLeft, Part::kFootRight))) {
+            set(ankle, fb->points, fb->confidence, true);
         }
     }
     // Head: ears from the halves, the nose from the pixels nearest the camera.
