@@ -16,6 +16,9 @@
 #include "percept/io/PointCloudIo.hpp"
 #include "percept/io/Recording.hpp"
 #include "percept/nn/ModelPath.hpp"
+#include "percept/pipeline/CameraNode.hpp"
+#include "percept/pose/Lifting.hpp"
+#include "percept/pose/MoveNet.hpp"
 
 #include <fmt/format.h>
 
@@ -35,8 +38,37 @@ struct SkeletonOptions {
     std::string recording, camera, depth, pcd, intrinsics, forest, out;
     long long frame = -1;
     double depth_unit_m = 0.001, camera_height_m = 0;
-    bool no_fuse = false;
+    bool no_fuse = false, compare_rgb = false;
     int stride = 1;
+};
+
+// --compare-rgb: each depth skeleton against the RGB skeleton (MoveNet + lifting) nearest it on
+// the same frame, per joint, as a pseudo ground truth where no truth exists.
+struct RgbComparison {
+    std::vector<Skeleton3D> rgb;  // world frame
+    std::array<double, kNumJoints> sum{};
+    std::array<int, kNumJoints> n{};
+    void Compare(const Skeleton3D& depth, const std::string& what) {
+        const auto m = depth.MeanPosition();
+        const Skeleton3D* best = nullptr;
+        double bd = 0.5;
+        for (const auto& r : rgb)
+            if (const auto rm = r.MeanPosition(); m && rm && (*rm - *m).norm() < bd) bd = (*rm - *m).norm(), best = &r;
+        if (!best) {
+            std::cout << "  " << what << ": no RGB skeleton within 0.5 m\n";
+            return;
+        }
+        std::string line;
+        for (int j = 0; j < kNumJoints; ++j) {
+            const auto& a = depth.joints[static_cast<std::size_t>(j)];
+            const auto& b = best->joints[static_cast<std::size_t>(j)];
+            if (!a.valid || !b.valid) continue;
+            const double d = (a.position - b.position).norm();
+            sum[static_cast<std::size_t>(j)] += d, ++n[static_cast<std::size_t>(j)];
+            line += fmt::format(" {} {:.0f}", JointName(static_cast<Joint>(j)), 1000 * d);
+        }
+        std::cout << "  " << what << " vs RGB (mm):" << line << "\n";
+    }
 };
 
 void Report(const fusion::DepthSkeletonResult& r, const std::string& what, const fs::path& png) {
@@ -111,17 +143,32 @@ int RunSkeleton(const SkeletonOptions& o) {
         std::vector<fusion::PersonView> views;
     };
     std::vector<Person> people;
+    std::unique_ptr<pose::MoveNetEstimator> movenet;
+    if (o.compare_rgb) movenet = std::make_unique<pose::MoveNetEstimator>();
+    RgbComparison cmp;
     for (const auto& id : cameras) {
         reader.Rewind();
         const CameraInfo& cam = *reader.network().Find(id);
         detect::FrameDetector det(*cam.depth, cam.depth_unit_m, dc, nullptr, detect::ImageKind::kNone);
         ForCameraFrames(reader, id, o.frame, false, [&](const Frame& f) {
+            if (movenet) {  // the RGB skeletons of this frame, lifted with its depth
+                if (f.color.empty() || !cam.color || !pipeline::RegisteredToDepth(*cam.color, *cam.depth, cam.T_cam_color)) {
+                    std::cout << id << ": no color registered to the depth: no RGB comparison\n";
+                } else {
+                    const double sx = double(cam.depth->width()) / f.color.width(), sy = double(cam.depth->height()) / f.color.height();
+                    for (const auto& s2 : movenet->Estimate(f.color)) {
+                        Skeleton3D c = pose::LiftSkeleton(pose::ScalePixels(s2, sx, sy), f.depth.View(), *cam.depth);
+                        if (c.CountValid() >= 4) cmp.rgb.push_back(c.Transformed(f.T_world_cam));
+                    }
+                }
+            }
             const auto r = det.Detect(f, detect::Plane::FromCalibration(f.T_world_cam));
             std::cout << fmt::format("{} frame {}: {}, {} people\n", id, f.index, detect::ToString(r.status), r.people.size());
             for (std::size_t p = 0; p < r.people.size(); ++p) {
                 fusion::PersonView v{id, f.T_world_cam, *cam.depth, fusion::MaskedPoints(det.cloud(), r.mask, static_cast<int>(p + 1))};
-                Report(est.EstimateSingle(v, {}), fmt::format("{} person {}", id, p),
-                       fs::path(o.out) / fmt::format("{}-{:06d}-person{}.png", id, f.index, p));
+                const auto single = est.EstimateSingle(v, {});
+                Report(single, fmt::format("{} person {}", id, p), fs::path(o.out) / fmt::format("{}-{:06d}-person{}.png", id, f.index, p));
+                if (movenet && single.ok()) cmp.Compare(single.skeleton, fmt::format("{} person {}", id, p));
                 const Eigen::Vector2d xy = (f.T_world_cam * r.people[p].centroid_cam).head<2>();
                 auto it = std::find_if(people.begin(), people.end(), [&](const Person& q) { return (q.xy - xy).norm() < 0.5; });
                 if (it == people.end()) it = people.insert(people.end(), Person{xy, {}});
@@ -131,9 +178,21 @@ int RunSkeleton(const SkeletonOptions& o) {
     }
     if (!o.no_fuse)
         for (std::size_t p = 0; p < people.size(); ++p)
-            if (people[p].views.size() > 1)
-                Report(est.EstimateFused(people[p].views, {}), fmt::format("fused person at ({:.2f}, {:.2f})", people[p].xy.x(), people[p].xy.y()),
-                       fs::path(o.out) / fmt::format("fused-person{}.png", p));
+            if (people[p].views.size() > 1) {
+                const std::string what = fmt::format("fused person at ({:.2f}, {:.2f})", people[p].xy.x(), people[p].xy.y());
+                const auto fused = est.EstimateFused(people[p].views, {});
+                Report(fused, what, fs::path(o.out) / fmt::format("fused-person{}.png", p));
+                if (movenet && fused.ok()) cmp.Compare(fused.skeleton, what);
+            }
+    if (movenet) {
+        std::string line;
+        for (int j = 0; j < kNumJoints; ++j)
+            if (cmp.n[static_cast<std::size_t>(j)])
+                line += fmt::format(" {} {:.0f}", JointName(static_cast<Joint>(j)),
+                                    1000 * cmp.sum[static_cast<std::size_t>(j)] / cmp.n[static_cast<std::size_t>(j)]);
+        std::cout << fmt::format("depth against RGB skeletons ({} RGB skeletons), mean per joint (mm):{}\n", cmp.rgb.size(),
+                                 line.empty() ? " none matched" : line);
+    }
     return kOk;
 }
 
@@ -161,6 +220,10 @@ void AddSkeletonCommand(CLI::App& app, Runner& run) {
         ->check(CLI::ExistingFile);
     cmd->add_option("--stride", o->stride, "classify every n-th pixel")->capture_default_str()->check(CLI::Range(1, 8));
     cmd->add_flag("--no-fuse", o->no_fuse, "single views only");
+    cmd->add_flag("--compare-rgb", o->compare_rgb,
+                  "with --recording: also find the people in the registered color images (MoveNet, lifted with the "
+                  "depth) and print each depth skeleton's per-joint distance to the nearest RGB skeleton (a pseudo "
+                  "ground truth on real recordings)");
     cmd->add_option("--out", o->out, "folder for the pictures")->required();
     cmd->callback([&run, o] {
         const int inputs = !o->recording.empty() + !o->depth.empty() + !o->pcd.empty();

@@ -72,7 +72,11 @@ TEST(FrontalView, TheFeetTellTheFrontWhenThePersonStandsStill) {
     const auto f = FrontalTransform(pts, hints);
     ASSERT_TRUE(f);
     EXPECT_EQ(f->cue, FacingCue::kPrevious);
-    EXPECT_LT(f->facing.x(), -0.99);
+    EXPECT_LT(AngleDeg(f->facing, *hints.previous), 1e-6);  // the direction itself, not the axis' normal
+    hints.direction_from_cue = false;
+    const auto g = FrontalTransform(pts, hints);
+    ASSERT_TRUE(g);
+    EXPECT_LT(g->facing.x(), -0.99);  // the normal of the axis on the previous side
 }
 
 TEST(FrontalView, TooFewPointsGiveNoFrontalView) {

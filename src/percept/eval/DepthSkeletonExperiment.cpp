@@ -381,7 +381,7 @@ std::string DepthSkeletonMarkdown(const std::vector<DepthSkeletonEvalResult>& re
         "the joints a method estimated (nose, shoulders, elbows, wrists, hips, knees, ankles), in mm, against the "
         "simulator's truth; coverage is the share of those joints it estimated, over every person-frame a standing person "
         "was in view. All on the simulator: no labelled real depth skeletons exist here (the real depth frames are "
-        "labelled, not scored, below).\n\n";
+        "labelled, not scored: docs/skeleton-depth.md shows them).\n\n";
     for (const auto& r : results) {
         md += fmt::format("## {} ({} cameras)\n\n{} instants, {} standing person-frames, {} detected by at least one camera; "
                           "fused path: ICP accepted {} / refused {}; {} single views flipped (back to the camera); "

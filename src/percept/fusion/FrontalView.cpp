@@ -78,6 +78,13 @@ std::optional<FrontalFrame> FrontalTransform(std::span<const Eigen::Vector3f> po
     }
     if (side == 0) f.cue = FacingCue::kNone;
     f.facing = side < 0 ? Eigen::Vector2d(-normal) : normal;
+    // With hints.direction_from_cue, a velocity or a previous facing gives the direction itself,
+    // not only the side: the footprint's axis is noise when it is round (a standing person,
+    // elongation near 1) and swings with the arms when walking.
+    if (hints.direction_from_cue) {
+        if (f.cue == FacingCue::kVelocity) f.facing = hints.velocity->normalized();
+        else if (f.cue == FacingCue::kPrevious) f.facing = hints.previous->normalized();
+    }
     // Rotate about z so that the facing becomes −y: angle of facing is φ, target −π/2.
     const double phi = std::atan2(f.facing.y(), f.facing.x());
     f.theta = -M_PI / 2 - phi;

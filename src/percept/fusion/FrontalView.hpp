@@ -58,6 +58,9 @@ struct FacingHints {
     std::optional<Eigen::Vector2d> previous;
     std::optional<Eigen::Vector2d> hint;
     bool use_feet = true;
+    /// A velocity or previous facing that decides gives the facing direction itself (not only
+    /// which normal of the footprint's axis): see docs/skeleton-depth.md for what each measured.
+    bool direction_from_cue = true;
 };
 
 /// Eq. 3.4–3.8 on world-frame points (floor at z = 0). nullopt with fewer than
