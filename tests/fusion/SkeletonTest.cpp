@@ -9,7 +9,6 @@
 #include "percept/io/ImageIo.hpp"
 #include "percept/io/Calibration.hpp"
 #include "percept/nn/ModelPath.hpp"
-#include "percept/sim/Body.hpp"
 #include "percept/sim/Scenario.hpp"
 #include "percept/sim/Simulator.hpp"
 #include "percept/train/BodyPartTraining.hpp"
@@ -39,10 +38,6 @@ double MeanJointError(const Skeleton3D& est, const Skeleton3D& truth, int* n_out
         if (est[j].valid && truth[j].valid) sum += (est[j].position - truth[j].position).norm(), ++n;
     if (n_out) *n_out = n;
     return n ? sum / n : std::numeric_limits<double>::infinity();
-}
-
-TEST(BodyParts, TheSimulatorsLabelsHaveTheSameNames) {
-    for (int l = 1; l <= kNumParts; ++l) EXPECT_EQ(PartName(l), sim::BodyPartName(static_cast<sim::BodyPart>(l))) << l;
 }
 
 TEST(PeopleDetector, PersonMaskCoversTheTruePersonIncludingTheFeet) {
@@ -137,7 +132,9 @@ TEST(DepthSkeleton, TrueLabelsGiveJointsNearTheTruth) {
     // Surface centroids sit a few centimetres off the joints inside the body: bounded
     // independently of the forest, from the body model's limb radii (0.04-0.15 m).
     EXPECT_LT(sum / people, 0.12);
-    if (forest) EXPECT_LT(sum_offset, sum);
+    if (forest) {
+        EXPECT_LT(sum_offset, sum);
+    }
 }
 
 TEST(DepthSkeleton, BadInputGivesAStatusNotACrash) {

@@ -24,6 +24,7 @@ configure_file(BuildInfo.hpp.in ${PROJECT_BINARY_DIR}/generated/percept/core/Bui
 
 percept_add_module(core
   SOURCES
+    BodyParts.cpp
     Camera.cpp
     Depth.cpp
     Error.cpp

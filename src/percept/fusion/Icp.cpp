@@ -173,24 +173,31 @@ IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, const IcpTarget& 
     Isometry3d T = Isometry3d::Identity();
     int pairs = 0;
     double sse = 0;
+    // Calls fn(p, q, j) for every source point p (moved by T) with a target point q = tgt[j]
+    // within the pair distance; returns how many.
+    const auto for_pairs = [&](const Isometry3d& T_now, auto&& fn) {
+        int n = 0;
+        for (const auto& s : src) {
+            const Eigen::Vector3d p = T_now * s.cast<double>();
+            const int nearest = grid.Nearest(p.cast<float>(), max_r, d2f);
+            if (nearest < 0) continue;
+            const std::size_t j = static_cast<std::size_t>(nearest);
+            fn(p, tgt[j].cast<double>(), j);
+            ++n;
+        }
+        return n;
+    };
     for (int it = 0; it < c.max_iterations; ++it) {
         r.iterations = it + 1;
         Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
         Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
         Eigen::Vector3d mp = Eigen::Vector3d::Zero(), mq = Eigen::Vector3d::Zero();
         std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pp;
-        pairs = 0;
         sse = 0;
-        for (const auto& s : src) {
-            const Eigen::Vector3d p = T * s.cast<double>();
-            const int nearest = grid.Nearest(p.cast<float>(), max_r, d2f);
-            if (nearest < 0) continue;
-            const std::size_t j = static_cast<std::size_t>(nearest);
-            const Eigen::Vector3d q = tgt[j].cast<double>();
-            ++pairs;
+        pairs = for_pairs(T, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q, std::size_t j) {
             if (c.point_to_plane) {
                 const Eigen::Vector3d& n = normals[j];
-                if (n.squaredNorm() < 0.5) continue;
+                if (n.squaredNorm() < 0.5) return;  // no normal there: the pair counts, adds nothing
                 Eigen::Matrix<double, 6, 1> J;
                 J.head<3>() = p.cross(n);
                 J.tail<3>() = n;
@@ -203,7 +210,7 @@ IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, const IcpTarget& 
                 mp += p, mq += q;
                 sse += (p - q).squaredNorm();
             }
-        }
+        });
         if (it == 0) r.initial_rmse_m = pairs > 0 ? std::sqrt(sse / pairs) : 0;
         if (pairs < c.min_correspondences) {
             r.status = IcpStatus::kTooLittleOverlap;
@@ -243,18 +250,11 @@ IcpResult AlignIcp(std::span<const Eigen::Vector3f> source_in, const IcpTarget& 
         if (step.translation().norm() < c.converged_m && Eigen::AngleAxisd(step.linear()).angle() < 1e-4) break;
     }
     // The last update's pairs measure the pose before it: measure the final pose's pairs.
-    pairs = 0;
     sse = 0;
-    for (const auto& s : src) {
-        const Eigen::Vector3d p = T * s.cast<double>();
-        const int nearest = grid.Nearest(p.cast<float>(), max_r, d2f);
-        if (nearest < 0) continue;
-        const std::size_t j = static_cast<std::size_t>(nearest);
-        const Eigen::Vector3d q = tgt[j].cast<double>();
+    pairs = for_pairs(T, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q, std::size_t j) {
         const double e = c.point_to_plane && normals[j].squaredNorm() > 0.5 ? (p - q).dot(normals[j]) : (p - q).norm();
         sse += e * e;
-        ++pairs;
-    }
+    });
     r.correspondences = pairs;
     r.rmse_m = pairs > 0 ? std::sqrt(sse / pairs) : 0;
     if (pairs < c.min_correspondences || !(r.rmse_m <= (1.0 - c.min_improvement) * r.initial_rmse_m)) {

@@ -13,12 +13,6 @@ using Eigen::AngleAxisd;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-constexpr std::array<std::string_view, kNumBodyParts + 1> kPartNames = {
-    "none",        "head_left",     "head_right",   "neck",           "chest_left",
-    "chest_right", "hip_left",      "hip_right",    "upper_arm_left", "upper_arm_right",
-    "elbow_left",  "elbow_right",   "forearm_left", "forearm_right",  "hand_left",
-    "hand_right",  "thigh_left",    "thigh_right",  "knee_left",      "knee_right",
-    "shin_left",   "shin_right",    "foot_left",    "foot_right"};
 
 Matrix3d Rx(double a) { return AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix(); }
 Matrix3d Ry(double a) { return AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix(); }
@@ -67,10 +61,6 @@ Eigen::Vector3f F(const Vector3d& v) { return v.cast<float>(); }
 
 }  // namespace
 
-std::string_view BodyPartName(BodyPart part) {
-    const auto i = static_cast<std::size_t>(part);
-    return i < kPartNames.size() ? kPartNames[i] : std::string_view("invalid");
-}
 
 BodyShape BodyShape::Random(std::uint64_t seed, double min_h, double max_h) {
     Rng rng(seed);

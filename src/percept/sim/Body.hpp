@@ -7,6 +7,7 @@
 /// the stature H, e.g. thigh 0.245 H, shank 0.246 H, upper arm 0.186 H, forearm 0.146 H,
 /// shoulder height 0.818 H, biacromial width 0.259 H.
 
+#include "percept/core/BodyParts.hpp"
 #include "percept/core/Skeleton.hpp"
 #include "percept/sim/Shapes.hpp"
 
@@ -19,16 +20,10 @@
 
 namespace percept::sim {
 
-/// Body-part labels of the label images (0: not a person). Left and right are the person's own.
-enum class BodyPart : std::uint8_t {
-    kNone = 0,
-    kHeadLeft, kHeadRight, kNeck, kChestLeft, kChestRight, kHipLeft, kHipRight,
-    kUpperArmLeft, kUpperArmRight, kElbowLeft, kElbowRight, kForearmLeft, kForearmRight,
-    kHandLeft, kHandRight, kThighLeft, kThighRight, kKneeLeft, kKneeRight, kShinLeft,
-    kShinRight, kFootLeft, kFootRight,
-};
-constexpr int kNumBodyParts = 23;  ///< labels 1..23
-std::string_view BodyPartName(BodyPart part);
+/// Body-part labels of the label images (core/BodyParts.hpp; 0: not a person).
+using percept::BodyPart;
+using percept::BodyPartName;
+using percept::kNumBodyParts;
 
 /// One person's proportions. Lengths in metres.
 struct BodyShape {
