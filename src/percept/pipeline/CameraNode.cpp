@@ -29,6 +29,15 @@ struct CameraNode::Impl {
     Stamp last_faces_ns = 0;
     bool looked_for_faces = false;
     std::optional<fusion::DepthSkeletonEstimator> depth_skeleton;  // skeleton.source depth or both
+    // The people of the previous frame (world x, y of the detection's centroid, velocity,
+    // facing): the depth skeleton's facing hints, as a track would give them.
+    struct Seen {
+        Eigen::Vector2d xy, velocity;
+        std::optional<Eigen::Vector2d> facing;
+        bool has_velocity = false;
+    };
+    std::vector<Seen> seen;
+    Stamp seen_ns = 0;
 };
 
 namespace {
@@ -224,7 +233,29 @@ void CameraNode::Detect(const Frame& frame, NodeOutput& out) {
 void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& r, NodeOutput& out) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t rgb = out.skeletons.size();
+    auto& im = *impl_;
+    const double dt = ToSeconds(frame.stamp_ns - im.seen_ns);
+    const bool recent = !im.seen.empty() && dt > 1e-3 && dt < 0.5;
+    std::vector<Impl::Seen> now;
     for (std::size_t p = 0; p < r.people.size(); ++p) {
+        // This person in the previous frame (nearest within 0.3 m): velocity and facing hints.
+        Impl::Seen cur;
+        cur.xy = (frame.T_world_cam * r.people[p].centroid_cam).head<2>();
+        fusion::FacingHints hints;
+        if (recent) {
+            const Impl::Seen* prev = nullptr;
+            double best = 0.3;
+            for (const auto& q : im.seen)
+                if ((q.xy - cur.xy).norm() < best) best = (q.xy - cur.xy).norm(), prev = &q;
+            if (prev) {
+                const Eigen::Vector2d v = (cur.xy - prev->xy) / dt;
+                cur.velocity = prev->has_velocity ? 0.8 * prev->velocity + 0.2 * v : v;  // smoothed: centroids jitter
+                cur.has_velocity = true;
+                hints.velocity = cur.velocity;
+                if (prev->facing) hints.previous = *prev->facing;
+                cur.facing = prev->facing;
+            }
+        }
         if (config_.skeleton_source == "both") {  // an RGB skeleton near this person: it stands
             bool covered = false;
             for (std::size_t s = 0; s < rgb && !covered; ++s) {
@@ -233,12 +264,15 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
             }
             if (covered) {
                 ++stats_.depth_skeleton_covered;
+                now.push_back(cur);
                 continue;
             }
         }
         fusion::PersonView v{camera_.id, frame.T_world_cam, *camera_.depth,
                              fusion::MaskedPoints(impl_->detector->cloud(), r.mask, static_cast<int>(p + 1))};
-        const auto res = impl_->depth_skeleton->EstimateSingle(v, fusion::FacingHints{});
+        const auto res = impl_->depth_skeleton->EstimateSingle(v, hints);
+        if (res.frontal.cue != fusion::FacingCue::kNone) cur.facing = res.frontal.facing;
+        now.push_back(cur);
         if (!res.ok()) {
             ++stats_.depth_skeleton_failed;
             continue;
@@ -251,6 +285,8 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
         out.skeletons.push_back(std::move(cam));
         ++stats_.depth_skeletons;
     }
+    im.seen = std::move(now);
+    im.seen_ns = frame.stamp_ns;
     stats_.depth_skeleton_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
