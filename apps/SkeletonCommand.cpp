@@ -112,8 +112,9 @@ int RunSkeleton(const SkeletonOptions& o) {
         detect::FrameDetector det(K, o.depth_unit_m, dc, nullptr, detect::ImageKind::kNone);
         const auto r = det.Detect(f, std::nullopt);
         std::cout << fmt::format("{}: {}, {} people\n", o.depth, detect::ToString(r.status), r.people.size());
+        auto points = fusion::MaskedPoints(det.cloud(), r.mask, r.people.size());
         for (std::size_t p = 0; p < r.people.size(); ++p) {
-            fusion::PersonView v{"file", Isometry3d::Identity(), K, fusion::MaskedPoints(det.cloud(), r.mask, static_cast<int>(p + 1))};
+            fusion::PersonView v{"file", Isometry3d::Identity(), K, std::move(points[p])};
             // Without a calibration the camera frame is the world: the floor plane gives "up".
             if (r.plane) {
                 Isometry3d T = Isometry3d::Identity();  // world z = the plane normal, origin on the floor
@@ -164,8 +165,9 @@ int RunSkeleton(const SkeletonOptions& o) {
             }
             const auto r = det.Detect(f, detect::Plane::FromCalibration(f.T_world_cam));
             std::cout << fmt::format("{} frame {}: {}, {} people\n", id, f.index, detect::ToString(r.status), r.people.size());
+            auto points = fusion::MaskedPoints(det.cloud(), r.mask, r.people.size());
             for (std::size_t p = 0; p < r.people.size(); ++p) {
-                fusion::PersonView v{id, f.T_world_cam, *cam.depth, fusion::MaskedPoints(det.cloud(), r.mask, static_cast<int>(p + 1))};
+                fusion::PersonView v{id, f.T_world_cam, *cam.depth, std::move(points[p])};
                 const auto single = est.EstimateSingle(v, {});
                 Report(single, fmt::format("{} person {}", id, p), fs::path(o.out) / fmt::format("{}-{:06d}-person{}.png", id, f.index, p));
                 if (movenet && single.ok()) cmp.Compare(single.skeleton, fmt::format("{} person {}", id, p));

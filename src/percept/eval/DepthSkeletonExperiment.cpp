@@ -180,19 +180,23 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
             clouds[k].Process(f.frame.depth, nullptr, nullptr, pc);
             const auto det = detectors[k].Detect(pc, nullptr, detect::Plane::FromCalibration(f.frame.T_world_cam));
             if (det.mask.empty()) continue;
+            // Every detected person's points, true parts and box, in one pass over the mask.
+            std::vector<Seen> cut(det.people.size(), Seen{k, {}, {K.width(), K.height(), -1, -1}, {}});
+            for (int y = 0; y < pc.height(); ++y)
+                for (int x = 0; x < pc.width(); ++x) {
+                    const std::size_t i = static_cast<std::size_t>(y) * pc.width() + x;
+                    const std::size_t l = det.mask.data()[i];
+                    if (l == 0 || l > cut.size()) continue;
+                    Seen& s = cut[l - 1];
+                    s.view.points_cam.push_back(pc.Point(i));
+                    s.parts.push_back(f.truth.parts.empty() ? 0 : f.truth.parts.data()[i]);
+                    s.box = {std::min(s.box[0], x), std::min(s.box[1], y), std::max(s.box[2], x), std::max(s.box[3], y)};
+                }
             for (std::size_t p = 0; p < det.people.size(); ++p) {
-                Seen s{k, {}, {K.width(), K.height(), -1, -1}, {}};
+                Seen& s = cut[p];
                 s.view.camera_id = f.frame.camera_id;
                 s.view.T_world_cam = T_err[k] * f.frame.T_world_cam;
                 s.view.intrinsics = K;
-                for (int y = 0; y < pc.height(); ++y)
-                    for (int x = 0; x < pc.width(); ++x) {
-                        const std::size_t i = static_cast<std::size_t>(y) * pc.width() + x;
-                        if (det.mask.data()[i] != p + 1) continue;
-                        s.view.points_cam.push_back(pc.Point(i));
-                        s.parts.push_back(f.truth.parts.empty() ? 0 : f.truth.parts.data()[i]);
-                        s.box = {std::min(s.box[0], x), std::min(s.box[1], y), std::max(s.box[2], x), std::max(s.box[3], y)};
-                    }
                 const Eigen::Vector3d centroid = f.frame.T_world_cam * det.people[p].centroid_cam;
                 const PersonTruth* best = nullptr;
                 double bd = c.match_m;

@@ -70,7 +70,6 @@ public:
         : images_(images), samples_(samples), weights_(weights), c_(config), rng_(seed) {}
 
     BodyPartForest::Tree Build(std::vector<std::uint32_t> indices) {
-        responses_.resize(indices.size());
         Grow(indices, 0, indices.size(), 0);
         return std::move(tree_);
     }
@@ -192,7 +191,6 @@ private:
     Rng rng_;
     BodyPartForest::Tree tree_;
     std::vector<std::uint32_t> sub_;
-    std::vector<float> responses_;
     int max_depth_seen_ = 0;
 };
 

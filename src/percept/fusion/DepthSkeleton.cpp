@@ -19,11 +19,13 @@ std::string_view ToString(DepthSkeletonStatus s) {
     return "?";
 }
 
-std::vector<Eigen::Vector3f> MaskedPoints(const PointCloud& cloud, const LabelImage& mask, int label) {
-    std::vector<Eigen::Vector3f> out;
+std::vector<std::vector<Eigen::Vector3f>> MaskedPoints(const PointCloud& cloud, const LabelImage& mask, std::size_t people) {
+    std::vector<std::vector<Eigen::Vector3f>> out(people);
     if (mask.size() != cloud.size()) return out;
-    for (std::size_t i = 0; i < mask.size(); ++i)
-        if (mask.data()[i] == label && cloud.IsValid(i)) out.push_back(cloud.Point(i));
+    for (std::size_t i = 0; i < mask.size(); ++i) {
+        const std::size_t l = mask.data()[i];
+        if (l > 0 && l <= people && cloud.IsValid(i)) out[l - 1].push_back(cloud.Point(i));
+    }
     return out;
 }
 
@@ -76,7 +78,7 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
     for (std::size_t i = 0; i < views.size(); ++i)
         if (i != reference) order.push_back(i);
     std::vector<std::vector<Eigen::Vector3f>> world(order.size());
-    std::vector<Eigen::Vector2d> centres;
+    std::vector<Eigen::Vector2d> centre(order.size(), Eigen::Vector2d::Zero()), centres;
     for (std::size_t k = 0; k < order.size(); ++k) {
         const PersonView& v = views[order[k]];
         auto& w = world[k];
@@ -89,7 +91,7 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
                 w.push_back(R * p + t);
                 c += w.back().head<2>().cast<double>();
             }
-        if (!w.empty()) centres.push_back(c / static_cast<double>(w.size()));
+        if (!w.empty()) centres.push_back(centre[k] = c / static_cast<double>(w.size()));
     }
     // The median of the views' centres (per axis): a view far from it holds someone else.
     Eigen::Vector2d median = Eigen::Vector2d::Zero();
@@ -105,9 +107,7 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
     for (std::size_t k = 0; k < order.size(); ++k) {
         auto& w = world[k];
         if (static_cast<int>(w.size()) < config_.min_points / 4) continue;  // this view barely sees the person
-        Eigen::Vector2d c = Eigen::Vector2d::Zero();
-        for (const auto& p : w) c += p.head<2>().cast<double>();
-        if ((c / static_cast<double>(w.size()) - median).norm() > config_.max_view_offset_m) {
+        if ((centre[k] - median).norm() > config_.max_view_offset_m) {
             ++r.views_left_out;
             continue;
         }

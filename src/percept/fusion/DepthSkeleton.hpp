@@ -34,9 +34,10 @@ struct PersonView {
     std::vector<Eigen::Vector3f> points_cam;
 };
 
-/// The points of person `label` (1-based, as detect::DetectResult::mask) of an organized cloud
-/// whose mask is `mask` (the same size), in the cloud's frame. Empty when the sizes differ.
-std::vector<Eigen::Vector3f> MaskedPoints(const PointCloud& cloud, const LabelImage& mask, int label);
+/// The points of each of `people` persons (mask label p + 1, as detect::DetectResult::mask) of an
+/// organized cloud whose mask is `mask` (the same size), in the cloud's frame, in one pass.
+/// Empty lists when the sizes differ.
+std::vector<std::vector<Eigen::Vector3f>> MaskedPoints(const PointCloud& cloud, const LabelImage& mask, std::size_t people);
 
 struct DepthSkeletonConfig {
     VirtualViewConfig view;

@@ -118,7 +118,6 @@ Skeleton3D EstimateJoints(const DepthImageF& depth, const LabelImage& labels, co
             uf.Unite(static_cast<int>(i), j);
         }
     }
-    std::vector<int> blob_of(pts.size(), -1);
     std::vector<Blob> blobs;
     std::vector<int> root_blob(pts.size(), -1);
     for (std::size_t i = 0; i < pts.size(); ++i) {

@@ -32,9 +32,8 @@ struct CameraNode::Impl {
     // The people of the previous frame (world x, y of the detection's centroid, velocity,
     // facing): the depth skeleton's facing hints, as a track would give them.
     struct Seen {
-        Eigen::Vector2d xy, velocity;
-        std::optional<Eigen::Vector2d> facing;
-        bool has_velocity = false;
+        Eigen::Vector2d xy = Eigen::Vector2d::Zero(), velocity = Eigen::Vector2d::Zero(), facing = Eigen::Vector2d::Zero();
+        bool has_velocity = false, has_facing = false;
     };
     std::vector<Seen> seen;
     Stamp seen_ns = 0;
@@ -237,6 +236,7 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
     const double dt = ToSeconds(frame.stamp_ns - im.seen_ns);
     const bool recent = !im.seen.empty() && dt > 1e-3 && dt < 0.5;
     std::vector<Impl::Seen> now;
+    auto points = fusion::MaskedPoints(impl_->detector->cloud(), r.mask, r.people.size());
     for (std::size_t p = 0; p < r.people.size(); ++p) {
         // This person in the previous frame (nearest within 0.3 m): velocity and facing hints.
         Impl::Seen cur;
@@ -252,8 +252,9 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
                 cur.velocity = prev->has_velocity ? 0.8 * prev->velocity + 0.2 * v : v;  // smoothed: centroids jitter
                 cur.has_velocity = true;
                 hints.velocity = cur.velocity;
-                if (prev->facing) hints.previous = *prev->facing;
+                if (prev->has_facing) hints.previous = prev->facing;
                 cur.facing = prev->facing;
+                cur.has_facing = prev->has_facing;
             }
         }
         if (config_.skeleton_source == "both") {  // an RGB skeleton near this person: it stands
@@ -268,10 +269,9 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
                 continue;
             }
         }
-        fusion::PersonView v{camera_.id, frame.T_world_cam, *camera_.depth,
-                             fusion::MaskedPoints(impl_->detector->cloud(), r.mask, static_cast<int>(p + 1))};
+        fusion::PersonView v{camera_.id, frame.T_world_cam, *camera_.depth, std::move(points[p])};
         const auto res = impl_->depth_skeleton->EstimateSingle(v, hints);
-        if (res.frontal.cue != fusion::FacingCue::kNone) cur.facing = res.frontal.facing;
+        if (res.frontal.cue != fusion::FacingCue::kNone) cur.facing = res.frontal.facing, cur.has_facing = true;
         now.push_back(cur);
         if (!res.ok()) {
             ++stats_.depth_skeleton_failed;
