@@ -742,7 +742,7 @@ TEST(Cli, DemoWithDepthSkeletonsTracksPeopleInTheDark) {
     const Result r = test::RunPercept("demo --scenario dark-2cam --duration 3 --snapshots 0 --out d --config " + config, dir.path());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("skeletons from depth (no 2D estimator)"), std::string::npos) << r.err;
-    // A regression alarm, not a proof of accuracy: 66.5 mm was read off this very run; without
+    // A regression alarm, not a proof of accuracy: 76.3 mm was read off this very run; without
     // the node's facing hints it was 226 mm on 30 s (docs/skeleton-depth.md).
     const auto at = r.out.find("MPJPE ");
     ASSERT_NE(at, std::string::npos) << r.out;
