@@ -51,7 +51,7 @@ int RunNetworkDemo(const NetworkDemo& demo);
 
 /// `percept eval --skeleton-depth` (SkeletonCommand.cpp).
 struct SkeletonDepthEvalOptions {
-    std::vector<std::string> scenarios = {"office-4cam", "dark-2cam", "single-person-2kinect1"};
+    std::vector<std::string> scenarios = {"office-4cam", "dark-2cam", "single-person-2kinect1", "solo-2kinect1"};
     std::string forest, out;
     double duration_s = 0, step_s = 0.5;
     int stride = 1;

@@ -26,6 +26,7 @@ using namespace percept;
 struct Input {
     std::shared_ptr<const fusion::BodyPartForest> forest;
     std::vector<std::vector<fusion::PersonView>> people;  // each person's views
+    std::vector<fusion::FacingHints> hints;               // each person's: the true facing as the previous one
     fusion::DepthSkeletonResult fused;                    // of the first person: its virtual image
     std::vector<Eigen::Vector3f> source, target;          // two views of the first person, world frame
 };
@@ -43,7 +44,11 @@ const Input& Get() {
             std::vector<fusion::PersonView> v;
             for (const auto& lv : views)
                 if (lv.person_id == p.id) v.push_back(lv.view);
-            if (v.size() >= 2) r.people.push_back(std::move(v));
+            if (v.size() < 2) continue;
+            r.people.push_back(std::move(v));
+            fusion::FacingHints h;
+            h.previous = train::TruthFacing(p.skeleton);
+            r.hints.push_back(h);
         }
         const fusion::DepthSkeletonEstimator est(r.forest);
         r.fused = est.EstimateFused(r.people.front(), {});
@@ -59,17 +64,29 @@ void BM_DepthSkeletonFused(benchmark::State& state) {
     const Input& in = Get();
     fusion::DepthSkeletonConfig c;
     c.stride = static_cast<int>(state.range(0));
+    if (state.range(1) == 0) c.refine_facing_deg = 0;  // the baseline: one labelling per person
+    const bool hints = state.range(2) == 1;             // 0: no facing cue (the worst case for refining)
     const fusion::DepthSkeletonEstimator est(in.forest, c);
-    std::size_t i = 0, ok = 0;
+    std::size_t i = 0, ok = 0, refined = 0;
     for (auto _ : state) {
-        const auto r = est.EstimateFused(in.people[i++ % in.people.size()], {});
+        const std::size_t k = i++ % in.people.size();
+        const auto r = est.EstimateFused(in.people[k], hints ? in.hints[k] : fusion::FacingHints{});
         ok += r.ok();
+        refined += r.facing_refined;
         benchmark::DoNotOptimize(r.skeleton);
     }
     state.counters["ok"] = benchmark::Counter(static_cast<double>(ok), benchmark::Counter::kAvgIterations);
+    state.counters["refined"] = benchmark::Counter(static_cast<double>(refined), benchmark::Counter::kAvgIterations);
     state.counters["forest_MB"] = static_cast<double>(in.forest->MemoryBytes()) / 1e6;
 }
-BENCHMARK(BM_DepthSkeletonFused)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepthSkeletonFused)
+    ->ArgNames({"stride", "refine", "hints"})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 1})
+    ->Args({1, 0, 1})
+    ->Args({1, 1, 0})
+    ->Args({1, 0, 0})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_DepthSkeletonSingle(benchmark::State& state) {
     const Input& in = Get();

@@ -140,7 +140,7 @@ namespace {
 TEST(Cli, SimListsTheScenariosAndWritesARecording) {
     const Result list = Percept("sim --list");
     EXPECT_EQ(list.code, 0);
-    for (const char* name : {"office-4cam", "crowd-8cam", "home-patrol", "dark-2cam", "single-person-2kinect1", "office-return"}) {
+    for (const char* name : {"office-4cam", "crowd-8cam", "home-patrol", "dark-2cam", "single-person-2kinect1", "office-return", "solo-2kinect1"}) {
         EXPECT_NE(list.out.find(name), std::string::npos) << name;
     }
     EXPECT_EQ(list.out.find("invalid"), std::string::npos) << list.out;

@@ -79,6 +79,67 @@ TEST(FrontalView, TheFeetTellTheFrontWhenThePersonStandsStill) {
     EXPECT_LT(g->facing.x(), -0.99);  // the normal of the axis on the previous side
 }
 
+TEST(FrontalView, TheMotionCentreIsTheLegsAndIgnoresARaisedArm) {
+    auto pts = Body(1.0, 2.0, 90, 0);
+    const auto still = MotionCentre(pts, Isometry3d::Identity());
+    ASSERT_TRUE(still);
+    for (double s = 0.2; s < 0.7; s += 0.01)  // an arm raised forward at shoulder height
+        for (double z = 1.3; z < 1.4; z += 0.01) pts.emplace_back(float(1.0 + s), 2.0f, float(z));
+    const auto raised = MotionCentre(pts, Isometry3d::Identity());
+    ASSERT_TRUE(raised);
+    EXPECT_LT((*raised - *still).norm(), 1e-6);
+    const auto whole = MotionCentre(pts, Isometry3d::Identity(), 10.0);  // every point: the arm pulls it
+    EXPECT_GT((*whole - *still).norm(), 0.02);
+    // Legs hidden (only points above 1 m): the centre of what is seen; the camera frame is
+    // taken to the world first.
+    std::vector<Eigen::Vector3f> upper;
+    for (const auto& p : Body(1.0, 2.0, 90, 0))
+        if (p.z() > 1.0f) upper.push_back(p - Eigen::Vector3f(0, 0, 5));
+    Isometry3d T = Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0, 0, 5);
+    const auto up = MotionCentre(upper, T);
+    ASSERT_TRUE(up);
+    EXPECT_LT((*up - Eigen::Vector2d(1.0, 2.0)).norm(), 0.01);
+    EXPECT_FALSE(MotionCentre(std::vector<Eigen::Vector3f>(3, Eigen::Vector3f::Constant(NAN)), T));
+}
+
+TEST(FrontalView, FacingMemorySmoothsTheVelocityAndKeepsTheFacingAcrossShortGaps) {
+    FacingMemory m;
+    FacingHints h = AdvanceFacing(m, {0, 0}, 10.0);
+    EXPECT_FALSE(h.velocity);  // one position: no velocity yet
+    for (int k = 1; k <= 20; ++k) h = AdvanceFacing(m, {0.1 * k, 0}, 10.0 + 0.1 * k);  // 1 m/s along +x
+    ASSERT_TRUE(h.velocity);
+    EXPECT_NEAR(h.velocity->x(), 1.0, 1e-6);
+    EXPECT_NEAR(h.velocity->y(), 0.0, 1e-9);
+    // A one-frame jump (an arm, a bend) moves the smoothed velocity by less than itself.
+    h = AdvanceFacing(m, {2.0, 0.1}, 12.1);
+    EXPECT_LT(h.velocity->y(), 0.6);
+    FrontalFrame f;
+    f.cue = FacingCue::kVelocity;
+    f.facing = {1, 0};
+    RememberFacing(m, f);
+    f.cue = FacingCue::kNone;  // an undecided facing is not remembered
+    f.facing = {0, 1};
+    RememberFacing(m, f);
+    // Lost for 1 s: the velocity starts again, the facing is kept.
+    h = AdvanceFacing(m, {2.5, 0.1}, 13.1);
+    EXPECT_FALSE(h.velocity);
+    ASSERT_TRUE(h.previous);
+    EXPECT_NEAR(h.previous->x(), 1.0, 1e-12);
+    // Lost for longer than keep_facing_s: forgotten.
+    h = AdvanceFacing(m, {2.5, 0.1}, 16.0);
+    EXPECT_FALSE(h.previous);
+    // Time going back (a replayed recording) restarts everything.
+    RememberFacing(m, FrontalFrame{.facing = {1, 0}, .cue = FacingCue::kPrevious});
+    h = AdvanceFacing(m, {2.5, 0.1}, 15.0);
+    EXPECT_FALSE(h.velocity);
+    EXPECT_FALSE(h.previous);
+    // NaN positions change nothing.
+    FacingMemory fresh;
+    h = AdvanceFacing(fresh, {NAN, 0}, 1.0);
+    EXPECT_FALSE(fresh.started);
+}
+
 TEST(FrontalView, TooFewPointsGiveNoFrontalView) {
     std::vector<Eigen::Vector3f> pts(10, Eigen::Vector3f(1, 1, 1));
     pts.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));

@@ -13,6 +13,9 @@
 #include "percept/sim/Simulator.hpp"
 #include "percept/train/BodyPartTraining.hpp"
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
 #include <cmath>
 
 namespace percept::fusion {
@@ -195,8 +198,9 @@ TEST(DepthSkeleton, TwoPeopleInOneClusterAreRefusedNotMerged) {
 }
 
 // kRegression: the bound was read off the shipped forest's own output on these instants
-// (office-4cam is an evaluation scenario, never trained on): it flags a worse forest or a
-// broken path, it does not prove accuracy (docs/results-skeleton.md does, on more frames).
+// (office-4cam at its own seed; the forest was trained on other renders of its scripts, seed
+// + 3000): it flags a worse forest or a broken path, it does not prove accuracy
+// (docs/results-skeleton.md does, on more frames and on held-out scenarios).
 constexpr double kRegressionFusedErrorM = 0.20;
 
 TEST(DepthSkeleton, ShippedForestFusedSkeletonsNearTheTruth) {
@@ -225,6 +229,43 @@ TEST(DepthSkeleton, ShippedForestFusedSkeletonsNearTheTruth) {
     }
     ASSERT_GT(n, 2);
     EXPECT_LT(sum / n, kRegressionFusedErrorM);
+}
+
+// A facing cue 50° off (a turn the velocity lags behind): the shoulders and hips the forest
+// finds turn the frontal view back towards the truth (DepthSkeletonConfig::refine_facing_deg).
+TEST(DepthSkeleton, ItsOwnJointsCorrectAFacingCueThatIsOff) {
+    const auto forest = ShippedForest();
+    if (!forest) GTEST_SKIP() << "models/percept/body_parts_forest.bpf not found";
+    DepthSkeletonConfig off_config;
+    off_config.refine_facing_deg = 0;
+    const DepthSkeletonEstimator refine(forest), plain(forest, off_config);
+    double angle_refined = 0, angle_plain = 0;
+    int n = 0, refined = 0;
+    for (double t : {4.0, 12.0, 20.0}) {
+        const SimPeople s = At("office-4cam", t);
+        for (const auto& person : s.truth.people) {
+            std::vector<PersonView> views;
+            for (const auto& v : s.views)
+                if (v.person_id == person.id) views.push_back(v.view);
+            if (views.empty()) continue;
+            const Eigen::Vector2d truth = train::TruthFacing(person.skeleton);
+            for (double off : {50.0, -50.0}) {
+                FacingHints hints;
+                hints.previous = Eigen::Rotation2Dd(off * M_PI / 180) * truth;
+                const auto a = refine.EstimateFused(views, hints), b = plain.EstimateFused(views, hints);
+                if (!a.ok() || !b.ok()) continue;
+                angle_refined += std::acos(std::clamp(a.frontal.facing.dot(truth), -1.0, 1.0)) * 180 / M_PI;
+                angle_plain += std::acos(std::clamp(b.frontal.facing.dot(truth), -1.0, 1.0)) * 180 / M_PI;
+                refined += a.facing_refined;
+                EXPECT_FALSE(b.facing_refined);
+                ++n;
+            }
+        }
+    }
+    ASSERT_GT(n, 6);
+    EXPECT_NEAR(angle_plain / n, 50.0, 1e-6);
+    EXPECT_GT(refined, n / 2);
+    EXPECT_LT(angle_refined / n, 30.0) << "refined " << refined << " of " << n;
 }
 
 // Real depth: URFD fall-01 frame 70, a person walking towards a Kinect v1. The PNG's depth

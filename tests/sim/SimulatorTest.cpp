@@ -65,7 +65,7 @@ TEST(Scenarios, EveryShippedScenarioLoadsAndItsCamerasSeeTheScene) {
         EXPECT_GT(sim.FrameCount(), 0u) << e.path();
         ++n;
     }
-    EXPECT_EQ(n, 8);
+    EXPECT_EQ(n, 9);
     const Scenario crowd = LoadScenario(kScenarios / "crowd-8cam.yaml");
     EXPECT_EQ(crowd.cameras.size(), 8u);
     EXPECT_EQ(crowd.people.size(), 12u);
@@ -82,7 +82,7 @@ TEST(Scenarios, EveryShippedScenarioLoadsAndItsCamerasSeeTheScene) {
 // (its people still cross within 0.2 m; it belongs to the people-detection work).
 TEST(Scenarios, PeopleNeverWalkThroughEachOther) {
     for (const char* name : {"office-4cam.yaml", "home-patrol.yaml", "single-person-2kinect1.yaml", "crowd-8cam.yaml",
-                             "dark-2cam.yaml", "office-return.yaml", "fall-3cam.yaml"}) {
+                             "dark-2cam.yaml", "office-return.yaml", "fall-3cam.yaml", "solo-2kinect1.yaml"}) {
         const Simulator sim(LoadScenario(kScenarios / name));
         double closest = 1e9, when = 0;
         for (double t = 0; t <= sim.scenario().duration_s; t += 0.1) {

@@ -154,8 +154,9 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
         T.translation() = c.calibration_error_m * unit();
     }
     std::map<std::pair<std::size_t, std::int64_t>, AlphaBetaSkeleton> ab;  // (camera, person)
-    std::map<std::int64_t, std::pair<Eigen::Vector2d, double>> last_centroid;  // person -> (xy, t)
-    std::map<std::int64_t, Eigen::Vector2d> last_facing;
+    std::map<std::int64_t, fusion::FacingMemory> facing_memory;  // per person: the facing hints
+    fusion::FacingMemoryConfig facing_config;
+    facing_config.max_gap_s = std::max(facing_config.max_gap_s, 1.5 * c.step_s);
     std::vector<double> fused_ms;
     PointCloud pc;
     for (double t = 0.5 * c.step_s; t < scenario.duration_s; t += c.step_s) {
@@ -213,23 +214,16 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
             const auto it = seen.find(g->id);
             const std::vector<Seen>* views = it == seen.end() ? nullptr : &it->second;
             if (views) ++res.detected_person_frames;
-            // Facing hints: the person's velocity from the previous instant, the previous facing.
+            // Facing hints: the velocity of the person's legs over the previous instants, the
+            // previous facing (as a camera node keeps them, fusion::AdvanceFacing).
             fusion::FacingHints hints;
-            std::optional<Eigen::Vector2d> centroid;
             if (views) {
-                Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-                std::size_t n = 0;
+                std::vector<Eigen::Vector3f> world;
                 for (const auto& s : *views)
-                    for (const auto& p : s.view.points_cam) sum += s.view.T_world_cam * p.cast<double>(), ++n;
-                if (n) centroid = (sum / n).head<2>();
+                    for (const auto& p : s.view.points_cam) world.push_back((s.view.T_world_cam * p.cast<double>()).cast<float>());
+                if (const auto centre = fusion::MotionCentre(world, Isometry3d::Identity()))
+                    hints = fusion::AdvanceFacing(facing_memory[g->id], *centre, t, facing_config);
             }
-            if (centroid) {
-                const auto lc = last_centroid.find(g->id);
-                if (lc != last_centroid.end() && t - lc->second.second < 1.5 * c.step_s)
-                    hints.velocity = (*centroid - lc->second.first) / (t - lc->second.second);
-                last_centroid[g->id] = {*centroid, t};
-            }
-            if (const auto lf = last_facing.find(g->id); lf != last_facing.end()) hints.previous = lf->second;
             const Eigen::Vector2d true_facing = train::TruthFacing(g->skeleton);
 
             // (e) fused, and the facing it chose.
@@ -241,13 +235,14 @@ DepthSkeletonEvalResult RunDepthSkeletonEval(const DepthSkeletonEvalConfig& c, s
                 fused_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
                 ++res.statuses[std::string(fusion::ToString(r.status))];
                 res.icp_accepted += static_cast<std::size_t>(r.icp_accepted);
+                res.facing_refined += r.facing_refined;
                 res.icp_refused += static_cast<std::size_t>(r.icp_refused);
                 for (const auto& i : r.icp) ++res.icp_statuses[std::string(fusion::ToString(i.status))];
                 if (r.status != fusion::DepthSkeletonStatus::kNoPoints && r.status != fusion::DepthSkeletonStatus::kNoFrontalView) {
                     auto& f = res.facing[std::string(fusion::ToString(r.frontal.cue))];
                     f.first += r.frontal.facing.dot(true_facing) > 0;
                     ++f.second;
-                    last_facing[g->id] = r.frontal.facing;
+                    fusion::RememberFacing(facing_memory[g->id], r.frontal);
                 }
                 acc_e.Add(g->id, r.ok() ? &r.skeleton : nullptr, g->skeleton);
                 if (r.status != fusion::DepthSkeletonStatus::kNoPoints && r.status != fusion::DepthSkeletonStatus::kNoFrontalView &&
@@ -388,10 +383,11 @@ std::string DepthSkeletonMarkdown(const std::vector<DepthSkeletonEvalResult>& re
         "labelled, not scored: docs/skeleton-depth.md shows them).\n\n";
     for (const auto& r : results) {
         md += fmt::format("## {} ({} cameras)\n\n{} instants, {} standing person-frames, {} detected by at least one camera; "
-                          "fused path: ICP accepted {} / refused {}; {} single views flipped (back to the camera); "
+                          "fused path: ICP accepted {} / refused {}, {} frames labelled again at their own joints' facing; "
+                          "{} single views flipped (back to the camera); "
                           "EstimateFused {:.1f} ms per person mean, {:.1f} ms p95 (one core).\n\n",
                           r.scenario, r.cameras, r.instants, r.truth_person_frames, r.detected_person_frames, r.icp_accepted,
-                          r.icp_refused, r.flipped_single, r.fused_ms_mean, r.fused_ms_p95);
+                          r.icp_refused, r.facing_refined, r.flipped_single, r.fused_ms_mean, r.fused_ms_p95);
         md += "| row | method | ε (mm) | coverage | person-frames | per person ε (mm) |\n|---|---|---|---|---|---|\n";
         for (const auto& row : r.rows) {
             std::string pp;
@@ -425,7 +421,19 @@ std::string DepthSkeletonMarkdown(const std::vector<DepthSkeletonEvalResult>& re
     }
     md += "The seed's Table 3.1 (two Kinect v1, two people, manually annotated truth), ε in mm: [12] 97.82 / 139.50; "
           "single view with PD 34.35 / 35.01; with PD and JT 34.50 / 35.35; multi-view at the skeleton level 30.50 / "
-          "29.65; multi-view at the depth level 23.26 / 28.22.\n";
+          "29.65; multi-view at the depth level 23.26 / 28.22: (e) 20–33 % better than (b), 5–24 % better than (d).\n\n";
+    md += "How much better (e) is than (b) and (d) here (1 − ε_e / ε_row):\n\n| scenario | cameras | (e) vs (b) | (e) vs (d) |\n|---|---|---|---|\n";
+    for (const auto& r : results) {
+        const RowScore *b = nullptr, *d = nullptr, *e = nullptr;
+        for (const auto& row : r.rows) {
+            if (row.key == "b") b = &row;
+            if (row.key == "d") d = &row;
+            if (row.key == "e") e = &row;
+        }
+        if (!b || !d || !e) continue;
+        md += fmt::format("| {} | {} | {:.1f} % | {:.1f} % |\n", r.scenario, r.cameras, 100 * (1 - e->eps_mm / b->eps_mm),
+                          100 * (1 - e->eps_mm / d->eps_mm));
+    }
     return md;
 }
 

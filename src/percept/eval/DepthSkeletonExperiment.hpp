@@ -67,6 +67,7 @@ struct DepthSkeletonEvalResult {
     std::map<std::string, std::pair<std::size_t, std::size_t>> facing;  ///< cue -> (right, total)
     std::map<std::string, std::size_t> statuses;  ///< fused path: status -> count
     std::size_t icp_accepted = 0, icp_refused = 0, flipped_single = 0;
+    std::size_t facing_refined = 0;  ///< fused frames labelled again at their own joints' facing
     std::map<std::string, std::size_t> icp_statuses;  ///< every ICP run: status -> count
     double fused_ms_mean = 0, fused_ms_p95 = 0;  ///< EstimateFused per person, one core
     const RowScore* Row(const std::string& key) const;

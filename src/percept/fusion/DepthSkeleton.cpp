@@ -3,6 +3,7 @@
 #include "percept/core/Error.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 namespace percept::fusion {
@@ -142,12 +143,42 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
         r.status = DepthSkeletonStatus::kNotOnePerson;
         return r;
     }
-    const Isometry3d T_frontal_vcam = VirtualCameraPose(config_.view);
-    r.T_world_image = r.frontal.T_frontal_world.inverse() * T_frontal_vcam;
     const Intrinsics& ref = views[reference].intrinsics;
     r.intrinsics = Intrinsics(ref.width(), ref.height(), ref.fx(), ref.fy(), ref.cx(), ref.cy());
-    RenderDepth(fused, {}, r.intrinsics, r.T_world_image.inverse(), config_.view, r.image);
-    LabelAndJoints(r);
+    auto render = [&](DepthSkeletonResult& x) {
+        x.T_world_image = x.frontal.T_frontal_world.inverse() * VirtualCameraPose(config_.view);
+        RenderDepth(fused, {}, x.intrinsics, x.T_world_image.inverse(), config_.view, x.image);
+        LabelAndJoints(x);
+    };
+    render(r);
+    if (r.ok() && config_.refine_facing_deg > 0) {
+        // The person's left, from the joints the forest gave: left = up x facing.
+        Eigen::Vector2d left = Eigen::Vector2d::Zero();
+        int pairs = 0;
+        for (const auto& [a, b] : {std::pair{Joint::kLeftShoulder, Joint::kRightShoulder}, std::pair{Joint::kLeftHip, Joint::kRightHip}}) {
+            const Joint3D &ja = r.skeleton[a], &jb = r.skeleton[b];
+            if (ja.valid && jb.valid) left += (ja.position - jb.position).head<2>(), ++pairs;
+        }
+        if (pairs > 0 && left.norm() > 0.05) {
+            const Eigen::Vector2d f = Eigen::Vector2d(left.y(), -left.x()).normalized();
+            const Eigen::Vector2d& g = r.frontal.facing;
+            const double delta = std::atan2(g.x() * f.y() - g.y() * f.x(), g.dot(f)) * 180.0 / M_PI;
+            if (std::abs(delta) > config_.refine_facing_deg && std::abs(delta) < 90.0) {
+                FacingHints h;
+                h.velocity = f;
+                h.min_speed_mps = 0.5;
+                h.direction_from_cue = true;
+                if (auto again = FrontalTransform(fused, h, config_.view)) {
+                    DepthSkeletonResult x = r;
+                    x.frontal = *again;
+                    x.frontal.cue = r.frontal.cue;
+                    x.facing_refined = true;
+                    render(x);
+                    if (x.ok()) r = std::move(x);
+                }
+            }
+        }
+    }
     return r;
 }
 

@@ -56,6 +56,11 @@ struct DepthSkeletonConfig {
     /// (two people touching): refused rather than a chimera skeleton. A person with both arms
     /// stretched out measures about 0.35 m.
     double max_footprint_sigma_m = 0.45;
+    /// Fused path: when the shoulders and hips the forest found turn the person more than this
+    /// (degrees, below 90) away from the facing the cue gave, the frontal view is rendered and
+    /// labelled once more at the facing they give (0: never). Chosen on dark-2cam and
+    /// office-4cam (docs/results-skeleton.md).
+    double refine_facing_deg = 25;
 };
 
 enum class DepthSkeletonStatus : std::uint8_t { kOk, kNoPoints, kNoFrontalView, kEmptyImage, kTooFewJoints, kNotOnePerson };
@@ -77,6 +82,7 @@ struct DepthSkeletonResult {
     JointStats joints;
     bool single_view = false;
     bool flipped = false;  ///< single view of a person's back: labelled as its mirror image
+    bool facing_refined = false;  ///< fused path: labelled again at the facing of its own joints
     bool ok() const { return status == DepthSkeletonStatus::kOk; }
 };
 

@@ -96,6 +96,52 @@ std::optional<FrontalFrame> FrontalTransform(std::span<const Eigen::Vector3f> po
     return f;
 }
 
+std::optional<Eigen::Vector2d> MotionCentre(std::span<const Eigen::Vector3f> points, const Isometry3d& T_world_points,
+                                            double max_z_m, int min_points) {
+    Eigen::Vector2d all = Eigen::Vector2d::Zero(), low = Eigen::Vector2d::Zero();
+    std::size_t n_all = 0, n_low = 0;
+    for (const auto& p : points) {
+        if (!p.allFinite()) continue;
+        const Eigen::Vector3d w = T_world_points * p.cast<double>();
+        all += w.head<2>();
+        ++n_all;
+        if (w.z() <= max_z_m) low += w.head<2>(), ++n_low;
+    }
+    if (n_all == 0) return std::nullopt;
+    if (n_low >= static_cast<std::size_t>(std::max(1, min_points))) return Eigen::Vector2d(low / static_cast<double>(n_low));
+    return Eigen::Vector2d(all / static_cast<double>(n_all));
+}
+
+FacingHints AdvanceFacing(FacingMemory& m, const Eigen::Vector2d& xy, double t_s, const FacingMemoryConfig& c) {
+    FacingHints h;
+    if (!xy.allFinite()) return h;
+    const double dt = t_s - m.t_s;
+    if (!m.started || !(dt > 1e-6) || dt > c.max_gap_s) {  // (re)start the velocity's history
+        if (!m.started || !(dt > -1e-6) || t_s - m.facing_t_s > c.keep_facing_s) m.facing.reset();
+        m.velocity.reset();
+        m.started = true;
+        m.xy = xy;
+        m.t_s = t_s;
+        h.previous = m.facing;
+        return h;
+    }
+    const Eigen::Vector2d v = (xy - m.xy) / dt;
+    const double a = 1.0 - std::exp(-dt / std::max(c.tau_s, 1e-6));
+    m.velocity = m.velocity ? Eigen::Vector2d(*m.velocity + a * (v - *m.velocity)) : v;
+    m.xy = xy;
+    m.t_s = t_s;
+    if (m.facing && t_s - m.facing_t_s > c.keep_facing_s) m.facing.reset();
+    h.velocity = m.velocity;
+    h.previous = m.facing;
+    return h;
+}
+
+void RememberFacing(FacingMemory& m, const FrontalFrame& f) {
+    if (f.cue == FacingCue::kNone) return;
+    m.facing = f.facing;
+    m.facing_t_s = m.t_s;
+}
+
 bool SeenFromBehind(const Eigen::Vector2d& facing, const Eigen::Vector3d& position, const Eigen::Vector3d& camera) {
     return facing.dot((camera - position).head<2>()) < 0;
 }

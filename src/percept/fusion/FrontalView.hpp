@@ -63,6 +63,38 @@ struct FacingHints {
     bool direction_from_cue = true;
 };
 
+/// Where a person's motion is measured for the velocity cue: the mean x, y of their world points
+/// at most `max_z_m` above the floor (legs and hips: an arm raised forward, a bend or
+/// straightening up moves the whole body's centroid by tens of centimetres, faster than the
+/// 0.3 m/s a velocity cue needs, but not the legs), or of all their points when fewer than
+/// `min_points` are that low (legs hidden). nullopt without finite points.
+std::optional<Eigen::Vector2d> MotionCentre(std::span<const Eigen::Vector3f> points, const Isometry3d& T_world_points,
+                                            double max_z_m = 0.8, int min_points = 20);
+
+/// One person's facing cues over time: the motion centre's smoothed velocity and the last
+/// facing chosen, what the next frame's FrontalTransform is told.
+struct FacingMemory {
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();  ///< motion centre at `t_s`
+    std::optional<Eigen::Vector2d> velocity;       ///< m/s, exponentially smoothed
+    std::optional<Eigen::Vector2d> facing;         ///< the last facing chosen (world x, y)
+    double t_s = 0;          ///< when the centre was last seen
+    double facing_t_s = 0;   ///< when `facing` was chosen
+    bool started = false;
+};
+
+struct FacingMemoryConfig {
+    double tau_s = 0.15;         ///< time constant of the velocity's exponential average
+    double max_gap_s = 0.5;      ///< a longer gap restarts the velocity
+    double keep_facing_s = 2.0;  ///< a facing older than this is forgotten (kept across shorter gaps)
+};
+
+/// Moves `m` to the motion centre `xy` seen at `t_s` and returns this frame's hints: the
+/// velocity (the exponential average of the centre's displacement per second) and the previous
+/// facing. Call RememberFacing with the frame's result afterwards.
+FacingHints AdvanceFacing(FacingMemory& m, const Eigen::Vector2d& xy, double t_s, const FacingMemoryConfig& config = {});
+/// Keeps the facing a frontal view chose (not when no cue decided it).
+void RememberFacing(FacingMemory& m, const FrontalFrame& f);
+
 /// Eq. 3.4–3.8 on world-frame points (floor at z = 0). nullopt with fewer than
 /// config.min_points finite points.
 std::optional<FrontalFrame> FrontalTransform(std::span<const Eigen::Vector3f> points_world, const FacingHints& hints,

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <mutex>
 
 namespace percept::pipeline {
@@ -29,14 +30,9 @@ struct CameraNode::Impl {
     Stamp last_faces_ns = 0;
     bool looked_for_faces = false;
     std::optional<fusion::DepthSkeletonEstimator> depth_skeleton;  // skeleton.source depth or both
-    // The people of the previous frame (world x, y of the detection's centroid, velocity,
-    // facing): the depth skeleton's facing hints, as a track would give them.
-    struct Seen {
-        Eigen::Vector2d xy = Eigen::Vector2d::Zero(), velocity = Eigen::Vector2d::Zero(), facing = Eigen::Vector2d::Zero();
-        bool has_velocity = false, has_facing = false;
-    };
-    std::vector<Seen> seen;
-    Stamp seen_ns = 0;
+    // The people of the previous frame (their legs' world x, y, smoothed velocity and last
+    // facing): the depth skeletons' facing hints, as a track would give them.
+    std::vector<fusion::FacingMemory> seen;
 };
 
 namespace {
@@ -233,35 +229,27 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t rgb = out.skeletons.size();
     auto& im = *impl_;
-    const double dt = ToSeconds(frame.stamp_ns - im.seen_ns);
-    const bool recent = !im.seen.empty() && dt > 1e-3 && dt < 0.5;
-    std::vector<Impl::Seen> now;
+    const double t_s = ToSeconds(frame.stamp_ns);
+    std::vector<fusion::FacingMemory> now;
     auto points = fusion::MaskedPoints(impl_->detector->cloud(), r.mask, r.people.size());
     for (std::size_t p = 0; p < r.people.size(); ++p) {
-        // This person in the previous frame (nearest within 0.3 m): velocity and facing hints.
-        Impl::Seen cur;
-        cur.xy = (frame.T_world_cam * r.people[p].centroid_cam).head<2>();
-        fusion::FacingHints hints;
-        if (recent) {
-            const Impl::Seen* prev = nullptr;
-            double best = 0.3;
-            for (const auto& q : im.seen)
-                if ((q.xy - cur.xy).norm() < best) best = (q.xy - cur.xy).norm(), prev = &q;
-            if (prev) {
-                const Eigen::Vector2d v = (cur.xy - prev->xy) / dt;
-                cur.velocity = prev->has_velocity ? 0.8 * prev->velocity + 0.2 * v : v;  // smoothed: centroids jitter
-                cur.has_velocity = true;
-                hints.velocity = cur.velocity;
-                if (prev->has_facing) hints.previous = prev->facing;
-                cur.facing = prev->facing;
-                cur.has_facing = prev->has_facing;
-            }
-        }
+        // This person in the previous frame (the nearest within 0.3 m): velocity and facing hints.
+        // The whole body's centroid, not the legs' (the fused path's choice): one camera's view
+        // of the legs is often cut by furniture or the image's edge. Measured with
+        // config/skeleton-depth.yaml, 30 s, MPJPE: dark-2cam 96.9 vs 99.2 mm, office-4cam 124.8
+        // vs 127.2 mm, solo-2kinect1 129.4 vs 132.0 mm.
+        const auto centre = fusion::MotionCentre(points[p], frame.T_world_cam, std::numeric_limits<double>::infinity());
+        const Eigen::Vector2d xy = centre ? *centre : Eigen::Vector2d((frame.T_world_cam * r.people[p].centroid_cam).head<2>());
+        fusion::FacingMemory cur;
+        double best = 0.3;
+        for (const auto& q : im.seen)
+            if (q.started && (q.xy - xy).norm() < best) best = (q.xy - xy).norm(), cur = q;
+        const fusion::FacingHints hints = fusion::AdvanceFacing(cur, xy, t_s);
         if (config_.skeleton_source == "both") {  // an RGB skeleton near this person: it stands
             bool covered = false;
             for (std::size_t s = 0; s < rgb && !covered; ++s) {
-                const auto m = out.skeletons[s].MeanPosition();
-                covered = m && (m->head<2>() - r.people[p].centroid_cam.head<2>()).norm() < 0.5;
+                const auto m = out.skeletons[s].MeanPosition();  // camera frame
+                covered = m && ((frame.T_world_cam * *m).head<2>() - xy).norm() < 0.5;
             }
             if (covered) {
                 ++stats_.depth_skeleton_covered;
@@ -271,7 +259,7 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
         }
         fusion::PersonView v{camera_.id, frame.T_world_cam, *camera_.depth, std::move(points[p])};
         const auto res = impl_->depth_skeleton->EstimateSingle(v, hints);
-        if (res.frontal.cue != fusion::FacingCue::kNone) cur.facing = res.frontal.facing, cur.has_facing = true;
+        fusion::RememberFacing(cur, res.frontal);
         now.push_back(cur);
         if (!res.ok()) {
             ++stats_.depth_skeleton_failed;
@@ -286,7 +274,6 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
         ++stats_.depth_skeletons;
     }
     im.seen = std::move(now);
-    im.seen_ns = frame.stamp_ns;
     stats_.depth_skeleton_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
