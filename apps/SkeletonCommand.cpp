@@ -38,7 +38,7 @@ struct SkeletonOptions {
     std::string recording, camera, depth, pcd, intrinsics, forest, out;
     long long frame = -1;
     double depth_unit_m = 0.001, camera_height_m = 0;
-    bool no_fuse = false, compare_rgb = false;
+    bool no_fuse = false, compare_rgb = false, no_classifier = false;
     int stride = 1;
 };
 
@@ -150,7 +150,15 @@ int RunSkeleton(const SkeletonOptions& o) {
     for (const auto& id : cameras) {
         reader.Rewind();
         const CameraInfo& cam = *reader.network().Find(id);
-        detect::FrameDetector det(*cam.depth, cam.depth_unit_m, dc, nullptr, detect::ImageKind::kNone);
+        // The detector a camera node runs: its person classifier on the camera's color or IR
+        // image rejects walls and furniture of a person's size (--no-classifier: every cluster).
+        pipeline::PipelineConfig pc;
+        pc.detector = dc;
+        detect::FrameDetector det = o.no_classifier
+                                        ? detect::FrameDetector(*cam.depth, cam.depth_unit_m, dc, nullptr, detect::ImageKind::kNone)
+                                        : pipeline::MakeFrameDetector(cam, pc);
+        std::cout << id << ": person classifier " << (det.classifier() ? det.classifier()->Describe() : std::string("none"))
+                  << "\n";
         ForCameraFrames(reader, id, o.frame, false, [&](const Frame& f) {
             if (movenet) {  // the RGB skeletons of this frame, lifted with its depth
                 if (f.color.empty() || !cam.color || !pipeline::RegisteredToDepth(*cam.color, *cam.depth, cam.T_cam_color)) {
@@ -222,6 +230,9 @@ void AddSkeletonCommand(CLI::App& app, Runner& run) {
         ->check(CLI::ExistingFile);
     cmd->add_option("--stride", o->stride, "classify every n-th pixel")->capture_default_str()->check(CLI::Range(1, 8));
     cmd->add_flag("--no-fuse", o->no_fuse, "single views only");
+    cmd->add_flag("--no-classifier", o->no_classifier,
+                  "with --recording: keep every person-sized cluster (default: the pipeline's person classifier on "
+                  "the camera's color or IR image, as a camera node runs it)");
     cmd->add_flag("--compare-rgb", o->compare_rgb,
                   "with --recording: also find the people in the registered color images (MoveNet, lifted with the "
                   "depth) and print each depth skeleton's per-joint distance to the nearest RGB skeleton (a pseudo "

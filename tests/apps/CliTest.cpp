@@ -756,6 +756,15 @@ TEST(Cli, DemoWithDepthSkeletonsTracksPeopleInTheDark) {
     const Result sk = test::RunPercept("skeleton --recording rec --frame 5 --out pics", dir.path());
     ASSERT_EQ(sk.code, 0) << sk.err;
     EXPECT_NE(sk.out.find("fused person"), std::string::npos) << sk.out;
+    // The node's person classifier (IR here) keeps walls out: at most the 3 people.
+    EXPECT_NE(sk.out.find("person classifier HOG"), std::string::npos) << sk.out;
+    std::size_t people = 0;
+    for (std::size_t at = sk.out.find("fused person at"); at != std::string::npos; at = sk.out.find("fused person at", at + 1)) ++people;
+    EXPECT_GE(people, 1u);
+    EXPECT_LE(people, 3u) << sk.out;
+    const Result any = test::RunPercept("skeleton --recording rec --frame 5 --no-classifier --no-fuse --out pics2", dir.path());
+    ASSERT_EQ(any.code, 0) << any.err;
+    EXPECT_NE(any.out.find("person classifier none"), std::string::npos) << any.out;
     int fused = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir / "pics"))
         fused += e.path().filename().string().rfind("fused-person", 0) == 0 && std::filesystem::file_size(e.path()) > 1000;

@@ -102,17 +102,21 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
         config_.detector.person_mask = true;
         impl_->depth_skeleton.emplace(SharedForest(nn::FindModelFile(config_.body_part_forest)), config_.depth_skeleton);
     }
-    if ((config_.people_detection || depth_skeleton) && camera_.has_depth && camera_.depth) {
-        const detect::ImageKind kind = camera_.has_color ? detect::ImageKind::kColor
-                                       : camera_.has_ir  ? detect::ImageKind::kIr
-                                                         : detect::ImageKind::kNone;
-        std::shared_ptr<const detect::PersonClassifier> classifier;
-        const std::string& file = kind == detect::ImageKind::kColor ? config_.person_classifier_color
-                                  : kind == detect::ImageKind::kIr  ? config_.person_classifier_ir
-                                                                    : std::string();
-        if (!file.empty()) classifier = detect::HogSvmClassifier::Load(nn::FindModelFile(file));
-        impl_->detector.emplace(*camera_.depth, camera_.depth_unit_m, config_.detector, classifier, kind);
-    }
+    if ((config_.people_detection || depth_skeleton) && camera_.has_depth && camera_.depth)
+        impl_->detector.emplace(MakeFrameDetector(camera_, config_));
+}
+
+detect::FrameDetector MakeFrameDetector(const CameraInfo& camera, const PipelineConfig& config) {
+    PERCEPT_ENSURE(camera.depth.has_value(), "camera '{}' has no depth intrinsics: no people detector", camera.id);
+    const detect::ImageKind kind = camera.has_color ? detect::ImageKind::kColor
+                                   : camera.has_ir  ? detect::ImageKind::kIr
+                                                    : detect::ImageKind::kNone;
+    std::shared_ptr<const detect::PersonClassifier> classifier;
+    const std::string& file = kind == detect::ImageKind::kColor ? config.person_classifier_color
+                              : kind == detect::ImageKind::kIr  ? config.person_classifier_ir
+                                                                : std::string();
+    if (!file.empty()) classifier = detect::HogSvmClassifier::Load(nn::FindModelFile(file));
+    return detect::FrameDetector(*camera.depth, camera.depth_unit_m, config.detector, std::move(classifier), kind);
 }
 
 CameraNode::~CameraNode() = default;

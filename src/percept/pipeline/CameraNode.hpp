@@ -7,6 +7,7 @@
 #include "percept/core/Frame.hpp"
 #include "percept/core/GroundTruth.hpp"
 #include "percept/core/Track.hpp"
+#include "percept/detect/FrameDetector.hpp"
 #include "percept/detect/PeopleDetector.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
 
@@ -41,6 +42,11 @@ struct NodeStats {
 /// 0.2 %, principal point within 1 px, the same distortion). Only then does a joint found in
 /// the color image sit at the same scaled pixel of the depth image.
 bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color);
+
+/// The people detector a camera node runs on `camera` (which needs depth intrinsics): the
+/// person classifier of config for the camera's image — color, else IR, none without either —
+/// and config.detector. Throws percept::Error when the classifier file cannot be loaded.
+detect::FrameDetector MakeFrameDetector(const CameraInfo& camera, const PipelineConfig& config);
 
 class CameraNode {
 public:
