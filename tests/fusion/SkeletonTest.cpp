@@ -168,6 +168,13 @@ SimPeople At(const std::string& scenario, double t) {
     s.truth = s.sim->TruthAt(t);
     return s;
 }
+// One person's views of an instant.
+std::vector<PersonView> ViewsOf(const SimPeople& s, std::int64_t person) {
+    std::vector<PersonView> views;
+    for (const auto& v : s.views)
+        if (v.person_id == person) views.push_back(v.view);
+    return views;
+}
 
 TEST(DepthSkeleton, TwoPeopleInOneClusterAreRefusedNotMerged) {
     const auto forest = ShippedForest();
@@ -212,9 +219,7 @@ TEST(DepthSkeleton, ShippedForestFusedSkeletonsNearTheTruth) {
     for (double t : {4.0, 12.0}) {
         const SimPeople s = At("office-4cam", t);
         for (const auto& person : s.truth.people) {
-            std::vector<PersonView> views;
-            for (const auto& v : s.views)
-                if (v.person_id == person.id) views.push_back(v.view);
+            const std::vector<PersonView> views = ViewsOf(s, person.id);
             if (views.empty()) continue;
             FacingHints hints;
             hints.previous = train::TruthFacing(person.skeleton);
@@ -244,9 +249,7 @@ TEST(DepthSkeleton, ItsOwnJointsCorrectAFacingCueThatIsOff) {
     for (double t : {4.0, 12.0, 20.0}) {
         const SimPeople s = At("office-4cam", t);
         for (const auto& person : s.truth.people) {
-            std::vector<PersonView> views;
-            for (const auto& v : s.views)
-                if (v.person_id == person.id) views.push_back(v.view);
+            const std::vector<PersonView> views = ViewsOf(s, person.id);
             if (views.empty()) continue;
             const Eigen::Vector2d truth = train::TruthFacing(person.skeleton);
             for (double off : {50.0, -50.0}) {
