@@ -42,7 +42,10 @@ inline nlohmann::json ToJson(const pipeline::MasterStats& s) {
             {"empty_outputs", s.empty_outputs}, {"nan_joints", s.nan_joints},
             {"empty_skeletons", s.empty_skeletons}, {"triangulated", s.triangulated},
             {"instants_triangulated", s.instants_triangulated}, {"tracker_errors", s.tracker_errors},
-            {"people_detections", s.people_detections}};
+            {"people_detections", s.people_detections},
+            {"depth_instants", s.depth_instants}, {"fused_people", s.fused_people},
+            {"fused_skeletons", s.fused_skeletons}, {"fused_single_view", s.fused_single_view},
+            {"fused_failed", s.fused_failed}};
 }
 
 inline nlohmann::json ToJson(const pipeline::FaceReid& f) {
@@ -97,6 +100,7 @@ inline nlohmann::json ToJson(const pipeline::NodeStats& n) {
             {"depth_skeletons", n.depth_skeletons},
             {"depth_skeleton_failed", n.depth_skeleton_failed},
             {"depth_skeleton_covered", n.depth_skeleton_covered},
+            {"depth_person_clouds", n.depth_person_clouds},
             {"depth_skeleton_ms_per_frame", n.frames ? 1000.0 * n.depth_skeleton_seconds / static_cast<double>(n.frames) : 0.0},
             {"seconds", n.seconds},
             {"ms_per_frame", n.frames ? 1000.0 * n.seconds / static_cast<double>(n.frames) : 0.0}};

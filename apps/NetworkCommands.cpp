@@ -71,6 +71,10 @@ void AddBusFlags(CLI::App* cmd, BusFlags& b) {
 pipeline::PipelineConfig LoadConfig(const std::string& file, const std::string& estimator) {
     pipeline::PipelineConfig c = file.empty() ? pipeline::PipelineConfig{} : pipeline::LoadPipelineConfig(file);
     if (!estimator.empty()) c.estimator = estimator;
+    if (c.depth_fuse)
+        PERCEPT_THROW("{}: skeleton.fuse runs in one-process runs (percept demo, percept run): nodes do not send "
+                      "person clouds over the network; set fuse: false (nodes then send single-view depth skeletons)",
+                      file);
     return c;
 }
 

@@ -94,6 +94,8 @@ skeleton:                          # where skeletons come from (docs/skeleton-de
   hole_fill_px: 3                  # virtual image holes filled from valid pixels this close
   icp: true                        # fused views are registered by ICP (multi-view path)
   max_footprint_sigma_m: 0.45      # a wider footprint is not one person: refused
+  fuse: false                      # also fuse each person's points of all cameras at the master
+                                   # (the multi-view skeleton at the depth level; one-process runs)
 
 people_tracker:                    # the master's people tracker (GNN + constant-velocity Kalman)
   gate_probability: 0.999          # chi-square gate (2 dof) on the Mahalanobis distance

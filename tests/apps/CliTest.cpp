@@ -742,14 +742,18 @@ TEST(Cli, DemoWithDepthSkeletonsTracksPeopleInTheDark) {
     const Result r = test::RunPercept("demo --scenario dark-2cam --duration 3 --snapshots 0 --out d --config " + config, dir.path());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("skeletons from depth (no 2D estimator)"), std::string::npos) << r.err;
-    // A regression alarm, not a proof of accuracy: 76.3 mm was read off this very run; without
-    // the node's facing hints it was 226 mm on 30 s (docs/skeleton-depth.md).
+    // A regression alarm, not a proof of accuracy: 67.4 mm was read off this very run (76.3 mm
+    // without the master's fusion); without the node's facing hints it was 226 mm on 30 s
+    // (docs/skeleton-depth.md).
     const auto at = r.out.find("MPJPE ");
     ASSERT_NE(at, std::string::npos) << r.out;
     EXPECT_LT(std::stod(r.out.substr(at + 6)), 150.0) << r.out;
     const std::string metrics = test::ReadText(dir / "d/metrics.json");
     EXPECT_NE(metrics.find("\"depth_skeletons\""), std::string::npos);
     EXPECT_EQ(metrics.find("\"depth_skeletons\": 0,"), std::string::npos) << "no depth skeleton was sent";
+    // config/skeleton-depth.yaml fuses each person's points of both cameras at the master too.
+    EXPECT_NE(metrics.find("\"fused_skeletons\""), std::string::npos) << metrics;
+    EXPECT_EQ(metrics.find("\"fused_skeletons\": 0,"), std::string::npos) << "no fused skeleton";
     EXPECT_NE(test::ReadText(dir / "d/tracks.jsonl").find("\"left_knee\""), std::string::npos);
     // percept skeleton draws them on a recording's frame; a bad input is one line.
     ASSERT_EQ(test::RunPercept("sim --scenario dark-2cam --duration 0.5 --quiet --out rec", dir.path()).code, 0);

@@ -430,6 +430,9 @@ TEST(NetworkCli, BadBusSettingsAreOneLine) {
         {"master --network rec/network.yaml --udp localhost:99999", "port is 1..65535"},
         {"master --network rec/network.yaml --udp no-such-host.invalid:9000", "UDP target no-such-host.invalid:9000"},
         {"master --network rec/network.yaml --inject-loss 1.5", "injected loss is a probability"},
+        // The depth-level fusion runs in one process: person clouds do not go over DDS.
+        {"node --recording rec --wait 0 --config " PERCEPT_SOURCE_DIR "/config/skeleton-depth.yaml", "skeleton.fuse runs in one-process runs"},
+        {"master --network rec/network.yaml --config " PERCEPT_SOURCE_DIR "/config/skeleton-depth.yaml", "skeleton.fuse runs in one-process runs"},
     };
     for (const auto& [args, said] : cases) {
         r = test::RunPercept(args, dir.path());

@@ -11,6 +11,9 @@
 #include "percept/pose/MoveNet.hpp"
 #include "percept/pose/PoseNet.hpp"
 #include "percept/reid/Gallery.hpp"
+#include "percept/sim/Scenario.hpp"
+#include "percept/sim/Simulator.hpp"
+#include "percept/train/BodyPartTraining.hpp"
 
 #include <gtest/gtest.h>
 
@@ -430,6 +433,69 @@ TEST_F(MasterFaces, FacesFromCamerasWithoutDepthAreRaysThroughTheHead) {
     const auto& s = master_.face_reid()->stats();
     EXPECT_EQ(s.assigned - assigned0, 1u);
     EXPECT_EQ(s.unassigned - unassigned0, 2u);
+}
+
+// skeleton.fuse: two depth cameras send each person's points (the simulator's masks); the
+// master fuses each person's clouds of one instant once and tracks the fused skeletons. Clouds
+// of NaNs, an empty cloud and an output sent twice are survived and counted.
+TEST(MasterFusion, EachInstantsPersonCloudsAreFusedOnceAndTracked) {
+    if (nn::TryFindModelFile("percept/body_parts_forest.bpf").empty()) GTEST_SKIP() << "body-part forest not found";
+    const sim::Simulator sim(sim::LoadScenario(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/scenarios/dark-2cam.yaml"));
+    PipelineConfig config;
+    config.skeleton_source = "depth";
+    config.depth_fuse = true;
+    config.reorder_window_s = 0;
+    std::size_t calls = 0;
+    Master master(sim.network(), config, [&](const NodeOutput&, const track::SkeletonTracker&) { ++calls; });
+    const int frames = 12;
+    std::map<std::int64_t, Skeleton3D> truth;
+    for (int f = 0; f < frames; ++f) {
+        const double t = 2.0 + f / 30.0;
+        const auto rendered = train::RenderInstant(sim, t);
+        const auto views = train::TruthViews(sim, rendered, 500);
+        for (std::size_t c = 0; c < rendered.size(); ++c) {
+            NodeOutput o;
+            o.camera_id = rendered[c].frame.camera_id;
+            o.stamp_ns = static_cast<Stamp>(t * kSecond) + static_cast<Stamp>(c) * 2'000'000;
+            o.frame_index = f;
+            o.T_world_cam = rendered[c].frame.T_world_cam;
+            for (const auto& v : views)
+                if (v.camera == c) o.person_clouds.push_back(v.view.points_cam);
+            if (f == 3 && c == 0) {  // garbage beside the real clouds
+                o.person_clouds.push_back(std::vector<Eigen::Vector3f>(400, Eigen::Vector3f::Constant(NAN)));
+                o.person_clouds.emplace_back();
+            }
+            master.Push(o);
+            if (f == 5 && c == 1) master.Push(o);  // sent twice: dropped as a duplicate
+        }
+        if (f == frames - 1)
+            for (const auto& p : sim.TruthAt(t).people) truth[p.id] = p.skeleton;
+    }
+    master.Finish();
+    const MasterStats& st = master.stats();
+    EXPECT_EQ(st.duplicates, 1u);
+    EXPECT_EQ(st.depth_instants, static_cast<std::size_t>(frames));  // both cameras in each instant
+    EXPECT_EQ(calls, 2u * frames);
+    EXPECT_GE(st.fused_people, 2u * frames);  // 3 people walk in dark-2cam
+    EXPECT_GE(st.fused_skeletons, 2u * frames);
+    EXPECT_EQ(st.fused_people, st.fused_skeletons + st.fused_failed);
+    EXPECT_EQ(st.tracker_errors, 0u);
+    // Each fused track lies on a true person (mean joint error well under a body's width).
+    const auto tracks = master.Tracks();
+    ASSERT_GE(tracks.size(), 2u);
+    for (const Track& tr : tracks) {
+        ASSERT_TRUE(tr.skeleton);
+        double best = 1e9;
+        for (const auto& [id, g] : truth) {
+            double sum = 0;
+            int n = 0;
+            for (int j = 0; j < kNumCocoJoints; ++j)
+                if (tr.skeleton->joints[static_cast<std::size_t>(j)].valid && g.joints[static_cast<std::size_t>(j)].valid)
+                    sum += (tr.skeleton->joints[static_cast<std::size_t>(j)].position - g.joints[static_cast<std::size_t>(j)].position).norm(), ++n;
+            if (n) best = std::min(best, sum / n);
+        }
+        EXPECT_LT(best, 0.25) << "track " << tr.id;
+    }
 }
 
 TEST(CameraNode, RegisteredColorMustMatchTheScaledDepthIntrinsics) {

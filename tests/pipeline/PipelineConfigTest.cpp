@@ -57,6 +57,7 @@ TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
     EXPECT_EQ(shipped.depth_skeleton.view.hole_fill_px, d.depth_skeleton.view.hole_fill_px);
     EXPECT_EQ(shipped.depth_skeleton.icp_enabled, d.depth_skeleton.icp_enabled);
     EXPECT_EQ(shipped.depth_skeleton.max_footprint_sigma_m, d.depth_skeleton.max_footprint_sigma_m);
+    EXPECT_EQ(shipped.depth_fuse, d.depth_fuse);
     const auto& t = shipped.tracker;
     const track::SkeletonTrackerConfig dt;
     EXPECT_EQ(t.gate_chi2, dt.gate_chi2);
@@ -159,6 +160,9 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
     EXPECT_NE(ErrorOf("skeleton: {stride: 0}\n").find("stride"), std::string::npos);
     EXPECT_NE(ErrorOf("skeleton: {min_joints: 40}\n").find("min_joints"), std::string::npos);
     EXPECT_NE(ErrorOf("skeleton: {max_footprint_sigma_m: -1}\n").find("max_footprint_sigma_m"), std::string::npos);
+    EXPECT_NE(ErrorOf("skeleton: {fuse: true}\n").find("needs source depth or both"), std::string::npos);
+    EXPECT_NE(ErrorOf("skeleton: {source: depth, fuse: maybe}\n").find("fuse"), std::string::npos);
+    EXPECT_TRUE(ParsePipelineConfig("skeleton: {source: depth, fuse: true}\n", "x").depth_fuse);
     EXPECT_EQ(ParsePipelineConfig("skeleton: {source: both, stride: 2}\n", "x").skeleton_source, "both");
     // Duplicate keys (the last silently won), absurd nesting, alias bombs.
     EXPECT_NE(ErrorOf("tracker:\n  timeout_s: 1\n  timeout_s: 2\n").find("net.yaml:3: duplicate key 'timeout_s'"),

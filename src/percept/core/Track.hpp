@@ -48,6 +48,9 @@ struct NodeOutput {
     std::vector<Skeleton2D> skeletons_2d;
     /// Faces seen in this frame (re-identification; empty when the node finds none).
     std::vector<FaceObservation> faces;
+    /// skeleton.fuse: each detected person's points (camera frame, the person mask's valid
+    /// pixels), for the master's multi-view skeleton at the depth level (docs/skeleton-depth.md).
+    std::vector<std::vector<Eigen::Vector3f>> person_clouds;
 };
 
 /// A person tracked by the master, in the world frame.

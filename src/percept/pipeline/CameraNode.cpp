@@ -36,8 +36,13 @@ struct CameraNode::Impl {
 };
 
 namespace {
-// One forest per file for all the nodes of a process (10 MB each).
-std::shared_ptr<const fusion::BodyPartForest> SharedForest(const std::filesystem::path& file) {
+// Whether a node should look for real faces in this frame (rate limit).
+bool FaceFrameDue(Stamp now, Stamp last, bool looked, double rate_hz) {
+    return rate_hz > 0 && (!looked || ToSeconds(now - last) >= 1.0 / rate_hz);
+}
+}  // namespace
+
+std::shared_ptr<const fusion::BodyPartForest> SharedBodyPartForest(const std::filesystem::path& file) {
     static std::mutex mutex;
     static std::map<std::filesystem::path, std::weak_ptr<const fusion::BodyPartForest>> cache;
     std::lock_guard lock(mutex);
@@ -46,12 +51,6 @@ std::shared_ptr<const fusion::BodyPartForest> SharedForest(const std::filesystem
     cache[file] = f;
     return f;
 }
-
-// Whether a node should look for real faces in this frame (rate limit).
-bool FaceFrameDue(Stamp now, Stamp last, bool looked, double rate_hz) {
-    return rate_hz > 0 && (!looked || ToSeconds(now - last) >= 1.0 / rate_hz);
-}
-}  // namespace
 
 bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const Isometry3d& T_cam_color) {
     if (!T_cam_color.isApprox(Isometry3d::Identity(), 1e-9)) return false;
@@ -100,7 +99,7 @@ CameraNode::CameraNode(const CameraInfo& camera, const PipelineConfig& config, s
     }
     if (depth_skeleton) {
         config_.detector.person_mask = true;
-        impl_->depth_skeleton.emplace(SharedForest(nn::FindModelFile(config_.body_part_forest)), config_.depth_skeleton);
+        impl_->depth_skeleton.emplace(SharedBodyPartForest(nn::FindModelFile(config_.body_part_forest)), config_.depth_skeleton);
     }
     if ((config_.people_detection || depth_skeleton) && camera_.has_depth && camera_.depth)
         impl_->detector.emplace(MakeFrameDetector(camera_, config_));
@@ -260,6 +259,10 @@ void CameraNode::DepthSkeletons(const Frame& frame, const detect::DetectResult& 
                 now.push_back(cur);
                 continue;
             }
+        }
+        if (config_.depth_fuse) {  // the master also fuses this person's points with the other cameras'
+            out.person_clouds.push_back(points[p]);
+            ++stats_.depth_person_clouds;
         }
         fusion::PersonView v{camera_.id, frame.T_world_cam, *camera_.depth, std::move(points[p])};
         const auto res = impl_->depth_skeleton->EstimateSingle(v, hints);

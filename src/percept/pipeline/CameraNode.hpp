@@ -12,6 +12,7 @@
 #include "percept/pipeline/PipelineConfig.hpp"
 
 #include <cstddef>
+#include <filesystem>
 #include <memory>
 
 namespace percept::pipeline {
@@ -33,6 +34,7 @@ struct NodeStats {
     std::size_t depth_skeletons = 0;      ///< sent to the master
     std::size_t depth_skeleton_failed = 0;  ///< detected people without one (too few points or joints, ...)
     std::size_t depth_skeleton_covered = 0;  ///< "both": people an RGB skeleton already covered
+    std::size_t depth_person_clouds = 0;  ///< skeleton.fuse: person clouds sent for the master to fuse
     double depth_skeleton_seconds = 0;    ///< of `seconds`
     double seconds = 0;                  ///< time spent in Process
 };
@@ -47,6 +49,9 @@ bool RegisteredToDepth(const Intrinsics& color, const Intrinsics& depth, const I
 /// person classifier of config for the camera's image — color, else IR, none without either —
 /// and config.detector. Throws percept::Error when the classifier file cannot be loaded.
 detect::FrameDetector MakeFrameDetector(const CameraInfo& camera, const PipelineConfig& config);
+
+/// One loaded body-part forest per file for all the nodes and the master of a process.
+std::shared_ptr<const fusion::BodyPartForest> SharedBodyPartForest(const std::filesystem::path& file);
 
 class CameraNode {
 public:

@@ -1,5 +1,8 @@
 #include "percept/pipeline/Master.hpp"
 
+#include "percept/nn/ModelPath.hpp"
+#include "percept/pipeline/CameraNode.hpp"
+
 #include "percept/core/Log.hpp"
 #include "percept/core/Statistics.hpp"
 #include "percept/pose/Triangulation.hpp"
@@ -67,6 +70,9 @@ Master::Master(const NetworkInfo& network, const PipelineConfig& config, Callbac
     : network_(network), config_(config), on_processed_(std::move(on_processed)),
       reorder_(config.reorder_window_s), tracker_(config.tracker), people_(config.people_tracker) {
     if (config.faces.enabled) faces_.emplace(config.faces);
+    if (config.depth_fuse && config.skeleton_source != "rgb")
+        fuser_ = std::make_shared<const fusion::DepthSkeletonEstimator>(
+            SharedBodyPartForest(nn::FindModelFile(config.body_part_forest)), config.depth_skeleton);
 }
 
 std::vector<Track> Master::Tracks(const track::TrackOutputOptions& options) const {
@@ -113,6 +119,7 @@ void Master::Push(NodeOutput out) {
 void Master::Finish() {
     for (auto& ready : reorder_.Flush()) Process(std::move(ready));
     FlushInstant();
+    FlushDepthInstant();
 }
 
 void Master::SaveFaceGallery() {
@@ -177,7 +184,7 @@ void Master::Process(NodeOutput out) {
     newest_ns_ = std::max(newest_ns_, out.stamp_ns);
     CheckStopped(out.stamp_ns);
 
-    if (out.skeletons.empty() && out.skeletons_2d.empty()) ++stats_.empty_outputs;
+    if (out.skeletons.empty() && out.skeletons_2d.empty() && out.person_clouds.empty()) ++stats_.empty_outputs;
     for (auto& s : out.skeletons) {
         if (const int dropped = s.DropNonFiniteJoints(true); dropped > 0) {
             stats_.nan_joints += static_cast<std::size_t>(dropped);
@@ -208,6 +215,11 @@ void Master::Process(NodeOutput out) {
         AddToInstant(std::move(out));  // its callback comes once its instant is triangulated
         return;
     }
+    if (fuser_) {  // skeleton.fuse: its callback comes once its instant's people are fused
+        ++stats_.processed;
+        AddToDepthInstant(std::move(out));
+        return;
+    }
     FlushInstant();  // the tracker takes inputs in stamp order
     FeedTracker(out);
     ++stats_.processed;
@@ -218,6 +230,7 @@ void Master::Process(NodeOutput out) {
 // output, one per camera) are held until every live camera without depth has sent its own, or
 // a later instant (or an output with depth) comes; then the instant is triangulated once.
 void Master::AddToInstant(NodeOutput out) {
+    FlushDepthInstant();  // the tracker takes inputs in stamp order
     if (!instant_.empty()) {
         bool again = false;
         for (const auto& o : instant_) again = again || o.camera_id == out.camera_id;
@@ -306,6 +319,110 @@ void Master::FlushInstant() {
     // The instant's outputs, in arrival order, now that the tracker holds their result.
     std::vector<NodeOutput> done;
     done.swap(instant_);
+    if (on_processed_)
+        for (const NodeOutput& o : done) on_processed_(o, tracker_);
+}
+
+// skeleton.fuse: the depth cameras' outputs of one instant (within rgb_sync_window_s of its
+// first, one per camera) are held until every live depth camera has sent its own, or a later
+// instant comes; then each person's clouds from all the cameras are fused once.
+void Master::AddToDepthInstant(NodeOutput out) {
+    FlushInstant();
+    if (!depth_instant_.empty()) {
+        bool again = false;
+        for (const auto& o : depth_instant_) again = again || o.camera_id == out.camera_id;
+        if (again || ToSeconds(out.stamp_ns - depth_instant_.front().stamp_ns) > config_.rgb_sync_window_s)
+            FlushDepthInstant();
+    }
+    depth_instant_.push_back(std::move(out));
+    for (const auto& cam : network_.cameras) {
+        if (!cam.has_depth) continue;
+        const auto st = cameras_.find(cam.id);
+        if (st != cameras_.end() && st->second.stopped) continue;
+        bool in = false;
+        for (const auto& o : depth_instant_) in = in || o.camera_id == cam.id;
+        if (!in) return;  // still waiting for this camera
+    }
+    FlushDepthInstant();
+}
+
+// Groups the instant's person clouds by floor position (a cloud joins the nearest group within
+// 0.5 m), fuses each group (fusion::DepthSkeletonEstimator::EstimateFused, the view with the most
+// points as the reference; facing hints from the fused people of the previous instant), and
+// gives the instant's outputs, then the fused skeletons (world frame), to the tracker.
+void Master::FlushDepthInstant() {
+    if (depth_instant_.empty()) return;
+    ++stats_.depth_instants;
+    struct Cloud {
+        const CameraInfo* camera;
+        const NodeOutput* out;
+        std::size_t k;
+        Eigen::Vector2d xy;
+    };
+    std::vector<Cloud> clouds;
+    for (const auto& o : depth_instant_) {
+        const CameraInfo* cam = network_.Find(o.camera_id);
+        if (!cam || !cam->depth) continue;
+        for (std::size_t k = 0; k < o.person_clouds.size(); ++k)
+            if (const auto c = fusion::MotionCentre(o.person_clouds[k], o.T_world_cam, std::numeric_limits<double>::infinity()))
+                clouds.push_back({cam, &o, k, *c});
+    }
+    constexpr double kSamePersonM = 0.5;
+    std::vector<std::vector<std::size_t>> groups;
+    std::vector<Eigen::Vector2d> centre;
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+        std::size_t best = groups.size();
+        double bd = kSamePersonM;
+        for (std::size_t g = 0; g < groups.size(); ++g)
+            if (const double d = (centre[g] - clouds[i].xy).norm(); d < bd) bd = d, best = g;
+        if (best == groups.size()) {
+            groups.emplace_back();
+            centre.push_back(clouds[i].xy);
+        }
+        auto& members = groups[best];
+        members.push_back(i);
+        centre[best] = (centre[best] * static_cast<double>(members.size() - 1) + clouds[i].xy) / static_cast<double>(members.size());
+    }
+    NodeOutput world;
+    world.camera_id = "fused-depth";
+    world.stamp_ns = depth_instant_.back().stamp_ns;
+    world.frame_index = depth_instant_.back().frame_index;
+    const double t_s = ToSeconds(world.stamp_ns);
+    std::vector<fusion::FacingMemory> now;
+    for (const auto& members : groups) {
+        std::vector<fusion::PersonView> views;
+        std::vector<Eigen::Vector3f> points;  // world frame: where the legs are
+        std::size_t reference = 0;
+        for (std::size_t i : members) {
+            const Cloud& c = clouds[i];
+            const auto& pts = c.out->person_clouds[c.k];
+            if (!views.empty() && pts.size() > views[reference].points_cam.size()) reference = views.size();
+            views.push_back({c.camera->id, c.out->T_world_cam, *c.camera->depth, pts});
+            for (const auto& p : pts) points.push_back((c.out->T_world_cam * p.cast<double>()).cast<float>());
+        }
+        ++stats_.fused_people;
+        const auto legs = fusion::MotionCentre(points, Isometry3d::Identity());
+        fusion::FacingMemory memory;
+        double best = 0.3;
+        for (const auto& m : fused_facing_)
+            if (legs && m.started && (m.xy - *legs).norm() < best) best = (m.xy - *legs).norm(), memory = m;
+        const fusion::FacingHints hints = legs ? fusion::AdvanceFacing(memory, *legs, t_s) : fusion::FacingHints{};
+        const auto r = fuser_->EstimateFused(views, hints, reference);
+        fusion::RememberFacing(memory, r.frontal);
+        if (memory.started) now.push_back(memory);
+        if (!r.ok()) {
+            ++stats_.fused_failed;
+            continue;
+        }
+        ++stats_.fused_skeletons;
+        stats_.fused_single_view += r.single_view;
+        world.skeletons.push_back(r.skeleton);
+    }
+    fused_facing_ = std::move(now);
+    std::vector<NodeOutput> done;
+    done.swap(depth_instant_);
+    for (const NodeOutput& o : done) FeedTracker(o);  // their detections went to the people tracker already
+    FeedTracker(world);
     if (on_processed_)
         for (const NodeOutput& o : done) on_processed_(o, tracker_);
 }

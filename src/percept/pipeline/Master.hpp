@@ -10,6 +10,8 @@
 
 #include "percept/core/Camera.hpp"
 #include "percept/core/Track.hpp"
+#include "percept/fusion/DepthSkeleton.hpp"
+#include "percept/fusion/FrontalView.hpp"
 #include "percept/pipeline/PipelineConfig.hpp"
 #include "percept/track/PeopleTracker.hpp"
 #include "percept/track/SkeletonTracker.hpp"
@@ -17,6 +19,7 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -40,6 +43,12 @@ struct MasterStats {
     std::size_t instants_triangulated = 0;  ///< instants of 2D views grouped and triangulated (once each)
     std::size_t tracker_errors = 0;    ///< inputs the tracker threw on (logged): skipped, the run goes on
     std::size_t people_detections = 0; ///< person detections given to the people tracker
+    // skeleton.fuse: the multi-view skeleton at the depth level
+    std::size_t depth_instants = 0;    ///< instants of depth cameras' person clouds fused
+    std::size_t fused_people = 0;      ///< groups of person clouds (people) fused
+    std::size_t fused_skeletons = 0;   ///< ... that gave a skeleton
+    std::size_t fused_single_view = 0; ///< ... of those, seen by one camera only
+    std::size_t fused_failed = 0;      ///< ... that did not (too few points or joints, not one person)
 };
 
 class Master {
@@ -81,6 +90,8 @@ private:
     void CheckStopped(Stamp now);
     void AddToInstant(NodeOutput out);
     void FlushInstant();
+    void AddToDepthInstant(NodeOutput out);
+    void FlushDepthInstant();
     // The tracker on `out`, then face re-identification on its faces and, for a triangulated
     // instant, on those of `views_outputs` (the instant's 2D outputs).
     void FeedTracker(const NodeOutput& out, const std::vector<std::vector<track::BearingView>>* views = nullptr,
@@ -95,6 +106,9 @@ private:
     std::optional<FaceReid> faces_;
     std::map<std::string, CameraState> cameras_;
     std::vector<NodeOutput> instant_;  // the 2D outputs of the instant being gathered, one per camera
+    std::vector<NodeOutput> depth_instant_;  // skeleton.fuse: the person clouds' outputs of one instant
+    std::shared_ptr<const fusion::DepthSkeletonEstimator> fuser_;
+    std::vector<fusion::FacingMemory> fused_facing_;  // the fused people of the previous instant
     std::vector<Skeleton3D> last_triangulated_;
     MasterStats stats_;
     Stamp newest_ns_ = 0;

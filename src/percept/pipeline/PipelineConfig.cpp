@@ -34,7 +34,7 @@ double Probability(const YamlMap& m, const std::string& key, double fallback) {
 
 // The `skeleton` section: where skeletons come from, and the depth-only skeleton's settings.
 void ParseSkeleton(const YamlMap& m, PipelineConfig& c) {
-    m.AllowOnly({"source", "forest", "stride", "min_joints", "hole_fill_px", "icp", "max_footprint_sigma_m"});
+    m.AllowOnly({"source", "forest", "stride", "min_joints", "hole_fill_px", "icp", "max_footprint_sigma_m", "fuse"});
     c.skeleton_source = m.GetString("source", c.skeleton_source);
     if (c.skeleton_source != "rgb" && c.skeleton_source != "depth" && c.skeleton_source != "both")
         m.Fail("source", "must be rgb, depth or both");
@@ -48,6 +48,8 @@ void ParseSkeleton(const YamlMap& m, PipelineConfig& c) {
     if (d.view.hole_fill_px < 0 || d.view.hole_fill_px > 20) m.Fail("hole_fill_px", "must be in [0, 20]");
     d.icp_enabled = m.GetBool("icp", d.icp_enabled);
     d.max_footprint_sigma_m = Positive(m, "max_footprint_sigma_m", d.max_footprint_sigma_m);
+    c.depth_fuse = m.GetBool("fuse", c.depth_fuse);
+    if (c.depth_fuse && c.skeleton_source == "rgb") m.Fail("fuse", "needs source depth or both");
 }
 
 // The `oracle` section.

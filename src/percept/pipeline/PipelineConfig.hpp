@@ -47,6 +47,12 @@ struct PipelineConfig {
     /// for the detected people no RGB skeleton covers: the dark, people the CNN misses).
     std::string skeleton_source = "rgb";
     std::string body_part_forest = "percept/body_parts_forest.bpf";  ///< in the model folders
+    /// With source depth or both: nodes also send each person's points (beside the single-view
+    /// skeleton) and the master fuses every camera's points of a person (ICP, frontal view, one
+    /// virtual image: the multi-view skeleton at the depth level), giving its tracker the fused
+    /// skeleton as one more measurement. One-process runs only (demo, run): `percept node` and
+    /// `percept master` refuse it.
+    bool depth_fuse = false;
     fusion::DepthSkeletonConfig depth_skeleton;
 
     track::SkeletonTrackerConfig tracker;
