@@ -229,23 +229,30 @@ void Master::Process(NodeOutput out) {
 // Cameras without depth: the 2D outputs of one instant (within rgb_sync_window_s of its first
 // output, one per camera) are held until every live camera without depth has sent its own, or
 // a later instant (or an output with depth) comes; then the instant is triangulated once.
-void Master::AddToInstant(NodeOutput out) {
-    FlushDepthInstant();  // the tracker takes inputs in stamp order
-    if (!instant_.empty()) {
-        bool again = false;
-        for (const auto& o : instant_) again = again || o.camera_id == out.camera_id;
-        if (again || ToSeconds(out.stamp_ns - instant_.front().stamp_ns) > config_.rgb_sync_window_s) FlushInstant();
-    }
-    instant_.push_back(std::move(out));
+bool Master::EndsInstant(const std::vector<NodeOutput>& instant, const NodeOutput& out) const {
+    if (instant.empty()) return false;
+    bool again = false;
+    for (const auto& o : instant) again = again || o.camera_id == out.camera_id;
+    return again || ToSeconds(out.stamp_ns - instant.front().stamp_ns) > config_.rgb_sync_window_s;
+}
+
+bool Master::InstantComplete(const std::vector<NodeOutput>& instant, bool depth) const {
     for (const auto& cam : network_.cameras) {
-        if (cam.has_depth) continue;
+        if (cam.has_depth != depth) continue;
         const auto st = cameras_.find(cam.id);
         if (st != cameras_.end() && st->second.stopped) continue;
         bool in = false;
-        for (const auto& o : instant_) in = in || o.camera_id == cam.id;
-        if (!in) return;  // still waiting for this camera
+        for (const auto& o : instant) in = in || o.camera_id == cam.id;
+        if (!in) return false;  // still waiting for this camera
     }
-    FlushInstant();
+    return true;
+}
+
+void Master::AddToInstant(NodeOutput out) {
+    FlushDepthInstant();  // the tracker takes inputs in stamp order
+    if (EndsInstant(instant_, out)) FlushInstant();
+    instant_.push_back(std::move(out));
+    if (InstantComplete(instant_, false)) FlushInstant();
 }
 
 // Groups the instant's 2D skeletons across views (each skeleton of each view in at most one
@@ -328,22 +335,9 @@ void Master::FlushInstant() {
 // instant comes; then each person's clouds from all the cameras are fused once.
 void Master::AddToDepthInstant(NodeOutput out) {
     FlushInstant();
-    if (!depth_instant_.empty()) {
-        bool again = false;
-        for (const auto& o : depth_instant_) again = again || o.camera_id == out.camera_id;
-        if (again || ToSeconds(out.stamp_ns - depth_instant_.front().stamp_ns) > config_.rgb_sync_window_s)
-            FlushDepthInstant();
-    }
+    if (EndsInstant(depth_instant_, out)) FlushDepthInstant();
     depth_instant_.push_back(std::move(out));
-    for (const auto& cam : network_.cameras) {
-        if (!cam.has_depth) continue;
-        const auto st = cameras_.find(cam.id);
-        if (st != cameras_.end() && st->second.stopped) continue;
-        bool in = false;
-        for (const auto& o : depth_instant_) in = in || o.camera_id == cam.id;
-        if (!in) return;  // still waiting for this camera
-    }
-    FlushDepthInstant();
+    if (InstantComplete(depth_instant_, true)) FlushDepthInstant();
 }
 
 // Groups the instant's person clouds by floor position (a cloud joins the nearest group within

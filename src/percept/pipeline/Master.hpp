@@ -88,6 +88,11 @@ private:
     };
     void Process(NodeOutput out);
     void CheckStopped(Stamp now);
+    // Whether `out` starts a later instant than `instant`: its camera is in already, or it comes
+    // more than rgb_sync_window_s after the instant's first output.
+    bool EndsInstant(const std::vector<NodeOutput>& instant, const NodeOutput& out) const;
+    // Whether every live camera with depth (`depth`) or without has an output in `instant`.
+    bool InstantComplete(const std::vector<NodeOutput>& instant, bool depth) const;
     void AddToInstant(NodeOutput out);
     void FlushInstant();
     void AddToDepthInstant(NodeOutput out);
