@@ -236,6 +236,46 @@ TEST(DepthSkeleton, ShippedForestFusedSkeletonsNearTheTruth) {
     EXPECT_LT(sum / n, kRegressionFusedErrorM);
 }
 
+// dark-2cam's two cameras hang on one wall: a person walking away shows both only their back.
+// The virtual camera then looks at the back (the forest sees its mirror image), and the joints
+// still lie on the person.
+TEST(DepthSkeleton, APersonSeenOnlyFromBehindIsRenderedFromBehind) {
+    const auto forest = ShippedForest();
+    if (!forest) GTEST_SKIP() << "models/percept/body_parts_forest.bpf not found";
+    const DepthSkeletonEstimator est(forest);
+    int behind = 0, front = 0;
+    double sum = 0;
+    for (double t : {2.0, 6.0, 10.0, 14.0, 18.0}) {
+        const SimPeople s = At("dark-2cam", t);
+        for (const auto& person : s.truth.people) {
+            const std::vector<PersonView> views = ViewsOf(s, person.id);
+            if (views.size() < 2) continue;
+            const Eigen::Vector2d facing = train::TruthFacing(person.skeleton);
+            const auto chest = person.skeleton.MeanPosition({Joint::kChest});
+            ASSERT_TRUE(chest);
+            bool all_behind = true;
+            for (const auto& v : views) all_behind = all_behind && SeenFromBehind(facing, *chest, v.T_world_cam.translation());
+            FacingHints hints;
+            hints.previous = facing;
+            const auto r = est.EstimateFused(views, hints);
+            if (!r.ok()) continue;
+            EXPECT_EQ(r.flipped, all_behind) << "t " << t << " person " << person.id;
+            if (r.flipped) {
+                ++behind;
+                sum += MeanJointError(r.skeleton, person.skeleton);
+                // The virtual camera stands behind the person: on the far side from their facing.
+                const Eigen::Vector3d cam = r.T_world_image.translation();
+                EXPECT_LT((cam - *chest).head<2>().dot(facing), 0.0);
+            } else {
+                ++front;
+            }
+        }
+    }
+    ASSERT_GT(behind, 0);
+    ASSERT_GT(front, 0);
+    EXPECT_LT(sum / behind, kRegressionFusedErrorM);
+}
+
 // A facing cue 50° off (a turn the velocity lags behind): the shoulders and hips the forest
 // finds turn the frontal view back towards the truth (DepthSkeletonConfig::refine_facing_deg).
 TEST(DepthSkeleton, ItsOwnJointsCorrectAFacingCueThatIsOff) {

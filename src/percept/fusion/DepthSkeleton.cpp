@@ -104,6 +104,7 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
             median[a] = v[v.size() / 2];
         }
     std::vector<Eigen::Vector3f> fused;
+    std::vector<Eigen::Vector3d> cameras;  // where the views used were taken from
     std::optional<IcpTarget> target;  // Eq. 3.3: the first view used is the target of the others
     for (std::size_t k = 0; k < order.size(); ++k) {
         auto& w = world[k];
@@ -113,6 +114,7 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
             continue;
         }
         ++r.cameras;
+        cameras.push_back(views[order[k]].T_world_cam.translation());
         if (!fused.empty() && config_.icp_enabled) {  // Eq. 3.3: T_ICP onto the reference view
             if (!target) target.emplace(fused, config_.icp);
             IcpResult icp = AlignIcp(w, *target, config_.icp);
@@ -145,8 +147,18 @@ DepthSkeletonResult DepthSkeletonEstimator::EstimateFused(std::span<const Person
     }
     const Intrinsics& ref = views[reference].intrinsics;
     r.intrinsics = Intrinsics(ref.width(), ref.height(), ref.fx(), ref.fy(), ref.cx(), ref.cy());
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& p : fused) centroid += p.cast<double>();
+    centroid /= static_cast<double>(fused.size());
     auto render = [&](DepthSkeletonResult& x) {
-        x.T_world_image = x.frontal.T_frontal_world.inverse() * VirtualCameraPose(config_.view);
+        // Every camera behind the person: they saw only the back, so the virtual camera looks at
+        // the back too and the forest sees its mirror image, as a single view of a back.
+        x.flipped = config_.back_views && x.frontal.cue != FacingCue::kNone && !cameras.empty() &&
+                    std::all_of(cameras.begin(), cameras.end(),
+                                [&](const Eigen::Vector3d& c) { return SeenFromBehind(x.frontal.facing, centroid, c); });
+        Isometry3d vcam = VirtualCameraPose(config_.view);
+        if (x.flipped) vcam = Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())) * vcam;
+        x.T_world_image = x.frontal.T_frontal_world.inverse() * vcam;
         RenderDepth(fused, {}, x.intrinsics, x.T_world_image.inverse(), config_.view, x.image);
         LabelAndJoints(x);
     };

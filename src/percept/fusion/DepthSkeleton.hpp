@@ -61,6 +61,10 @@ struct DepthSkeletonConfig {
     /// labelled once more at the facing they give (0: never). Chosen on dark-2cam and
     /// office-4cam (docs/results-skeleton.md).
     double refine_facing_deg = 25;
+    /// Fused path: when every camera used is behind the person (they saw only the back), the
+    /// virtual camera looks at the back and the forest labels the mirror image (`flipped`), as
+    /// for a single view of a back; false: always from the front. Chosen on dark-2cam.
+    bool back_views = true;
 };
 
 enum class DepthSkeletonStatus : std::uint8_t { kOk, kNoPoints, kNoFrontalView, kEmptyImage, kTooFewJoints, kNotOnePerson };
@@ -81,7 +85,7 @@ struct DepthSkeletonResult {
     Isometry3d T_world_image = Isometry3d::Identity();  ///< pose of the (virtual) camera
     JointStats joints;
     bool single_view = false;
-    bool flipped = false;  ///< single view of a person's back: labelled as its mirror image
+    bool flipped = false;  ///< a back (single view, or fused from cameras all behind): labelled as its mirror image
     bool facing_refined = false;  ///< fused path: labelled again at the facing of its own joints
     bool ok() const { return status == DepthSkeletonStatus::kOk; }
 };
