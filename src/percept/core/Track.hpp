@@ -49,7 +49,8 @@ struct NodeOutput {
     /// Faces seen in this frame (re-identification; empty when the node finds none).
     std::vector<FaceObservation> faces;
     /// skeleton.fuse: each detected person's points (camera frame, the person mask's valid
-    /// pixels), for the master's multi-view skeleton at the depth level (docs/skeleton-depth.md).
+    /// pixels), for the master's multi-view skeleton at the depth level (docs/skeleton-depth.md);
+    /// the master moves them out when it fuses them.
     std::vector<std::vector<Eigen::Vector3f>> person_clouds;
 };
 

@@ -349,17 +349,21 @@ void Master::FlushDepthInstant() {
     ++stats_.depth_instants;
     struct Cloud {
         const CameraInfo* camera;
-        const NodeOutput* out;
+        NodeOutput* out;
         std::size_t k;
-        Eigen::Vector2d xy;
+        Eigen::Vector2d xy;  // world floor position of the cloud's centroid
     };
     std::vector<Cloud> clouds;
-    for (const auto& o : depth_instant_) {
+    for (auto& o : depth_instant_) {
         const CameraInfo* cam = network_.Find(o.camera_id);
         if (!cam || !cam->depth) continue;
-        for (std::size_t k = 0; k < o.person_clouds.size(); ++k)
-            if (const auto c = fusion::MotionCentre(o.person_clouds[k], o.T_world_cam, std::numeric_limits<double>::infinity()))
-                clouds.push_back({cam, &o, k, *c});
+        for (std::size_t k = 0; k < o.person_clouds.size(); ++k) {
+            Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // the mean in the camera frame, moved once
+            std::size_t n = 0;
+            for (const auto& p : o.person_clouds[k])
+                if (p.allFinite()) sum += p.cast<double>(), ++n;
+            if (n) clouds.push_back({cam, &o, k, (o.T_world_cam * (sum / static_cast<double>(n))).head<2>()});
+        }
     }
     constexpr double kSamePersonM = 0.5;
     std::vector<std::vector<std::size_t>> groups;
@@ -389,10 +393,10 @@ void Master::FlushDepthInstant() {
         std::size_t reference = 0;
         for (std::size_t i : members) {
             const Cloud& c = clouds[i];
-            const auto& pts = c.out->person_clouds[c.k];
-            if (!views.empty() && pts.size() > views[reference].points_cam.size()) reference = views.size();
-            views.push_back({c.camera->id, c.out->T_world_cam, *c.camera->depth, pts});
+            auto& pts = c.out->person_clouds[c.k];  // fused once here: moved, not copied
             for (const auto& p : pts) points.push_back((c.out->T_world_cam * p.cast<double>()).cast<float>());
+            if (!views.empty() && pts.size() > views[reference].points_cam.size()) reference = views.size();
+            views.push_back({c.camera->id, c.out->T_world_cam, *c.camera->depth, std::move(pts)});
         }
         ++stats_.fused_people;
         const auto legs = fusion::MotionCentre(points, Isometry3d::Identity());
