@@ -1,6 +1,7 @@
 add_executable(percept
   Main.cpp
   InfoCommand.cpp
+  ConfigCommand.cpp
   RecordingCommand.cpp
   SimCommand.cpp
   CloudCommand.cpp

@@ -35,6 +35,7 @@ void AddNodeCommand(CLI::App& app, Runner& run);
 void AddMasterCommand(CLI::App& app, Runner& run);
 void AddViewCommand(CLI::App& app, Runner& run);
 void AddSkeletonCommand(CLI::App& app, Runner& run);
+void AddConfigCommand(CLI::App& app, Runner& run);
 /// `percept view --recording DIR`: the main job on the recording, watched live in the viewer.
 int RunRecordingView(const std::string& recording, const ViewFlags& view);
 

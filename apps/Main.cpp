@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
     apps::AddMasterCommand(app, run);
     apps::AddViewCommand(app, run);
     apps::AddSkeletonCommand(app, run);
+    apps::AddConfigCommand(app, run);
 
     try {
         app.parse(argc, argv);

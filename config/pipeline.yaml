@@ -1,20 +1,22 @@
 # The main job's configuration (percept demo / run / eval --config FILE).
 # Every key is optional; the values below are the defaults. An unknown key or a bad value is an
-# error that names the file, the line and the key. See docs/pipeline.md.
+# error that names the file, the line and the key. See docs/pipeline.md; every key, with what it
+# allows, is in docs/config.md. Written by `percept config show` (tests hold it to the defaults).
 
 # The 2D pose estimator of every camera node: oracle (the ground truth of a simulation or of a
 # recording that has it, with the error model below), or a real CNN on color images: movenet
 # (MoveNet MultiPose, the better on real photos: docs/results-pose2d.md) or posenet.
 estimator: oracle
 
-oracle:
+oracle:                            # the ground truth's error model (estimator: oracle)
   pixel_sigma_px: 2.0              # Gaussian noise on every reported joint
   miss_probability: 0.05           # a visible joint is not reported
-  occluded_report_probability: 0.3 # an occluded joint is still reported (a CNN's guess) ...
+  occluded_report_probability: 0.3  # an occluded joint is still reported (a CNN's guess) ...
   occluded_sigma_px: 8.0           # ... with this much noise
   swap_probability: 0.02           # a person's left and right sides swapped in a frame
-  false_detections_per_frame: 0.02 # mean of a Poisson number of phantom people per frame
-  relative_sigma: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]  # per joint, x person height (config/oracle-shelf.yaml)
+  false_detections_per_frame: 0.02  # mean of a Poisson number of phantom people per frame
+  # per joint (COCO-17 order), x person height (config/oracle-shelf.yaml: measured on Shelf)
+  relative_sigma: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]
   gross_error_probability: 0.0     # a reported joint far off ...
   gross_error_rel: 0.2             # ... by this fraction of the person's height
   person_miss_probability: 0.0     # a whole person not detected in a view
@@ -23,19 +25,19 @@ oracle:
   latency_step_s: 0.0              # ... plus i times this for camera i (network order)
   seed: 1                          # the error stream: one seed, one sequence of errors
 
-posenet:
-  model: human-models/posenet.json # found in models/ (scripts/fetch-models.sh)
+posenet:                           # PoseNet (estimator: posenet)
+  model: human-models/posenet.json  # found in models/ (scripts/fetch-models.sh)
   input_sizes: [385]               # several sizes: multi-scale, duplicates merged (duplicate_oks)
   pose_score_threshold: 0.25       # poses below are dropped
   keypoint_score_threshold: 0.3    # joints below are kept but marked invalid
-  max_poses: 10
+  max_poses: 10                    # at most this many people a frame
   threads: 0                       # OpenCV threads, for the whole process (not per node); 0: OpenCV's default
   letterbox: true                  # keep the aspect (pad); false squashes the frame to the square input
   duplicate_oks: 0.5               # a pose this similar (OKS) to a stronger one, or its mirror, is dropped
 
-movenet:
+movenet:                           # MoveNet MultiPose (estimator: movenet)
   model: human-models/movenet-multipose.json  # found in models/ (scripts/fetch-models.sh)
-  input_size: 384                  # the input's longer side (32k); the aspect is kept
+  input_size: 384                  # the input's longer side; the aspect is kept
   pose_score_threshold: 0.03       # people below are dropped (chosen on the face-api photos)
   keypoint_score_threshold: 0.3    # joints below are kept but marked invalid
   threads: 0                       # OpenCV threads, for the whole process; 0: OpenCV's default
@@ -51,7 +53,7 @@ lift:                              # 2D joint -> 3D (seed thesis Eq. 4.2-4.4)
   edge_gap_m: 0.15                 # a gap this wide in the sorted depths is an edge
   max_depth_from_median_m: 0.8     # joints this far in depth from the skeleton's median are dropped
   axial_model_sigma_m: 0.06        # joint-centre-behind-surface error added to the axial sigma
-  # Skin-to-joint-centre offset along the ray, per joint (COCO-17 order, then chest):
+  # skin-to-joint-centre offset along the ray, per joint (COCO-17 order, then chest)
   surface_offset_m: [0, 0, 0, 0, 0, 0.05, 0.05, 0.04, 0.04, 0.03, 0.03, 0.08, 0.08, 0.05, 0.05, 0.04, 0.04, 0]
 
 triangulation:                     # cameras without depth: joints triangulated across views
@@ -82,7 +84,7 @@ detect:                            # people detection in each depth camera's clo
   min_confidence: 0.0              # HOG + SVM score threshold
   max_candidates: 100              # more person-sized candidates in a frame: clutter, no detections
   classifier_color: percept/person_hog_color.yaml  # model folders; "" for no classifier
-  classifier_ir: percept/person_hog_ir.yaml        # for cameras with depth + IR and no color
+  classifier_ir: percept/person_hog_ir.yaml  # for cameras with depth + IR and no color
 
 skeleton:                          # where skeletons come from (docs/skeleton-depth.md)
   source: rgb                      # rgb: the 2D estimator, lifted; depth: the depth-only skeleton of
@@ -124,6 +126,7 @@ tracker:                           # the master's multi-view skeleton tracker
   merge_distance_m: 0.2            # two tracks this close (median joint distance) are merged
   joint_report_timeout_s: 0.3      # joints unmeasured longer are not reported
   min_reported_joints: 4           # tracks with fewer current joints coast unreported
+  fallen_height_m: 0.6             # a track whose highest joint is below this is flagged fallen; 0: off
   min_measurement_sigma_m: 0.02    # added to every joint measurement's sigma (model error)
   joint_gate_chi2: 16.27           # a joint measurement this far from its prediction is an outlier ...
   reinit_after_rejections: 5       # ... unless this many come in a row: the joint filter restarts

@@ -32,7 +32,8 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
                             "detect --help", "train --help", "train person-classifier --help", "calibrate --help",
                             "calibrate board --help", "calibrate intrinsics --help", "calibrate network --help",
                             "calibrate refine --help", "calibrate simulate --help", "node --help", "master --help",
-                            "view --help", "skeleton --help", "train body-parts --help"}) {
+                            "view --help", "skeleton --help", "train body-parts --help", "config --help",
+                            "config show --help", "config reference --help"}) {
         const Result h = Percept(sub);
         EXPECT_EQ(h.code, 0) << sub;
         EXPECT_GT(h.out.size(), 100u) << sub;
@@ -42,7 +43,7 @@ TEST(Cli, HelpListsEveryCommandAndExitsZero) {
 
 TEST(Cli, UsageErrorsExitTwoWithOneLine) {
     for (const char* args : {"", "frobnicate", "info --bogus", "recording", "recording inspect",
-                             "--log-level loud info"}) {
+                             "--log-level loud info", "config", "config show --config /nonexistent.yaml"}) {
         const Result r = Percept(args);
         EXPECT_EQ(r.code, 2) << args;
         EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
@@ -83,6 +84,29 @@ TEST(Cli, NonFiniteNumbersAreUsageErrors) {
         EXPECT_EQ(r.code, 2) << args;
         EXPECT_NE(r.err.find("must be a finite number"), std::string::npos) << args << ": " << r.err;
     }
+}
+
+// `percept config show` prints the shipped defaults file; with --config, a file's effective
+// configuration (its values, the rest at the defaults), and a mistake names its line and key.
+TEST(Cli, ConfigShowsTheDefaultsAndAFilesEffectiveConfiguration) {
+    const Result d = Percept("config show");
+    EXPECT_EQ(d.code, 0) << d.err;
+    EXPECT_EQ(d.out, test::ReadText(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/pipeline.yaml"));
+    test::TempDir dir;
+    test::WriteText(dir / "mine.yaml", "tracker:\n  timeout_s: 2.5\n");
+    const Result m = Percept("config show --config " + (dir / "mine.yaml").string());
+    EXPECT_EQ(m.code, 0) << m.err;
+    EXPECT_NE(m.out.find("  timeout_s: 2.5 "), std::string::npos);
+    EXPECT_NE(m.out.find("  gate_chi2: 25.9 "), std::string::npos);  // a default beside it
+    test::WriteText(dir / "bad.yaml", "tracker:\n  timeout_s: 2.5\n  confirm_hits: -1\n");
+    const Result b = Percept("config show --config " + (dir / "bad.yaml").string());
+    EXPECT_EQ(b.code, 1);
+    EXPECT_EQ(Lines(b.err), 1) << b.err;
+    EXPECT_NE(b.err.find("bad.yaml:3"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("tracker.confirm_hits: must be >= 1"), std::string::npos) << b.err;
+    const Result r = Percept("config reference");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_EQ(r.out, test::ReadText(std::filesystem::path(PERCEPT_SOURCE_DIR) / "docs/config.md"));
 }
 
 TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {

@@ -2,6 +2,7 @@ percept_add_test(test_io
   SOURCES
     CalibrationTest.cpp
     CalibrationFormatsTest.cpp
+    ConfigSchemaTest.cpp
     ImportTest.cpp
     LimitsTest.cpp
     ImageIoTest.cpp
@@ -11,7 +12,7 @@ percept_add_test(test_io
     PointCloudIoTest.cpp
     RealDataTest.cpp
     RecordingTest.cpp
-  LIBS percept::io opencv_core opencv_imgcodecs opencv_videoio)
+  LIBS percept::io opencv_core opencv_imgcodecs opencv_videoio yaml-cpp)
 
 # Compatibility with the Point Cloud Library's own PCD reader and writer.
 find_package(PCL 1.10 QUIET COMPONENTS common io)

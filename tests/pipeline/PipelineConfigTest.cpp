@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace percept::pipeline {
 namespace {
@@ -19,95 +21,59 @@ std::string ErrorOf(const std::string& yaml) {
     return "";
 }
 
-TEST(PipelineConfig, TheShippedFileListsTheDefaults) {
-    const PipelineConfig shipped = LoadPipelineConfig(std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/pipeline.yaml");
-    const PipelineConfig d;
-    EXPECT_EQ(shipped.estimator, d.estimator);
-    EXPECT_EQ(shipped.oracle.pixel_sigma_px, d.oracle.pixel_sigma_px);
-    EXPECT_EQ(shipped.oracle.false_detections_per_frame, d.oracle.false_detections_per_frame);
-    EXPECT_EQ(shipped.oracle.seed, d.oracle.seed);
-    EXPECT_EQ(shipped.posenet.input_sizes, d.posenet.input_sizes);
-    EXPECT_EQ(shipped.movenet.input_size, d.movenet.input_size);
-    EXPECT_EQ(shipped.movenet.pose_score_threshold, d.movenet.pose_score_threshold);
-    EXPECT_EQ(shipped.tracker.bearing_update, d.tracker.bearing_update);
-    EXPECT_EQ(shipped.tracker.extremity_accel_scale, d.tracker.extremity_accel_scale);
-    EXPECT_EQ(shipped.tracker.confirm_views, d.tracker.confirm_views);
-    EXPECT_EQ(shipped.tracker.bearing_pixel_sigma_px, d.tracker.bearing_pixel_sigma_px);
-    EXPECT_EQ(shipped.lift.radius_px, d.lift.radius_px);
-    EXPECT_EQ(shipped.lift.surface_offset_m, d.lift.surface_offset_m);
-    EXPECT_EQ(shipped.lift.max_depth_from_median_m, d.lift.max_depth_from_median_m);
-    EXPECT_EQ(shipped.lift.axial_model_sigma_m, d.lift.axial_model_sigma_m);
-    EXPECT_EQ(shipped.tracker.min_measurement_sigma_m, d.tracker.min_measurement_sigma_m);
-    EXPECT_EQ(shipped.triangulation.max_error_px, d.triangulation.max_error_px);
-    EXPECT_EQ(shipped.rgb_sync_window_s, d.rgb_sync_window_s);
-    EXPECT_EQ(shipped.min_joints, d.min_joints);
-    EXPECT_EQ(shipped.queue_depth, d.queue_depth);
-    EXPECT_EQ(shipped.faces.enabled, d.faces.enabled);
-    EXPECT_EQ(shipped.faces.head_gate_m, d.faces.head_gate_m);
-    EXPECT_EQ(shipped.faces.gallery, d.faces.gallery);
-    EXPECT_EQ(shipped.faces.identifier.accept_probability, d.faces.identifier.accept_probability);
-    EXPECT_EQ(shipped.faces.identifier.new_person_weight, d.faces.identifier.new_person_weight);
-    EXPECT_EQ(shipped.faces.detect_rate_hz, d.faces.detect_rate_hz);
-    EXPECT_EQ(shipped.faces.detector, d.faces.detector);
-    EXPECT_EQ(shipped.faces.save_gallery, d.faces.save_gallery);
-    EXPECT_EQ(shipped.skeleton_source, d.skeleton_source);
-    EXPECT_EQ(shipped.body_part_forest, d.body_part_forest);
-    EXPECT_EQ(shipped.depth_skeleton.stride, d.depth_skeleton.stride);
-    EXPECT_EQ(shipped.depth_skeleton.min_joints, d.depth_skeleton.min_joints);
-    EXPECT_EQ(shipped.depth_skeleton.view.hole_fill_px, d.depth_skeleton.view.hole_fill_px);
-    EXPECT_EQ(shipped.depth_skeleton.icp_enabled, d.depth_skeleton.icp_enabled);
-    EXPECT_EQ(shipped.depth_skeleton.max_footprint_sigma_m, d.depth_skeleton.max_footprint_sigma_m);
-    EXPECT_EQ(shipped.depth_fuse, d.depth_fuse);
-    const auto& t = shipped.tracker;
-    const track::SkeletonTrackerConfig dt;
-    EXPECT_EQ(t.gate_chi2, dt.gate_chi2);
-    EXPECT_EQ(t.confirm_hits, dt.confirm_hits);
-    EXPECT_EQ(t.timeout_s, dt.timeout_s);
-    EXPECT_EQ(t.reacquire_timeout_s, dt.reacquire_timeout_s);
-    EXPECT_EQ(t.reacquire_distance_m, dt.reacquire_distance_m);
-    EXPECT_EQ(t.association_sigma_m, dt.association_sigma_m);
-    EXPECT_EQ(t.min_joints_to_start, dt.min_joints_to_start);
-    EXPECT_EQ(t.new_track_min_distance_m, dt.new_track_min_distance_m);
-    EXPECT_EQ(t.merge_distance_m, dt.merge_distance_m);
-    EXPECT_EQ(t.joint_gate_chi2, dt.joint_gate_chi2);
-    EXPECT_EQ(t.reinit_after_rejections, dt.reinit_after_rejections);
-    EXPECT_EQ(t.centroid_motion.accel_variance, dt.centroid_motion.accel_variance);
-    EXPECT_EQ(t.joint_filter.motion.accel_variance, dt.joint_filter.motion.accel_variance);
-    EXPECT_EQ(shipped.reorder_window_s, d.reorder_window_s);
-    EXPECT_EQ(shipped.max_stamp_jump_s, d.max_stamp_jump_s);
-    EXPECT_EQ(shipped.deterministic, d.deterministic);
-    // people detection and tracking
-    EXPECT_EQ(shipped.people_detection, d.people_detection);
-    EXPECT_EQ(shipped.person_classifier_color, d.person_classifier_color);
-    EXPECT_EQ(shipped.person_classifier_ir, d.person_classifier_ir);
-    const auto& q = shipped.detector;
-    const detect::PeopleDetectorConfig dq;
-    EXPECT_EQ(q.voxel_size_m, dq.voxel_size_m);
-    EXPECT_EQ(q.ground_margin_m, dq.ground_margin_m);
-    EXPECT_EQ(q.max_range_m, dq.max_range_m);
-    EXPECT_EQ(q.cluster_tolerance_m, dq.cluster_tolerance_m);
-    EXPECT_EQ(q.min_points, dq.min_points);
-    EXPECT_EQ(q.max_points, dq.max_points);
-    EXPECT_EQ(q.min_height_m, dq.min_height_m);
-    EXPECT_EQ(q.max_height_m, dq.max_height_m);
-    EXPECT_EQ(q.min_width_m, dq.min_width_m);
-    EXPECT_EQ(q.max_width_m, dq.max_width_m);
-    EXPECT_EQ(q.min_thickness_m, dq.min_thickness_m);
-    EXPECT_EQ(q.heads_min_distance_m, dq.heads_min_distance_m);
-    EXPECT_EQ(q.min_confidence, dq.min_confidence);
-    EXPECT_EQ(q.max_candidates, dq.max_candidates);
-    const auto& p = shipped.people_tracker;
-    const track::PeopleTrackerConfig dp;
-    EXPECT_EQ(p.gate_probability, dp.gate_probability);
-    EXPECT_EQ(p.acceleration_sigma, dp.acceleration_sigma);
-    EXPECT_EQ(p.position_sigma_m, dp.position_sigma_m);
-    EXPECT_EQ(p.position_sigma_per_m, dp.position_sigma_per_m);
-    EXPECT_EQ(p.height_sigma_m, dp.height_sigma_m);
-    EXPECT_EQ(p.confirm_hits, dp.confirm_hits);
-    EXPECT_EQ(p.confirm_window_s, dp.confirm_window_s);
-    EXPECT_EQ(p.timeout_s, dp.timeout_s);
-    EXPECT_EQ(p.report_timeout_s, dp.report_timeout_s);
-    EXPECT_EQ(p.new_track_min_distance_m, dp.new_track_min_distance_m);
+std::string ReadText(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// One definition per key: the table in PipelineConfig.cpp writes the shipped file and the
+// reference; neither may drift from the struct's defaults or from the parser.
+TEST(PipelineConfig, TheShippedFileIsTheDefaultsAsTheTableWritesThem) {
+    const auto file = std::filesystem::path(PERCEPT_SOURCE_DIR) / "config/pipeline.yaml";
+    EXPECT_EQ(ReadText(file), PipelineConfigYaml(PipelineConfig{}))
+        << "regenerate it: percept config show > config/pipeline.yaml";
+    // And what it holds reads back to the defaults.
+    EXPECT_EQ(PipelineConfigYaml(LoadPipelineConfig(file)), PipelineConfigYaml(PipelineConfig{}));
+}
+
+TEST(PipelineConfig, TheReferenceIsWhatTheTableWrites) {
+    EXPECT_EQ(ReadText(std::filesystem::path(PERCEPT_SOURCE_DIR) / "docs/config.md"), PipelineConfigReference())
+        << "regenerate it: percept config reference > docs/config.md";
+}
+
+// What a configuration writes reads back to the same configuration, for values other than
+// the defaults too (units converted, enums, lists, strings YAML would read as other types).
+TEST(PipelineConfig, WrittenConfigurationsReadBackTheSame) {
+    const PipelineConfig c = ParsePipelineConfig(
+        "estimator: movenet\n"
+        "oracle: {latency_s: 0.0125, seed: 77, relative_sigma: [0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.5]}\n"
+        "posenet: {input_sizes: [257, 513], pose_score_threshold: 0.3, letterbox: false}\n"
+        "detect: {classifier_color: \"\", classifier_ir: \"yes\", max_candidates: 7, min_confidence: -0.25}\n"
+        "skeleton: {source: both, fuse: true, stride: 2}\n"
+        "tracker: {joint_output: alpha_beta, alpha: 0.25, beta: 0.0357142857142857}\n"
+        "faces: {detector: hog, gallery: \"people: the lab.db\", save_gallery: true}\n"
+        "master: {max_stamp_jump_s: 1e-3}\n",
+        "x.yaml");
+    EXPECT_EQ(c.person_classifier_ir, "yes");
+    EXPECT_EQ(c.oracle.latency_ns, 12'500'000);
+    EXPECT_EQ(c.faces.detector, reid::FaceDetectorKind::kHog);
+    const std::string yaml = PipelineConfigYaml(c);
+    const PipelineConfig back = ParsePipelineConfig(yaml, "written.yaml");
+    EXPECT_EQ(PipelineConfigYaml(back), yaml);
+    EXPECT_EQ(back.person_classifier_ir, "yes");
+    EXPECT_EQ(back.person_classifier_color, "");
+    EXPECT_EQ(back.faces.gallery, "people: the lab.db");
+    EXPECT_EQ(back.oracle.latency_ns, 12'500'000);
+    EXPECT_EQ(back.oracle.seed, 77u);
+    EXPECT_EQ(back.posenet.input_sizes, (std::vector<int>{257, 513}));
+    EXPECT_FLOAT_EQ(back.posenet.pose_score_threshold, 0.3f);
+    EXPECT_EQ(back.tracker.beta, c.tracker.beta);
+    EXPECT_EQ(back.joint_output, track::JointOutput::kAlphaBeta);
+    EXPECT_TRUE(back.tracker.keep_alpha_beta);
+    EXPECT_EQ(back.max_stamp_jump_s, 1e-3);
+    EXPECT_EQ(back.detector.max_candidates, 7u);
 }
 
 TEST(PipelineConfig, ValuesAreRead) {
@@ -174,7 +140,20 @@ TEST(PipelineConfig, MistakesNameTheFileLineAndKey) {
                 char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) +
                 ", *" + char(c - 1) + ", *" + char(c - 1) + "]\n";
     EXPECT_NE(ErrorOf(bomb).find("YAML nodes"), std::string::npos);
-    EXPECT_NE(ErrorOf("estimator: openpose\n").find("'movenet'"), std::string::npos);
+    EXPECT_NE(ErrorOf("estimator: openpose\n").find("must be oracle, movenet or posenet"), std::string::npos);
+    // Rules the table added where the parser took anything.
+    EXPECT_NE(ErrorOf("posenet: {input_sizes: [300]}\n").find("16k + 1"), std::string::npos);
+    EXPECT_NE(ErrorOf("posenet: {input_sizes: []}\n").find("at least one"), std::string::npos);
+    EXPECT_NE(ErrorOf("posenet: {threads: -2}\n").find("threads"), std::string::npos);
+    EXPECT_NE(ErrorOf("node: {min_joints: 0}\n").find("min_joints"), std::string::npos);
+    EXPECT_NE(ErrorOf("node: {queue_depth: 99999999999}\n").find("queue_depth"), std::string::npos);  // int overflow
+    EXPECT_NE(ErrorOf("oracle: {seed: -1}\n").find("seed"), std::string::npos);
+    EXPECT_NE(ErrorOf("oracle: {latency_s: 1e300}\n").find("latency_s"), std::string::npos);
+    EXPECT_NE(ErrorOf("lift: {min_depth_m: 13}\n").find("must be > min_depth_m"), std::string::npos);
+    EXPECT_NE(ErrorOf("detect: {min_confidence: .nan}\n").find("min_confidence"), std::string::npos);
+    EXPECT_NE(ErrorOf("detect: {min_width_m: 3}\n").find("max_width_m"), std::string::npos);
+    EXPECT_NE(ErrorOf("tracker: {confirm_hits: 1.5}\n").find("confirm_hits"), std::string::npos);
+    EXPECT_NE(ErrorOf("faces: {detector: cnn}\n").find("must be ssd or hog"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {bearing_gate_chi2: 0}\n").find("bearing_gate_chi2"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {extremity_accel_scale: -1}\n").find("extremity_accel_scale"), std::string::npos);
     EXPECT_NE(ErrorOf("tracker: {joint_output: kalman}\n").find("joint_output"), std::string::npos);

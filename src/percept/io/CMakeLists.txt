@@ -16,6 +16,7 @@ percept_add_module(io
     RecordingWriter.cpp
     RosbagImport.cpp
     Versions.cpp
+    internal/ConfigSchema.cpp
     internal/Csv.cpp
     internal/Decode.cpp
     internal/Png.cpp

@@ -32,6 +32,8 @@ struct FaceReidConfig {
     /// run knows the people this one met. Off by default: it stores biometric data.
     bool save_gallery = false;
     reid::FaceIdentifierConfig identifier;
+    /// The file `identifier.likelihood` was read from (`faces.likelihood`); empty: the shipped fit.
+    std::string likelihood_file;
     /// With the oracle estimator (simulations, ground truth), nodes send simulated faces of the
     /// people they see frontally (reid::SimulatedFaces): the simulator's bodies have no faces.
     bool simulate = true;

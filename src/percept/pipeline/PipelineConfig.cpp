@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "percept/io/internal/Yaml.hpp"
+#include "percept/io/internal/ConfigSchema.hpp"
 
 #include <fmt/format.h>
 
@@ -12,315 +12,317 @@
 namespace percept::pipeline {
 namespace {
 
+using io::internal::AtLeast;
+using io::internal::Choice;
+using io::internal::ConfigKey;
+using io::internal::ConfigSchema;
+using io::internal::ConfigSection;
+using io::internal::Custom;
+using io::internal::Flag;
+using io::internal::InRange;
+using io::internal::NonNegative;
+using io::internal::Number;
+using io::internal::Numbers;
+using io::internal::Positive;
+using io::internal::Probability;
+using io::internal::Rule;
+using io::internal::Text;
 using io::internal::YamlMap;
+using C = PipelineConfig;
+using Section = ConfigSection<C>;
 
-double Positive(const YamlMap& m, const std::string& key, double fallback) {
-    const double v = m.GetDouble(key, fallback);
-    if (!(v > 0) || !std::isfinite(v)) m.Fail(key, "must be a finite number > 0");
-    return v;
+// `get` for a member path: M(x.y) is a lambda giving c.x.y of a (const or not) config.
+#define M(path) [](auto& c) -> auto& { return c.path; }
+
+// A stamp member (ns) read and shown in seconds, >= 0.
+ConfigKey<C> Seconds(const std::string& name, Stamp pose::OracleConfig::*member, const std::string& doc) {
+    return Custom<C>(
+        name,
+        [name, member](const YamlMap& m, C& c) {
+            const double s = m.GetDouble(name);
+            if (!(s >= 0 && s <= 3600)) m.Fail(name, "must be in [0, 3600] s");
+            c.oracle.*member = static_cast<Stamp>(std::llround(s * 1e9));
+        },
+        [member](const C& c) { return io::internal::FormatNumber(static_cast<double>(c.oracle.*member) * 1e-9); },
+        "in [0, 3600] s", doc);
 }
 
-double NonNegative(const YamlMap& m, const std::string& key, double fallback) {
-    const double v = m.GetDouble(key, fallback);
-    if (!(v >= 0) || !std::isfinite(v)) m.Fail(key, "must be a finite number >= 0");
-    return v;
+const ConfigSchema<C>& Schema() {
+    static const ConfigSchema<C> schema({
+        Section{"", "", {
+            Choice<C>("estimator", M(estimator), std::vector<std::string>{"oracle", "movenet", "posenet"},
+                      "The 2D pose estimator of every camera node: oracle (the ground truth of a simulation or of a\n"
+                      "recording that has it, with the error model below), or a real CNN on color images: movenet\n"
+                      "(MoveNet MultiPose, the better on real photos: docs/results-pose2d.md) or posenet."),
+        }, {}},
+        Section{"oracle", "the ground truth's error model (estimator: oracle)", {
+            Number<C>("pixel_sigma_px", M(oracle.pixel_sigma_px), NonNegative(), "Gaussian noise on every reported joint"),
+            Number<C>("miss_probability", M(oracle.miss_probability), Probability(), "a visible joint is not reported"),
+            Number<C>("occluded_report_probability", M(oracle.occluded_report_probability), Probability(),
+                      "an occluded joint is still reported (a CNN's guess) ..."),
+            Number<C>("occluded_sigma_px", M(oracle.occluded_sigma_px), NonNegative(), "... with this much noise"),
+            Number<C>("swap_probability", M(oracle.swap_probability), Probability(),
+                      "a person's left and right sides swapped in a frame"),
+            Number<C>("false_detections_per_frame", M(oracle.false_detections_per_frame),
+                      Rule([](double v) { return v >= 0 && v <= 100; }, "in [0, 100] (at most 100 a frame)"),
+                      "mean of a Poisson number of phantom people per frame"),
+            Numbers<C>("relative_sigma", M(oracle.relative_sigma), InRange(0, 1, false, true), "COCO-17 order",
+                       "per joint (COCO-17 order), x person height (config/oracle-shelf.yaml: measured on Shelf)"),
+            Number<C>("gross_error_probability", M(oracle.gross_error_probability), Probability(),
+                      "a reported joint far off ..."),
+            Number<C>("gross_error_rel", M(oracle.gross_error_rel), NonNegative(), "... by this fraction of the person's height"),
+            Number<C>("person_miss_probability", M(oracle.person_miss_probability), Probability(),
+                      "a whole person not detected in a view"),
+            Number<C>("min_joints", M(oracle.min_joints), InRange(0, kNumCocoJoints),
+                      "people with fewer reported joints are not detected"),
+            Seconds("latency_s", &pose::OracleConfig::latency_ns, "a result reaches the master this long after capture ..."),
+            Seconds("latency_step_s", &pose::OracleConfig::latency_step_ns, "... plus i times this for camera i (network order)"),
+            Number<C>("seed", M(oracle.seed), AtLeast(0), "the error stream: one seed, one sequence of errors"),
+        }, {}},
+        Section{"posenet", "PoseNet (estimator: posenet)", {
+            Text<C>("model", M(posenet.model), "a TF.js model file", "found in models/ (scripts/fetch-models.sh)"),
+            Numbers<C>("input_sizes", M(posenet.input_sizes),
+                       Rule([](double v) { return v >= 33 && v <= 4097 && std::fmod(v - 1, 16) == 0; },
+                            "16k + 1 (257, 385, 513, ...; at most 4097)"),
+                       "", "several sizes: multi-scale, duplicates merged (duplicate_oks)"),
+            Number<C>("pose_score_threshold", M(posenet.pose_score_threshold), Probability(), "poses below are dropped"),
+            Number<C>("keypoint_score_threshold", M(posenet.keypoint_score_threshold), Probability(),
+                      "joints below are kept but marked invalid"),
+            Number<C>("max_poses", M(posenet.max_poses), InRange(1, 1000), "at most this many people a frame"),
+            Number<C>("threads", M(posenet.threads), InRange(0, 1024),
+                      "OpenCV threads, for the whole process (not per node); 0: OpenCV's default"),
+            Flag<C>("letterbox", M(posenet.letterbox), "keep the aspect (pad); false squashes the frame to the square input"),
+            Number<C>("duplicate_oks", M(posenet.duplicate_oks), Probability(),
+                      "a pose this similar (OKS) to a stronger one, or its mirror, is dropped"),
+        }, {}},
+        Section{"movenet", "MoveNet MultiPose (estimator: movenet)", {
+            Text<C>("model", M(movenet.model), "a TF.js model file", "found in models/ (scripts/fetch-models.sh)"),
+            Number<C>("input_size", M(movenet.input_size),
+                      Rule([](double v) { return v >= 32 && v <= 4096 && std::fmod(v, 32) == 0; },
+                           "a positive multiple of 32 (at most 4096)"),
+                      "the input's longer side; the aspect is kept"),
+            Number<C>("pose_score_threshold", M(movenet.pose_score_threshold), Probability(),
+                      "people below are dropped (chosen on the face-api photos)"),
+            Number<C>("keypoint_score_threshold", M(movenet.keypoint_score_threshold), Probability(),
+                      "joints below are kept but marked invalid"),
+            Number<C>("threads", M(movenet.threads), InRange(0, 1024),
+                      "OpenCV threads, for the whole process; 0: OpenCV's default"),
+            Number<C>("duplicate_oks", M(movenet.duplicate_oks), Probability(),
+                      "a pose this similar (OKS) to a stronger one, or its mirror, is dropped"),
+        }, {}},
+        Section{"lift", "2D joint -> 3D (seed thesis Eq. 4.2-4.4)", {
+            Number<C>("radius_px", M(lift.radius_px), NonNegative(), "epsilon: median of the valid depths in this disc"),
+            Number<C>("min_depth_m", M(lift.min_depth_m), NonNegative(), "depths outside [min, max] are invalid"),
+            Number<C>("max_depth_m", M(lift.max_depth_m), Positive(), ""),
+            Number<C>("min_valid", M(lift.min_valid), InRange(1, 10000), "fewer valid depths: the joint is missing (never guessed)"),
+            Number<C>("pixel_sigma_px", M(lift.pixel_sigma_px), Positive(), "2D uncertainty of a joint with score 1 (grows as 1/score)"),
+            Flag<C>("prefer_near", M(lift.prefer_near), "on a depth edge, the median of the nearer surface"),
+            Number<C>("edge_gap_m", M(lift.edge_gap_m), Positive(), "a gap this wide in the sorted depths is an edge"),
+            Number<C>("max_depth_from_median_m", M(lift.max_depth_from_median_m), NonNegative(),
+                      "joints this far in depth from the skeleton's median are dropped"),
+            Number<C>("axial_model_sigma_m", M(lift.axial_model_sigma_m), NonNegative(),
+                      "joint-centre-behind-surface error added to the axial sigma"),
+            Numbers<C>("surface_offset_m", M(lift.surface_offset_m), InRange(0, 0.3, false, true), "COCO-17 order, then chest",
+                       "skin-to-joint-centre offset along the ray, per joint (COCO-17 order, then chest)"),
+        }, [](const YamlMap& m, C& c) {
+            if (!(c.lift.min_depth_m < c.lift.max_depth_m)) m.Fail("max_depth_m", "must be > min_depth_m");
+        }},
+        Section{"triangulation", "cameras without depth: joints triangulated across views", {
+            Number<C>("cauchy_scale_px", M(triangulation.cauchy_scale_px), Positive(), "robust weight w = 1 / (1 + (e / c)^2)"),
+            Number<C>("pixel_sigma_px", M(triangulation.pixel_sigma_px), Positive(),
+                      "2D noise of a joint with score 1 (for the covariance)"),
+            Number<C>("max_error_px", M(triangulation.max_error_px), Positive(),
+                      "views reprojecting farther after refinement are dropped"),
+            Number<C>("sync_window_s", M(rgb_sync_window_s), Positive(), "2D views this close in time are triangulated together"),
+            Number<C>("association_gate_m", M(rgb_association_gate_m), Positive(),
+                      "views are one person when their joints' rays pass this close (median)"),
+        }, {}},
+        Section{"node", "", {
+            Number<C>("min_joints", M(min_joints), InRange(1, kNumJoints), "lifted skeletons with fewer 3D joints are not sent"),
+            Number<C>("queue_depth", M(queue_depth), InRange(1, 1000), "frames waiting per node before the source waits"),
+        }, {}},
+        Section{"detect", "people detection in each depth camera's cloud (docs/detect.md)", {
+            Flag<C>("enabled", M(people_detection), "nodes detect people; the master tracks them (people_tracks)"),
+            Number<C>("voxel_size_m", M(detector.voxel_size_m), Positive(), "voxel grid"),
+            Number<C>("ground_margin_m", M(detector.ground_margin_m), NonNegative(), "points this close to the floor are ground"),
+            Number<C>("max_range_m", M(detector.max_range_m), Positive(), "farther points are ignored"),
+            Number<C>("cluster_tolerance_m", M(detector.cluster_tolerance_m), Positive(), "Euclidean clustering distance"),
+            Number<C>("min_points", M(detector.min_points), AtLeast(1), "voxels in a person"),
+            Number<C>("max_points", M(detector.max_points), AtLeast(1), "voxels in a cluster (larger ones are dropped)"),
+            Number<C>("min_height_m", M(detector.min_height_m), Positive(), "person height limits"),
+            Number<C>("max_height_m", M(detector.max_height_m), Positive(), ""),
+            Number<C>("min_width_m", M(detector.min_width_m), NonNegative(), "horizontal extent limits of a person"),
+            Number<C>("max_width_m", M(detector.max_width_m), Positive(), ""),
+            Number<C>("min_thickness_m", M(detector.min_thickness_m), NonNegative(), "flatter footprints are walls, doors, panels"),
+            Number<C>("heads_min_distance_m", M(detector.heads_min_distance_m), Positive(),
+                      "two heads in one cluster are at least this far apart"),
+            Number<C>("min_confidence", M(detector.min_confidence), io::internal::AnyNumber(), "HOG + SVM score threshold"),
+            Number<C>("max_candidates", M(detector.max_candidates), AtLeast(1),
+                      "more person-sized candidates in a frame: clutter, no detections"),
+            Text<C>("classifier_color", M(person_classifier_color), "a classifier file; \"\": none",
+                    "model folders; \"\" for no classifier"),
+            Text<C>("classifier_ir", M(person_classifier_ir), "a classifier file; \"\": none",
+                    "for cameras with depth + IR and no color"),
+        }, [](const YamlMap& m, C& c) {
+            if (c.detector.max_points < c.detector.min_points) m.Fail("max_points", "needs 1 <= min_points <= max_points");
+            if (c.detector.max_height_m <= c.detector.min_height_m) m.Fail("max_height_m", "must be > min_height_m");
+            if (c.detector.max_width_m < c.detector.min_width_m) m.Fail("max_width_m", "must be >= min_width_m");
+        }},
+        Section{"skeleton", "where skeletons come from (docs/skeleton-depth.md)", {
+            Choice<C>("source", M(skeleton_source), std::vector<std::string>{"rgb", "depth", "both"},
+                      "rgb: the 2D estimator, lifted; depth: the depth-only skeleton of\n"
+                      "every detected person (no 2D estimator); both: depth skeletons\n"
+                      "where no RGB skeleton covers a detected person (the dark)"),
+            Text<C>("forest", M(body_part_forest), "a forest file", "the body-part forest, in the model folders"),
+            Number<C>("stride", M(depth_skeleton.stride), InRange(1, 8), "the forest labels every n-th pixel"),
+            Number<C>("min_joints", M(depth_skeleton.min_joints), InRange(1, kNumJoints), "fewer joints found: no depth skeleton"),
+            Number<C>("hole_fill_px", M(depth_skeleton.view.hole_fill_px), InRange(0, 20),
+                      "virtual image holes filled from valid pixels this close"),
+            Flag<C>("icp", M(depth_skeleton.icp_enabled), "fused views are registered by ICP (multi-view path)"),
+            Number<C>("max_footprint_sigma_m", M(depth_skeleton.max_footprint_sigma_m), Positive(),
+                      "a wider footprint is not one person: refused"),
+            Flag<C>("fuse", M(depth_fuse), "also fuse each person's points of all cameras at the master\n"
+                                           "(the multi-view skeleton at the depth level; one-process runs)"),
+        }, [](const YamlMap& m, C& c) {
+            if (c.depth_fuse && c.skeleton_source == "rgb") m.Fail("fuse", "needs source depth or both");
+        }},
+        Section{"people_tracker", "the master's people tracker (GNN + constant-velocity Kalman)", {
+            Number<C>("gate_probability", M(people_tracker.gate_probability), InRange(0, 1, true, true),
+                      "chi-square gate (2 dof) on the Mahalanobis distance"),
+            Number<C>("acceleration_sigma", M(people_tracker.acceleration_sigma), Positive(), "m/s^2, white-noise acceleration"),
+            Number<C>("position_sigma_m", M(people_tracker.position_sigma_m), Positive(), "detection noise at the camera ..."),
+            Number<C>("position_sigma_per_m", M(people_tracker.position_sigma_per_m), NonNegative(), "... plus this per metre of range"),
+            Number<C>("height_sigma_m", M(people_tracker.height_sigma_m), Positive(), ""),
+            Number<C>("confirm_hits", M(people_tracker.confirm_hits), AtLeast(1), "detections before a track is reported"),
+            Number<C>("confirm_window_s", M(people_tracker.confirm_window_s), Positive(), "... within this time"),
+            Number<C>("timeout_s", M(people_tracker.timeout_s), Positive(), "a track unseen this long is removed ..."),
+            Number<C>("report_timeout_s", M(people_tracker.report_timeout_s), Positive(), "... and reported only while seen within this"),
+            Number<C>("new_track_min_distance_m", M(people_tracker.new_track_min_distance_m), NonNegative(),
+                      "unmatched detections this close to a track start none"),
+        }, {}},
+        Section{"tracker", "the master's multi-view skeleton tracker", {
+            Number<C>("gate_chi2", M(tracker.gate_chi2), Positive(), "association gate, chi-square 3 dof (p = 0.99999)"),
+            Number<C>("confirm_hits", M(tracker.confirm_hits), AtLeast(1), "detections before a track is reported"),
+            Number<C>("confirm_views", M(tracker.confirm_views), AtLeast(0),
+                      "... or at once when first triangulated from this many views (0: off)"),
+            Number<C>("timeout_s", M(tracker.timeout_s), Positive(), "a confirmed track unseen this long is removed ..."),
+            Number<C>("tentative_timeout_s", M(tracker.tentative_timeout_s), Positive(), "... a tentative one this long"),
+            Number<C>("reacquire_timeout_s", M(tracker.reacquire_timeout_s), NonNegative(), "a removed track's id is remembered this long ..."),
+            Number<C>("reacquire_distance_m", M(tracker.reacquire_distance_m), NonNegative(),
+                      "... and given back to a new track confirmed this close"),
+            Number<C>("default_joint_sigma_m", M(tracker.default_joint_sigma_m), InRange(0, 10, true),
+                      "for joints that come without a usable covariance"),
+            Number<C>("association_sigma_m", M(tracker.association_sigma_m), InRange(0, 10, true),
+                      "spread of a skeleton's centroid residual (association R)"),
+            Number<C>("min_joints_to_start", M(tracker.min_joints_to_start), AtLeast(1),
+                      "partial skeletons update tracks but do not start them"),
+            Number<C>("new_track_min_distance_m", M(tracker.new_track_min_distance_m), NonNegative(),
+                      "nor start one this close to an existing track"),
+            Number<C>("merge_distance_m", M(tracker.merge_distance_m), NonNegative(),
+                      "two tracks this close (median joint distance) are merged"),
+            Number<C>("joint_report_timeout_s", M(tracker.joint_report_timeout_s), Positive(), "joints unmeasured longer are not reported"),
+            Number<C>("min_reported_joints", M(tracker.min_reported_joints), AtLeast(1),
+                      "tracks with fewer current joints coast unreported"),
+            Number<C>("fallen_height_m", M(tracker.fallen_height_m), NonNegative(),
+                      "a track whose highest joint is below this is flagged fallen; 0: off"),
+            Number<C>("min_measurement_sigma_m", M(tracker.min_measurement_sigma_m), InRange(0, 10),
+                      "added to every joint measurement's sigma (model error)"),
+            Number<C>("joint_gate_chi2", M(tracker.joint_gate_chi2), Positive(),
+                      "a joint measurement this far from its prediction is an outlier ..."),
+            Number<C>("reinit_after_rejections", M(tracker.reinit_after_rejections), AtLeast(1),
+                      "... unless this many come in a row: the joint filter restarts"),
+            Number<C>("centroid_accel_variance", M(tracker.centroid_motion.accel_variance), Positive(),
+                      "m^2/s^4, constant-velocity process noise of the centroid"),
+            Number<C>("joint_accel_variance", M(tracker.joint_filter.motion.accel_variance), Positive(),
+                      "m^2/s^4, of each joint's UKF (limbs accelerate more)"),
+            Number<C>("extremity_accel_scale", M(tracker.extremity_accel_scale), Positive(),
+                      "wrists and ankles: that times 2 (chosen on the RGB-only simulator, checked on Shelf)"),
+            Flag<C>("bearing_update", M(tracker.bearing_update),
+                    "RGB-only cameras: update joints with each view's pixel (bearing-only UKF) ..."),
+            Number<C>("bearing_pixel_sigma_px", M(tracker.bearing_pixel_sigma_px), Positive(),
+                      "... of this noise at score 1 (grows as 1/score) ..."),
+            Number<C>("bearing_gate_chi2", M(tracker.bearing_gate_chi2), Positive(),
+                      "... gated per view (2 dof, p = 0.999); false: with the triangulated joint"),
+            Number<C>("bearing_single_view_s", M(tracker.bearing_single_view_s), NonNegative(),
+                      "a joint one view sees takes its bearing this long after its last triangulation"),
+            Choice<C>("joint_output", M(joint_output),
+                      std::vector<std::pair<std::string, track::JointOutput>>{{"ukf", track::JointOutput::kUkf},
+                                                                              {"alpha_beta", track::JointOutput::kAlphaBeta}},
+                      "what tracks.jsonl reports per joint: ukf, or alpha_beta (seed Algorithm 2)"),
+            Number<C>("alpha", M(tracker.alpha), InRange(0, 1, true), "the alpha-beta filter's gains"),
+            Number<C>("beta", M(tracker.beta), InRange(0, 2, false, true), "alpha^2 / (2 - alpha), the Benedict-Bordner pair"),
+        }, [](const YamlMap&, C& c) {
+            if (c.joint_output == track::JointOutput::kAlphaBeta) c.tracker.keep_alpha_beta = true;
+        }},
+        Section{"faces", "re-identification by face in the master (docs/reid.md)", {
+            Flag<C>("enabled", M(faces.enabled), "faces the nodes send are put on tracks and identified"),
+            Number<C>("head_gate_m", M(faces.head_gate_m), Positive(), "a face goes to the track whose head is nearest, within this"),
+            Text<C>("gallery", M(faces.gallery), "a gallery file; \"\": none",
+                    "a gallery of named people (percept faces enroll); \"\": learn online only"),
+            Flag<C>("save_gallery", M(faces.save_gallery),
+                    "at the end, write every identity (named and learnt) back to the gallery"),
+            Custom<C>("likelihood",
+                      [](const YamlMap& m, C& c) {
+                          c.faces.likelihood_file = m.GetString("likelihood");
+                          if (!c.faces.likelihood_file.empty())
+                              c.faces.identifier.likelihood = reid::ReadFaceLikelihood(c.faces.likelihood_file);
+                      },
+                      [](const C& c) { return io::internal::FormatString(c.faces.likelihood_file); },
+                      "a likelihood file; \"\": the shipped one",
+                      "a likelihood file (percept faces fit-likelihood); \"\": the shipped one"),
+            Number<C>("accept_probability", M(faces.identifier.accept_probability), InRange(0.5, 1, true, true),
+                      "a track takes an identity above this posterior (seed Sec. 5.2.5)"),
+            Number<C>("new_person_weight", M(faces.identifier.new_person_weight), Positive(),
+                      "c of Eq. 5.5: larger makes \"a new person\" likelier"),
+            Number<C>("detect_rate_hz", M(faces.detect_rate_hz), InRange(0, 1000),
+                      "movenet/posenet on RGB-D cameras: real faces looked for at most this often; 0: never"),
+            Choice<C>("detector", M(faces.detector),
+                      std::vector<std::pair<std::string, reid::FaceDetectorKind>>{{"ssd", reid::FaceDetectorKind::kSsd},
+                                                                                 {"hog", reid::FaceDetectorKind::kHog}},
+                      "face detector in head regions: ssd (face-api's SSD MobileNet v1) or hog (dlib's)"),
+        }, [](const YamlMap& m, C& c) {
+            if (c.faces.save_gallery && c.faces.gallery.empty()) m.Fail("save_gallery", "needs a gallery file (faces.gallery)");
+        }},
+        Section{"master", "", {
+            Number<C>("reorder_window_s", M(reorder_window_s), NonNegative(), "inputs are held this long and released in stamp order"),
+            Number<C>("camera_timeout_s", M(camera_timeout_s), Positive(), "a camera silent this long counts as stopped"),
+            Number<C>("max_stamp_jump_s", M(max_stamp_jump_s), Positive(), "a forward jump larger than this is counted and dropped"),
+            Flag<C>("deterministic", M(deterministic),
+                    "one thread, frames in order (tests); threaded runs give the same result"),
+        }, {}},
+    });
+    return schema;
 }
 
-double Probability(const YamlMap& m, const std::string& key, double fallback) {
-    const double v = m.GetDouble(key, fallback);
-    if (!(v >= 0 && v <= 1)) m.Fail(key, "must be in [0, 1]");
-    return v;
-}
+#undef M
 
-// The `skeleton` section: where skeletons come from, and the depth-only skeleton's settings.
-void ParseSkeleton(const YamlMap& m, PipelineConfig& c) {
-    m.AllowOnly({"source", "forest", "stride", "min_joints", "hole_fill_px", "icp", "max_footprint_sigma_m", "fuse"});
-    c.skeleton_source = m.GetString("source", c.skeleton_source);
-    if (c.skeleton_source != "rgb" && c.skeleton_source != "depth" && c.skeleton_source != "both")
-        m.Fail("source", "must be rgb, depth or both");
-    c.body_part_forest = m.GetString("forest", c.body_part_forest);
-    auto& d = c.depth_skeleton;
-    d.stride = static_cast<int>(m.GetInt("stride", d.stride));
-    if (d.stride < 1 || d.stride > 8) m.Fail("stride", "must be in [1, 8]");
-    d.min_joints = static_cast<int>(m.GetInt("min_joints", d.min_joints));
-    if (d.min_joints < 1 || d.min_joints > kNumJoints) m.Fail("min_joints", fmt::format("must be in [1, {}]", kNumJoints));
-    d.view.hole_fill_px = static_cast<int>(m.GetInt("hole_fill_px", d.view.hole_fill_px));
-    if (d.view.hole_fill_px < 0 || d.view.hole_fill_px > 20) m.Fail("hole_fill_px", "must be in [0, 20]");
-    d.icp_enabled = m.GetBool("icp", d.icp_enabled);
-    d.max_footprint_sigma_m = Positive(m, "max_footprint_sigma_m", d.max_footprint_sigma_m);
-    c.depth_fuse = m.GetBool("fuse", c.depth_fuse);
-    if (c.depth_fuse && c.skeleton_source == "rgb") m.Fail("fuse", "needs source depth or both");
-}
-
-// The `oracle` section.
-void ParseOracle(const YamlMap& o, PipelineConfig& c) {
-    o.AllowOnly({"pixel_sigma_px", "miss_probability", "occluded_report_probability", "occluded_sigma_px",
-                 "swap_probability", "false_detections_per_frame", "min_joints", "latency_s", "latency_step_s", "seed",
-                 "relative_sigma", "gross_error_probability", "gross_error_rel", "person_miss_probability"});
-    auto& q = c.oracle;
-    q.pixel_sigma_px = NonNegative(o, "pixel_sigma_px", q.pixel_sigma_px);
-    q.miss_probability = Probability(o, "miss_probability", q.miss_probability);
-    q.occluded_report_probability = Probability(o, "occluded_report_probability", q.occluded_report_probability);
-    q.occluded_sigma_px = NonNegative(o, "occluded_sigma_px", q.occluded_sigma_px);
-    q.swap_probability = Probability(o, "swap_probability", q.swap_probability);
-    q.false_detections_per_frame = NonNegative(o, "false_detections_per_frame", q.false_detections_per_frame);
-    if (q.false_detections_per_frame > 100) o.Fail("false_detections_per_frame", "must be at most 100 a frame");
-    q.min_joints = static_cast<int>(o.GetInt("min_joints", q.min_joints));
-    q.latency_ns = static_cast<Stamp>(NonNegative(o, "latency_s", 0.0) * 1e9);
-    q.latency_step_ns = static_cast<Stamp>(NonNegative(o, "latency_step_s", 0.0) * 1e9);
-    q.seed = static_cast<std::uint64_t>(o.GetInt("seed", static_cast<long long>(q.seed)));
-    if (o.Has("relative_sigma")) {
-        const auto v = o.GetDoubles("relative_sigma");
-        if (v.size() != static_cast<std::size_t>(kNumCocoJoints))
-            o.Fail("relative_sigma", fmt::format("needs {} values (COCO-17 order)", kNumCocoJoints));
-        for (std::size_t j = 0; j < v.size(); ++j) {
-            if (!(v[j] >= 0 && v[j] < 1)) o.Fail("relative_sigma", "values must be in [0, 1) (fractions of the person's height)");
-            q.relative_sigma[j] = v[j];
-        }
-    }
-    q.gross_error_probability = Probability(o, "gross_error_probability", q.gross_error_probability);
-    q.gross_error_rel = NonNegative(o, "gross_error_rel", q.gross_error_rel);
-    q.person_miss_probability = Probability(o, "person_miss_probability", q.person_miss_probability);
-}
-
-// The `posenet` section.
-void ParsePoseNet(const YamlMap& p, PipelineConfig& c) {
-    p.AllowOnly({"model", "input_sizes", "pose_score_threshold", "keypoint_score_threshold", "max_poses", "threads",
-                 "letterbox", "duplicate_oks"});
-    auto& q = c.posenet;
-    q.model = p.GetString("model", q.model);
-    if (p.Has("input_sizes")) {
-        q.input_sizes.clear();
-        for (double v : p.GetDoubles("input_sizes")) q.input_sizes.push_back(static_cast<int>(v));
-    }
-    q.pose_score_threshold = static_cast<float>(Probability(p, "pose_score_threshold", q.pose_score_threshold));
-    q.keypoint_score_threshold = static_cast<float>(Probability(p, "keypoint_score_threshold", q.keypoint_score_threshold));
-    q.max_poses = static_cast<int>(p.GetInt("max_poses", q.max_poses));
-    q.threads = static_cast<int>(p.GetInt("threads", q.threads));
-    q.letterbox = p.GetBool("letterbox", q.letterbox);
-    q.duplicate_oks = static_cast<float>(Probability(p, "duplicate_oks", q.duplicate_oks));
-}
-
-// The `movenet` section.
-void ParseMoveNet(const YamlMap& m, PipelineConfig& c) {
-    m.AllowOnly({"model", "input_size", "pose_score_threshold", "keypoint_score_threshold", "threads", "duplicate_oks"});
-    auto& q = c.movenet;
-    q.model = m.GetString("model", q.model);
-    q.input_size = static_cast<int>(m.GetInt("input_size", q.input_size));
-    if (q.input_size < 32 || q.input_size % 32 != 0) m.Fail("input_size", "must be a positive multiple of 32");
-    q.pose_score_threshold = static_cast<float>(Probability(m, "pose_score_threshold", q.pose_score_threshold));
-    q.keypoint_score_threshold = static_cast<float>(Probability(m, "keypoint_score_threshold", q.keypoint_score_threshold));
-    q.threads = static_cast<int>(m.GetInt("threads", q.threads));
-    q.duplicate_oks = static_cast<float>(Probability(m, "duplicate_oks", q.duplicate_oks));
-}
-
-// The `lift` section.
-void ParseLift(const YamlMap& l, PipelineConfig& c) {
-    l.AllowOnly({"radius_px", "min_depth_m", "max_depth_m", "min_valid", "pixel_sigma_px", "prefer_near", "edge_gap_m",
-                 "max_depth_from_median_m", "surface_offset_m", "axial_model_sigma_m"});
-    auto& q = c.lift;
-    q.radius_px = NonNegative(l, "radius_px", q.radius_px);
-    q.min_depth_m = NonNegative(l, "min_depth_m", q.min_depth_m);
-    q.max_depth_m = Positive(l, "max_depth_m", q.max_depth_m);
-    q.min_valid = static_cast<int>(l.GetInt("min_valid", q.min_valid));
-    q.pixel_sigma_px = Positive(l, "pixel_sigma_px", q.pixel_sigma_px);
-    q.prefer_near = l.GetBool("prefer_near", q.prefer_near);
-    q.edge_gap_m = Positive(l, "edge_gap_m", q.edge_gap_m);
-    q.max_depth_from_median_m = NonNegative(l, "max_depth_from_median_m", q.max_depth_from_median_m);
-    q.axial_model_sigma_m = NonNegative(l, "axial_model_sigma_m", q.axial_model_sigma_m);
-    if (l.Has("surface_offset_m")) {
-        const auto v = l.GetDoubles("surface_offset_m");
-        if (v.size() != static_cast<std::size_t>(kNumJoints))
-            l.Fail("surface_offset_m", fmt::format("needs {} values (COCO-17 order, then chest)", kNumJoints));
-        for (std::size_t j = 0; j < v.size(); ++j) {
-            if (!(v[j] >= 0 && v[j] < 0.3)) l.Fail("surface_offset_m", "values must be in [0, 0.3) m");
-            q.surface_offset_m[j] = v[j];
-        }
-    }
-}
-
-// The `triangulation` section.
-void ParseTriangulation(const YamlMap& t, PipelineConfig& c) {
-    t.AllowOnly({"cauchy_scale_px", "pixel_sigma_px", "max_error_px", "sync_window_s", "association_gate_m"});
-    c.triangulation.cauchy_scale_px = Positive(t, "cauchy_scale_px", c.triangulation.cauchy_scale_px);
-    c.triangulation.pixel_sigma_px = Positive(t, "pixel_sigma_px", c.triangulation.pixel_sigma_px);
-    c.triangulation.max_error_px = Positive(t, "max_error_px", c.triangulation.max_error_px);
-    c.rgb_sync_window_s = Positive(t, "sync_window_s", c.rgb_sync_window_s);
-    c.rgb_association_gate_m = Positive(t, "association_gate_m", c.rgb_association_gate_m);
-}
-
-// The `node` section.
-void ParseNode(const YamlMap& n, PipelineConfig& c) {
-    n.AllowOnly({"min_joints", "queue_depth"});
-    c.min_joints = static_cast<int>(n.GetInt("min_joints", c.min_joints));
-    c.queue_depth = static_cast<int>(n.GetInt("queue_depth", c.queue_depth));
-    if (c.queue_depth < 1) n.Fail("queue_depth", "must be >= 1");
-}
-
-// The `detect` section.
-void ParseDetect(const YamlMap& d, PipelineConfig& c) {
-    d.AllowOnly({"enabled", "voxel_size_m", "ground_margin_m", "max_range_m", "cluster_tolerance_m", "min_points",
-                 "max_points", "min_height_m", "max_height_m", "min_width_m", "max_width_m", "min_thickness_m",
-                 "heads_min_distance_m",
-                 "min_confidence", "max_candidates", "classifier_color", "classifier_ir"});
-    auto& q = c.detector;
-    c.people_detection = d.GetBool("enabled", c.people_detection);
-    q.voxel_size_m = Positive(d, "voxel_size_m", q.voxel_size_m);
-    q.ground_margin_m = NonNegative(d, "ground_margin_m", q.ground_margin_m);
-    q.max_range_m = Positive(d, "max_range_m", q.max_range_m);
-    q.cluster_tolerance_m = Positive(d, "cluster_tolerance_m", q.cluster_tolerance_m);
-    q.min_points = static_cast<int>(d.GetInt("min_points", q.min_points));
-    q.max_points = static_cast<int>(d.GetInt("max_points", q.max_points));
-    if (q.min_points < 1 || q.max_points < q.min_points) d.Fail("max_points", "needs 1 <= min_points <= max_points");
-    q.min_height_m = Positive(d, "min_height_m", q.min_height_m);
-    q.max_height_m = Positive(d, "max_height_m", q.max_height_m);
-    if (q.max_height_m <= q.min_height_m) d.Fail("max_height_m", "must be > min_height_m");
-    q.min_width_m = NonNegative(d, "min_width_m", q.min_width_m);
-    q.max_width_m = Positive(d, "max_width_m", q.max_width_m);
-    q.min_thickness_m = NonNegative(d, "min_thickness_m", q.min_thickness_m);
-    q.heads_min_distance_m = Positive(d, "heads_min_distance_m", q.heads_min_distance_m);
-    q.min_confidence = d.GetDouble("min_confidence", q.min_confidence);
-    const auto mc = d.GetInt("max_candidates", static_cast<long long>(q.max_candidates));
-    if (mc < 1) d.Fail("max_candidates", "must be >= 1");
-    q.max_candidates = static_cast<std::size_t>(mc);
-    c.person_classifier_color = d.GetString("classifier_color", c.person_classifier_color);
-    c.person_classifier_ir = d.GetString("classifier_ir", c.person_classifier_ir);
-}
-
-// The `people_tracker` section.
-void ParsePeopleTracker(const YamlMap& t, PipelineConfig& c) {
-    t.AllowOnly({"gate_probability", "acceleration_sigma", "position_sigma_m", "position_sigma_per_m",
-                 "height_sigma_m", "confirm_hits", "confirm_window_s", "timeout_s", "report_timeout_s",
-                 "new_track_min_distance_m"});
-    auto& q = c.people_tracker;
-    q.gate_probability = Probability(t, "gate_probability", q.gate_probability);
-    if (q.gate_probability <= 0 || q.gate_probability >= 1) t.Fail("gate_probability", "must be in (0, 1)");
-    q.acceleration_sigma = Positive(t, "acceleration_sigma", q.acceleration_sigma);
-    q.position_sigma_m = Positive(t, "position_sigma_m", q.position_sigma_m);
-    q.position_sigma_per_m = NonNegative(t, "position_sigma_per_m", q.position_sigma_per_m);
-    q.height_sigma_m = Positive(t, "height_sigma_m", q.height_sigma_m);
-    q.confirm_hits = static_cast<int>(t.GetInt("confirm_hits", q.confirm_hits));
-    if (q.confirm_hits < 1) t.Fail("confirm_hits", "must be >= 1");
-    q.confirm_window_s = Positive(t, "confirm_window_s", q.confirm_window_s);
-    q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
-    q.report_timeout_s = Positive(t, "report_timeout_s", q.report_timeout_s);
-    q.new_track_min_distance_m = NonNegative(t, "new_track_min_distance_m", q.new_track_min_distance_m);
-}
-
-// The `tracker` section.
-void ParseTracker(const YamlMap& t, PipelineConfig& c) {
-    t.AllowOnly({"gate_chi2", "confirm_hits", "timeout_s", "tentative_timeout_s", "default_joint_sigma_m",
-                 "association_sigma_m", "min_joints_to_start", "new_track_min_distance_m", "merge_distance_m",
-                 "joint_report_timeout_s", "min_reported_joints", "min_measurement_sigma_m", "joint_gate_chi2",
-                 "reinit_after_rejections", "reacquire_timeout_s", "reacquire_distance_m",
-                 "centroid_accel_variance", "joint_accel_variance", "joint_output", "alpha", "beta",
-                 "bearing_update", "bearing_pixel_sigma_px", "bearing_gate_chi2", "bearing_single_view_s",
-                 "confirm_views", "extremity_accel_scale", "fallen_height_m"});
-    auto& q = c.tracker;
-    auto count = [&](const char* key, int fallback, int min) {
-        const auto v = t.GetInt(key, fallback);
-        if (v < min) t.Fail(key, fmt::format("must be >= {}", min));
-        return static_cast<int>(v);
-    };
-    q.gate_chi2 = Positive(t, "gate_chi2", q.gate_chi2);
-    q.confirm_hits = count("confirm_hits", q.confirm_hits, 1);
-    q.confirm_views = count("confirm_views", q.confirm_views, 0);
-    q.extremity_accel_scale = Positive(t, "extremity_accel_scale", q.extremity_accel_scale);
-    q.timeout_s = Positive(t, "timeout_s", q.timeout_s);
-    q.tentative_timeout_s = Positive(t, "tentative_timeout_s", q.tentative_timeout_s);
-    q.default_joint_sigma_m = Positive(t, "default_joint_sigma_m", q.default_joint_sigma_m);
-    q.association_sigma_m = Positive(t, "association_sigma_m", q.association_sigma_m);
-    q.min_joints_to_start = count("min_joints_to_start", q.min_joints_to_start, 1);
-    q.new_track_min_distance_m = NonNegative(t, "new_track_min_distance_m", q.new_track_min_distance_m);
-    q.merge_distance_m = NonNegative(t, "merge_distance_m", q.merge_distance_m);
-    q.joint_report_timeout_s = Positive(t, "joint_report_timeout_s", q.joint_report_timeout_s);
-    q.min_reported_joints = count("min_reported_joints", q.min_reported_joints, 1);
-    q.fallen_height_m = NonNegative(t, "fallen_height_m", q.fallen_height_m);
-    q.min_measurement_sigma_m = NonNegative(t, "min_measurement_sigma_m", q.min_measurement_sigma_m);
-    q.joint_gate_chi2 = Positive(t, "joint_gate_chi2", q.joint_gate_chi2);
-    q.reinit_after_rejections = count("reinit_after_rejections", q.reinit_after_rejections, 1);
-    q.reacquire_timeout_s = NonNegative(t, "reacquire_timeout_s", q.reacquire_timeout_s);
-    q.reacquire_distance_m = NonNegative(t, "reacquire_distance_m", q.reacquire_distance_m);
-    q.centroid_motion.accel_variance = Positive(t, "centroid_accel_variance", q.centroid_motion.accel_variance);
-    q.joint_filter.motion.accel_variance = Positive(t, "joint_accel_variance", q.joint_filter.motion.accel_variance);
-    const std::string output = t.GetString("joint_output", "ukf");
-    if (output == "alpha_beta") {
-        c.joint_output = track::JointOutput::kAlphaBeta;
-        q.keep_alpha_beta = true;
-    } else if (output != "ukf") {
-        t.Fail("joint_output", "must be 'ukf' or 'alpha_beta'");
-    }
-    // Distances a tracker can use: a sigma of kilometres overflows the covariances.
-    for (const auto& [key, v] : {std::pair{"default_joint_sigma_m", q.default_joint_sigma_m},
-                                 std::pair{"association_sigma_m", q.association_sigma_m},
-                                 std::pair{"min_measurement_sigma_m", q.min_measurement_sigma_m}})
-        if (!(v <= 10.0)) t.Fail(key, "must be at most 10 m");
-    q.bearing_update = t.GetBool("bearing_update", q.bearing_update);
-    q.bearing_pixel_sigma_px = Positive(t, "bearing_pixel_sigma_px", q.bearing_pixel_sigma_px);
-    q.bearing_gate_chi2 = Positive(t, "bearing_gate_chi2", q.bearing_gate_chi2);
-    q.bearing_single_view_s = NonNegative(t, "bearing_single_view_s", q.bearing_single_view_s);
-    q.alpha = Positive(t, "alpha", q.alpha);
-    q.beta = NonNegative(t, "beta", q.beta);
-    if (q.alpha > 1 || q.beta >= 2) t.Fail(q.alpha > 1 ? "alpha" : "beta", "need 0 < alpha <= 1 and 0 <= beta < 2");
-}
-
-// The `faces` section.
-void ParseFaces(const YamlMap& f, PipelineConfig& c) {
-    f.AllowOnly({"enabled", "head_gate_m", "gallery", "likelihood", "accept_probability", "new_person_weight",
-                 "detect_rate_hz", "detector", "save_gallery"});
-    auto& q = c.faces;
-    q.enabled = f.GetBool("enabled", q.enabled);
-    q.head_gate_m = Positive(f, "head_gate_m", q.head_gate_m);
-    q.gallery = f.GetString("gallery", q.gallery);
-    q.save_gallery = f.GetBool("save_gallery", q.save_gallery);
-    if (q.save_gallery && q.gallery.empty()) f.Fail("save_gallery", "needs a gallery file (faces.gallery)");
-    if (const std::string l = f.GetString("likelihood", ""); !l.empty())
-        q.identifier.likelihood = reid::ReadFaceLikelihood(l);
-    q.identifier.accept_probability = Probability(f, "accept_probability", q.identifier.accept_probability);
-    if (!(q.identifier.accept_probability > 0.5 && q.identifier.accept_probability < 1))
-        f.Fail("accept_probability", "must be in (0.5, 1)");
-    q.identifier.new_person_weight = Positive(f, "new_person_weight", q.identifier.new_person_weight);
-    q.detect_rate_hz = NonNegative(f, "detect_rate_hz", q.detect_rate_hz);
-    if (q.detect_rate_hz > 1000) f.Fail("detect_rate_hz", "must be at most 1000");
-    if (f.Has("detector")) {
-        const std::string d = f.GetString("detector", "");
-        if (d != "ssd" && d != "hog") f.Fail("detector", "must be ssd or hog");
-        q.detector = reid::ParseFaceDetectorKind(d);
-    }
-}
-
-// The `master` section.
-void ParseMaster(const YamlMap& m, PipelineConfig& c) {
-    m.AllowOnly({"reorder_window_s", "camera_timeout_s", "max_stamp_jump_s", "deterministic"});
-    c.reorder_window_s = NonNegative(m, "reorder_window_s", c.reorder_window_s);
-    c.camera_timeout_s = Positive(m, "camera_timeout_s", c.camera_timeout_s);
-    c.max_stamp_jump_s = Positive(m, "max_stamp_jump_s", c.max_stamp_jump_s);
-    c.deterministic = m.GetBool("deterministic", c.deterministic);
-}
+const char* const kYamlHeader =
+    "The main job's configuration (percept demo / run / eval --config FILE).\n"
+    "Every key is optional; the values below are the defaults. An unknown key or a bad value is an\n"
+    "error that names the file, the line and the key. See docs/pipeline.md; every key, with what it\n"
+    "allows, is in docs/config.md. Written by `percept config show` (tests hold it to the defaults).";
 
 }  // namespace
 
 PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& source) {
     PipelineConfig c;
     const YamlMap root(io::internal::LoadYamlString(text, source), source, "");
-    root.AllowOnly({"estimator", "oracle", "posenet", "movenet", "lift", "triangulation", "node", "detect", "people_tracker",
-                    "tracker", "master", "faces", "skeleton"});
-    c.estimator = root.GetString("estimator", c.estimator);
-    if (c.estimator != "oracle" && c.estimator != "posenet" && c.estimator != "movenet")
-        root.Fail("estimator", "must be 'oracle', 'movenet' or 'posenet'");
-    if (root.Has("oracle")) ParseOracle(root.GetMap("oracle"), c);
-    if (root.Has("posenet")) ParsePoseNet(root.GetMap("posenet"), c);
-    if (root.Has("movenet")) ParseMoveNet(root.GetMap("movenet"), c);
-    if (root.Has("lift")) ParseLift(root.GetMap("lift"), c);
-    if (root.Has("triangulation")) ParseTriangulation(root.GetMap("triangulation"), c);
-    if (root.Has("node")) ParseNode(root.GetMap("node"), c);
-    if (root.Has("detect")) ParseDetect(root.GetMap("detect"), c);
-    if (root.Has("skeleton")) ParseSkeleton(root.GetMap("skeleton"), c);
-    if (root.Has("people_tracker")) ParsePeopleTracker(root.GetMap("people_tracker"), c);
-    if (root.Has("tracker")) ParseTracker(root.GetMap("tracker"), c);
-    if (root.Has("faces")) ParseFaces(root.GetMap("faces"), c);
-    if (root.Has("master")) ParseMaster(root.GetMap("master"), c);
+    Schema().Read(root, c);
     return c;
+}
+
+std::string PipelineConfigYaml(const PipelineConfig& config) { return Schema().Yaml(config, kYamlHeader); }
+
+std::string PipelineConfigReference() {
+    return Schema().Markdown(
+        PipelineConfig{}, "Configuration reference: the main job",
+        "Every key of the main job's YAML (`percept demo / run / eval --config FILE`, `percept node` and\n"
+        "`percept master`): its default, what it allows and what it does. Every key is optional. An\n"
+        "unknown key, a value of the wrong type or one outside what it allows is an error naming the\n"
+        "file, the line and the key. [config/pipeline.yaml](../config/pipeline.yaml) is the same with\n"
+        "every default; `percept config show --config FILE` prints a file's effective configuration.\n"
+        "This page is written by `percept config reference` from the table in\n"
+        "src/percept/pipeline/PipelineConfig.cpp (a test holds it to that).");
 }
 
 PipelineConfig LoadPipelineConfig(const std::filesystem::path& file) {

@@ -80,4 +80,11 @@ PipelineConfig LoadPipelineConfig(const std::filesystem::path& file);
 /// The same from text (`source` names it in errors).
 PipelineConfig ParsePipelineConfig(const std::string& text, const std::string& source);
 
+/// `config` as a pipeline YAML file, every key with its value and one line of documentation
+/// (config/pipeline.yaml is this of the defaults; `percept config show`).
+std::string PipelineConfigYaml(const PipelineConfig& config);
+/// Every key's default, allowed values and meaning in Markdown (docs/config.md; `percept config
+/// reference`). Both come from the one table of keys in PipelineConfig.cpp.
+std::string PipelineConfigReference();
+
 }  // namespace percept::pipeline

@@ -96,13 +96,17 @@ void YamlMap::Fail(const std::string& key, const std::string& message) const {
 }
 
 void YamlMap::AllowOnly(std::initializer_list<std::string_view> allowed) const {
+    AllowOnly(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void YamlMap::AllowOnly(const std::vector<std::string>& allowed) const {
     for (const auto& kv : node_) {
         const std::string key = kv.first.Scalar();
         bool ok = false;
-        for (std::string_view a : allowed) ok = ok || a == key;
+        for (const std::string& a : allowed) ok = ok || a == key;
         if (!ok) {
             std::string list;
-            for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+            for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
             PERCEPT_THROW("{}:{}: unknown key '{}' in {} (allowed: {})", file_,
                           kv.first.Mark().line + 1, key, path_.empty() ? "the document" : path_,
                           list);

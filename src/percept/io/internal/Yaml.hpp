@@ -29,6 +29,7 @@ public:
 
     /// Rejects keys not in `allowed` with an error listing the allowed ones.
     void AllowOnly(std::initializer_list<std::string_view> allowed) const;
+    void AllowOnly(const std::vector<std::string>& allowed) const;
     bool Has(const std::string& key) const;
 
     std::string GetString(const std::string& key) const;
