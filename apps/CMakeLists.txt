@@ -18,7 +18,8 @@ add_executable(percept
   CalibrateCommand.cpp
   NetworkCommands.cpp
   View.cpp
-  Paths.cpp)
+  Paths.cpp
+  Validators.cpp)
 target_link_libraries(percept PRIVATE percept::calib percept::net percept::view percept::eval percept::reid percept::pipeline percept::detect_pcl percept::detect percept::pose percept::nn percept::sim percept::cloud percept::io percept::core CLI11::CLI11
   opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_options(percept PRIVATE ${PERCEPT_WARNINGS})

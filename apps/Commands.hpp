@@ -61,3 +61,15 @@ struct SkeletonDepthEvalOptions {
 int RunSkeletonDepthEval(const SkeletonDepthEvalOptions& options);
 
 }  // namespace percept::apps
+
+namespace percept::apps {
+
+/// Number checks for options, with short messages ("--duration: must be a number >= 0, got -1";
+/// CLI11's own print the whole of DBL_MAX).
+CLI::Validator NonNegative();
+CLI::Validator Positive();
+/// A duration in seconds: 0 (the command's documented default: the whole scenario, until Ctrl-C)
+/// up to 10 h (the simulator's bound on a scenario).
+CLI::Validator Seconds();
+
+}  // namespace percept::apps

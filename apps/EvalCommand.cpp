@@ -509,7 +509,7 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
                 "reference camera, CLEAR MOT; for several camera counts; the UKF tracker against MAF_30, MAF_40 "
                 "and the per-frame average of single-view skeletons (same association).");
     cmd->add_option("--scenario", o->scenario, "scenario name or YAML file")->capture_default_str();
-    cmd->add_option("--duration", o->duration_s, "seconds of the scenario to run (0: all of it)")->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "seconds of the scenario to run (0: all of it)")->capture_default_str()->check(Seconds());
     cmd->add_option("--cameras", o->cameras, "camera counts to compare (the first n cameras)")
         ->delimiter(',')->capture_default_str();
     cmd->add_option("--reference", o->reference, "index of the reference camera")->capture_default_str();
@@ -543,7 +543,7 @@ void AddEvalCommand(CLI::App& app, Runner& run) {
     shelf->add_option("--estimates", o->estimates,
                       "also write every frame's truth and scored estimates here, one JSON line per frame");
     shelf->add_option("--rate", o->shelf_rate_hz, "frame rate used for the stamps (Hz)")->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(Positive());
     shelf->add_flag("--detector-behaviour", o->detector_stats,
                     "measure the real detector per view against the projected truth instead (errors relative to "
                     "person size, misses, swaps) and print the oracle parameters that reproduce it");

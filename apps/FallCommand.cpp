@@ -324,7 +324,7 @@ void AddFallCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--scenario", o->scenario, "robot scenario to simulate")->capture_default_str();
     cmd->add_option("--recording", o->recording, "run on a recording instead (world-frame cameras, its map)");
     cmd->add_option("--patrols", o->patrols, "simulated patrols (variants of the scenario)")->capture_default_str();
-    cmd->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str()->check(Seconds());
     cmd->add_option("--frame-step", o->frame_step, "process every n-th frame")->capture_default_str()->check(CLI::Range(1, 100));
     cmd->add_option("--models", o->models, "folder with the three model files (default: the shipped ones)");
     cmd->add_flag("--no-map", o->no_map, "skip map verification");
@@ -373,10 +373,10 @@ void AddFallCommand(CLI::App& app, Runner& run) {
                    "seed of the first test scene (training uses 1..--scenes; 2001: the validation scenes, where the "
                    "weighted detection position was chosen)")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(Positive());
     ev->add_option("--patrols", o->eval_patrols, "patrols of --scenario")->capture_default_str();
     ev->add_option("--scenario", o->scenario, "robot scenario")->capture_default_str();
-    ev->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str();
+    ev->add_option("--duration", o->duration_s, "seconds per patrol (0: the scenario's)")->capture_default_str()->check(Seconds());
     ev->add_option("--models", o->models, "folder with the shipped models");
     ev->add_flag("--no-grid-search", o->no_grid_search, "use the seed's C and gamma");
     ev->add_flag("--skip-patrols", o->skip_patrols, "only the per-stage tables");

@@ -155,7 +155,7 @@ void AddDemoCommand(CLI::App& app, Runner& run) {
                 "2D pose per camera, lifting, multi-view tracking with one UKF per joint. Writes tracks.jsonl, "
                 "metrics.json (with accuracy against the ground truth), top_view.png and snapshots.png.");
     cmd->add_option("--scenario", d->scenario, "scenario name or YAML file")->capture_default_str();
-    cmd->add_option("--duration", d->duration_s, "seconds to run (0: the whole scenario)")->capture_default_str();
+    cmd->add_option("--duration", d->duration_s, "seconds to run (0: the whole scenario)")->capture_default_str()->check(Seconds());
     cmd->add_flag("--network", d->network, "run it as a camera network on this machine: a 'percept master' and one "
                                            "'percept node' process per camera over DDS loopback, in real time "
                                            "(tracks.jsonl and metrics.json from the master; docs/network.md)");

@@ -32,6 +32,31 @@ std::string NonFiniteOption(const CLI::App& app) {
     return {};
 }
 
+// The first word that names no command where one is required ("percept frobnicate --help",
+// "percept recording frobnicate"): CLI11 would print the parent's help for --help and exit 0.
+// Returns "" when the command words are all known.
+std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
+    const CLI::App* at = &app;
+    int i = 1;
+    while (i + 1 < argc && std::string(argv[i]) == "--log-level") i += 2;  // the global option before the command
+    // Each command word must follow its parent's right away; after an option, stop (its value
+    // could be any word).
+    for (; i < argc && argv[i][0] != '\0' && argv[i][0] != '-'; ++i) {
+        const std::string word = argv[i];
+        const auto subs = at->get_subcommands({});
+        const CLI::App* next = nullptr;
+        for (const CLI::App* sub : subs)
+            if (sub->get_name() == word) next = sub;
+        if (!next) {
+            if (subs.empty() || at->get_require_subcommand_min() == 0) return {};  // a positional argument
+            return at == &app ? "unknown command '" + word + "'"
+                              : "unknown command '" + at->get_name() + " " + word + "'";
+        }
+        at = next;
+    }
+    return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,6 +93,10 @@ int main(int argc, char** argv) {
     apps::AddSkeletonCommand(app, run);
     apps::AddConfigCommand(app, run);
 
+    if (const std::string unknown = UnknownCommand(app, argc, argv); !unknown.empty()) {
+        std::cerr << "percept: usage error: " << unknown << " (see percept --help)\n";
+        return apps::kUsage;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

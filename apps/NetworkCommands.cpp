@@ -793,7 +793,7 @@ void AddNodeCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--uri", o->uri, "with --live: the device URI or an .oni file (default: the first device)");
     cmd->add_option("--network", o->network, "with --live: the calibrated network.yaml (the camera's intrinsics and pose)");
     cmd->add_option("--scenario", o->scenario, "or a simulated scenario (name or YAML file), rendered by the node");
-    cmd->add_option("--duration", o->duration_s, "with --scenario: seconds of it (0: all)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--duration", o->duration_s, "with --scenario: seconds of it (0: all)")->check(Seconds());
     cmd->add_option("--cameras", o->cameras, "comma-separated camera ids (default: all)");
     cmd->add_option("--config", o->config, "pipeline YAML (the same as the master's)");
     cmd->add_option("--estimator", o->estimator, "2D pose estimator: oracle, movenet or posenet")
@@ -804,7 +804,7 @@ void AddNodeCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--start-at", o->start_at, "play the recording from this time (seconds since 1970, e.g. "
                                                "$(($(date +%s) + 3))): nodes given the same time keep its cameras "
                                                "together (default: when the master is found)")
-        ->check(CLI::PositiveNumber);
+        ->check(Positive());
     cmd->add_flag("--quiet", o->quiet, "no summary on stderr");
     cmd->add_option("--clock-offset", o->clock_offset_ms, "for tests: run the node's clock this many ms ahead of the system's")
         ->check(CLI::Range(-1e6, 1e6))->group("Fault injection");
@@ -823,13 +823,14 @@ void AddMasterCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--estimator", o->estimator, "as the nodes' (only for the tracker's settings)")
         ->check(CLI::IsMember({"oracle", "movenet", "posenet"}));
     cmd->add_option("--out", o->out, "output folder")->capture_default_str();
-    cmd->add_option("--track-rate", o->track_rate_hz, "tracks.jsonl lines and Tracks messages per second at most")
-        ->capture_default_str();
+    cmd->add_option("--track-rate", o->track_rate_hz, "tracks.jsonl lines and Tracks messages per second at most (0: every instant)")
+        ->capture_default_str()->check(NonNegative());
     cmd->add_option("--duration", o->duration_s, "stop after this many seconds (0: when every camera's node is done)")
-        ->capture_default_str();
-    cmd->add_option("--idle", o->idle_s, "stop when no output came for this many seconds (0: never)")->capture_default_str();
+        ->capture_default_str()->check(Seconds());
+    cmd->add_option("--idle", o->idle_s, "stop when no output came for this many seconds (0: never)")
+        ->capture_default_str()->check(Seconds());
     cmd->add_option("--stale", o->stale_s, "a node without a heartbeat for this many seconds is reported stale")
-        ->capture_default_str();
+        ->capture_default_str()->check(Positive());
     cmd->add_option("--clock-sync", o->clock_sync, "estimate each node's clock offset and drift and put its stamps on "
                                                    "the master's clock (off: when a recording is replayed on several "
                                                    "machines, its stamps are already common)")

@@ -87,7 +87,7 @@ void AddRecordCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--width", o->width, "image width")->capture_default_str();
     cmd->add_option("--height", o->height, "image height")->capture_default_str();
     cmd->add_option("--fps", o->fps, "frame rate")->capture_default_str();
-    cmd->add_option("--duration", o->duration_s, "seconds to record (0: until Ctrl-C)");
+    cmd->add_option("--duration", o->duration_s, "seconds to record (0: until Ctrl-C)")->check(Seconds());
     cmd->add_option("--frames", o->frames, "frames to record (0: no limit)");
     cmd->add_option("--timeout-ms", o->timeout_ms, "fail when the sensor is silent this long")->capture_default_str();
     cmd->add_flag("--no-color", o->no_color, "depth only");

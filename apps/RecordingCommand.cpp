@@ -269,7 +269,7 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
         ->capture_default_str()->check(CLI::IsMember({"depth", "rgb"}));
     import->add_option("--stamp-ns", im->stamp_ns, "stamp of the frame")->capture_default_str();
     import->add_option("--depth-unit-m", im->depth_unit_m, "metres per depth count")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(Positive());
     import->add_flag("--overwrite", im->overwrite, "replace a recording already in --out");
     import->callback([&run, im] { run = [im] { return Import(*im); }; });
 
@@ -284,7 +284,7 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     calib->add_option("--format", co->format, "shelf, panoptic or opencv")
         ->required()->check(CLI::IsMember({"shelf", "panoptic", "opencv"}));
     calib->add_option("--unit-m", co->unit_m, "opencv: metres per unit of the translation (0.001 for mm)")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(Positive());
     calib->add_option("--types", co->types, "panoptic: camera types to keep (hd, vga, kinect-color; default all)");
     calib->add_option("--out", co->out, "network.yaml to write")->required();
     calib->callback([&run, co] { run = [co] { return ConvertCalibration(*co); }; });
@@ -303,7 +303,7 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     multi->add_option("--format", mc->calibration.format, "format of --calibration: shelf, panoptic or opencv")
         ->check(CLI::IsMember({"shelf", "panoptic", "opencv"}));
     multi->add_option("--unit-m", mc->calibration.unit_m, "opencv: metres per unit of the translation")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(Positive());
     multi->add_option("--types", mc->calibration.types, "panoptic: camera types to keep");
     multi->add_option("--color", mc->color, "CAMERA=FOLDER or CAMERA=VIDEO (repeat per camera)");
     multi->add_option("--depth", mc->depth, "CAMERA=FOLDER of 16-bit depth images (repeat per camera)");
@@ -313,7 +313,7 @@ void AddRecordingCommand(CLI::App& app, Runner& run) {
     multi->add_option("--stamp-unit", mc->stamp_unit, "unit of the --stamps times: s, ms, us or ns")
         ->capture_default_str()->check(CLI::IsMember({"s", "ms", "us", "ns"}));
     multi->add_option("--rate", mc->import.rate_hz, "frame rate of every camera (Hz; 0: each camera's from the calibration)")
-        ->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->capture_default_str()->check(NonNegative());
     multi->add_option("--first-stamp-ns", mc->import.first_stamp_ns, "stamp of the first frames")->capture_default_str();
     multi->add_option("--frames", mc->import.max_frames, "at most this many frames per camera (0: all)")
         ->capture_default_str();

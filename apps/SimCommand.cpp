@@ -118,8 +118,8 @@ void AddSimCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--scenario", o->scenario, "scenario name (see --list) or YAML file");
     cmd->add_option("--out", o->out, "recording folder to write");
     cmd->add_flag("--list", o->list, "list the built-in scenarios, one line each");
-    cmd->add_option("--duration", o->duration_s, "override the scenario's duration (s)")
-        ->check(CLI::PositiveNumber);
+    cmd->add_option("--duration", o->duration_s, "override the scenario's duration (s, at most 36000)")
+        ->check(Positive())->check(Seconds());
     cmd->add_option("--threads", o->threads, "rendering threads (0: one per core)")->capture_default_str();
     cmd->add_flag("--overwrite", o->overwrite, "replace a recording already in --out");
     cmd->add_flag("--no-labels", o->no_labels, "do not write label images");

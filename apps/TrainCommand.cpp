@@ -124,7 +124,7 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--scenario", o->scenarios, "scenario names or files (repeatable)")->capture_default_str();
     cmd->add_option("--image", o->image, "learn from the color or the IR images")
         ->check(CLI::IsMember({"color", "ir"}))->capture_default_str();
-    cmd->add_option("--duration", o->duration_s, "seconds per scenario (0: the scenario's own)")->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "seconds per scenario (0: the scenario's own)")->capture_default_str()->check(Seconds());
     cmd->add_option("--step", o->step_s, "one frame per camera every this many seconds")->capture_default_str();
     cmd->add_option("--c", o->c, "SVM C")->capture_default_str();
     cmd->add_option("--seed-offset", o->seed_offset, "added to every scenario's seed")->capture_default_str();
@@ -137,11 +137,11 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
                     "finds in them are positives, and their mirror images")
         ->check(CLI::ExistingPath);
     cmd->add_option("--real-positive-step", o->real_positive_step, "use every n-th frame of a --real-positives video")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(Positive());
     cmd->add_option("--real-positive-min-score", o->real_positive_min_score,
                     "MoveNet pose score a real positive needs")->capture_default_str();
     cmd->add_option("--real-positive-copies", o->real_positive_copies,
-                    "each training real positive counts this many times")->capture_default_str()->check(CLI::PositiveNumber);
+                    "each training real positive counts this many times")->capture_default_str()->check(Positive());
     cmd->add_flag("--calibrate-on-real", o->calibrate_on_real,
                   "move the classifier's 0 to the equal-error score of the held-out real samples (every 5th block "
                   "of 50 video frames, every 5th image)");
@@ -158,7 +158,7 @@ void AddTrainCommand(CLI::App& app, Runner& run) {
         "masked depth image and the fused frontal virtual image of every person, mirrored too; every 5th instant is "
         "held out and scored (docs/skeleton-depth.md).");
     bp->add_option("--scenario", b->scenarios, "scenario names or files (repeatable)")->capture_default_str();
-    bp->add_option("--duration", b->data.duration_s, "seconds per scenario (0: the scenario's own)")->capture_default_str();
+    bp->add_option("--duration", b->data.duration_s, "seconds per scenario (0: the scenario's own)")->capture_default_str()->check(Seconds());
     bp->add_option("--step", b->data.step_s, "one instant every this many seconds")->capture_default_str();
     bp->add_option("--seed-offset", b->data.seed_offset, "added to every scenario's seed")->capture_default_str();
     bp->add_option("--trees", b->forest.trees, "trees")->capture_default_str()->check(CLI::Range(1, 64));

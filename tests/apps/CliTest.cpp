@@ -50,6 +50,15 @@ TEST(Cli, UsageErrorsExitTwoWithOneLine) {
         EXPECT_EQ(r.err.rfind("percept: usage error: ", 0), 0u) << r.err;
     }
     EXPECT_NE(Percept("frobnicate").err.find("unknown command 'frobnicate'"), std::string::npos);
+    // --help after an unknown command printed the main help and exited 0.
+    for (const char* args : {"frobnicate --help", "recording frobnicate --help", "--log-level debug frobnicate -h",
+                             "config frobnicate"}) {
+        const Result r = Percept(args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_NE(r.err.find("unknown command '"), std::string::npos) << args << ": " << r.err;
+        EXPECT_EQ(r.out, "") << args;
+    }
+    EXPECT_NE(Percept("recording frobnicate").err.find("unknown command 'recording frobnicate'"), std::string::npos);
 }
 
 TEST(Cli, InfoIsHonestAboutTheBuild) {
@@ -107,6 +116,22 @@ TEST(Cli, ConfigShowsTheDefaultsAndAFilesEffectiveConfiguration) {
     const Result r = Percept("config reference");
     EXPECT_EQ(r.code, 0);
     EXPECT_EQ(r.out, test::ReadText(std::filesystem::path(PERCEPT_SOURCE_DIR) / "docs/config.md"));
+}
+
+// Out-of-range option values are usage errors with a short message (a negative eval duration
+// ran the whole scenario; sim --duration 1e300 failed inside the simulator with exit 1; CLI11's
+// own range message printed DBL_MAX in full).
+TEST(Cli, OutOfRangeOptionValuesAreShortUsageErrors) {
+    for (const std::string& args : {std::string("eval --duration -1"), std::string("demo --duration -5"),
+                                   std::string("sim --scenario office-4cam --duration 1e300 --out /tmp/percept-long"),
+                                   std::string("sim --scenario office-4cam --duration 0 --out /tmp/percept-zero"),
+                                   std::string("master --stale 0"), std::string("train person-classifier --duration -2")}) {
+        const Result r = Percept(args);
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
+        EXPECT_NE(r.err.find("must be"), std::string::npos) << args << ": " << r.err;
+        EXPECT_LT(r.err.size(), 200u) << r.err;
+    }
 }
 
 TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {
