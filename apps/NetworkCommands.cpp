@@ -394,100 +394,137 @@ Json ClockJson(const net::ClockEstimate& c, Stamp now_ns) {
             {"round_trip_ms", c.round_trip_ms}, {"exchanges", c.samples}};
 }
 
-int RunMaster(const MasterFlags& o) {
-    const NetworkInfo network = io::ReadNetworkYaml(o.network);
-    const pipeline::PipelineConfig config = LoadConfig(o.config, o.estimator);
-    o.faults.Validate();
-    std::vector<net::UdpTarget> udp_targets;
-    for (const auto& t : o.udp) udp_targets.push_back(net::ParseUdpTarget(t));
-    fs::create_directories(o.out);
-    io::TrackStreamWriter tracks_file(fs::path(o.out) / "tracks.jsonl");
-    // The cameras beside the tracks (percept view --tracks draws them).
-    {
+// What the master knows of a node: its last heartbeat, when it came (this clock), whether it is
+// stale (no heartbeat for --stale seconds without a final "done"), and whether its calibration
+// is the master's.
+struct NodeState {
+    net::NodeStatus status;
+    Clock::time_point heard;
+    bool stale = false, calibration_ok = false;
+    int stale_events = 0, restarts = 0;
+    std::size_t refused = 0;
+    double rate_hz = 0;  // outputs per second, from the frame counts of its heartbeats
+};
+
+// `percept master`: the bus on one side (node outputs and heartbeats in; tracks, calibration and
+// clock replies out), pipeline::Master on the other, and between them each node's calibration
+// check, clock correction and liveness.
+class MasterProcess {
+public:
+    MasterProcess(const MasterFlags& o, const NetworkInfo& network, const pipeline::PipelineConfig& config,
+                  const std::vector<net::UdpTarget>& udp_targets)
+        : o_(o),
+          network_(network),
+          tracks_file_(fs::path(o.out) / "tracks.jsonl"),
+          bus_({o.bus.domain, o.bus.partition, o.ros2}),
+          outputs_(bus_),
+          statuses_(bus_),
+          tracks_out_(bus_),
+          calibration_out_(bus_),
+          sync_(o.clock_sync == "on"),
+          faults_(o.faults),
+          write_period_(o.track_rate_hz > 0 ? static_cast<Stamp>(1e9 / o.track_rate_hz) : 0),
+          master_(network, config, [this](const NodeOutput& out, const track::SkeletonTracker&) { OnProcessed(out); }) {
+        track_options_.joints = config.joint_output;
+        // The cameras beside the tracks (percept view --tracks draws them).
         std::error_code ec;
-        if (!fs::equivalent(o.network, fs::path(o.out) / "network.yaml", ec)) io::WriteNetworkYaml(fs::path(o.out) / "network.yaml", network);
+        if (!fs::equivalent(o.network, fs::path(o.out) / "network.yaml", ec))
+            io::WriteNetworkYaml(fs::path(o.out) / "network.yaml", network);
+        if (o.view.on)
+            live_ = std::make_unique<LiveView>(o.view, network, fmt::format("master, partition '{}'", o.bus.partition), o.quiet);
+        calibration_out_.Publish({network, net::SystemNowNs(), net::CalibrationFingerprint(network.cameras)});
+        if (sync_) clocks_.emplace(bus_);
+        if (!udp_targets.empty()) udp_.emplace(udp_targets);
+        for (const auto& c : network.cameras) expected_.insert(c.id);
     }
-    std::unique_ptr<LiveView> live;
-    if (o.view.on) live = std::make_unique<LiveView>(o.view, network, fmt::format("master, partition '{}'", o.bus.partition), o.quiet);
-    std::function<std::vector<view::NodeRow>()> node_rows;  // set below, once the node table exists
-    // The newest tracks, from the Master's thread; the main loop shows them with the node table.
-    std::mutex view_mutex;
-    std::vector<Track> last_tracks, last_people;
-    Stamp last_stamp = 0;
-    bool view_dirty = false;
-    Clock::time_point last_view = Clock::now();
-    auto show = [&] {
-        if (!live) return;
+
+    void Run() {
+        const Clock::time_point start = Clock::now();
+        last_data_ = start;
+        if (!o_.quiet)
+            std::cerr << fmt::format("master: waiting for {} camera(s) in domain {} partition '{}'\n", expected_.size(),
+                                     o_.bus.domain, o_.bus.partition);
+        while (!g_stop) {
+            outputs_.Wait(std::chrono::milliseconds(faults_.held() > 0 || !waiting_.empty() ? 5 : live_ ? 20 : 100));
+            const std::size_t before = received_;
+            TakeOutputs(256);
+            if (received_ != before) last_data_ = Clock::now();
+            for (const auto& s : statuses_.Take()) Heard(s);
+            Drain(false);
+            MarkStale();
+            // The viewer sees stale nodes even when no output comes.
+            if (live_ && (ViewDirty() || Clock::now() - last_view_ > std::chrono::milliseconds(500))) Show();
+            const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+            if (o_.duration_s > 0 && elapsed >= o_.duration_s) break;
+            if (o_.idle_s > 0 && received_ > 0 &&
+                std::chrono::duration<double>(Clock::now() - last_data_).count() >= o_.idle_s)
+                break;
+            if (AllDone()) {
+                // Every camera's node has finished: take what is still in flight, then stop.
+                std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                TakeOutputs(100000);
+                break;
+            }
+        }
+        Drain(true);
+        master_.Finish();
+        tracks_file_.Close();
+        std::ofstream(fs::path(o_.out) / "metrics.json") << Metrics().dump(2) << '\n';
+        if (!o_.quiet) PrintSummary();
+        if (live_) {
+            Show();
+            live_->Hold(g_stop);
+        }
+    }
+
+private:
+    // Where an output goes: pushed (stamp on the master's clock), refused, or kept waiting for
+    // its node's heartbeat and first clock exchange (at most 2 s).
+    enum class Route { kPush, kRefuse, kWait };
+
+    // On the Master's thread, after each output: tracks.jsonl, the Tracks topic, UDP, the view.
+    void OnProcessed(const NodeOutput& out) {
+        if (lines_ != 0 && out.stamp_ns - last_written_ < write_period_) return;
+        last_written_ = out.stamp_ns;
+        net::TracksMessage msg{out.stamp_ns, master_.Tracks(track_options_)};
+        const auto people = master_.PeopleTracks(out.stamp_ns);
+        tracks_file_.Write(out.stamp_ns, out.camera_id, msg.tracks, people);
+        tracks_out_.Publish(msg);
+        if (udp_) udp_->Send(msg, people);
+        ++lines_;
+        if (live_) {
+            std::lock_guard lock(view_mutex_);
+            last_tracks_ = msg.tracks;
+            last_people_ = people;
+            last_stamp_ = out.stamp_ns;
+            view_dirty_ = true;
+        }
+    }
+
+    bool ViewDirty() {
+        std::lock_guard lock(view_mutex_);
+        return view_dirty_;
+    }
+
+    // The newest tracks (from the Master's thread) with the node table.
+    void Show() {
         std::vector<Track> tracks, people;
         Stamp stamp;
         {
-            std::lock_guard lock(view_mutex);
-            tracks = last_tracks;
-            people = last_people;
-            stamp = last_stamp;  // 0 before the first output
-            view_dirty = false;
+            std::lock_guard lock(view_mutex_);
+            tracks = last_tracks_;
+            people = last_people_;
+            stamp = last_stamp_;  // 0 before the first output
+            view_dirty_ = false;
         }
-        live->Publish(stamp, tracks, people, node_rows ? node_rows() : std::vector<view::NodeRow>{});
-        last_view = Clock::now();
-    };
-    net::Bus bus({o.bus.domain, o.bus.partition, o.ros2});
-    net::Subscriber<NodeOutput> outputs(bus);
-    net::Subscriber<net::NodeStatus> statuses(bus);
-    net::Publisher<net::TracksMessage> tracks_out(bus);
-    net::Publisher<net::NetworkCalibrationMessage> calibration_out(bus);
-    calibration_out.Publish({network, net::SystemNowNs(), net::CalibrationFingerprint(network.cameras)});
-    const bool sync = o.clock_sync == "on";
-    std::optional<net::ClockMaster> clocks;
-    if (sync) clocks.emplace(bus);
-    std::optional<net::UdpStream> udp;
-    if (!udp_targets.empty()) udp.emplace(udp_targets);
-    net::FaultInjector<NodeOutput> faults(o.faults);
-    std::signal(SIGINT, OnStop);
-    std::signal(SIGTERM, OnStop);
+        live_->Publish(stamp, tracks, people, NodeRows());
+        last_view_ = Clock::now();
+    }
 
-    track::TrackOutputOptions track_options;
-    track_options.joints = config.joint_output;
-    const Stamp write_period = o.track_rate_hz > 0 ? static_cast<Stamp>(1e9 / o.track_rate_hz) : 0;
-    Stamp last_written = 0;
-    std::size_t lines = 0, received = 0, unknown = 0, refused_calibration = 0, unsynced = 0;
-    const pipeline::Master* master_ptr = nullptr;
-    auto on_processed = [&](const NodeOutput& out, const track::SkeletonTracker&) {
-        if (lines != 0 && out.stamp_ns - last_written < write_period) return;
-        last_written = out.stamp_ns;
-        net::TracksMessage msg{out.stamp_ns, master_ptr->Tracks(track_options)};
-        const auto people = master_ptr->PeopleTracks(out.stamp_ns);
-        tracks_file.Write(out.stamp_ns, out.camera_id, msg.tracks, people);
-        tracks_out.Publish(msg);
-        if (udp) udp->Send(msg, people);
-        ++lines;
-        if (live) {
-            std::lock_guard lock(view_mutex);
-            last_tracks = msg.tracks;
-            last_people = people;
-            last_stamp = out.stamp_ns;
-            view_dirty = true;
-        }
-    };
-    pipeline::Master master(network, config, on_processed);
-    master_ptr = &master;
-
-    std::set<std::string> expected, done;
-    for (const auto& c : network.cameras) expected.insert(c.id);
-    // Each node's last heartbeat, when it came (this clock), whether it is stale (no heartbeat
-    // for --stale seconds without a final "done"), and whether its calibration is the master's.
-    struct NodeState {
-        net::NodeStatus status;
-        Clock::time_point heard;
-        bool stale = false, calibration_ok = false;
-        int stale_events = 0, restarts = 0;
-        std::size_t refused = 0;
-        double rate_hz = 0;  // outputs per second, from the frame counts of its heartbeats
-    };
-    std::map<std::string, NodeState> nodes;
-    node_rows = [&] {
+    std::vector<view::NodeRow> NodeRows() const {
         std::vector<view::NodeRow> rows;
         const Stamp now_ns = net::SystemNowNs();
-        for (const auto& [name, n] : nodes) {
+        for (const auto& [name, n] : nodes_) {
             view::NodeRow r;
             r.name = name;
             r.cameras = n.status.cameras;
@@ -495,8 +532,8 @@ int RunMaster(const MasterFlags& o) {
             r.frames = n.status.frames;
             r.dropped = n.status.dropped;
             r.latency_ms = n.status.latency_ms;
-            if (clocks) {
-                const auto c = clocks->Estimate(name);
+            if (clocks_) {
+                const auto c = clocks_->Estimate(name);
                 r.clock_valid = c.valid;
                 if (c.valid) r.clock_offset_ms = c.OffsetAt(now_ns) * 1e-6, r.clock_sigma_ms = c.offset_sigma_ms;
             }
@@ -505,182 +542,213 @@ int RunMaster(const MasterFlags& o) {
             rows.push_back(std::move(r));
         }
         return rows;
-    };
-    std::map<std::string, std::string> node_of_camera;
-    // Outputs wait here (at most 2 s) until their node's heartbeat and first clock exchange.
-    std::deque<std::pair<Clock::time_point, NodeOutput>> waiting;
-    std::set<std::string> warned;
-    auto warn_once = [&](const std::string& key, const std::string& text) {
-        if (warned.insert(key).second) log::Warn("master: {}", text);
-    };
-    // Where an output goes: pushed (stamp on the master's clock), refused, or kept waiting.
-    enum class Route { kPush, kRefuse, kWait };
-    auto route = [&](NodeOutput& out, bool waited_enough) {
-        const auto n = node_of_camera.find(out.camera_id);
-        if (n == node_of_camera.end()) {
+    }
+
+    void WarnOnce(const std::string& key, const std::string& text) {
+        if (warned_.insert(key).second) log::Warn("master: {}", text);
+    }
+
+    Route RouteOf(NodeOutput& out, bool waited_enough) {
+        const auto n = node_of_camera_.find(out.camera_id);
+        if (n == node_of_camera_.end()) {
             if (!waited_enough) return Route::kWait;
-            warn_once("nohb-" + out.camera_id, fmt::format("no heartbeat names camera {}: its calibration is not checked "
-                                                           "and its clock not corrected", out.camera_id));
-            ++unsynced;
+            WarnOnce("nohb-" + out.camera_id, fmt::format("no heartbeat names camera {}: its calibration is not checked "
+                                                          "and its clock not corrected", out.camera_id));
+            ++unsynced_;
             return Route::kPush;
         }
-        NodeState& node = nodes[n->second];
+        NodeState& node = nodes_[n->second];
         if (!node.calibration_ok) {
             ++node.refused;
-            ++refused_calibration;
+            ++refused_calibration_;
             return Route::kRefuse;
         }
-        if (!sync) return Route::kPush;
-        const net::ClockEstimate c = clocks->Estimate(n->second);
+        if (!sync_) return Route::kPush;
+        const net::ClockEstimate c = clocks_->Estimate(n->second);
         if (!c.valid) {
             if (!waited_enough) return Route::kWait;
-            warn_once("noclock-" + n->second, fmt::format("node {} answers no clock request: its stamps are used as they are", n->second));
-            ++unsynced;
+            WarnOnce("noclock-" + n->second,
+                     fmt::format("node {} answers no clock request: its stamps are used as they are", n->second));
+            ++unsynced_;
             return Route::kPush;
         }
         out.stamp_ns = c.Correct(out.stamp_ns, net::SystemNowNs());
         return Route::kPush;
-    };
-    auto deliver = [&](NodeOutput out, bool waited_enough, Clock::time_point arrived) {
-        switch (route(out, waited_enough)) {
-            case Route::kPush: master.Push(std::move(out)); break;
+    }
+
+    void Deliver(NodeOutput out, bool waited_enough, Clock::time_point arrived) {
+        switch (RouteOf(out, waited_enough)) {
+            case Route::kPush: master_.Push(std::move(out)); break;
             case Route::kRefuse: break;
-            case Route::kWait: waiting.emplace_back(arrived, std::move(out)); break;
+            case Route::kWait: waiting_.emplace_back(arrived, std::move(out)); break;
         }
-    };
-    auto take_outputs = [&](std::size_t max) {
-        for (NodeOutput& out : outputs.Take(max)) {
-            if (!expected.count(out.camera_id)) {
-                if (unknown++ == 0) log::Warn("master: outputs of camera '{}', which {} does not hold, are ignored", out.camera_id, o.network);
+    }
+
+    void TakeOutputs(std::size_t max) {
+        for (NodeOutput& out : outputs_.Take(max)) {
+            if (!expected_.count(out.camera_id)) {
+                if (unknown_++ == 0)
+                    log::Warn("master: outputs of camera '{}', which {} does not hold, are ignored", out.camera_id, o_.network);
                 continue;
             }
-            ++received;
-            faults.Push(std::move(out));
+            ++received_;
+            faults_.Push(std::move(out));
         }
-    };
-    auto drain = [&](bool final) {
-        // Those waiting first (oldest first), then what the network (and the injected faults) let through.
+    }
+
+    // Those waiting first (oldest first), then what the network (and the injected faults) let through.
+    void Drain(bool final) {
         std::deque<std::pair<Clock::time_point, NodeOutput>> again;
-        again.swap(waiting);
-        for (auto& [arrived, out] : again) deliver(std::move(out), final || Clock::now() - arrived > std::chrono::seconds(2), arrived);
-        for (NodeOutput& out : final ? faults.Flush() : faults.Pop()) deliver(std::move(out), final, Clock::now());
-    };
-    const Clock::time_point start = Clock::now();
-    Clock::time_point last_data = start;
-    if (!o.quiet) std::cerr << fmt::format("master: waiting for {} camera(s) in domain {} partition '{}'\n", expected.size(), o.bus.domain, o.bus.partition);
-    while (!g_stop) {
-        outputs.Wait(std::chrono::milliseconds(faults.held() > 0 || !waiting.empty() ? 5 : live ? 20 : 100));
-        const std::size_t before = received;
-        take_outputs(256);
-        if (received != before) last_data = Clock::now();
-        for (const auto& s : statuses.Take()) {
-            const bool first = !nodes.count(s.node);
-            NodeState& n = nodes[s.node];
-            if (!first && s.started_ns != n.status.started_ns) {
-                ++n.restarts;
-                log::Warn("master: node {} restarted (cameras {})", s.node, fmt::join(s.cameras, ", "));
-                if (clocks) clocks->Reset(s.node);
-            }
-            if (n.stale) {
-                log::Warn("master: node {} is back after {:.1f} s", s.node, std::chrono::duration<double>(Clock::now() - n.heard).count());
-                n.stale = false;
-            }
-            if (first || s.calibration != n.status.calibration || s.cameras != n.status.cameras) {
-                std::vector<CameraInfo> mine;
-                for (const auto& id : s.cameras)
-                    if (const CameraInfo* c = network.Find(id)) mine.push_back(*c);
-                n.calibration_ok = mine.size() == s.cameras.size() && net::CalibrationFingerprint(mine) == s.calibration;
-                if (!n.calibration_ok) {
-                    warn_once("calib-" + s.node + s.calibration,
-                              fmt::format("node {} holds another calibration of cameras {} than {} (fingerprint {}, here {}): "
-                                          "its outputs are refused until they agree",
-                                          s.node, fmt::join(s.cameras, ", "), o.network, s.calibration.empty() ? "none" : s.calibration,
-                                          net::CalibrationFingerprint(mine)));
-                }
-                for (const auto& c : s.cameras) node_of_camera[c] = s.node;
-            }
-            {
-                const double dt = std::chrono::duration<double>(Clock::now() - n.heard).count();
-                if (!first && dt > 0.2 && s.frames >= n.status.frames && s.started_ns == n.status.started_ns)
-                    n.rate_hz = static_cast<double>(s.frames - n.status.frames) / dt;
-            }
-            n.status = s;
-            n.heard = Clock::now();
-            if (first && clocks) clocks->Poke();  // its outputs wait for a first exchange
-            if (first && !o.quiet) std::cerr << fmt::format("master: node {} ({})\n", s.node, fmt::join(s.cameras, ", "));
-            if (s.message == "done" || s.message == "stopped") {
-                for (const auto& c : s.cameras) done.insert(c);
-            }
+        again.swap(waiting_);
+        for (auto& [arrived, out] : again)
+            Deliver(std::move(out), final || Clock::now() - arrived > std::chrono::seconds(2), arrived);
+        for (NodeOutput& out : final ? faults_.Flush() : faults_.Pop()) Deliver(std::move(out), final, Clock::now());
+    }
+
+    // A heartbeat: restarts, returns from stale, the node's calibration, its rate, "done".
+    void Heard(const net::NodeStatus& s) {
+        const bool first = !nodes_.count(s.node);
+        NodeState& n = nodes_[s.node];
+        if (!first && s.started_ns != n.status.started_ns) {
+            ++n.restarts;
+            log::Warn("master: node {} restarted (cameras {})", s.node, fmt::join(s.cameras, ", "));
+            if (clocks_) clocks_->Reset(s.node);
         }
-        drain(false);
-        for (auto& [name, n] : nodes) {
+        if (n.stale) {
+            log::Warn("master: node {} is back after {:.1f} s", s.node, std::chrono::duration<double>(Clock::now() - n.heard).count());
+            n.stale = false;
+        }
+        if (first || s.calibration != n.status.calibration || s.cameras != n.status.cameras) CheckCalibration(s, n);
+        const double dt = std::chrono::duration<double>(Clock::now() - n.heard).count();
+        if (!first && dt > 0.2 && s.frames >= n.status.frames && s.started_ns == n.status.started_ns)
+            n.rate_hz = static_cast<double>(s.frames - n.status.frames) / dt;
+        n.status = s;
+        n.heard = Clock::now();
+        if (first && clocks_) clocks_->Poke();  // its outputs wait for a first exchange
+        if (first && !o_.quiet) std::cerr << fmt::format("master: node {} ({})\n", s.node, fmt::join(s.cameras, ", "));
+        if (s.message == "done" || s.message == "stopped")
+            for (const auto& c : s.cameras) done_.insert(c);
+    }
+
+    void CheckCalibration(const net::NodeStatus& s, NodeState& n) {
+        std::vector<CameraInfo> mine;
+        for (const auto& id : s.cameras)
+            if (const CameraInfo* c = network_.Find(id)) mine.push_back(*c);
+        n.calibration_ok = mine.size() == s.cameras.size() && net::CalibrationFingerprint(mine) == s.calibration;
+        if (!n.calibration_ok) {
+            WarnOnce("calib-" + s.node + s.calibration,
+                     fmt::format("node {} holds another calibration of cameras {} than {} (fingerprint {}, here {}): "
+                                 "its outputs are refused until they agree",
+                                 s.node, fmt::join(s.cameras, ", "), o_.network, s.calibration.empty() ? "none" : s.calibration,
+                                 net::CalibrationFingerprint(mine)));
+        }
+        for (const auto& c : s.cameras) node_of_camera_[c] = s.node;
+    }
+
+    void MarkStale() {
+        for (auto& [name, n] : nodes_) {
             const double silent = std::chrono::duration<double>(Clock::now() - n.heard).count();
-            if (!n.stale && silent >= o.stale_s && n.status.message != "done" && n.status.message != "stopped") {
+            if (!n.stale && silent >= o_.stale_s && n.status.message != "done" && n.status.message != "stopped") {
                 n.stale = true;
                 ++n.stale_events;
                 log::Warn("master: node {} is stale: no heartbeat for {:.1f} s (cameras {})", name, silent,
                           fmt::join(n.status.cameras, ", "));
             }
         }
-        // The viewer sees stale nodes even when no output comes.
-        bool dirty = false;
-        if (live) {
-            std::lock_guard lock(view_mutex);
-            dirty = view_dirty;
+    }
+
+    bool AllDone() const {
+        return !expected_.empty() && done_.size() >= expected_.size() &&
+               std::all_of(expected_.begin(), expected_.end(), [&](const std::string& id) { return done_.count(id) > 0; });
+    }
+
+    Json Metrics() const {
+        const auto& ms = master_.stats();
+        const Stamp now_ns = net::SystemNowNs();
+        const auto& fs_ = faults_.stats();
+        Json m = {{"received", received_}, {"rejected", outputs_.rejected()}, {"unknown_camera", unknown_},
+                  {"refused_calibration", refused_calibration_}, {"clock_sync", sync_}, {"unsynced", unsynced_},
+                  {"track_lines", lines_}, {"nodes", nodes_.size()},
+                  {"master", {{"processed", ms.processed}, {"late", ms.late}, {"duplicates", ms.duplicates},
+                              {"camera_stops", ms.camera_stops}}}};
+        if (o_.faults.any()) {
+            m["injected"] = {{"in", fs_.in}, {"lost", fs_.lost}, {"duplicated", fs_.duplicated}, {"reordered", fs_.reordered},
+                             {"delay_ms", o_.faults.delay_ms}};
         }
-        if (live && (dirty || Clock::now() - last_view > std::chrono::milliseconds(500))) show();
-        const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-        if (o.duration_s > 0 && elapsed >= o.duration_s) break;
-        if (o.idle_s > 0 && received > 0 && std::chrono::duration<double>(Clock::now() - last_data).count() >= o.idle_s) break;
-        if (!expected.empty() && done.size() >= expected.size() &&
-            std::all_of(expected.begin(), expected.end(), [&](const std::string& id) { return done.count(id) > 0; })) {
-            // Every camera's node has finished: take what is still in flight, then stop.
-            std::this_thread::sleep_for(std::chrono::milliseconds(200));
-            take_outputs(100000);
-            break;
+        if (udp_) m["udp"] = {{"packets", udp_->packets()}, {"errors", udp_->errors()}, {"largest_bytes", udp_->largest()}};
+        for (const auto& [name, n] : nodes_) {
+            m["node_status"][name] = {{"cameras", n.status.cameras}, {"frames", n.status.frames}, {"dropped", n.status.dropped},
+                                      {"last_message", n.status.message}, {"stale_events", n.stale_events},
+                                      {"stale_at_end", n.stale}, {"restarts", n.restarts},
+                                      {"calibration", n.calibration_ok ? "ok" : "mismatch"}, {"refused", n.refused},
+                                      {"clock", clocks_ ? ClockJson(clocks_->Estimate(name), now_ns) : Json(nullptr)}};
         }
+        return m;
     }
-    drain(true);
-    master.Finish();
-    tracks_file.Close();
-    const auto& ms = master.stats();
-    const Stamp now_ns = net::SystemNowNs();
-    const auto& fs_ = faults.stats();
-    Json m = {{"received", received}, {"rejected", outputs.rejected()}, {"unknown_camera", unknown},
-              {"refused_calibration", refused_calibration}, {"clock_sync", sync}, {"unsynced", unsynced},
-              {"track_lines", lines}, {"nodes", nodes.size()},
-              {"master", {{"processed", ms.processed}, {"late", ms.late}, {"duplicates", ms.duplicates}, {"camera_stops", ms.camera_stops}}}};
-    if (o.faults.any()) {
-        m["injected"] = {{"in", fs_.in}, {"lost", fs_.lost}, {"duplicated", fs_.duplicated}, {"reordered", fs_.reordered},
-                         {"delay_ms", o.faults.delay_ms}};
-    }
-    if (udp) m["udp"] = {{"packets", udp->packets()}, {"errors", udp->errors()}, {"largest_bytes", udp->largest()}};
-    for (const auto& [name, n] : nodes) {
-        m["node_status"][name] = {{"cameras", n.status.cameras}, {"frames", n.status.frames}, {"dropped", n.status.dropped},
-                                  {"last_message", n.status.message}, {"stale_events", n.stale_events}, {"stale_at_end", n.stale},
-                                  {"restarts", n.restarts}, {"calibration", n.calibration_ok ? "ok" : "mismatch"},
-                                  {"refused", n.refused}, {"clock", clocks ? ClockJson(clocks->Estimate(name), now_ns) : Json(nullptr)}};
-    }
-    std::ofstream(fs::path(o.out) / "metrics.json") << m.dump(2) << '\n';
-    if (!o.quiet) {
-        std::cerr << fmt::format("master: {} outputs from {} node(s), {} rejected, {} refused; wrote {}\n", received, nodes.size(),
-                                 outputs.rejected(), refused_calibration, (fs::path(o.out) / "tracks.jsonl").string());
-        if (clocks) {
-            for (const auto& [name, n] : nodes) {
-                const auto c = clocks->Estimate(name);
-                if (c.valid) {
-                    std::cerr << fmt::format("master: node {} clock {:+.3f} ms ± {:.3f} (bound {:.3f}), drift {}\n", name,
-                                             c.OffsetAt(now_ns) * 1e-6, c.offset_sigma_ms, c.bound_ms,
-                                             c.drift_estimated ? fmt::format("{:+.1f} ± {:.1f} ppm", c.drift_ppm, c.drift_sigma_ppm)
-                                                               : std::string("not yet estimated"));
-                }
-            }
+
+    void PrintSummary() const {
+        std::cerr << fmt::format("master: {} outputs from {} node(s), {} rejected, {} refused; wrote {}\n", received_,
+                                 nodes_.size(), outputs_.rejected(), refused_calibration_,
+                                 (fs::path(o_.out) / "tracks.jsonl").string());
+        if (!clocks_) return;
+        const Stamp now_ns = net::SystemNowNs();
+        for (const auto& [name, n] : nodes_) {
+            const auto c = clocks_->Estimate(name);
+            if (!c.valid) continue;
+            std::cerr << fmt::format("master: node {} clock {:+.3f} ms ± {:.3f} (bound {:.3f}), drift {}\n", name,
+                                     c.OffsetAt(now_ns) * 1e-6, c.offset_sigma_ms, c.bound_ms,
+                                     c.drift_estimated ? fmt::format("{:+.1f} ± {:.1f} ppm", c.drift_ppm, c.drift_sigma_ppm)
+                                                       : std::string("not yet estimated"));
         }
     }
-    if (live) {
-        show();
-        live->Hold(g_stop);
-    }
+
+    const MasterFlags& o_;
+    const NetworkInfo& network_;
+    io::TrackStreamWriter tracks_file_;
+    std::unique_ptr<LiveView> live_;
+    // The newest tracks, from the Master's thread, for the view.
+    std::mutex view_mutex_;
+    std::vector<Track> last_tracks_, last_people_;
+    Stamp last_stamp_ = 0;
+    bool view_dirty_ = false;
+    Clock::time_point last_view_ = Clock::now();
+
+    net::Bus bus_;
+    net::Subscriber<NodeOutput> outputs_;
+    net::Subscriber<net::NodeStatus> statuses_;
+    net::Publisher<net::TracksMessage> tracks_out_;
+    net::Publisher<net::NetworkCalibrationMessage> calibration_out_;
+    const bool sync_;
+    std::optional<net::ClockMaster> clocks_;
+    std::optional<net::UdpStream> udp_;
+    net::FaultInjector<NodeOutput> faults_;
+
+    track::TrackOutputOptions track_options_;
+    const Stamp write_period_;
+    Stamp last_written_ = 0;
+    std::size_t lines_ = 0, received_ = 0, unknown_ = 0, refused_calibration_ = 0, unsynced_ = 0;
+    Clock::time_point last_data_;
+
+    std::set<std::string> expected_, done_;
+    std::map<std::string, NodeState> nodes_;
+    std::map<std::string, std::string> node_of_camera_;
+    std::deque<std::pair<Clock::time_point, NodeOutput>> waiting_;
+    std::set<std::string> warned_;
+
+    pipeline::Master master_;  // last: its thread calls OnProcessed, which uses the members above
+};
+
+int RunMaster(const MasterFlags& o) {
+    const NetworkInfo network = io::ReadNetworkYaml(o.network);
+    const pipeline::PipelineConfig config = LoadConfig(o.config, o.estimator);
+    o.faults.Validate();
+    std::vector<net::UdpTarget> udp_targets;
+    for (const auto& t : o.udp) udp_targets.push_back(net::ParseUdpTarget(t));
+    fs::create_directories(o.out);
+    std::signal(SIGINT, OnStop);
+    std::signal(SIGTERM, OnStop);
+    MasterProcess process(o, network, config, udp_targets);
+    process.Run();
     return kOk;
 }
 

@@ -216,15 +216,10 @@ std::uint32_t PackedRgb(const char* p, const Field& f) {
     return v;
 }
 
-}  // namespace
-
-PointCloud ReadPcd(const fs::path& file) {
-    const std::string bytes = ReadAll(file);
-    const PcdHeader h = ParseHeader(file, bytes);
-    const Roles r = FindRoles(h);
-    if (r.x < 0 || r.y < 0 || r.z < 0) {
-        PERCEPT_THROW("{}: the cloud has no x, y and z fields", file.string());
-    }
+// The checks made before the cloud is allocated: the point count against the limit and
+// against the bytes present (binary: exact, only whitespace may follow; ascii: one byte a value
+// at least; binary_compressed: sizes LZF can reach).
+void CheckDataSize(const fs::path& file, const std::string& bytes, const PcdHeader& h) {
     const auto n = static_cast<std::size_t>(h.points);
     const std::size_t remaining = bytes.size() - h.data_offset;
     if (n > static_cast<std::size_t>(limits::kMaxCloudPoints) || n > (std::size_t{1} << 31) / h.point_size) {
@@ -232,7 +227,6 @@ PointCloud ReadPcd(const fs::path& file) {
                       h.width, h.height, limits::kMaxCloudPoints / 1'000'000);
     }
     if (h.data == "binary_compressed" && remaining >= 8) {
-        // Checked before anything is allocated: the sizes must be possible for LZF.
         std::uint32_t csize, usize;
         std::memcpy(&csize, bytes.data() + h.data_offset, 4);
         std::memcpy(&usize, bytes.data() + h.data_offset + 4, 4);
@@ -255,57 +249,56 @@ PointCloud ReadPcd(const fs::path& file) {
     }
     std::size_t tokens = 0;
     for (const Field& f : h.fields) tokens += static_cast<std::size_t>(f.count);
-    if (h.data == "ascii" && remaining / tokens < n) {  // at least one byte per value
+    if (h.data == "ascii" && remaining / tokens < n) {
         PERCEPT_THROW("{}: truncated: {} points of {} values declared, {} bytes of data", file.string(), n, tokens,
                       remaining);
     }
-    const auto kind = r.rgb >= 0         ? PointCloud::ColorKind::kRgb
-                      : r.intensity >= 0 ? PointCloud::ColorKind::kIntensity
-                                         : PointCloud::ColorKind::kNone;
-    PointCloud cloud(static_cast<int>(h.width), static_cast<int>(h.height), kind);
+}
+
+// DATA binary (point after point) and binary_compressed (LZF, each field for all points).
+void ReadBinaryPoints(const fs::path& file, const std::string& bytes, const PcdHeader& h, const Roles& r,
+                      PointCloud& cloud) {
+    const auto n = static_cast<std::size_t>(h.points);
+    const std::size_t remaining = bytes.size() - h.data_offset;
     auto xs = cloud.x(), ys = cloud.y(), zs = cloud.z();
-
-    // Value of field f (first element) of point i, given where the field's data starts.
-    if (h.data == "binary" || h.data == "binary_compressed") {
-        std::vector<std::uint8_t> soa;
-        const char* base = bytes.data() + h.data_offset;
-        const bool compressed = h.data == "binary_compressed";
-        if (compressed) {
-            if (remaining < 8) PERCEPT_THROW("{}: truncated compressed data", file.string());
-            std::uint32_t csize, usize;
-            std::memcpy(&csize, base, 4);
-            std::memcpy(&usize, base + 4, 4);
-            if (usize != n * h.point_size || csize > remaining - 8) {
-                PERCEPT_THROW("{}: corrupt compressed data (sizes {} / {}, expected {} bytes)",
-                              file.string(), csize, usize, n * h.point_size);
-            }
-            soa.resize(usize);
-            if (usize > 0 && !LzfDecompress(reinterpret_cast<const std::uint8_t*>(base + 8), csize,
-                                            soa.data(), usize)) {
-                PERCEPT_THROW("{}: corrupt compressed data (LZF)", file.string());
-            }
+    std::vector<std::uint8_t> soa;
+    const char* base = bytes.data() + h.data_offset;
+    const bool compressed = h.data == "binary_compressed";
+    if (compressed) {
+        if (remaining < 8) PERCEPT_THROW("{}: truncated compressed data", file.string());
+        std::uint32_t csize, usize;
+        std::memcpy(&csize, base, 4);
+        std::memcpy(&usize, base + 4, 4);
+        if (usize != n * h.point_size || csize > remaining - 8) {
+            PERCEPT_THROW("{}: corrupt compressed data (sizes {} / {}, expected {} bytes)",
+                          file.string(), csize, usize, n * h.point_size);
         }
-        auto at = [&](int f, std::size_t i) -> const char* {
-            const Field& fd = h.fields[f];
-            if (!compressed) return base + i * h.point_size + fd.offset;
-            // binary_compressed stores each field contiguously for all points.
-            return reinterpret_cast<const char*>(soa.data()) + fd.offset * n +
-                   i * static_cast<std::size_t>(fd.size) * fd.count;
-        };
-        for (std::size_t i = 0; i < n; ++i) {
-            xs[i] = static_cast<float>(ReadValue(at(r.x, i), h.fields[r.x].type, h.fields[r.x].size));
-            ys[i] = static_cast<float>(ReadValue(at(r.y, i), h.fields[r.y].type, h.fields[r.y].size));
-            zs[i] = static_cast<float>(ReadValue(at(r.z, i), h.fields[r.z].type, h.fields[r.z].size));
-            if (r.rgb >= 0) SetRgb(cloud, i, PackedRgb(at(r.rgb, i), h.fields[r.rgb]));
-            else if (r.intensity >= 0)
-                cloud.intensity()[i] = static_cast<float>(
-                    ReadValue(at(r.intensity, i), h.fields[r.intensity].type,
-                              h.fields[r.intensity].size));
-        }
-        return cloud;
+        soa.resize(usize);
+        if (usize > 0 && !LzfDecompress(reinterpret_cast<const std::uint8_t*>(base + 8), csize, soa.data(), usize))
+            PERCEPT_THROW("{}: corrupt compressed data (LZF)", file.string());
     }
+    // Where the value of field f (its first element) of point i is.
+    auto at = [&](int f, std::size_t i) -> const char* {
+        const Field& fd = h.fields[f];
+        if (!compressed) return base + i * h.point_size + fd.offset;
+        return reinterpret_cast<const char*>(soa.data()) + fd.offset * n +
+               i * static_cast<std::size_t>(fd.size) * fd.count;
+    };
+    auto value = [&](int f, std::size_t i) { return ReadValue(at(f, i), h.fields[f].type, h.fields[f].size); };
+    for (std::size_t i = 0; i < n; ++i) {
+        xs[i] = static_cast<float>(value(r.x, i));
+        ys[i] = static_cast<float>(value(r.y, i));
+        zs[i] = static_cast<float>(value(r.z, i));
+        if (r.rgb >= 0) SetRgb(cloud, i, PackedRgb(at(r.rgb, i), h.fields[r.rgb]));
+        else if (r.intensity >= 0) cloud.intensity()[i] = static_cast<float>(value(r.intensity, i));
+    }
+}
 
-    // ascii: one point per line, COUNT values per field.
+// DATA ascii: one point per line, COUNT values per field.
+void ReadAsciiPoints(const fs::path& file, const std::string& bytes, const PcdHeader& h, const Roles& r,
+                     PointCloud& cloud) {
+    const auto n = static_cast<std::size_t>(h.points);
+    auto xs = cloud.x(), ys = cloud.y(), zs = cloud.z();
     std::vector<std::size_t> first_token(h.fields.size());
     std::size_t tokens_per_point = 0;
     for (std::size_t f = 0; f < h.fields.size(); ++f) {
@@ -320,20 +313,15 @@ PointCloud ReadPcd(const fs::path& file) {
             while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
             const char* s = p;
             while (p < end && !std::isspace(static_cast<unsigned char>(*p))) ++p;
-            if (s == p) {
-                PERCEPT_THROW("{}: truncated: {} points declared, data ends in point {}",
-                              file.string(), n, i);
-            }
+            if (s == p) PERCEPT_THROW("{}: truncated: {} points declared, data ends in point {}", file.string(), n, i);
             tok[t].assign(s, p);
         }
         auto value = [&](int f) {
             const std::string& s = tok[first_token[f]];
             char* stop = nullptr;
             const double v = std::strtod(s.c_str(), &stop);
-            if (stop != s.c_str() + s.size()) {
-                PERCEPT_THROW("{}: point {}: '{}' is not a number (field {})", file.string(), i, s,
-                              h.fields[f].name);
-            }
+            if (stop != s.c_str() + s.size())
+                PERCEPT_THROW("{}: point {}: '{}' is not a number (field {})", file.string(), i, s, h.fields[f].name);
             return v;
         };
         xs[i] = static_cast<float>(value(r.x));
@@ -353,6 +341,22 @@ PointCloud ReadPcd(const fs::path& file) {
             cloud.intensity()[i] = static_cast<float>(value(r.intensity));
         }
     }
+}
+
+}  // namespace
+
+PointCloud ReadPcd(const fs::path& file) {
+    const std::string bytes = ReadAll(file);
+    const PcdHeader h = ParseHeader(file, bytes);
+    const Roles r = FindRoles(h);
+    if (r.x < 0 || r.y < 0 || r.z < 0) PERCEPT_THROW("{}: the cloud has no x, y and z fields", file.string());
+    CheckDataSize(file, bytes, h);
+    const auto kind = r.rgb >= 0         ? PointCloud::ColorKind::kRgb
+                      : r.intensity >= 0 ? PointCloud::ColorKind::kIntensity
+                                         : PointCloud::ColorKind::kNone;
+    PointCloud cloud(static_cast<int>(h.width), static_cast<int>(h.height), kind);
+    if (h.data == "ascii") ReadAsciiPoints(file, bytes, h, r, cloud);
+    else ReadBinaryPoints(file, bytes, h, r, cloud);
     return cloud;
 }
 

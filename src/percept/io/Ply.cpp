@@ -4,6 +4,7 @@
 #include "percept/core/Files.hpp"
 #include "percept/io/PointCloudIo.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -65,6 +66,179 @@ double Decode(const char* p, const Property& prop, int size, bool big_endian) {
     }
 }
 
+struct Header {
+    Format format = Format::kAscii;
+    std::vector<Element> elements;
+    std::size_t data_start = 0;  // the first byte after end_header
+};
+
+// A "property" line after its keyword: a scalar ("float x") or a list ("list uchar int i").
+Property ParseProperty(std::istringstream& ls, const std::string& name, int line_no) {
+    Property p;
+    std::string type;
+    ls >> type;
+    if (type == "list") {
+        std::string count_type, item_type;
+        ls >> count_type >> item_type >> p.name;
+        int cs;
+        bool cf, csg;
+        if (!ScalarType(count_type, cs, cf, csg) || cf || !ScalarType(item_type, p.size, p.is_float, p.is_signed))
+            PERCEPT_THROW("{}:{}: malformed list property", name, line_no);
+        p.is_list = true;
+        p.count_size = cs;
+    } else {
+        ls >> p.name;
+        if (!ScalarType(type, p.size, p.is_float, p.is_signed))
+            PERCEPT_THROW("{}:{}: unknown property type '{}'", name, line_no, type);
+    }
+    return p;
+}
+
+Header ReadHeader(const std::string& bytes, const std::string& name) {
+    std::size_t pos = 0;
+    auto next_line = [&]() {
+        const std::size_t end = bytes.find('\n', pos);
+        std::string line = bytes.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+        pos = end == std::string::npos ? bytes.size() : end + 1;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        return line;
+    };
+    if (next_line() != "ply") PERCEPT_THROW("{}: not a PLY file (no 'ply' magic)", name);
+    Header h;
+    bool have_format = false, have_end = false;
+    for (int line_no = 2; pos < bytes.size() && line_no < 1000; ++line_no) {
+        std::istringstream ls(next_line());
+        std::string key;
+        ls >> key;
+        if (key.empty() || key == "comment" || key == "obj_info") continue;
+        if (key == "end_header") {
+            have_end = true;
+            break;
+        }
+        if (key == "format") {
+            std::string f;
+            ls >> f;
+            if (f == "ascii") h.format = Format::kAscii;
+            else if (f == "binary_little_endian") h.format = Format::kLittle;
+            else if (f == "binary_big_endian") h.format = Format::kBig;
+            else PERCEPT_THROW("{}:{}: unknown PLY format '{}'", name, line_no, f);
+            have_format = true;
+        } else if (key == "element") {
+            Element e;
+            long long count = -1;
+            ls >> e.name >> count;
+            if (!ls || count < 0) PERCEPT_THROW("{}:{}: malformed element line", name, line_no);
+            e.count = static_cast<std::size_t>(count);
+            h.elements.push_back(std::move(e));
+        } else if (key == "property") {
+            if (h.elements.empty()) PERCEPT_THROW("{}:{}: property before any element", name, line_no);
+            h.elements.back().properties.push_back(ParseProperty(ls, name, line_no));
+        } else {
+            PERCEPT_THROW("{}:{}: unexpected PLY header line starting '{}'", name, line_no, key);
+        }
+    }
+    if (!have_format || !have_end) PERCEPT_THROW("{}: incomplete PLY header", name);
+    h.data_start = pos;
+    return h;
+}
+
+// Reads the items of the data section one after the other, ASCII or binary; lists are skipped.
+class DataReader {
+public:
+    DataReader(const std::string& bytes, std::size_t start, Format format, const std::string& name)
+        : p_(bytes.data() + start), end_(bytes.data() + bytes.size()), format_(format), name_(name) {}
+
+    std::size_t left() const { return static_cast<std::size_t>(end_ - p_); }
+
+    // Item i of element e into values (one per property; lists leave theirs unset).
+    void Item(const Element& e, std::size_t i, std::vector<double>& values) {
+        for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const Property& prop = e.properties[k];
+            if (format_ == Format::kAscii) {
+                if (prop.is_list) {
+                    const double c = Number(e, i);
+                    for (long long j = 0; j < static_cast<long long>(c); ++j) Number(e, i);
+                } else {
+                    values[k] = Number(e, i);
+                }
+            } else if (prop.is_list) {
+                if (end_ - p_ < prop.count_size) PERCEPT_THROW("{}: truncated data", name_);
+                Property cp;
+                cp.is_signed = false;
+                const auto c = static_cast<std::size_t>(Decode(p_, cp, prop.count_size, big()));
+                p_ += prop.count_size;
+                if (left() < c * prop.size) PERCEPT_THROW("{}: truncated data", name_);
+                p_ += c * prop.size;
+            } else {
+                if (end_ - p_ < prop.size)
+                    PERCEPT_THROW("{}: truncated: element '{}' ends at item {} of {}", name_, e.name, i, e.count);
+                values[k] = Decode(p_, prop, prop.size, big());
+                p_ += prop.size;
+            }
+        }
+    }
+
+private:
+    bool big() const { return format_ == Format::kBig; }
+
+    // The next ASCII number.
+    double Number(const Element& e, std::size_t i) {
+        while (p_ < end_ && std::isspace(static_cast<unsigned char>(*p_))) ++p_;
+        char* stop = nullptr;
+        const std::string tok(p_, std::find_if(p_, end_, [](char c) { return std::isspace(static_cast<unsigned char>(c)); }));
+        const double v = std::strtod(tok.c_str(), &stop);
+        if (tok.empty() || stop != tok.c_str() + tok.size())
+            PERCEPT_THROW("{}: truncated or malformed data in element '{}' item {}", name_, e.name, i);
+        p_ += tok.size();
+        return v;
+    }
+
+    const char* p_;
+    const char* end_;
+    Format format_;
+    const std::string& name_;
+};
+
+// Where a vertex's coordinates and colour are among its properties (-1: absent).
+struct VertexColumns {
+    int x = -1, y = -1, z = -1, r = -1, g = -1, b = -1, intensity = -1;
+
+    explicit VertexColumns(const Element& e) {
+        for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const std::string& n = e.properties[k].name;
+            const int kk = static_cast<int>(k);
+            if (n == "x") x = kk;
+            else if (n == "y") y = kk;
+            else if (n == "z") z = kk;
+            else if (n == "red" || n == "diffuse_red") r = kk;
+            else if (n == "green" || n == "diffuse_green") g = kk;
+            else if (n == "blue" || n == "diffuse_blue") b = kk;
+            else if (n == "intensity" || n == "scalar_intensity") intensity = kk;
+        }
+    }
+    PointCloud::ColorKind Kind() const {
+        return (r >= 0 && g >= 0 && b >= 0) ? PointCloud::ColorKind::kRgb
+               : intensity >= 0             ? PointCloud::ColorKind::kIntensity
+                                            : PointCloud::ColorKind::kNone;
+    }
+};
+
+void StoreVertex(PointCloud& cloud, std::size_t i, const VertexColumns& col, const Element& e,
+                 const std::vector<double>& values) {
+    cloud.SetPoint(i, Eigen::Vector3f(float(values[col.x]), float(values[col.y]), float(values[col.z])));
+    if (cloud.color_kind() == PointCloud::ColorKind::kRgb) {
+        auto rgb = cloud.rgb();
+        const int ids[3] = {col.r, col.g, col.b};
+        for (int c = 0; c < 3; ++c) {
+            double v = values[ids[c]];
+            if (e.properties[ids[c]].is_float) v *= 255.0;  // float colors are in [0, 1]
+            rgb[3 * i + c] = static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
+        }
+    } else if (cloud.color_kind() == PointCloud::ColorKind::kIntensity) {
+        cloud.intensity()[i] = static_cast<float>(values[col.intensity]);
+    }
+}
+
 }  // namespace
 
 PointCloud ReadPly(const fs::path& file) {
@@ -74,170 +248,36 @@ PointCloud ReadPly(const fs::path& file) {
     std::ostringstream ss;
     ss << in.rdbuf();
     const std::string bytes = ss.str();
+    const std::string name = file.string();
+    const Header header = ReadHeader(bytes, name);
 
-    std::size_t pos = 0;
-    auto next_line = [&]() {
-        const std::size_t end = bytes.find('\n', pos);
-        std::string line = bytes.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-        pos = end == std::string::npos ? bytes.size() : end + 1;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        return line;
-    };
-    if (next_line() != "ply") PERCEPT_THROW("{}: not a PLY file (no 'ply' magic)", file.string());
-    Format format = Format::kAscii;
-    bool have_format = false, have_end = false;
-    std::vector<Element> elements;
-    for (int line_no = 2; pos < bytes.size() && line_no < 1000; ++line_no) {
-        std::istringstream ls(next_line());
-        std::string key;
-        ls >> key;
-        if (key.empty() || key == "comment" || key == "obj_info") continue;
-        if (key == "end_header") { have_end = true; break; }
-        if (key == "format") {
-            std::string f;
-            ls >> f;
-            if (f == "ascii") format = Format::kAscii;
-            else if (f == "binary_little_endian") format = Format::kLittle;
-            else if (f == "binary_big_endian") format = Format::kBig;
-            else PERCEPT_THROW("{}:{}: unknown PLY format '{}'", file.string(), line_no, f);
-            have_format = true;
-        } else if (key == "element") {
-            Element e;
-            long long count = -1;
-            ls >> e.name >> count;
-            if (!ls || count < 0) PERCEPT_THROW("{}:{}: malformed element line", file.string(), line_no);
-            e.count = static_cast<std::size_t>(count);
-            elements.push_back(std::move(e));
-        } else if (key == "property") {
-            if (elements.empty()) PERCEPT_THROW("{}:{}: property before any element", file.string(), line_no);
-            Property p;
-            std::string type;
-            ls >> type;
-            if (type == "list") {
-                std::string count_type, item_type;
-                ls >> count_type >> item_type >> p.name;
-                int cs; bool cf, csg;
-                if (!ScalarType(count_type, cs, cf, csg) || cf || !ScalarType(item_type, p.size, p.is_float, p.is_signed)) {
-                    PERCEPT_THROW("{}:{}: malformed list property", file.string(), line_no);
-                }
-                p.is_list = true;
-                p.count_size = cs;
-            } else {
-                ls >> p.name;
-                if (!ScalarType(type, p.size, p.is_float, p.is_signed)) {
-                    PERCEPT_THROW("{}:{}: unknown property type '{}'", file.string(), line_no, type);
-                }
-            }
-            elements.back().properties.push_back(p);
-        } else {
-            PERCEPT_THROW("{}:{}: unexpected PLY header line starting '{}'", file.string(), line_no, key);
-        }
-    }
-    if (!have_format || !have_end) PERCEPT_THROW("{}: incomplete PLY header", file.string());
-
-    PointCloud cloud;
-    const char* p = bytes.data() + pos;
-    const char* end = bytes.data() + bytes.size();
-    const bool big = format == Format::kBig;
-    bool found_vertex = false;
-    for (const Element& e : elements) {
-        const bool is_vertex = e.name == "vertex";
+    DataReader data(bytes, header.data_start, header.format, name);
+    for (const Element& e : header.elements) {
         // Every item of an element with properties takes at least a byte (or a token): a count
         // beyond what is left is a truncated or lying header, not a loop of 1e18 empty items.
         if (e.count > 0 && e.properties.empty())
-            PERCEPT_THROW("{}: element '{}' declares {} items but no properties", file.string(), e.name, e.count);
-        if (e.count > static_cast<std::size_t>(end - p))
-            PERCEPT_THROW("{}: truncated: element '{}' declares {} items, {} bytes of data are left", file.string(),
-                          e.name, e.count, end - p);
-        int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, ii = -1;
-        for (std::size_t k = 0; k < e.properties.size(); ++k) {
-            const std::string& n = e.properties[k].name;
-            const int kk = static_cast<int>(k);
-            if (n == "x") ix = kk;
-            else if (n == "y") iy = kk;
-            else if (n == "z") iz = kk;
-            else if (n == "red" || n == "diffuse_red") ir = kk;
-            else if (n == "green" || n == "diffuse_green") ig = kk;
-            else if (n == "blue" || n == "diffuse_blue") ib = kk;
-            else if (n == "intensity" || n == "scalar_intensity") ii = kk;
-        }
-        if (is_vertex) {
-            if (ix < 0 || iy < 0 || iz < 0) PERCEPT_THROW("{}: vertices have no x, y and z", file.string());
-            if (e.count > static_cast<std::size_t>(end - p)) {
-                PERCEPT_THROW("{}: truncated: {} vertices declared, {} bytes of data", file.string(),
-                              e.count, end - p);
-            }
-            if (e.count > static_cast<std::size_t>(limits::kMaxCloudPoints))
-                PERCEPT_THROW("{}: {} vertices, more than percept reads ({} M points)", file.string(), e.count,
-                              limits::kMaxCloudPoints / 1'000'000);
-            const auto kind = (ir >= 0 && ig >= 0 && ib >= 0) ? PointCloud::ColorKind::kRgb
-                              : ii >= 0                      ? PointCloud::ColorKind::kIntensity
-                                                             : PointCloud::ColorKind::kNone;
-            cloud = PointCloud(static_cast<int>(e.count), e.count == 0 ? 0 : 1, kind);
-            found_vertex = true;
-        }
+            PERCEPT_THROW("{}: element '{}' declares {} items but no properties", name, e.name, e.count);
+        if (e.count > data.left())
+            PERCEPT_THROW("{}: truncated: element '{}' declares {} items, {} bytes of data are left", name, e.name,
+                          e.count, data.left());
         std::vector<double> values(e.properties.size());
-        for (std::size_t i = 0; i < e.count; ++i) {
-            for (std::size_t k = 0; k < e.properties.size(); ++k) {
-                const Property& prop = e.properties[k];
-                if (format == Format::kAscii) {
-                    auto read_number = [&]() {
-                        while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
-                        char* stop = nullptr;
-                        const std::string tok(p, std::find_if(p, end, [](char c) { return std::isspace(static_cast<unsigned char>(c)); }));
-                        const double v = std::strtod(tok.c_str(), &stop);
-                        if (tok.empty() || stop != tok.c_str() + tok.size()) {
-                            PERCEPT_THROW("{}: truncated or malformed data in element '{}' item {}",
-                                          file.string(), e.name, i);
-                        }
-                        p += tok.size();
-                        return v;
-                    };
-                    if (prop.is_list) {
-                        const double c = read_number();
-                        for (long long j = 0; j < static_cast<long long>(c); ++j) read_number();
-                    } else {
-                        values[k] = read_number();
-                    }
-                } else {
-                    if (prop.is_list) {
-                        if (end - p < prop.count_size) PERCEPT_THROW("{}: truncated data", file.string());
-                        Property cp;
-                        cp.is_signed = false;
-                        const auto c = static_cast<std::size_t>(Decode(p, cp, prop.count_size, big));
-                        p += prop.count_size;
-                        if (static_cast<std::size_t>(end - p) < c * prop.size) PERCEPT_THROW("{}: truncated data", file.string());
-                        p += c * prop.size;
-                    } else {
-                        if (end - p < prop.size) {
-                            PERCEPT_THROW("{}: truncated: element '{}' ends at item {} of {}",
-                                          file.string(), e.name, i, e.count);
-                        }
-                        values[k] = Decode(p, prop, prop.size, big);
-                        p += prop.size;
-                    }
-                }
-            }
-            if (is_vertex) {
-                cloud.SetPoint(i, Eigen::Vector3f(float(values[ix]), float(values[iy]), float(values[iz])));
-                if (cloud.color_kind() == PointCloud::ColorKind::kRgb) {
-                    auto rgb = cloud.rgb();
-                    const int ids[3] = {ir, ig, ib};
-                    for (int c = 0; c < 3; ++c) {
-                        const Property& cp = e.properties[ids[c]];
-                        double v = values[ids[c]];
-                        if (cp.is_float) v *= 255.0;  // float colors are in [0, 1]
-                        rgb[3 * i + c] = static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
-                    }
-                } else if (cloud.color_kind() == PointCloud::ColorKind::kIntensity) {
-                    cloud.intensity()[i] = static_cast<float>(values[ii]);
-                }
-            }
+        if (e.name != "vertex") {
+            for (std::size_t i = 0; i < e.count; ++i) data.Item(e, i, values);
+            continue;
         }
-        if (is_vertex) break;  // later elements (faces) are not needed
+        const VertexColumns col(e);
+        if (col.x < 0 || col.y < 0 || col.z < 0) PERCEPT_THROW("{}: vertices have no x, y and z", name);
+        if (e.count > static_cast<std::size_t>(limits::kMaxCloudPoints))
+            PERCEPT_THROW("{}: {} vertices, more than percept reads ({} M points)", name, e.count,
+                          limits::kMaxCloudPoints / 1'000'000);
+        PointCloud cloud(static_cast<int>(e.count), e.count == 0 ? 0 : 1, col.Kind());
+        for (std::size_t i = 0; i < e.count; ++i) {
+            data.Item(e, i, values);
+            StoreVertex(cloud, i, col, e, values);
+        }
+        return cloud;  // later elements (faces) are not needed
     }
-    if (!found_vertex) PERCEPT_THROW("{}: the PLY file has no vertex element", file.string());
-    return cloud;
+    PERCEPT_THROW("{}: the PLY file has no vertex element", name);
 }
 
 void WritePly(const fs::path& file, const PointCloud& cloud, CloudEncoding encoding) {
