@@ -3,7 +3,7 @@
 // the master's tracks.jsonl, a fallen person must turn red and a killed node go stale within
 // 3 s; then percept view replays 12 people on 8 cameras and the page's work per frame is
 // measured; last, the one-process demo --view is paused and sought forward. Writes the
-// screenshots (docs/images) and perf.json. Exit 77: skipped (no Chromium or playwright-core),
+// screenshots (--screenshots DIR; docs/images holds copies) and perf.json. Exit 77: skipped (no Chromium or playwright-core),
 // 1: a check failed.
 //
 // node web/tests/viewer-test.mjs --percept build/bin/percept --out DIR [--screenshots DIR]
