@@ -176,6 +176,162 @@ std::vector<std::string> SplitIds(const std::string& text) {
     return ids;
 }
 
+// A node's frames: a live sensor, a recording (its cameras chosen by the reader) or the
+// simulator (its cameras chosen by a subset source); `first` is the stamp the replay's clock
+// starts from. Filled in place (the sources refer to each other) by OpenNodeFrames.
+struct NodeFrames {
+    std::optional<io::RecordingReader> reader;
+    std::optional<sim::Simulator> simulator;
+    std::optional<pipeline::RecordingSource> recording_source;
+    std::optional<eval::SimSource> sim_source;
+    std::optional<pipeline::CameraSubsetSource> subset;
+    std::optional<LiveFrames> live;
+    pipeline::FrameSource* source = nullptr;
+    std::vector<std::string> ids;
+    Stamp first = 0;
+
+    NodeFrames() = default;
+    NodeFrames(const NodeFrames&) = delete;
+    NodeFrames& operator=(const NodeFrames&) = delete;
+};
+
+// A live sensor: its calibration (intrinsics and pose) from --network, as the master's.
+void OpenLive(const NodeFlags& o, const net::ClockFn& node_clock, NodeFrames& f) {
+    if (o.network.empty()) PERCEPT_THROW("--live needs --network (the calibrated network.yaml, as the master's)");
+    if (f.ids.size() != 1) PERCEPT_THROW("--live runs one camera: give its id with --cameras");
+    const NetworkInfo network = io::ReadNetworkYaml(o.network);
+    const CameraInfo* calibrated = network.Find(f.ids.front());
+    if (!calibrated) PERCEPT_THROW("--cameras: {} has no camera '{}'", o.network, f.ids.front());
+    io::LiveSourceConfig lc;
+    lc.uri = o.uri;
+    lc.camera_id = calibrated->id;
+    lc.fps = static_cast<int>(std::lround(calibrated->rate_hz));
+    lc.color = calibrated->has_color;
+    if (calibrated->depth) lc.width = calibrated->depth->width(), lc.height = calibrated->depth->height();
+    f.live.emplace(io::OpenOpenNI2(lc), *calibrated, node_clock);
+    f.source = &*f.live;
+}
+
+void OpenRecording(const NodeFlags& o, NodeFrames& f) {
+    io::RecordingReaderOptions ro;
+    ro.skip_unreadable = true;
+    ro.cameras = f.ids;
+    f.reader.emplace(o.recording, ro);
+    for (const auto& id : f.ids)
+        if (!f.reader->network().Find(id)) PERCEPT_THROW("--cameras: recording {} has no camera '{}'", o.recording, id);
+    if (f.ids.empty())
+        for (const auto& c : f.reader->network().cameras) f.ids.push_back(c.id);
+    // Over all of the recording's cameras, so that the nodes of one recording agree.
+    f.first = io::RecordingReader(o.recording).FirstStamp();
+    f.recording_source.emplace(*f.reader);
+    f.source = &*f.recording_source;
+}
+
+void OpenScenario(const NodeFlags& o, NodeFrames& f) {
+    sim::Scenario scenario = sim::LoadScenario(FindScenario(o.scenario));
+    if (o.duration_s > 0) scenario.duration_s = std::min(scenario.duration_s, o.duration_s);
+    sim::SimOptions so;
+    so.labels = false;
+    f.simulator.emplace(std::move(scenario), so);
+    const NetworkInfo& network = f.simulator->network();
+    for (const auto& id : f.ids)
+        if (!network.Find(id)) PERCEPT_THROW("--cameras: scenario {} has no camera '{}'", o.scenario, id);
+    if (f.ids.empty())
+        for (const auto& c : network.cameras) f.ids.push_back(c.id);
+    std::size_t count = 0;
+    std::set<std::size_t> mine;
+    for (std::size_t i = 0; i < network.cameras.size(); ++i)
+        if (std::find(f.ids.begin(), f.ids.end(), network.cameras[i].id) != f.ids.end()) mine.insert(i);
+    while (const auto c = f.simulator->NextCapture()) count += mine.count(c->camera);
+    f.simulator->Rewind();
+    f.first = sim::kEpochNs;
+    f.sim_source.emplace(*f.simulator);
+    f.subset.emplace(*f.sim_source, f.ids, count);
+    f.source = &*f.subset;
+}
+
+// The node's heartbeat, twice a second from its own thread (joined when it goes, also when the
+// run ends in an error), with the master's calibration checked against this node's cameras so
+// that a node with the wrong network.yaml says so itself (the master refuses its outputs).
+class NodeHeartbeat {
+public:
+    NodeHeartbeat(net::Bus& bus, std::string name, std::vector<std::string> ids, std::vector<CameraInfo> cameras,
+                  net::ClockFn clock)
+        : status_(bus),
+          master_calibration_(bus),
+          name_(std::move(name)),
+          ids_(std::move(ids)),
+          cameras_(std::move(cameras)),
+          calibration_(net::CalibrationFingerprint(cameras_)),
+          clock_(std::move(clock)),
+          started_ns_(clock_()) {}
+    ~NodeHeartbeat() { Stop(); }
+    NodeHeartbeat(const NodeHeartbeat&) = delete;
+    NodeHeartbeat& operator=(const NodeHeartbeat&) = delete;
+
+    void Start() {
+        thread_ = std::thread([this] {
+            while (running_) {
+                CheckCalibration();
+                Send(problem_);
+                for (int i = 0; i < 5 && running_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            }
+        });
+    }
+    void Stop() {
+        running_ = false;
+        if (thread_.joinable()) thread_.join();
+    }
+    void Send(const std::string& message) {
+        net::NodeStatus s;
+        s.node = name_;
+        s.cameras = ids_;
+        s.stamp_ns = clock_();
+        s.started_ns = started_ns_;
+        s.calibration = calibration_;
+        s.frames = published;
+        s.dropped = late;
+        s.latency_ms = latency_ms;
+        s.message = message;
+        status_.Publish(s);
+    }
+
+    std::atomic<std::uint64_t> published{0}, late{0};
+    std::atomic<double> latency_ms{0};
+
+private:
+    // On the heartbeat's thread: the master's calibration (kept for late joiners).
+    void CheckCalibration() {
+        for (const auto& m : master_calibration_.Take(4)) {
+            std::vector<std::string> differ;
+            for (const CameraInfo& mine : cameras_) {
+                const CameraInfo* theirs = m.network.Find(mine.id);
+                if (!theirs || net::CalibrationFingerprint({*theirs}) != net::CalibrationFingerprint({mine})) differ.push_back(mine.id);
+            }
+            const std::string problem = differ.empty() ? "" : fmt::format("calibration of {} differs from the master's", fmt::join(differ, ", "));
+            if (problem == problem_) continue;
+            if (!problem.empty())
+                log::Warn("node {}: the master holds another calibration of camera(s) {} than this node: its outputs "
+                          "are refused until they agree (docs/network.md)", name_, fmt::join(differ, ", "));
+            else if (!problem_.empty())
+                log::Info("node {}: the master's calibration now agrees with this node's", name_);
+            problem_ = problem;
+        }
+    }
+
+    net::Publisher<net::NodeStatus> status_;
+    net::Subscriber<net::NetworkCalibrationMessage> master_calibration_;
+    const std::string name_;
+    const std::vector<std::string> ids_;
+    const std::vector<CameraInfo> cameras_;
+    const std::string calibration_;
+    const net::ClockFn clock_;
+    const Stamp started_ns_;
+    std::string problem_;  // the heartbeat thread's only
+    std::atomic<bool> running_{true};
+    std::thread thread_;
+};
+
 int RunNode(const NodeFlags& o) {
     const int sources = !o.recording.empty() + !o.scenario.empty() + !o.live.empty();
     if (sources != 1) PERCEPT_THROW("percept node needs one of --recording, --scenario or --live");
@@ -189,80 +345,21 @@ int RunNode(const NodeFlags& o) {
         const Stamp now = net::SystemNowNs();
         return now + clock_error(now);
     };
-    // The frames: a recording (its cameras chosen by the reader) or the simulator (its cameras
-    // chosen by a subset source); `first` is the stamp the replay's clock starts from.
-    std::optional<io::RecordingReader> reader;
-    std::optional<sim::Simulator> simulator;
-    std::optional<pipeline::RecordingSource> recording_source;
-    std::optional<eval::SimSource> sim_source;
-    std::optional<pipeline::CameraSubsetSource> subset;
-    std::optional<LiveFrames> live;
-    pipeline::FrameSource* source = nullptr;
-    std::vector<std::string> ids = SplitIds(o.cameras);
-    Stamp first = 0;
-    if (!o.live.empty()) {
-        // A live sensor: its calibration (intrinsics and pose) from --network, as the master's.
-        if (o.network.empty()) PERCEPT_THROW("--live needs --network (the calibrated network.yaml, as the master's)");
-        if (ids.size() != 1) PERCEPT_THROW("--live runs one camera: give its id with --cameras");
-        const NetworkInfo network = io::ReadNetworkYaml(o.network);
-        const CameraInfo* calibrated = network.Find(ids.front());
-        if (!calibrated) PERCEPT_THROW("--cameras: {} has no camera '{}'", o.network, ids.front());
-        io::LiveSourceConfig lc;
-        lc.uri = o.uri;
-        lc.camera_id = calibrated->id;
-        lc.fps = static_cast<int>(std::lround(calibrated->rate_hz));
-        lc.color = calibrated->has_color;
-        if (calibrated->depth) lc.width = calibrated->depth->width(), lc.height = calibrated->depth->height();
-        live.emplace(io::OpenOpenNI2(lc), *calibrated, node_clock);
-        source = &*live;
-    } else if (!o.recording.empty()) {
-        io::RecordingReaderOptions ro;
-        ro.skip_unreadable = true;
-        ro.cameras = ids;
-        reader.emplace(o.recording, ro);
-        for (const auto& id : ids) {
-            if (!reader->network().Find(id)) PERCEPT_THROW("--cameras: recording {} has no camera '{}'", o.recording, id);
-        }
-        if (ids.empty())
-            for (const auto& c : reader->network().cameras) ids.push_back(c.id);
-        // Over all of the recording's cameras, so that the nodes of one recording agree.
-        first = io::RecordingReader(o.recording).FirstStamp();
-        recording_source.emplace(*reader);
-        source = &*recording_source;
-    } else {
-        sim::Scenario scenario = sim::LoadScenario(FindScenario(o.scenario));
-        if (o.duration_s > 0) scenario.duration_s = std::min(scenario.duration_s, o.duration_s);
-        sim::SimOptions so;
-        so.labels = false;
-        simulator.emplace(std::move(scenario), so);
-        for (const auto& id : ids) {
-            if (!simulator->network().Find(id)) PERCEPT_THROW("--cameras: scenario {} has no camera '{}'", o.scenario, id);
-        }
-        if (ids.empty())
-            for (const auto& c : simulator->network().cameras) ids.push_back(c.id);
-        std::size_t count = 0;
-        std::set<std::size_t> mine;
-        for (std::size_t i = 0; i < simulator->network().cameras.size(); ++i)
-            if (std::find(ids.begin(), ids.end(), simulator->network().cameras[i].id) != ids.end()) mine.insert(i);
-        while (const auto c = simulator->NextCapture()) count += mine.count(c->camera);
-        simulator->Rewind();
-        first = sim::kEpochNs;
-        sim_source.emplace(*simulator);
-        subset.emplace(*sim_source, ids, count);
-        source = &*subset;
-    }
-    const NetworkInfo& source_network = source->network();
+    NodeFrames frames;
+    frames.ids = SplitIds(o.cameras);
+    if (!o.live.empty()) OpenLive(o, node_clock, frames);
+    else if (!o.recording.empty()) OpenRecording(o, frames);
+    else OpenScenario(o, frames);
+    const std::vector<std::string>& ids = frames.ids;
+    const NetworkInfo& source_network = frames.source->network();
     const std::string name = o.name.empty() ? fmt::format("node-{}", ids.front()) : o.name;
     const pipeline::PipelineConfig config = LoadConfig(o.config, o.estimator);
     net::Bus bus({o.bus.domain, o.bus.partition});
     net::Publisher<NodeOutput> outputs(bus);
-    net::Publisher<net::NodeStatus> status(bus);
     net::ClockResponder clock(bus, name, node_clock);
-    net::Subscriber<net::NetworkCalibrationMessage> master_calibration(bus);
-    const Stamp started_ns = node_clock();
     std::vector<CameraInfo> node_cameras;
     for (const auto& id : ids) node_cameras.push_back(*source_network.Find(id));
-    const std::string calibration = net::CalibrationFingerprint(node_cameras);
+    NodeHeartbeat heartbeat(bus, name, ids, node_cameras, node_clock);
     std::signal(SIGINT, OnStop);
     std::signal(SIGTERM, OnStop);
 
@@ -273,54 +370,8 @@ int RunNode(const NodeFlags& o) {
         std::cerr << fmt::format("node {}: no master in domain {} partition '{}' after {} s; publishing anyway\n", name,
                                  o.bus.domain, o.bus.partition, o.wait_s);
     }
+    heartbeat.Start();
 
-    std::atomic<std::uint64_t> published{0}, late{0};
-    std::atomic<double> latency_ms{0};
-    auto heartbeat = [&](const std::string& message) {
-        net::NodeStatus s;
-        s.node = name;
-        s.cameras = ids;
-        s.stamp_ns = node_clock();
-        s.started_ns = started_ns;
-        s.calibration = calibration;
-        s.frames = published;
-        s.dropped = late;
-        s.latency_ms = latency_ms;
-        s.message = message;
-        status.Publish(s);
-    };
-    // The master's calibration (kept for late joiners): this node's cameras checked against it,
-    // so that a node with the wrong network.yaml says so itself (the master refuses its outputs).
-    std::string calibration_problem;
-    auto check_calibration = [&] {
-        for (const auto& m : master_calibration.Take(4)) {
-            std::vector<std::string> differ;
-            for (const CameraInfo& mine : node_cameras) {
-                const CameraInfo* theirs = m.network.Find(mine.id);
-                if (!theirs || net::CalibrationFingerprint({*theirs}) != net::CalibrationFingerprint({mine})) differ.push_back(mine.id);
-            }
-            const std::string problem = differ.empty() ? "" : fmt::format("calibration of {} differs from the master's", fmt::join(differ, ", "));
-            if (problem != calibration_problem) {
-                if (!problem.empty())
-                    log::Warn("node {}: the master holds another calibration of camera(s) {} than this node: its outputs "
-                              "are refused until they agree (docs/network.md)", name, fmt::join(differ, ", "));
-                else if (!calibration_problem.empty())
-                    log::Info("node {}: the master's calibration now agrees with this node's", name);
-                calibration_problem = problem;
-            }
-        }
-    };
-    std::atomic<bool> running{true};
-    std::thread beats([&] {
-        while (running) {
-            check_calibration();
-            heartbeat(calibration_problem);
-            for (int i = 0; i < 5 && running; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        }
-    });
-
-    // At the recorded speed: each output waits for its stamp's time since the first, counted
-    // from --start-at (so that several nodes replaying one recording keep its cameras together).
     // At the recorded speed: each output waits for its stamp's time since `first`, counted from
     // --start-at (so that several nodes of one recording or scenario keep its cameras
     // together). A node started after that (e.g. restarted) joins the recording where it is:
@@ -330,7 +381,8 @@ int RunNode(const NodeFlags& o) {
     if (o.start_at > 0) {
         const double ahead_s = o.start_at - static_cast<double>(net::SystemNowNs()) * 1e-9;
         start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ahead_s));
-        if (ahead_s < 0 && !o.as_fast && reader) skipped = reader->SkipUntil(first + static_cast<Stamp>(-ahead_s * 1e9));
+        if (ahead_s < 0 && !o.as_fast && frames.reader)
+            skipped = frames.reader->SkipUntil(frames.first + static_cast<Stamp>(-ahead_s * 1e9));
     }
     // "Behind" is two frame periods of the fastest of this node's cameras.
     double rate_hz = 1.0;
@@ -338,33 +390,32 @@ int RunNode(const NodeFlags& o) {
     const double period_s = 1.0 / rate_hz;
     auto sink = [&](NodeOutput out) {
         if (g_stop) return;
-        if (live) {  // stamped on this node's clock already; published as soon as processed
+        if (frames.live) {  // stamped on this node's clock already; published as soon as processed
             outputs.Publish(out);
-            ++published;
-            late = live->dropped();
+            ++heartbeat.published;
+            heartbeat.late = frames.live->dropped();
             return;
         }
-        const auto due = start + std::chrono::nanoseconds(out.stamp_ns - first);
+        const auto due = start + std::chrono::nanoseconds(out.stamp_ns - frames.first);
         const auto now = Clock::now();
         if (!o.as_fast) {
             if (now < due) std::this_thread::sleep_until(due);
-            else if (now - due > std::chrono::duration<double>(2 * period_s)) ++late;  // behind the recording
+            else if (now - due > std::chrono::duration<double>(2 * period_s)) ++heartbeat.late;  // behind the recording
         }
         // A recording's stamps are taken as this node's clock (on one machine, the master's): a
         // wrong clock moves them as it would move a live camera's.
         out.stamp_ns += clock_error(net::SystemNowNs());
         const auto t0 = Clock::now();
         outputs.Publish(out);
-        latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        ++published;
+        heartbeat.latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        ++heartbeat.published;
     };
-    const pipeline::RunStats stats = pipeline::RunNodes(*source, config, sink);
-    running = false;
-    beats.join();
-    heartbeat(g_stop ? "stopped" : "done");
+    const pipeline::RunStats stats = pipeline::RunNodes(*frames.source, config, sink);
+    heartbeat.Stop();
+    heartbeat.Send(g_stop ? "stopped" : "done");
     if (!o.quiet) {
         std::cerr << fmt::format("node {}: {} outputs of {} published ({} frames failed, {} behind the recording{})\n", name,
-                                 published.load(), fmt::join(ids, ", "), stats.failed_frames, late.load(),
+                                 heartbeat.published.load(), fmt::join(ids, ", "), stats.failed_frames, heartbeat.late.load(),
                                  skipped ? fmt::format(", {} due before the node started skipped", skipped) : "");
     }
     // Let the last samples and the final heartbeat leave before the participant goes.
