@@ -323,22 +323,21 @@ int RunIntrinsics(const IntrinsicsCmd& o) {
     return kOk;
 }
 
-int RunNetwork(const NetworkCmd& o) {
-    const BoardSpec board = ParseBoardSpec(o.common.board);
-    RefuseOverwrite(o.common.out, o.common.overwrite);
-    if (!(o.sync_ms > 0 && o.sync_ms < 1000)) PERCEPT_THROW("--sync-ms must be in (0, 1000), not {}", o.sync_ms);
-    RequireOneSource(o.common);
-    if (!(!(o.floor_from_depth && o.floor_at_s >= 0))) PERCEPT_THROW("--floor-at and --floor-from-depth exclude each other");
-    if (o.floor_x != "columns" && o.floor_x != "rows" && o.floor_x != "-columns" && o.floor_x != "-rows") {
-        PERCEPT_THROW("--floor-x must be columns, rows, -columns or -rows, not '{}'", o.floor_x);
-    }
+// The cameras of a network calibration and what they saw: image files (ID=PATTERN; file i of
+// every camera is placement i, each camera's intrinsics from its own views first) or a
+// recording (its board detections and the floor each depth camera saw).
+struct NetworkInput {
     NetworkInfo network;
     std::vector<Seen> seen;
     std::map<std::string, detect::Plane> floors;
     Stamp first_stamp = 0;  // the recording's first frame (image files: 0)
+    std::vector<std::string> ids;
+    std::vector<CameraToCalibrate> cameras;  // the fixed ones
+};
+
+NetworkInput ReadNetworkInput(const NetworkCmd& o, const BoardSpec& board) {
+    NetworkInput in;
     if (!o.common.images.empty()) {
-        // Cameras of image files (ID=PATTERN): file i of every camera is placement i; each
-        // camera's intrinsics from its own views first.
         if (o.floor_from_depth || o.floor_at_s >= 0) PERCEPT_THROW("--images: no floor options (the world is the reference camera's frame)");
         for (const std::string& spec : o.common.images) {
             const auto eq = spec.find('=');
@@ -350,133 +349,129 @@ int RunNetwork(const NetworkCmd& o) {
             for (const auto& v : mine) views.push_back(v.detection);
             const IntrinsicsResult k = CalibrateIntrinsics(board, width, height, views);
             PrintIntrinsics(id, "colour", k, views.size(), DistortionModel::kPlumbBob);
-            network.cameras.push_back(ImageCamera(id, k.intrinsics));
-            seen.insert(seen.end(), std::make_move_iterator(mine.begin()), std::make_move_iterator(mine.end()));
+            in.network.cameras.push_back(ImageCamera(id, k.intrinsics));
+            in.seen.insert(in.seen.end(), std::make_move_iterator(mine.begin()), std::make_move_iterator(mine.end()));
         }
-        network.name = "images";
-        network.Validate();
+        in.network.name = "images";
+        in.network.Validate();
     } else {
         const io::RecordingReader reader(o.common.recording);
-        network = reader.network();
-        first_stamp = reader.FirstStamp();
+        in.network = reader.network();
+        in.first_stamp = reader.FirstStamp();
     }
-    std::vector<std::string> ids;
-    std::vector<CameraToCalibrate> cameras;
-    for (const auto& c : network.cameras) {
+    for (const auto& c : in.network.cameras) {
         if (c.mount != Mount::kFixed) continue;
-        ids.push_back(c.id);
+        in.ids.push_back(c.id);
         const bool ir = UseIr(c, o.common.stream);
-        cameras.push_back({c.id, ir ? *c.depth : *c.color});
+        in.cameras.push_back({c.id, ir ? *c.depth : *c.color});
     }
-    if (!(cameras.size() >= 2)) PERCEPT_THROW("the network has {} fixed camera(s); a network calibration needs two or more",
-                   cameras.size());
+    if (!(in.cameras.size() >= 2))
+        PERCEPT_THROW("the network has {} fixed camera(s); a network calibration needs two or more", in.cameras.size());
     if (o.common.images.empty()) {
-        FloorCollector collector(network);
-        seen = DetectAll(o.common, board, ids, network, true, &collector);
-        floors = collector.Floors();
+        FloorCollector collector(in.network);
+        in.seen = DetectAll(o.common, board, in.ids, in.network, true, &collector);
+        in.floors = collector.Floors();
     }
+    return in;
+}
 
-    // Placements: detections of different cameras within --sync-ms of the first one (the board
-    // held still), at most one per camera.
-    std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.stamp < b.stamp; });
+// Placements: detections of different cameras within --sync-ms of the first one (the board
+// held still), at most one per camera.
+struct Placements {
     std::vector<BoardView> views;
     std::vector<const Seen*> view_seen;  // the frame each view came from (its depth)
-    std::vector<Stamp> placement_stamp;
+    std::vector<Stamp> stamp;            // of each placement
+};
+
+Placements GroupPlacements(std::vector<Seen>& seen, const std::vector<std::string>& ids, double sync_ms) {
+    std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.stamp < b.stamp; });
+    Placements pl;
     std::map<std::string, int> per_camera;
     std::vector<std::string> in_placement;
     for (const auto& s : seen) {
         if (s.detection.empty()) continue;
         ++per_camera[s.camera];
-        const bool same = !placement_stamp.empty() &&
-                          static_cast<double>(s.stamp - placement_stamp.back()) <= o.sync_ms * 1e6 &&
+        const bool same = !pl.stamp.empty() && static_cast<double>(s.stamp - pl.stamp.back()) <= sync_ms * 1e6 &&
                           std::find(in_placement.begin(), in_placement.end(), s.camera) == in_placement.end();
         if (!same) {
-            placement_stamp.push_back(s.stamp);
+            pl.stamp.push_back(s.stamp);
             in_placement.clear();
         }
         in_placement.push_back(s.camera);
-        views.push_back({s.camera, static_cast<std::int64_t>(placement_stamp.size() - 1), s.detection});
-        view_seen.push_back(&s);
+        pl.views.push_back({s.camera, static_cast<std::int64_t>(pl.stamp.size() - 1), s.detection});
+        pl.view_seen.push_back(&s);
     }
-    for (const auto& id : ids) {
+    for (const auto& id : ids)
         if (!per_camera.count(id)) std::cerr << fmt::format("calibrate: camera {} never saw the board\n", id);
-    }
-    NetworkOptions options;
-    options.reference = o.reference;
-    options.max_view_rms_px = o.max_view_rms_px;
-    const NetworkResult r = CalibrateNetwork(board, cameras, views, options);
-    for (const auto& d : r.dropped) {
-        std::cout << fmt::format("  dropped: {} at placement {}: {}\n", d.camera_id, d.placement, d.reason);
-    }
-    const auto unconnected = r.unconnected();
-    if (!unconnected.empty()) {
-        std::string list;
-        for (const auto& id : unconnected) list += (list.empty() ? "" : ", ") + id;
-        PERCEPT_THROW("camera(s) {} share no board placement with the others (directly or through other cameras): "
-                      "hold the board where one of them and a calibrated camera both see it; nothing written",
-                      list);
-    }
+    return pl;
+}
 
-    // The board's printed size against depth: the median ratio over views with depth.
+// The board's printed size against depth: the median ratio over views with depth; a board
+// printed at another scale than --board says is an error (nothing is written).
+void CheckBoardSize(const NetworkCmd& o, const BoardSpec& board, const NetworkInput& in, const Placements& pl,
+                    const NetworkResult& r) {
     std::vector<double> ratios;
-    {
-        std::map<std::string, std::size_t> index;
-        for (std::size_t c = 0; c < cameras.size(); ++c) index[cameras[c].id] = c;
-        std::map<std::int64_t, std::size_t> placement;
-        for (std::size_t p = 0; p < r.placements.size(); ++p) placement[r.placements[p]] = p;
-        for (std::size_t vi = 0; vi < views.size(); ++vi) {
-            const Seen& s = *view_seen[vi];
-            const BoardView& v = views[vi];
-            const CameraInfo& cam = *network.Find(s.camera);
-            if (s.depth.empty() || !cam.depth || !placement.count(v.placement)) continue;
-            const bool ir = UseIr(cam, o.common.stream);
-            const Isometry3d T_imager_board = r.cameras[index[s.camera]].T_ref_cam.inverse() * r.T_ref_board[placement[v.placement]];
-            const Isometry3d T_depth_board = ir ? T_imager_board : cam.T_cam_color * T_imager_board;
-            const double ratio = BoardDepthRatio(board, *cam.depth, T_depth_board, s.depth, cam.depth_unit_m);
-            if (std::isfinite(ratio)) ratios.push_back(ratio);
-        }
+    std::map<std::string, std::size_t> index;
+    for (std::size_t c = 0; c < in.cameras.size(); ++c) index[in.cameras[c].id] = c;
+    std::map<std::int64_t, std::size_t> placement;
+    for (std::size_t p = 0; p < r.placements.size(); ++p) placement[r.placements[p]] = p;
+    for (std::size_t vi = 0; vi < pl.views.size(); ++vi) {
+        const Seen& s = *pl.view_seen[vi];
+        const BoardView& v = pl.views[vi];
+        const CameraInfo& cam = *in.network.Find(s.camera);
+        if (s.depth.empty() || !cam.depth || !placement.count(v.placement)) continue;
+        const bool ir = UseIr(cam, o.common.stream);
+        const Isometry3d T_imager_board = r.cameras[index[s.camera]].T_ref_cam.inverse() * r.T_ref_board[placement[v.placement]];
+        const Isometry3d T_depth_board = ir ? T_imager_board : cam.T_cam_color * T_imager_board;
+        const double ratio = BoardDepthRatio(board, *cam.depth, T_depth_board, s.depth, cam.depth_unit_m);
+        if (std::isfinite(ratio)) ratios.push_back(ratio);
     }
-    if (ratios.size() >= 3) {
-        std::sort(ratios.begin(), ratios.end());
-        const double ratio = ratios[ratios.size() / 2];
-        std::cout << fmt::format("board size against depth ({} views): measured / printed = {:.3f}\n", ratios.size(), ratio);
-        if (!(std::abs(ratio - 1.0) <= o.size_tolerance)) PERCEPT_THROW("the depth cameras see the board {:.0f}% {} than {} says: its squares look {:.1f} mm, not "
-                       "{:.1f} mm; measure a printed square and give it in --board; nothing written",
-                       std::abs(ratio - 1) * 100, ratio > 1 ? "larger" : "smaller", board.ToString(),
-                       board.square_m * ratio * 1000, board.square_m * 1000);
-    }
+    if (ratios.size() < 3) return;
+    std::sort(ratios.begin(), ratios.end());
+    const double ratio = ratios[ratios.size() / 2];
+    std::cout << fmt::format("board size against depth ({} views): measured / printed = {:.3f}\n", ratios.size(), ratio);
+    if (!(std::abs(ratio - 1.0) <= o.size_tolerance))
+        PERCEPT_THROW("the depth cameras see the board {:.0f}% {} than {} says: its squares look {:.1f} mm, not "
+                      "{:.1f} mm; measure a printed square and give it in --board; nothing written",
+                      std::abs(ratio - 1) * 100, ratio > 1 ? "larger" : "smaller", board.ToString(),
+                      board.square_m * ratio * 1000, board.square_m * 1000);
+}
 
-    // The world frame: the board laid on the floor, or the reference camera where the recording
-    // put it.
-    const CameraInfo& ref_cam = *network.Find(o.reference.empty() ? cameras.front().id : o.reference);
-    auto imager_offset = [&](const CameraInfo& c) {
-        return UseIr(c, o.common.stream) ? Isometry3d::Identity() : c.T_cam_color;
-    };
-    Isometry3d T_world_ref = ref_cam.T_world_cam * imager_offset(ref_cam);
+// The imager a camera is calibrated with, from its depth frame (identity for IR).
+Isometry3d ImagerOffset(const CameraInfo& c, const std::string& stream) {
+    return UseIr(c, stream) ? Isometry3d::Identity() : c.T_cam_color;
+}
+
+// The world frame: the board laid on the floor (--floor-at), the floor in the depth
+// (--floor-from-depth), or the reference camera where the recording put it; and its wording.
+std::pair<Isometry3d, std::string> WorldFrame(const NetworkCmd& o, const NetworkInput& in, const Placements& pl,
+                                              const NetworkResult& r, const CameraInfo& ref_cam) {
+    const std::string& stream = o.common.stream;
+    Isometry3d T_world_ref = ref_cam.T_world_cam * ImagerOffset(ref_cam, stream);
     std::string world = o.common.images.empty()
                             ? fmt::format("the reference camera {} kept where the recording's network.yaml puts it", ref_cam.id)
                             : fmt::format("the reference camera {} at the origin (its optical frame: x right, y down, z forward)",
                                           ref_cam.id);
     if (o.floor_from_depth) {
         std::vector<CameraFloor> list;
-        for (std::size_t c = 0; c < cameras.size(); ++c) {
-            const auto f = floors.find(cameras[c].id);
-            if (f == floors.end() || !r.cameras[c].connected) continue;
-            const CameraInfo& cam = *network.Find(cameras[c].id);
-            list.push_back({cam.id, r.cameras[c].T_ref_cam * imager_offset(cam).inverse(), f->second});
+        for (std::size_t c = 0; c < in.cameras.size(); ++c) {
+            const auto f = in.floors.find(in.cameras[c].id);
+            if (f == in.floors.end() || !r.cameras[c].connected) continue;
+            const CameraInfo& cam = *in.network.Find(in.cameras[c].id);
+            list.push_back({cam.id, r.cameras[c].T_ref_cam * ImagerOffset(cam, stream).inverse(), f->second});
         }
-        if (!(!list.empty())) PERCEPT_THROW("--floor-from-depth: no camera's depth showed the floor");
+        if (list.empty()) PERCEPT_THROW("--floor-from-depth: no camera's depth showed the floor");
         // The solve's frame is the reference camera's imager: its depth camera sits at the offset's inverse.
-        T_world_ref = WorldFromFloors(list, imager_offset(ref_cam).inverse());
+        T_world_ref = WorldFromFloors(list, ImagerOffset(ref_cam, stream).inverse());
         world = fmt::format("the floor in the depth of {} camera(s) (z up; x along {}'s view, the origin below it)",
                             list.size(), ref_cam.id);
     }
     if (o.floor_at_s >= 0) {
-        const Stamp at = first_stamp + static_cast<Stamp>(o.floor_at_s * 1e9);
+        const Stamp at = in.first_stamp + static_cast<Stamp>(o.floor_at_s * 1e9);
         std::size_t best = r.placements.size();
         double best_dt = 1e300;
         for (std::size_t p = 0; p < r.placements.size(); ++p) {
-            const double dt = std::abs(static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[p])] - at));
+            const double dt = std::abs(static_cast<double>(pl.stamp[static_cast<std::size_t>(r.placements[p])] - at));
             if (dt < best_dt) {
                 best_dt = dt;
                 best = p;
@@ -489,36 +484,38 @@ int RunNetwork(const NetworkCmd& o) {
         turn.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         T_world_ref = (r.T_ref_board[best] * FloorBoardToWorld() * turn).inverse();
         world = fmt::format("the board on the floor at {:.2f} s (z up, x along the board's {})",
-                            static_cast<double>(placement_stamp[static_cast<std::size_t>(r.placements[best])] - first_stamp) * 1e-9,
+                            static_cast<double>(pl.stamp[static_cast<std::size_t>(r.placements[best])] - in.first_stamp) * 1e-9,
                             o.floor_x);
     }
+    return {T_world_ref, world};
+}
 
+// Each solved camera placed in the world and printed (with its floor residual and, with
+// --compare-to, how far it moved from that calibration); returns the floor residuals.
+std::map<std::string, FloorResidual> PlaceCameras(const NetworkCmd& o, const NetworkResult& r, const Isometry3d& T_world_ref,
+                                                  const std::string& ref_id, const NetworkInput& in, NetworkInfo& network) {
     std::optional<NetworkInfo> previous;
     if (!o.compare_to.empty()) previous = io::ReadNetworkYaml(o.compare_to);
     std::map<std::string, FloorResidual> floor_residuals;
-    std::cout << fmt::format("network: {} cameras, {} placements, RMS {:.3f} px, {} views dropped, solved in {:.2f} s; "
-                             "world: {}\n",
-                             cameras.size(), r.placements.size(), r.rms_px, r.dropped.size(), r.solve_seconds, world);
-    for (std::size_t c = 0; c < cameras.size(); ++c) {
-        const auto& rep = r.cameras[c];
+    for (const auto& rep : r.cameras) {
         for (auto& cam : network.cameras) {
             if (cam.id != rep.id) continue;
-            cam.T_world_cam = T_world_ref * rep.T_ref_cam * imager_offset(cam).inverse();
+            cam.T_world_cam = T_world_ref * rep.T_ref_cam * ImagerOffset(cam, o.common.stream).inverse();
             const Eigen::Vector3d p = cam.T_world_cam.translation();
             std::string line = fmt::format("  {:<8} {:>3} views  RMS {:.3f} px  sigma {:.1f} mm {:.3f} deg  at ({:.3f}, {:.3f}, {:.3f}) m",
                                            rep.id, rep.views, rep.rms_px, rep.sigma_position_mm, rep.sigma_rotation_deg, p.x(),
                                            p.y(), p.z());
-            if (const auto f = floors.find(rep.id); f != floors.end()) {
+            if (const auto f = in.floors.find(rep.id); f != in.floors.end()) {
                 const FloorResidual fr = FloorResidualOf(cam.T_world_cam, f->second);
                 line += fmt::format("  floor {:.2f} deg {:+.0f} mm", fr.tilt_deg, fr.height_mm);
                 floor_residuals[rep.id] = fr;
             }
             if (previous) {
-                if (const CameraInfo* old = previous->Find(rep.id); old && previous->Find(ref_cam.id)) {
+                if (const CameraInfo* old = previous->Find(rep.id); old && previous->Find(ref_id)) {
                     // Relative to the reference camera, so that a different world frame does not count.
-                    const CameraInfo& old_ref = *previous->Find(ref_cam.id);
+                    const CameraInfo& old_ref = *previous->Find(ref_id);
                     const Isometry3d before = old_ref.T_world_cam.inverse() * old->T_world_cam;
-                    const Isometry3d after = network.Find(ref_cam.id)->T_world_cam.inverse() * cam.T_world_cam;
+                    const Isometry3d after = network.Find(ref_id)->T_world_cam.inverse() * cam.T_world_cam;
                     line += fmt::format("  vs {}: {:.1f} mm {:.3f} deg", o.compare_to, TranslationDistance(before, after) * 1000,
                                         RotationDistance(before, after) * 180 / M_PI);
                 }
@@ -526,26 +523,66 @@ int RunNetwork(const NetworkCmd& o) {
             std::cout << line << '\n';
         }
     }
+    return floor_residuals;
+}
+
+void WriteNetworkReport(const fs::path& dir, const NetworkInfo& network, const NetworkResult& r, const std::string& world,
+                        const std::map<std::string, FloorResidual>& floor_residuals) {
+    fs::create_directories(dir);
+    io::WriteColor(dir / "top-view.png", DrawTopView(network));
+    nlohmann::json j;
+    j["rms_px"] = r.rms_px;
+    j["placements"] = r.placements.size();
+    j["world"] = world;
+    for (const auto& rep : r.cameras) {
+        nlohmann::json cam = {{"id", rep.id}, {"views", rep.views}, {"dropped", rep.dropped}, {"rms_px", rep.rms_px},
+                              {"sigma_position_mm", rep.sigma_position_mm}, {"sigma_rotation_deg", rep.sigma_rotation_deg}};
+        if (const auto f = floor_residuals.find(rep.id); f != floor_residuals.end()) {
+            cam["floor_tilt_deg"] = f->second.tilt_deg;
+            cam["floor_height_mm"] = f->second.height_mm;
+        }
+        j["cameras"].push_back(cam);
+    }
+    std::ofstream(dir / "report.json") << j.dump(2) << '\n';
+}
+
+int RunNetwork(const NetworkCmd& o) {
+    const BoardSpec board = ParseBoardSpec(o.common.board);
+    RefuseOverwrite(o.common.out, o.common.overwrite);
+    if (!(o.sync_ms > 0 && o.sync_ms < 1000)) PERCEPT_THROW("--sync-ms must be in (0, 1000), not {}", o.sync_ms);
+    RequireOneSource(o.common);
+    if (o.floor_from_depth && o.floor_at_s >= 0) PERCEPT_THROW("--floor-at and --floor-from-depth exclude each other");
+    if (o.floor_x != "columns" && o.floor_x != "rows" && o.floor_x != "-columns" && o.floor_x != "-rows") {
+        PERCEPT_THROW("--floor-x must be columns, rows, -columns or -rows, not '{}'", o.floor_x);
+    }
+    NetworkInput in = ReadNetworkInput(o, board);
+    const Placements pl = GroupPlacements(in.seen, in.ids, o.sync_ms);
+    NetworkOptions options;
+    options.reference = o.reference;
+    options.max_view_rms_px = o.max_view_rms_px;
+    const NetworkResult r = CalibrateNetwork(board, in.cameras, pl.views, options);
+    for (const auto& d : r.dropped) {
+        std::cout << fmt::format("  dropped: {} at placement {}: {}\n", d.camera_id, d.placement, d.reason);
+    }
+    const auto unconnected = r.unconnected();
+    if (!unconnected.empty()) {
+        std::string list;
+        for (const auto& id : unconnected) list += (list.empty() ? "" : ", ") + id;
+        PERCEPT_THROW("camera(s) {} share no board placement with the others (directly or through other cameras): "
+                      "hold the board where one of them and a calibrated camera both see it; nothing written",
+                      list);
+    }
+    CheckBoardSize(o, board, in, pl, r);
+    const CameraInfo& ref_cam = *in.network.Find(o.reference.empty() ? in.cameras.front().id : o.reference);
+    const auto [T_world_ref, world] = WorldFrame(o, in, pl, r, ref_cam);
+    std::cout << fmt::format("network: {} cameras, {} placements, RMS {:.3f} px, {} views dropped, solved in {:.2f} s; "
+                             "world: {}\n",
+                             in.cameras.size(), r.placements.size(), r.rms_px, r.dropped.size(), r.solve_seconds, world);
+    NetworkInfo network = in.network;
+    const auto floor_residuals = PlaceCameras(o, r, T_world_ref, ref_cam.id, in, network);
     network.Validate();
     io::WriteNetworkYaml(o.common.out, network);
-    if (!o.common.report_dir.empty()) {
-        fs::create_directories(o.common.report_dir);
-        io::WriteColor(fs::path(o.common.report_dir) / "top-view.png", DrawTopView(network));
-        nlohmann::json j;
-        j["rms_px"] = r.rms_px;
-        j["placements"] = r.placements.size();
-        j["world"] = world;
-        for (const auto& rep : r.cameras) {
-            nlohmann::json cam = {{"id", rep.id}, {"views", rep.views}, {"dropped", rep.dropped}, {"rms_px", rep.rms_px},
-                                  {"sigma_position_mm", rep.sigma_position_mm}, {"sigma_rotation_deg", rep.sigma_rotation_deg}};
-            if (const auto f = floor_residuals.find(rep.id); f != floor_residuals.end()) {
-                cam["floor_tilt_deg"] = f->second.tilt_deg;
-                cam["floor_height_mm"] = f->second.height_mm;
-            }
-            j["cameras"].push_back(cam);
-        }
-        std::ofstream(fs::path(o.common.report_dir) / "report.json") << j.dump(2) << '\n';
-    }
+    if (!o.common.report_dir.empty()) WriteNetworkReport(o.common.report_dir, network, r, world, floor_residuals);
     std::cout << fmt::format("wrote {}\n", o.common.out);
     return kOk;
 }
