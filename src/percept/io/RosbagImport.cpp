@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <tuple>
 #include <limits>
 #include <map>
 #include <memory>
@@ -207,23 +208,8 @@ std::optional<ColorImage> Color(const BagImage& m, std::string& why) {
     return out;
 }
 
-}  // namespace
-
-bool RosbagSupported() { return true; }
-
-RosbagImportStats ImportRosbag(const fs::path& file, const fs::path& out, const RosbagImportOptions& o) {
-    const std::string name = file.string();
-    if (!fs::is_regular_file(file)) PERCEPT_THROW("{}: not a file", name);
-    if (!(o.pair_tolerance_s > 0 && o.pair_tolerance_s < 1)) PERCEPT_THROW("the pairing tolerance is in (0, 1) s, not {}", o.pair_tolerance_s);
-    RosbagImportStats stats;
-    // Pass 1: the image streams (first message of each), the camera infos, the tf tree.
-    internal::BagSummary summary;
-    try {
-        summary = internal::ReadBagSummary(name);
-    } catch (const std::exception& e) {
-        PERCEPT_THROW("{}: not a readable ROS 1 bag ({})", name, e.what());
-    }
-    stats.messages = summary.messages;
+// Pass 1's image streams (first message of each), keyed by topic.
+std::map<std::string, Stream> StreamsOf(const internal::BagSummary& summary) {
     std::map<std::string, Stream> streams;
     for (const auto& [topic, im] : summary.first_image) {
         Stream& s = streams[topic];
@@ -232,16 +218,17 @@ RosbagImportStats ImportRosbag(const fs::path& file, const fs::path& out, const 
         s.frame = FrameId(im.frame);
         s.width = static_cast<int>(im.width);
         s.height = static_cast<int>(im.height);
-        s.count = summary.image_count[topic];
-        s.first = summary.image_span[topic].first;
-        s.last = summary.image_span[topic].second;
+        if (const auto n = summary.image_count.find(topic); n != summary.image_count.end()) s.count = n->second;
+        if (const auto span = summary.image_span.find(topic); span != summary.image_span.end()) {
+            s.first = span->second.first;
+            s.last = span->second.second;
+        }
     }
-    const std::map<std::string, BagCameraInfo>& infos = summary.camera_info;
-    TfTree tf;
-    for (const BagTransform& t : summary.transforms) tf.Add(t);
-    if (streams.empty()) PERCEPT_THROW("{}: no sensor_msgs/Image topic", name);
+    return streams;
+}
 
-    // Cameras: image topics grouped by their first path component; one depth and one color each.
+// Cameras: image topics grouped by their first path component; one depth and one color each.
+std::map<std::string, Cam> GroupCameras(std::map<std::string, Stream>& streams, RosbagImportStats& stats) {
     std::map<std::string, Cam> cams;
     for (auto& [topic, s] : streams) {
         const auto kind = KindOf(s.encoding);
@@ -260,166 +247,230 @@ RosbagImportStats ImportRosbag(const fs::path& file, const fs::path& out, const 
         }
         slot = s;
     }
-    if (cams.empty()) PERCEPT_THROW("{}: no image topic with a depth or color encoding percept reads", name);
+    return cams;
+}
 
-    NetworkInfo network;
-    network.name = file.stem().string();
-    std::vector<std::shared_ptr<const CameraInfo>> infos_out;
-    std::vector<std::string> topics;
-    std::map<std::string, std::pair<std::size_t, Kind>> topic_slot;  // topic -> camera index, kind
-    for (auto& [id, c] : cams) {
-        CameraInfo info;
-        info.id = id;
-        info.sensor = "rosbag";
-        info.has_depth = c.depth.has_value();
-        info.has_color = c.color.has_value();
-        auto intrinsics = [&](const Stream& s) {
-            const std::string info_topic = Parent(s.topic) + "/camera_info";
-            const auto it = infos.find(info_topic);
-            if (it == infos.end()) PERCEPT_THROW("{}: {} has no camera info on {}", name, s.topic, info_topic);
-            return IntrinsicsOf(it->second, s, name + ": " + info_topic);
-        };
-        const Stream& main = c.depth ? *c.depth : *c.color;
-        if (c.depth) info.depth = intrinsics(*c.depth);
-        if (c.color) info.color = intrinsics(*c.color);
-        if (!c.depth) info.depth = info.color;  // an RGB-only camera: its color imager is its camera
-        // The pose: the tf chain from the world (or the root) to the main image's frame.
-        const auto chain = tf.Up(main.frame, FrameId(o.world_frame));
-        if (!chain) {
-            stats.notes.push_back(fmt::format("camera {}: tf does not know frame '{}': its pose is the identity "
-                                              "(calibrate it: percept calibrate network)", id, main.frame));
+// One camera of the recording: intrinsics from the camera infos beside its topics, its pose
+// from the tf chain above its main image's frame, its colour offset, its rate.
+CameraInfo CameraOfBag(const Cam& c, const internal::BagSummary& summary, const TfTree& tf, const RosbagImportOptions& o,
+                       const std::string& name, RosbagImportStats& stats) {
+    CameraInfo info;
+    info.id = c.id;
+    info.sensor = "rosbag";
+    info.has_depth = c.depth.has_value();
+    info.has_color = c.color.has_value();
+    auto intrinsics = [&](const Stream& s) {
+        const std::string info_topic = Parent(s.topic) + "/camera_info";
+        const auto it = summary.camera_info.find(info_topic);
+        if (it == summary.camera_info.end()) PERCEPT_THROW("{}: {} has no camera info on {}", name, s.topic, info_topic);
+        return IntrinsicsOf(it->second, s, name + ": " + info_topic);
+    };
+    const Stream& main = c.depth ? *c.depth : *c.color;
+    if (c.depth) info.depth = intrinsics(*c.depth);
+    if (c.color) info.color = intrinsics(*c.color);
+    if (!c.depth) info.depth = info.color;  // an RGB-only camera: its color imager is its camera
+    const std::string world = FrameId(o.world_frame);
+    const auto chain = tf.Up(main.frame, world);
+    if (!chain) {
+        stats.notes.push_back(fmt::format("camera {}: tf does not know frame '{}': its pose is the identity "
+                                          "(calibrate it: percept calibrate network)", c.id, main.frame));
+    } else {
+        info.T_world_cam = chain->T_root_frame;
+        if (chain->root != world)
+            stats.notes.push_back(fmt::format("camera {}: no tf frame '{}' above '{}': the world is its tf root '{}'",
+                                              c.id, world, main.frame, chain->root));
+        if (chain->moved_m > 0.01 || chain->moved_rad > 0.0175)
+            stats.notes.push_back(fmt::format("camera {}: its tf chain moves (up to {:.2f} m, {:.1f} deg): taken as fixed "
+                                              "at the bag's first pose", c.id, chain->moved_m, chain->moved_rad * 180 / M_PI));
+    }
+    if (c.depth && c.color && c.color->frame != c.depth->frame) {
+        const auto dc = tf.Up(c.depth->frame, world), cc = tf.Up(c.color->frame, world);
+        if (dc && cc && dc->root == cc->root) {
+            info.T_cam_color = dc->T_root_frame.inverse() * cc->T_root_frame;
         } else {
-            info.T_world_cam = chain->T_root_frame;
-            if (chain->root != FrameId(o.world_frame))
-                stats.notes.push_back(fmt::format("camera {}: no tf frame '{}' above '{}': the world is its tf root '{}'",
-                                                  id, FrameId(o.world_frame), main.frame, chain->root));
-            if (chain->moved_m > 0.01 || chain->moved_rad > 0.0175)
-                stats.notes.push_back(fmt::format("camera {}: its tf chain moves (up to {:.2f} m, {:.1f} deg): taken as fixed "
-                                                  "at the bag's first pose", id, chain->moved_m, chain->moved_rad * 180 / M_PI));
-        }
-        if (c.depth && c.color && c.color->frame != c.depth->frame) {
-            const auto dc = tf.Up(c.depth->frame, FrameId(o.world_frame)), cc = tf.Up(c.color->frame, FrameId(o.world_frame));
-            if (dc && cc && dc->root == cc->root) {
-                info.T_cam_color = dc->T_root_frame.inverse() * cc->T_root_frame;
-            } else {
-                stats.notes.push_back(fmt::format("camera {}: no tf between '{}' and '{}': color taken as registered to depth", id,
-                                                  c.depth->frame, c.color->frame));
-            }
-        }
-        const double span = ToSeconds(main.last - main.first);
-        info.rate_hz = main.count > 1 && span > 0 ? static_cast<double>(main.count - 1) / span : 30.0;
-        info.Validate();
-        const std::size_t index = network.cameras.size();
-        network.cameras.push_back(info);
-        for (const auto* s : {c.depth ? &*c.depth : nullptr, c.color ? &*c.color : nullptr}) {
-            if (!s) continue;
-            topics.push_back(s->topic);
-            topic_slot[s->topic] = {index, s->kind};
+            stats.notes.push_back(fmt::format("camera {}: no tf between '{}' and '{}': color taken as registered to depth", c.id,
+                                              c.depth->frame, c.color->frame));
         }
     }
-    for (const auto& c : network.cameras) infos_out.push_back(std::make_shared<const CameraInfo>(c));
+    const double span = ToSeconds(main.last - main.first);
+    info.rate_hz = main.count > 1 && span > 0 ? static_cast<double>(main.count - 1) / span : 30.0;
+    info.Validate();
+    return info;
+}
 
-    // Pass 2: the images, a camera's depth and color paired within the tolerance.
-    RecordingWriterOptions wo;
-    wo.overwrite = o.overwrite;
-    wo.color_extension = o.color_extension;
-    RecordingWriter writer(out, network, wo);
-    stats.network = network;
-    stats.frames.assign(network.cameras.size(), 0);
+// Pass 2: each image message decoded, a camera's depth and colour paired within the tolerance
+// and written; unpaired and malformed images counted.
+class FramePairer {
+public:
+    FramePairer(const NetworkInfo& network, const std::map<std::string, Cam>& cams, RecordingWriter& writer,
+                const RosbagImportOptions& o, RosbagImportStats& stats)
+        : network_(network), cams_(cams), writer_(writer), o_(o), stats_(stats), pending_(network.cameras.size()),
+          tol_(static_cast<Stamp>(o.pair_tolerance_s * 1e9)) {
+        for (const auto& c : network.cameras) infos_.push_back(std::make_shared<const CameraInfo>(c));
+        stats_.frames.assign(network.cameras.size(), 0);
+    }
+
+    // Which camera and image kind a topic feeds.
+    void Add(const std::string& topic, std::size_t camera, Kind kind) { slots_[topic] = {camera, kind}; }
+
+    void OnImage(const BagImage& im) {
+        const auto slot = slots_.find(im.topic);
+        if (slot == slots_.end()) return;
+        const auto [cam, kind] = slot->second;
+        const CameraInfo& info = network_.cameras[cam];
+        const Stamp stamp = im.stamp_ns != 0 ? im.stamp_ns : im.bag_ns;
+        const Cam& c = cams_.at(info.id);
+        const Intrinsics& k = kind == Kind::kColor ? *info.color : *info.depth;
+        const std::string& encoding = kind == Kind::kColor ? c.color->encoding : c.depth->encoding;
+        if (static_cast<int>(im.width) != k.width() || static_cast<int>(im.height) != k.height() || im.encoding != encoding) {
+            ++malformed_;
+            return;
+        }
+        Pending& p = pending_[cam];
+        std::string why;
+        if (kind == Kind::kColor) {
+            auto color = Color(im, why);
+            if (!color) {
+                ++malformed_;
+                return;
+            }
+            if (!info.has_depth) {
+                Emit(cam, stamp, {}, std::move(*color));
+                return;
+            }
+            const auto d = std::find_if(p.depth.begin(), p.depth.end(), [&](const auto& x) { return std::llabs(x.first - stamp) <= tol_; });
+            if (d != p.depth.end()) {
+                stats_.images_unpaired += static_cast<std::size_t>(d - p.depth.begin());
+                Emit(cam, d->first, std::move(d->second), std::move(*color));
+                p.depth.erase(p.depth.begin(), d + 1);
+            } else {
+                p.color.emplace_back(stamp, std::move(*color));
+            }
+        } else {
+            auto depth = Depth(im, kind, why);
+            if (!depth) {
+                ++malformed_;
+                return;
+            }
+            if (!info.has_color) {
+                Emit(cam, stamp, std::move(*depth), {});
+                return;
+            }
+            const auto m = std::find_if(p.color.begin(), p.color.end(), [&](const auto& x) { return std::llabs(x.first - stamp) <= tol_; });
+            if (m != p.color.end()) {
+                stats_.images_unpaired += static_cast<std::size_t>(m - p.color.begin());
+                Emit(cam, stamp, std::move(*depth), std::move(m->second));
+                p.color.erase(p.color.begin(), m + 1);
+            } else {
+                p.depth.emplace_back(stamp, std::move(*depth));
+            }
+        }
+        // Images too old to find a partner any more.
+        while (!p.depth.empty() && stamp - p.depth.front().first > 2 * tol_) p.depth.pop_front(), ++stats_.images_unpaired;
+        while (!p.color.empty() && stamp - p.color.front().first > 2 * tol_) p.color.pop_front(), ++stats_.images_unpaired;
+    }
+
+    // The images still waiting for a partner, and the notes.
+    void Finish() {
+        for (const Pending& p : pending_) stats_.images_unpaired += p.depth.size() + p.color.size();
+        if (malformed_)
+            stats_.notes.push_back(fmt::format("{} image message(s) whose size, encoding or buffer did not match their topic "
+                                               "were skipped", malformed_));
+        if (stats_.images_unpaired)
+            stats_.notes.push_back(fmt::format("{} depth or color image(s) had no partner within {:.0f} ms and were left out",
+                                               stats_.images_unpaired, o_.pair_tolerance_s * 1e3));
+    }
+
+private:
     struct Pending {
         std::deque<std::pair<Stamp, DepthImage>> depth;
         std::deque<std::pair<Stamp, ColorImage>> color;
         Stamp last = std::numeric_limits<Stamp>::min();
     };
-    std::vector<Pending> pending(network.cameras.size());
-    std::size_t malformed = 0;
-    const Stamp tol = static_cast<Stamp>(o.pair_tolerance_s * 1e9);
-    auto emit = [&](std::size_t cam, Stamp stamp, DepthImage depth, ColorImage color) {
-        Pending& p = pending[cam];
-        if (stamp <= p.last || (o.max_frames && stats.frames[cam] >= o.max_frames)) return;
+
+    void Emit(std::size_t cam, Stamp stamp, DepthImage depth, ColorImage color) {
+        Pending& p = pending_[cam];
+        if (stamp <= p.last || (o_.max_frames && stats_.frames[cam] >= o_.max_frames)) return;
         Frame f;
-        f.camera = infos_out[cam];
-        f.camera_id = network.cameras[cam].id;
+        f.camera = infos_[cam];
+        f.camera_id = network_.cameras[cam].id;
         f.stamp_ns = stamp;
-        f.index = static_cast<std::int64_t>(stats.frames[cam]);
+        f.index = static_cast<std::int64_t>(stats_.frames[cam]);
         f.depth = std::move(depth);
         f.color = std::move(color);
-        f.T_world_cam = network.cameras[cam].T_world_cam;
-        writer.Write(f);
+        f.T_world_cam = network_.cameras[cam].T_world_cam;
+        writer_.Write(f);
         p.last = stamp;
-        ++stats.frames[cam];
-    };
-    auto on_image = [&](BagImage& image) {
-        const BagImage* im = &image;
-        const auto slot = topic_slot.find(im->topic);
-        if (slot == topic_slot.end()) return;
-        {
-            const auto [cam, kind] = slot->second;
-            const CameraInfo& info = network.cameras[cam];
-            const Stamp stamp = im->stamp_ns != 0 ? im->stamp_ns : im->bag_ns;
-            std::string why;
-            if (static_cast<int>(im->width) != (kind == Kind::kColor ? info.color->width() : info.depth->width()) ||
-                static_cast<int>(im->height) != (kind == Kind::kColor ? info.color->height() : info.depth->height()) ||
-                im->encoding != (kind == Kind::kColor ? cams[info.id].color->encoding : cams[info.id].depth->encoding)) {
-                ++malformed;
-                return;
-            }
-            Pending& p = pending[cam];
-            if (kind == Kind::kColor) {
-                auto color = Color(*im, why);
-                if (!color) {
-                    ++malformed;
-                    return;
-                }
-                if (!info.has_depth) {
-                    emit(cam, stamp, {}, std::move(*color));
-                    return;
-                }
-                const auto d = std::find_if(p.depth.begin(), p.depth.end(), [&](const auto& x) { return std::llabs(x.first - stamp) <= tol; });
-                if (d != p.depth.end()) {
-                    stats.images_unpaired += static_cast<std::size_t>(d - p.depth.begin());
-                    emit(cam, d->first, std::move(d->second), std::move(*color));
-                    p.depth.erase(p.depth.begin(), d + 1);
-                } else {
-                    p.color.emplace_back(stamp, std::move(*color));
-                }
-            } else {
-                auto depth = Depth(*im, kind, why);
-                if (!depth) {
-                    ++malformed;
-                    return;
-                }
-                if (!info.has_color) {
-                    emit(cam, stamp, std::move(*depth), {});
-                    return;
-                }
-                const auto c = std::find_if(p.color.begin(), p.color.end(), [&](const auto& x) { return std::llabs(x.first - stamp) <= tol; });
-                if (c != p.color.end()) {
-                    stats.images_unpaired += static_cast<std::size_t>(c - p.color.begin());
-                    emit(cam, stamp, std::move(*depth), std::move(c->second));
-                    p.color.erase(p.color.begin(), c + 1);
-                } else {
-                    p.depth.emplace_back(stamp, std::move(*depth));
-                }
-            }
-            // Images too old to find a partner any more.
-            while (!p.depth.empty() && stamp - p.depth.front().first > 2 * tol) p.depth.pop_front(), ++stats.images_unpaired;
-            while (!p.color.empty() && stamp - p.color.front().first > 2 * tol) p.color.pop_front(), ++stats.images_unpaired;
-        }
-    };
+        ++stats_.frames[cam];
+    }
+
+    const NetworkInfo& network_;
+    const std::map<std::string, Cam>& cams_;
+    RecordingWriter& writer_;
+    const RosbagImportOptions& o_;
+    RosbagImportStats& stats_;
+    std::vector<std::shared_ptr<const CameraInfo>> infos_;
+    std::map<std::string, std::pair<std::size_t, Kind>> slots_;  // topic -> camera index, kind
+    std::vector<Pending> pending_;
+    const Stamp tol_;
+    std::size_t malformed_ = 0;
+};
+
+}  // namespace
+
+bool RosbagSupported() { return true; }
+
+RosbagImportStats ImportRosbag(const fs::path& file, const fs::path& out, const RosbagImportOptions& o) {
+    const std::string name = file.string();
+    if (!fs::is_regular_file(file)) PERCEPT_THROW("{}: not a file", name);
+    if (!(o.pair_tolerance_s > 0 && o.pair_tolerance_s < 1)) PERCEPT_THROW("the pairing tolerance is in (0, 1) s, not {}", o.pair_tolerance_s);
+    RosbagImportStats stats;
+    // Pass 1: the image streams, the camera infos, the tf tree.
+    internal::BagSummary summary;
     try {
-        internal::ForEachImage(name, topics, on_image);
+        summary = internal::ReadBagSummary(name);
+    } catch (const std::exception& e) {
+        PERCEPT_THROW("{}: not a readable ROS 1 bag ({})", name, e.what());
+    }
+    stats.messages = summary.messages;
+    std::map<std::string, Stream> streams = StreamsOf(summary);
+    TfTree tf;
+    for (const BagTransform& t : summary.transforms) tf.Add(t);
+    if (streams.empty()) PERCEPT_THROW("{}: no sensor_msgs/Image topic", name);
+    const std::map<std::string, Cam> cams = GroupCameras(streams, stats);
+    if (cams.empty()) PERCEPT_THROW("{}: no image topic with a depth or color encoding percept reads", name);
+
+    NetworkInfo network;
+    network.name = file.stem().string();
+    std::vector<std::string> topics;
+    std::vector<std::tuple<std::string, std::size_t, Kind>> slots;
+    for (const auto& [id, c] : cams) {
+        const std::size_t index = network.cameras.size();
+        network.cameras.push_back(CameraOfBag(c, summary, tf, o, name, stats));
+        for (const auto* s : {c.depth ? &*c.depth : nullptr, c.color ? &*c.color : nullptr}) {
+            if (!s) continue;
+            topics.push_back(s->topic);
+            slots.emplace_back(s->topic, index, s->kind);
+        }
+    }
+
+    // Pass 2: the images.
+    RecordingWriterOptions wo;
+    wo.overwrite = o.overwrite;
+    wo.color_extension = o.color_extension;
+    RecordingWriter writer(out, network, wo);
+    stats.network = network;
+    FramePairer pairer(network, cams, writer, o, stats);
+    for (const auto& [topic, index, kind] : slots) pairer.Add(topic, index, kind);
+    try {
+        internal::ForEachImage(name, topics, [&](BagImage& image) { pairer.OnImage(image); });
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
         PERCEPT_THROW("{}: reading the bag's images failed: {}", name, e.what());
     }
-    for (const Pending& p : pending) stats.images_unpaired += p.depth.size() + p.color.size();
+    pairer.Finish();
     writer.Close();
-    if (malformed) stats.notes.push_back(fmt::format("{} image message(s) whose size, encoding or buffer did not match their topic were skipped", malformed));
-    if (stats.images_unpaired)
-        stats.notes.push_back(fmt::format("{} depth or color image(s) had no partner within {:.0f} ms and were left out",
-                                          stats.images_unpaired, o.pair_tolerance_s * 1e3));
     return stats;
 }
 
