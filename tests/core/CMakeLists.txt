@@ -9,5 +9,6 @@ percept_add_test(test_core
     TransformTest.cpp
     StatisticsTest.cpp
     UnionFindTest.cpp
+    RansacTest.cpp
     MapTrajectoryTest.cpp
   LIBS percept::core opencv_core opencv_calib3d)

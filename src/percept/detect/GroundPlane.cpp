@@ -1,5 +1,7 @@
 #include "percept/detect/GroundPlane.hpp"
 
+#include "percept/core/Ransac.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -103,22 +105,16 @@ GroundStatus GroundPlaneEstimator::Update(std::span<const Eigen::Vector3f> point
     if (lower.size() < std::max<std::size_t>(3, config_.min_inliers / 2)) return GroundStatus::kNoFloor;
     // Score hypotheses on at most 2000 of the lower points.
     const std::size_t stride = std::max<std::size_t>(1, lower.size() / 2000);
-    std::optional<Plane> best;
-    std::size_t best_count = 0;
-    for (int it = 0; it < config_.iterations; ++it) {
-        const auto& a = points[lower[rng_.Next() % lower.size()]];
-        const auto& b = points[lower[rng_.Next() % lower.size()]];
-        const auto& c = points[lower[rng_.Next() % lower.size()]];
-        const auto h = PlaneThrough(a, b, c);
-        if (!h || !Acceptable(*h)) continue;
-        std::size_t count = 0;
-        for (std::size_t k = 0; k < lower.size(); k += stride)
-            count += std::abs(h->Height(points[lower[k]].cast<double>())) < config_.inlier_threshold_m;
-        if (count > best_count) {
-            best_count = count;
-            best = h;
-        }
-    }
+    const std::optional<Plane> best = RansacThreePoint<Plane>(
+        lower.size(), config_.iterations, stride, rng_,
+        [&](std::size_t i0, std::size_t i1, std::size_t i2) -> std::optional<Plane> {
+            const auto h = PlaneThrough(points[lower[i0]], points[lower[i1]], points[lower[i2]]);
+            if (!h || !Acceptable(*h)) return std::nullopt;
+            return h;
+        },
+        [&](const Plane& h, std::size_t k) {
+            return std::abs(h.Height(points[lower[k]].cast<double>())) < config_.inlier_threshold_m;
+        });
     if (!best) return GroundStatus::kNoFloor;
     inliers_of(*best, inliers);
     if (inliers.size() < config_.min_inliers) return GroundStatus::kNoFloor;

@@ -2,6 +2,7 @@
 
 #include "percept/core/Error.hpp"
 #include "percept/core/Random.hpp"
+#include "percept/core/Ransac.hpp"
 #include "percept/core/UnionFind.hpp"
 
 #include <pcl/ModelCoefficients.h>
@@ -111,22 +112,18 @@ struct FallDetector::Impl {
         if (cand.size() < c.floor_min_points) return std::nullopt;
         // Inliers are counted on at most 1000 of the candidates.
         const std::size_t step = std::max<std::size_t>(1, cand.size() / 1000);
-        std::optional<FloorFit> best;
-        std::size_t best_count = 0;
-        for (int it = 0; it < c.floor_iterations; ++it) {
-            const Eigen::Vector3f& p0 = pts[cand[rng.Next() % cand.size()]];
-            const Eigen::Vector3f& p1 = pts[cand[rng.Next() % cand.size()]];
-            const Eigen::Vector3f& p2 = pts[cand[rng.Next() % cand.size()]];
-            const Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
-            if (std::abs(n.z()) < 1e-6f) continue;
-            const double a = -n.x() / n.z(), b = -n.y() / n.z();
-            const FloorFit f(a, b, p0.z() - a * p0.x() - b * p0.y());
-            if (!Plausible(f, c, cam_xy)) continue;
-            std::size_t count = 0;
-            for (std::size_t k = 0; k < cand.size(); k += step)
-                count += std::abs(f.Height(pts[cand[k]])) < c.floor_threshold_m;
-            if (count > best_count) best_count = count, best = f;
-        }
+        const std::optional<FloorFit> best = RansacThreePoint<FloorFit>(
+            cand.size(), c.floor_iterations, step, rng,
+            [&](std::size_t i0, std::size_t i1, std::size_t i2) -> std::optional<FloorFit> {
+                const Eigen::Vector3f& p0 = pts[cand[i0]];
+                const Eigen::Vector3f n = (pts[cand[i1]] - p0).cross(pts[cand[i2]] - p0);
+                if (std::abs(n.z()) < 1e-6f) return std::nullopt;
+                const double a = -n.x() / n.z(), b = -n.y() / n.z();
+                const FloorFit f(a, b, p0.z() - a * p0.x() - b * p0.y());
+                if (!Plausible(f, c, cam_xy)) return std::nullopt;
+                return f;
+            },
+            [&](const FloorFit& f, std::size_t k) { return std::abs(f.Height(pts[cand[k]])) < c.floor_threshold_m; });
         if (!best) return std::nullopt;
         std::vector<int> inliers;
         for (int i : cand)
