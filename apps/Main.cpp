@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     apps::AddConfigCommand(app, run);
 
     if (const std::string unknown = UnknownCommand(app, argc, argv); !unknown.empty()) {
-        std::cerr << "percept: usage error: " << unknown << " (see percept --help)\n";
+        std::cerr << "percept: usage error: " << PrintableMessage(unknown) << " (see percept --help)\n";
         return apps::kUsage;
     }
     try {
@@ -110,12 +110,12 @@ int main(int argc, char** argv) {
             bool known = false;
             for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
             if (!known) {
-                std::cerr << "percept: usage error: unknown command '" << argv[1]
+                std::cerr << "percept: usage error: unknown command '" << PrintableMessage(argv[1])
                           << "' (see percept --help)\n";
                 return apps::kUsage;
             }
         }
-        std::cerr << "percept: usage error: " << e.what() << " (see percept --help)\n";
+        std::cerr << "percept: usage error: " << PrintableMessage(e.what()) << " (see percept --help)\n";
         return apps::kUsage;
     }
     if (const std::string bad = NonFiniteOption(app); !bad.empty()) {
@@ -132,9 +132,9 @@ int main(int argc, char** argv) {
     try {
         return run ? run() : apps::kUsage;
     } catch (const Error& e) {
-        std::cerr << "percept: error: " << e.what() << '\n';
+        std::cerr << "percept: error: " << PrintableMessage(e.what()) << '\n';
     } catch (const std::exception& e) {
-        std::cerr << "percept: internal error: " << e.what() << '\n';
+        std::cerr << "percept: internal error: " << PrintableMessage(e.what()) << '\n';
     }
     return apps::kFailure;
 }

@@ -134,6 +134,23 @@ TEST(Cli, OutOfRangeOptionValuesAreShortUsageErrors) {
     }
 }
 
+// An error that quotes a binary file (or a huge line) reaches the terminal as one printable
+// line: bytes that are not UTF-8 and control characters as \xHH, the length capped.
+TEST(Cli, ErrorsQuotingBinaryFilesArePrintable) {
+    test::TempDir dir;
+    std::string junk = "\xc3\xa9t\xe9\x01\x1b[31m";
+    for (int i = 0; i < 20000; ++i) junk += static_cast<char>("\x80\xff\x07" "ab"[i % 5]);
+    test::WriteText(dir / "junk.pcd", junk + "\n");
+    const Result r = Percept("fall classify " + (dir / "junk.pcd").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("junk.pcd:1: unexpected PCD header line"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("\xc3\xa9t\\xe9\\x01\\x1b[31m"), std::string::npos) << r.err;  // é kept, the rest escaped
+    EXPECT_NE(r.err.find(" more bytes)"), std::string::npos) << r.err.size();
+    EXPECT_LT(r.err.size(), 2200u);
+    for (char c : r.err) EXPECT_TRUE(c == '\n' || static_cast<unsigned char>(c) >= 0x20) << int(c);
+}
+
 TEST(Cli, RuntimeFailureExitsOneWithOneLineNamingTheFile) {
     test::TempDir dir;
     const Result r = Percept("recording inspect " + (dir / "none").string());

@@ -62,3 +62,23 @@ TEST(Log, RateLimitAllowsFirstThenCountsSuppressed) {
 
 }  // namespace
 }  // namespace percept
+
+namespace percept {
+namespace {
+
+// What a message quotes from a file reaches the terminal as one printable line.
+TEST(PrintableMessage, EscapesBinaryAndControlBytesKeepsUtf8AndCapsTheLength) {
+    EXPECT_EQ(PrintableMessage("plain ± 3.0 °"), "plain ± 3.0 °");
+    EXPECT_EQ(PrintableMessage(std::string("a\nb\tc\x01", 6)), "a\\x0ab\\x09c\\x01");
+    EXPECT_EQ(PrintableMessage("\xff\xfe x"), "\\xff\\xfe x");
+    EXPECT_EQ(PrintableMessage("\xc3("), "\\xc3(");            // a lead byte without its continuation
+    EXPECT_EQ(PrintableMessage("\xe0\x80\xaf"), "\\xe0\\x80\\xaf");  // an overlong form
+    EXPECT_EQ(PrintableMessage("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a surrogate
+    EXPECT_EQ(PrintableMessage(std::string("nul\0x", 5)), "nul\\x00x");
+    const std::string huge(50'000'000, 'x');
+    const std::string shown = PrintableMessage(huge, 100);
+    EXPECT_EQ(shown, std::string(100, 'x') + "... (49999900 more bytes)");
+}
+
+}  // namespace
+}  // namespace percept

@@ -7,8 +7,10 @@
 
 #include <fmt/format.h>
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace percept {
 
@@ -17,6 +19,12 @@ class Error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+
+/// A message as a terminal should show it: one line of at most `max_bytes` (the rest replaced by
+/// "... (N more bytes)"), valid UTF-8 kept, every other byte and every control character written
+/// as \xHH. Messages quote what they found in a file, and a binary file or a huge line would
+/// otherwise go to the terminal as it is.
+std::string PrintableMessage(std::string_view text, std::size_t max_bytes = 2000);
 
 namespace detail {
 [[noreturn]] void ThrowEnsureFailure(const char* condition, const char* file, int line,
