@@ -12,7 +12,8 @@ CLI::Validator NumberIn(double lo, bool lo_open, double hi, const std::string& w
         [=](std::string& s) -> std::string {
             char* end = nullptr;
             const double v = std::strtod(s.c_str(), &end);
-            if (end == s.c_str() || *end != '\0') return "must be a number, got '" + s.substr(0, 40) + "'";
+            if (end == s.c_str() || *end != '\0')
+                return "must be a number, got '" + s.substr(0, 40) + "'";
             if (!std::isfinite(v)) return "must be a finite number, got " + s.substr(0, 40);
             const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;
             return ok ? std::string() : "must be " + what + ", got " + s.substr(0, 40);

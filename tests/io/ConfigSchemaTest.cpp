@@ -25,30 +25,40 @@ struct Toy {
     std::vector<int> sizes = {1, 2};
 };
 
-#define M(path) [](auto& c) -> auto& { return c.path; }
+#define PERCEPT_AT(path) \
+    [](auto& c) -> auto& { return c.path; }
 
 const ConfigSchema<Toy>& Schema() {
     static const ConfigSchema<Toy> s({
-        ConfigSection<Toy>{"", "", {Number<Toy>("rate", M(rate), Positive(), "per second")}, {}},
-        ConfigSection<Toy>{"part", "a section", {
-            Number<Toy>("count", M(count), InRange(1, 10), "how many"),
-            Number<Toy>("small", M(small), AtLeast(0), "a byte"),
-            Number<Toy>("gain", M(gain), Probability(), "a float"),
-            Flag<Toy>("on", M(on), "a flag"),
-            Text<Toy>("name", M(name), "any text", "a name"),
-            Choice<Toy>("kind", M(kind), std::vector<std::string>{"a", "b", "c"}, "a choice"),
-            Choice<Toy>("mode", M(mode), std::vector<std::pair<std::string, Mode>>{{"fast", Mode::kFast}, {"slow", Mode::kSlow}},
-                        "an enum"),
-            Numbers<Toy>("weights", M(weights), Probability(), "x, y, z", "three weights"),
-            Numbers<Toy>("sizes", M(sizes), AtLeast(1), "", "some sizes"),
-        }, [](const YamlMap& m, Toy& t) {
-            if (t.count > 5 && !t.on) m.Fail("count", "above 5 needs on");
-        }},
+        ConfigSection<Toy>{
+            "", "", {Number<Toy>("rate", PERCEPT_AT(rate), Positive(), "per second")}, {}},
+        ConfigSection<Toy>{
+            "part",
+            "a section",
+            {
+                Number<Toy>("count", PERCEPT_AT(count), InRange(1, 10), "how many"),
+                Number<Toy>("small", PERCEPT_AT(small), AtLeast(0), "a byte"),
+                Number<Toy>("gain", PERCEPT_AT(gain), Probability(), "a float"),
+                Flag<Toy>("on", PERCEPT_AT(on), "a flag"),
+                Text<Toy>("name", PERCEPT_AT(name), "any text", "a name"),
+                Choice<Toy>("kind", PERCEPT_AT(kind), std::vector<std::string>{"a", "b", "c"},
+                            "a choice"),
+                Choice<Toy>("mode", PERCEPT_AT(mode),
+                            std::vector<std::pair<std::string, Mode>>{
+                                {"fast", Mode::kFast}, {"slow", Mode::kSlow}},
+                            "an enum"),
+                Numbers<Toy>("weights", PERCEPT_AT(weights), Probability(), "x, y, z",
+                             "three weights"),
+                Numbers<Toy>("sizes", PERCEPT_AT(sizes), AtLeast(1), "", "some sizes"),
+            },
+            [](const YamlMap& m, Toy& t) {
+                if (t.count > 5 && !t.on) m.Fail("count", "above 5 needs on");
+            }},
     });
     return s;
 }
 
-#undef M
+#undef PERCEPT_AT
 
 Toy Parse(const std::string& text) {
     Toy t;
@@ -66,8 +76,10 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(ConfigSchema, ReadsEveryKindOfKey) {
-    const Toy t = Parse("rate: 4\npart: {count: 7, small: 200, gain: 0.25, on: true, name: x, kind: c, mode: slow,\n"
-                        "       weights: [0.1, 0.2, 0.3], sizes: [5]}\n");
+    const Toy t = Parse(
+        "rate: 4\npart: {count: 7, small: 200, gain: 0.25, on: true, name: x, kind: c, mode: "
+        "slow,\n"
+        "       weights: [0.1, 0.2, 0.3], sizes: [5]}\n");
     EXPECT_EQ(t.rate, 4.0);
     EXPECT_EQ(t.count, 7);
     EXPECT_EQ(t.small, 200);
@@ -82,18 +94,23 @@ TEST(ConfigSchema, ReadsEveryKindOfKey) {
 }
 
 TEST(ConfigSchema, MistakesNameTheLineTheKeyAndTheRule) {
-    EXPECT_NE(ErrorOf("part:\n  cont: 1\n").find("toy.yaml:2: unknown key 'cont'"), std::string::npos);
+    EXPECT_NE(ErrorOf("part:\n  cont: 1\n").find("toy.yaml:2: unknown key 'cont'"),
+              std::string::npos);
     EXPECT_NE(ErrorOf("parts: {}\n").find("unknown key 'parts'"), std::string::npos);
-    EXPECT_NE(ErrorOf("rate: 0\n").find("rate: must be a finite number > 0"), std::string::npos) << ErrorOf("rate: 0\n");
+    EXPECT_NE(ErrorOf("rate: 0\n").find("rate: must be a finite number > 0"), std::string::npos)
+        << ErrorOf("rate: 0\n");
     EXPECT_NE(ErrorOf("rate: .inf\n").find("rate"), std::string::npos);
     EXPECT_NE(ErrorOf("part: {count: 11}\n").find("must be in [1, 10]"), std::string::npos);
     EXPECT_NE(ErrorOf("part: {count: 2.5}\n").find("count"), std::string::npos);
-    EXPECT_NE(ErrorOf("part: {small: 256}\n").find("small"), std::string::npos);  // beyond the member's type
+    EXPECT_NE(ErrorOf("part: {small: 256}\n").find("small"),
+              std::string::npos);  // beyond the member's type
     EXPECT_NE(ErrorOf("part: {count: 99999999999}\n").find("count"), std::string::npos);
     EXPECT_NE(ErrorOf("part: {kind: d}\n").find("must be a, b or c"), std::string::npos);
     EXPECT_NE(ErrorOf("part: {mode: medium}\n").find("must be fast or slow"), std::string::npos);
-    EXPECT_NE(ErrorOf("part: {weights: [0, 1]}\n").find("needs 3 values (x, y, z)"), std::string::npos);
-    EXPECT_NE(ErrorOf("part: {weights: [0, 1, 2]}\n").find("values must be in [0, 1]"), std::string::npos);
+    EXPECT_NE(ErrorOf("part: {weights: [0, 1]}\n").find("needs 3 values (x, y, z)"),
+              std::string::npos);
+    EXPECT_NE(ErrorOf("part: {weights: [0, 1, 2]}\n").find("values must be in [0, 1]"),
+              std::string::npos);
     EXPECT_NE(ErrorOf("part: {sizes: [1.5]}\n").find("integers"), std::string::npos);
     EXPECT_NE(ErrorOf("part: {sizes: []}\n").find("at least one"), std::string::npos);
     EXPECT_NE(ErrorOf("part: {on: maybe}\n").find("on"), std::string::npos);
@@ -101,9 +118,10 @@ TEST(ConfigSchema, MistakesNameTheLineTheKeyAndTheRule) {
 }
 
 TEST(ConfigSchema, WhatItWritesReadsBackTheSame) {
-    for (const std::string& name : {std::string("yes"), std::string(""), std::string("1.5"), std::string("a: b"),
-                                    std::string("#x"), std::string("say \"hi\""), std::string("- item"),
-                                    std::string("path/to file.yaml"), std::string("null")}) {
+    for (const std::string& name :
+         {std::string("yes"), std::string(""), std::string("1.5"), std::string("a: b"),
+          std::string("#x"), std::string("say \"hi\""), std::string("- item"),
+          std::string("path/to file.yaml"), std::string("null")}) {
         Toy t;
         t.name = name;
         t.gain = 0.1f;
@@ -119,8 +137,9 @@ TEST(ConfigSchema, WhatItWritesReadsBackTheSame) {
     }
     const std::string yaml = Schema().Yaml(Toy{}, "a toy");
     EXPECT_EQ(yaml.rfind("# a toy\n", 0), 0u) << yaml;
-    EXPECT_NE(yaml.find("# per second\nrate: 2.0\n"), std::string::npos) << yaml;  // top-level docs above
-    EXPECT_NE(yaml.find("  gain: 0.3 "), std::string::npos) << yaml;               // a float's shortest text
+    EXPECT_NE(yaml.find("# per second\nrate: 2.0\n"), std::string::npos)
+        << yaml;                                                      // top-level docs above
+    EXPECT_NE(yaml.find("  gain: 0.3 "), std::string::npos) << yaml;  // a float's shortest text
     EXPECT_NE(yaml.find("  weights: [0, 0.5, 1] "), std::string::npos) << yaml;
     EXPECT_NE(yaml.find("  mode: fast "), std::string::npos) << yaml;
     const std::string md = Schema().Markdown(Toy{}, "Toy", "All keys.");

@@ -15,8 +15,8 @@ namespace percept {
 /// when n < 3 or no hypothesis was made. Refinement (least squares on the inliers) is the
 /// caller's: the models differ (a plane n.x + d = 0, a height field z = ax + by + c).
 template <class Model, class Rng, class Make, class IsInlier>
-std::optional<Model> RansacThreePoint(std::size_t n, int iterations, std::size_t step, Rng& rng, Make&& make,
-                                      IsInlier&& inlier) {
+std::optional<Model> RansacThreePoint(std::size_t n, int iterations, std::size_t step, Rng& rng,
+                                      Make&& make, IsInlier&& inlier) {
     if (n < 3 || step == 0) return std::nullopt;
     std::optional<Model> best;
     std::size_t best_count = 0;

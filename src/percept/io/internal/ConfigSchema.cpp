@@ -62,11 +62,14 @@ std::string FormatString(const std::string& s) {
     if (s.empty()) return "\"\"";
     // Plain where YAML reads it back as this same string: no indicator first, nothing that
     // starts a comment or a mapping, not a word YAML reads as another type.
-    const bool special_start = std::string_view("-?:,[]{}#&*!|>'\"%@` ").find(s.front()) != std::string_view::npos;
-    const bool special_inside = s.find(": ") != std::string::npos || s.find(" #") != std::string::npos ||
-                                s.back() == ' ' || s.back() == ':';
-    static const std::vector<std::string> words = {"true", "false", "yes", "no", "on", "off", "null", "~",
-                                                   "True", "False", "Yes", "No", "On", "Off", "Null", "NULL"};
+    const bool special_start =
+        std::string_view("-?:,[]{}#&*!|>'\"%@` ").find(s.front()) != std::string_view::npos;
+    const bool special_inside = s.find(": ") != std::string::npos ||
+                                s.find(" #") != std::string::npos || s.back() == ' ' ||
+                                s.back() == ':';
+    static const std::vector<std::string> words = {"true", "false", "yes",  "no",    "on",  "off",
+                                                   "null", "~",     "True", "False", "Yes", "No",
+                                                   "On",   "Off",   "Null", "NULL"};
     const bool word = std::find(words.begin(), words.end(), s) != words.end();
     bool number = false;
     try {
@@ -124,7 +127,8 @@ void AppendWithDoc(std::string& out, const std::string& text, const std::string&
     out += text;
     out += std::string(text.size() + 2 <= kCommentColumn ? kCommentColumn - text.size() : 2, ' ');
     out += "# " + lines[0] + '\n';
-    for (std::size_t i = 1; i < lines.size(); ++i) out += std::string(kCommentColumn, ' ') + "# " + lines[i] + '\n';
+    for (std::size_t i = 1; i < lines.size(); ++i)
+        out += std::string(kCommentColumn, ' ') + "# " + lines[i] + '\n';
 }
 
 std::string Joined(const std::string& doc) {
@@ -161,7 +165,8 @@ std::string SchemaText::Yaml(const std::vector<Block>& blocks, const std::string
     return out;
 }
 
-std::string SchemaText::Markdown(const std::vector<Block>& blocks, const std::string& title, const std::string& intro) {
+std::string SchemaText::Markdown(const std::vector<Block>& blocks, const std::string& title,
+                                 const std::string& intro) {
     std::string out = "# " + title + "\n\n" + intro + "\n";
     for (const auto& b : blocks) {
         out += "\n## " + (b.name.empty() ? std::string("Top level") : "`" + b.name + "`") + "\n\n";
@@ -170,8 +175,8 @@ std::string SchemaText::Markdown(const std::vector<Block>& blocks, const std::st
         for (std::size_t i = 0; i < b.lines.size(); ++i) {
             const auto& l = b.lines[i];
             const std::string key = b.name.empty() ? l.key : b.name + "." + l.key;
-            out += "| `" + key + "` | `" + Cell(l.value) + "` | " + Cell(b.allowed[i]) + " | " + Cell(Joined(l.doc)) +
-                   " |\n";
+            out += "| `" + key + "` | `" + Cell(l.value) + "` | " + Cell(b.allowed[i]) + " | " +
+                   Cell(Joined(l.doc)) + " |\n";
         }
     }
     return out;

@@ -30,11 +30,11 @@ struct NumberRule {
     std::string text;
 };
 
-NumberRule AnyNumber();                       ///< any finite number
-NumberRule Positive();                        ///< finite, > 0
-NumberRule NonNegative();                     ///< finite, >= 0
-NumberRule Probability();                     ///< in [0, 1]
-NumberRule AtLeast(double lo);                ///< finite, >= lo
+NumberRule AnyNumber();         ///< any finite number
+NumberRule Positive();          ///< finite, > 0
+NumberRule NonNegative();       ///< finite, >= 0
+NumberRule Probability();       ///< in [0, 1]
+NumberRule AtLeast(double lo);  ///< finite, >= lo
 /// In [lo, hi]; an open end excludes its bound ("in (0, 10]").
 NumberRule InRange(double lo, double hi, bool lo_open = false, bool hi_open = false);
 /// Any other rule, with its own wording.
@@ -54,8 +54,8 @@ std::string FormatString(const std::string& s);
 template <class C>
 struct ConfigKey {
     std::string name;
-    std::string doc;      ///< one line per '\n'-separated part
-    std::string allowed;  ///< its rule, for the reference
+    std::string doc;                               ///< one line per '\n'-separated part
+    std::string allowed;                           ///< its rule, for the reference
     std::function<void(const YamlMap&, C&)> read;  ///< called only when the key is present
     std::function<std::string(const C&)> show;     ///< its value, as YAML
 };
@@ -90,11 +90,14 @@ std::string Show(const T& v) {
 
 // Reads a number of type T (present key), checking the rule and T's range.
 template <class T>
-T ReadNumber(const YamlMap& m, const std::string& key, const NumberRule& rule, const std::string& what) {
+T ReadNumber(const YamlMap& m, const std::string& key, const NumberRule& rule,
+             const std::string& what) {
     if constexpr (kInteger<T>) {
         const long long v = m.GetInt(key);
-        const bool fits = static_cast<long double>(v) >= static_cast<long double>(std::numeric_limits<T>::lowest()) &&
-                          static_cast<long double>(v) <= static_cast<long double>(std::numeric_limits<T>::max());
+        const bool fits =
+            static_cast<long double>(v) >=
+                static_cast<long double>(std::numeric_limits<T>::lowest()) &&
+            static_cast<long double>(v) <= static_cast<long double>(std::numeric_limits<T>::max());
         if (!fits || !rule.allows(static_cast<double>(v))) m.Fail(key, what + rule.text);
         return static_cast<T>(v);
     } else {
@@ -114,7 +117,8 @@ using Member = std::remove_reference_t<decltype(std::declval<Get&>()(std::declva
 template <class C, class Get>
 ConfigKey<C> Number(std::string name, Get get, NumberRule rule, std::string doc) {
     using T = schema_detail::Member<C, Get>;
-    static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>, "Number() binds a numeric member");
+    static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>,
+                  "Number() binds a numeric member");
     ConfigKey<C> k{std::move(name), std::move(doc), rule.text, {}, {}};
     k.read = [key = k.name, get, rule](const YamlMap& m, C& c) {
         get(c) = schema_detail::ReadNumber<T>(m, key, rule, "must be ");
@@ -146,7 +150,8 @@ std::string ListOfNames(const std::vector<std::string>& names);
 
 /// One of a few names, stored as the value each name maps to (a string member or an enum).
 template <class C, class Get, class V>
-ConfigKey<C> Choice(std::string name, Get get, std::vector<std::pair<std::string, V>> choices, std::string doc) {
+ConfigKey<C> Choice(std::string name, Get get, std::vector<std::pair<std::string, V>> choices,
+                    std::string doc) {
     std::vector<std::string> names;
     for (const auto& [n, v] : choices) names.push_back(n);
     ConfigKey<C> k{std::move(name), std::move(doc), ListOfNames(names), {}, {}};
@@ -169,7 +174,8 @@ ConfigKey<C> Choice(std::string name, Get get, std::vector<std::pair<std::string
 
 /// A string member that must be one of `names`.
 template <class C, class Get>
-ConfigKey<C> Choice(std::string name, Get get, const std::vector<std::string>& names, std::string doc) {
+ConfigKey<C> Choice(std::string name, Get get, const std::vector<std::string>& names,
+                    std::string doc) {
     std::vector<std::pair<std::string, std::string>> choices;
     for (const auto& n : names) choices.emplace_back(n, n);
     return Choice<C>(std::move(name), get, std::move(choices), std::move(doc));
@@ -178,7 +184,8 @@ ConfigKey<C> Choice(std::string name, Get get, const std::vector<std::string>& n
 /// A list of numbers in a std::array (exactly its size) or a std::vector (at least one), each
 /// within `rule`. `what` names the list's order in errors ("COCO-17 order").
 template <class C, class Get>
-ConfigKey<C> Numbers(std::string name, Get get, NumberRule rule, std::string what, std::string doc) {
+ConfigKey<C> Numbers(std::string name, Get get, NumberRule rule, std::string what,
+                     std::string doc) {
     using L = schema_detail::Member<C, Get>;
     using T = typename L::value_type;
     std::string allowed = "a list of numbers, each " + rule.text;
@@ -190,12 +197,14 @@ ConfigKey<C> Numbers(std::string name, Get get, NumberRule rule, std::string wha
             if (v.empty()) m.Fail(key, "needs at least one value");
             list.resize(v.size());
         } else {
-            if (v.size() != list.size()) m.Fail(key, fmt::format("needs {} values ({})", list.size(), what));
+            if (v.size() != list.size())
+                m.Fail(key, fmt::format("needs {} values ({})", list.size(), what));
         }
         for (std::size_t i = 0; i < v.size(); ++i) {
             const bool integral_ok = !schema_detail::kInteger<T> || v[i] == std::floor(v[i]);
             if (!std::isfinite(v[i]) || !integral_ok || !rule.allows(v[i]))
-                m.Fail(key, fmt::format("values must be {}{}", schema_detail::kInteger<T> ? "integers, " : "", rule.text));
+                m.Fail(key, fmt::format("values must be {}{}",
+                                        schema_detail::kInteger<T> ? "integers, " : "", rule.text));
             list[i] = static_cast<T>(v[i]);
         }
     };
@@ -203,7 +212,8 @@ ConfigKey<C> Numbers(std::string name, Get get, NumberRule rule, std::string wha
         std::string s = "[";
         for (const auto& x : get(c))
             s += (s.size() > 1 ? ", " : "") +
-                 (std::is_floating_point_v<T> ? FormatListNumber(static_cast<double>(x)) : schema_detail::Show<T>(x));
+                 (std::is_floating_point_v<T> ? FormatListNumber(static_cast<double>(x))
+                                              : schema_detail::Show<T>(x));
         return s + "]";
     };
     return k;
@@ -212,15 +222,18 @@ ConfigKey<C> Numbers(std::string name, Get get, NumberRule rule, std::string wha
 /// A key read and shown by hand (units converted, a file loaded).
 template <class C>
 ConfigKey<C> Custom(std::string name, std::function<void(const YamlMap&, C&)> read,
-                    std::function<std::string(const C&)> show, std::string allowed, std::string doc) {
-    return ConfigKey<C>{std::move(name), std::move(doc), std::move(allowed), std::move(read), std::move(show)};
+                    std::function<std::string(const C&)> show, std::string allowed,
+                    std::string doc) {
+    return ConfigKey<C>{std::move(name), std::move(doc), std::move(allowed), std::move(read),
+                        std::move(show)};
 }
 
 /// The table of a configuration struct C.
 template <class C>
 class ConfigSchema {
 public:
-    explicit ConfigSchema(std::vector<ConfigSection<C>> sections) : sections_(std::move(sections)) {}
+    explicit ConfigSchema(std::vector<ConfigSection<C>> sections)
+        : sections_(std::move(sections)) {}
 
     const std::vector<ConfigSection<C>>& sections() const { return sections_; }
 
@@ -276,11 +289,13 @@ struct SchemaText {
         std::vector<std::string> allowed;  ///< per line, for the reference
     };
     static std::string Yaml(const std::vector<Block>& blocks, const std::string& header);
-    static std::string Markdown(const std::vector<Block>& blocks, const std::string& title, const std::string& intro);
+    static std::string Markdown(const std::vector<Block>& blocks, const std::string& title,
+                                const std::string& intro);
 };
 
 template <class C>
-std::vector<SchemaText::Block> SchemaBlocks(const std::vector<ConfigSection<C>>& sections, const C& c) {
+std::vector<SchemaText::Block> SchemaBlocks(const std::vector<ConfigSection<C>>& sections,
+                                            const C& c) {
     std::vector<SchemaText::Block> blocks;
     for (const auto& s : sections) {
         SchemaText::Block b{s.name, s.doc, {}, {}};
@@ -299,7 +314,8 @@ std::string ConfigSchema<C>::Yaml(const C& c, const std::string& header) const {
 }
 
 template <class C>
-std::string ConfigSchema<C>::Markdown(const C& c, const std::string& title, const std::string& intro) const {
+std::string ConfigSchema<C>::Markdown(const C& c, const std::string& title,
+                                      const std::string& intro) const {
     return SchemaText::Markdown(SchemaBlocks(sections_, c), title, intro);
 }
 
