@@ -150,6 +150,15 @@ TEST(Pcd, BadInputIsAClearError) {
     EXPECT_ERROR_CONTAINS(ReadPcd(dir / "c.pcd"), "corrupt compressed data");
     test::WriteText(dir / "ty.pcd", "FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
     EXPECT_ERROR_CONTAINS(ReadPcd(dir / "ty.pcd"), "unsupported TYPE F SIZE 3");
+    // Found by fuzz_pcd: a COUNT beyond int wrapped, and an empty ascii cloud still allocated one
+    // string per declared token (59 GB here); the input is kept in fuzz/corpus/pcd/.
+    test::WriteText(dir / "count.pcd", "FIELDS x y z i\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 666666666666661 1 1\n"
+                                       "WIDTH 4\nHEIGHT 0\nDATA ascii\n");
+    EXPECT_ERROR_CONTAINS(ReadPcd(dir / "count.pcd"), "field 'y' has SIZE 4 COUNT 666666666666661: percept reads at most");
+    test::WriteText(dir / "size.pcd", "FIELDS x y z\nSIZE 4 4 4294967300\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+    EXPECT_ERROR_CONTAINS(ReadPcd(dir / "size.pcd"), "SIZE 4294967300");
+    test::WriteText(dir / "empty.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 60000 1\nWIDTH 0\nHEIGHT 1\nDATA ascii\n");
+    EXPECT_EQ(ReadPcd(dir / "empty.pcd").size(), 0u);
     EXPECT_ERROR_CONTAINS(ReadCloud(dir / "x.obj"), "unknown cloud format '.obj'");
 }
 

@@ -62,6 +62,10 @@ long long ParseCount(const fs::path& file, int line_no, const std::string& what,
                   what, text);
 }
 
+// The largest COUNT of a field: PCL's longest descriptors (SHOT colour, 1344 values) fit many
+// times over; a point of several such fields stays under a few MB.
+constexpr long long kMaxFieldCount = 1 << 16;
+
 PcdHeader ParseHeader(const fs::path& file, const std::string& bytes) {
     PcdHeader h;
     std::size_t pos = 0;
@@ -115,9 +119,16 @@ PcdHeader ParseHeader(const fs::path& file, const std::string& bytes) {
     }
     for (std::size_t i = 0; i < h.fields.size(); ++i) {
         Field& f = h.fields[i];
-        f.size = static_cast<int>(ParseCount(file, 0, "SIZE", sizes[i]));
+        // Counted before the casts: a SIZE or COUNT beyond int wrapped (COUNT 666666666666661 became
+        // a count of billions of ascii tokens to allocate).
+        const long long size = ParseCount(file, 0, "SIZE", sizes[i]);
+        const long long count = counts.empty() ? 1 : ParseCount(file, 0, "COUNT", counts[i]);
+        if (size > 8 || count > kMaxFieldCount)
+            PERCEPT_THROW("{}: field '{}' has SIZE {} COUNT {}: percept reads at most SIZE 8 and COUNT {}",
+                          file.string(), h.fields[i].name, size, count, kMaxFieldCount);
+        f.size = static_cast<int>(size);
         f.type = types[i].size() == 1 ? types[i][0] : '?';
-        f.count = counts.empty() ? 1 : static_cast<int>(ParseCount(file, 0, "COUNT", counts[i]));
+        f.count = static_cast<int>(count);
         const bool ok = (f.type == 'F' && (f.size == 4 || f.size == 8)) ||
                         ((f.type == 'I' || f.type == 'U') &&
                          (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8));
@@ -298,6 +309,7 @@ void ReadBinaryPoints(const fs::path& file, const std::string& bytes, const PcdH
 void ReadAsciiPoints(const fs::path& file, const std::string& bytes, const PcdHeader& h, const Roles& r,
                      PointCloud& cloud) {
     const auto n = static_cast<std::size_t>(h.points);
+    if (n == 0) return;  // nothing to read, nothing to allocate for
     auto xs = cloud.x(), ys = cloud.y(), zs = cloud.z();
     std::vector<std::size_t> first_token(h.fields.size());
     std::size_t tokens_per_point = 0;
