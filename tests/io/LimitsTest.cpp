@@ -32,9 +32,12 @@ TEST(Limits, PcdHeadersDeclaringHugeCloudsAreRefused) {
     c += "abcdefghij";
     WriteText(dir / "lzf.pcd", c);
     EXPECT_ERROR_CONTAINS(io::ReadCloud(dir / "lzf.pcd"), "cannot expand");
-    // COUNT 100000000 per point in ASCII: 3 GB of tokens before; now "truncated".
+    // COUNT 100000000 per point in ASCII: 3 GB of tokens before; now beyond the field limit, and
+    // a COUNT within it that the data cannot hold is "truncated" before any token is allocated.
     WriteText(dir / "count.pcd", PcdHeader("1 1 100000000", 1, 1, "ascii") + "1 2 3\n");
-    EXPECT_ERROR_CONTAINS(io::ReadCloud(dir / "count.pcd"), "truncated");
+    EXPECT_ERROR_CONTAINS(io::ReadCloud(dir / "count.pcd"), "COUNT 100000000: percept reads at most");
+    WriteText(dir / "tokens.pcd", PcdHeader("1 1 60000", 1, 1, "ascii") + "1 2 3\n");
+    EXPECT_ERROR_CONTAINS(io::ReadCloud(dir / "tokens.pcd"), "truncated");
     // An ascii payload under DATA binary (it was read as floats), and a binary file with a
     // trailing newline (tolerated).
     WriteText(dir / "mixed.pcd", PcdHeader("1 1 1", 1, 1, "binary") + "1.0 2.0 3.0\n4.0 5.0 6.0\n");
