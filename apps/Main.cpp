@@ -41,7 +41,7 @@ std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
     while (i + 1 < argc && std::string(argv[i]) == "--log-level") i += 2;  // the global option before the command
     // Each command word must follow its parent's right away; after an option, stop (its value
     // could be any word).
-    for (; i < argc && argv[i][0] != '\0' && argv[i][0] != '-'; ++i) {
+    for (; i < argc && argv[i][0] != '-'; ++i) {
         const std::string word = argv[i];
         const auto subs = at->get_subcommands({});
         const CLI::App* next = nullptr;
@@ -106,15 +106,6 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        if (argc > 1 && argv[1][0] != '-' && app.get_subcommands({}).size() > 0) {
-            bool known = false;
-            for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
-            if (!known) {
-                std::cerr << "percept: usage error: unknown command '" << PrintableMessage(argv[1])
-                          << "' (see percept --help)\n";
-                return apps::kUsage;
-            }
-        }
         std::cerr << "percept: usage error: " << PrintableMessage(e.what()) << " (see percept --help)\n";
         return apps::kUsage;
     }
